@@ -1,0 +1,20 @@
+"""exu_bicycle: the classic three-block multibody "bicycle" car in Exudyn.
+
+Scenario file -> validated :class:`Scenario` -> Exudyn model -> :class:`Result` -> export.
+
+>>> import exu_bicycle
+>>> scenario = exu_bicycle.load_scenario("scenarios/critical.toml")   # doctest: +SKIP
+>>> result = exu_bicycle.simulate(scenario)                           # doctest: +SKIP
+>>> result.to_csv("output/critical.csv")                              # doctest: +SKIP
+"""
+__version__ = "0.1.0"
+
+from .export import read_adams, read_csv
+from .parameters import Scenario, ScenarioError, Simulation, Speed, Steer, Tyres, Vehicle
+from .result import COLUMNS, Result
+from .scenario import load_scenario
+from .simulate import simulate
+
+__all__ = ["COLUMNS", "Result", "Scenario", "ScenarioError", "Simulation", "Speed", "Steer",
+           "Tyres", "Vehicle", "load_scenario", "read_adams", "read_csv", "simulate",
+           "__version__"]

@@ -1,0 +1,189 @@
+"""Result files: CSV and the ADAMS PostProcessor "Export > Spreadsheet" text layout.
+
+Both are written to a temporary file beside the target and renamed into place, so a
+failed write never leaves half a file.
+
+CSV layout::
+
+    # exu_bicycle result          <- lines starting with '#': metadata, "# key: JSON value"
+    # scenario: {...}
+    time_s,steer_deg,...          <- header: column names with units in the name
+    0.0,0.0,...                   <- one row per sample, shortest exact float text
+
+ADAMS-style layout (``.tab``)::
+
+    "Model:      .BICYCLE_CRITICAL"                   <- quoted header lines
+    "Analysis:   Last_Run"
+    "Created:    2026-12-14 05:00:00 UTC"
+    ...
+    "Result set: .BICYCLE_CRITICAL.Last_Run"          <- result-set block: one quoted line
+    "  .BICYCLE_CRITICAL.Last_Run.yaw_rate.Q  [deg/s]  yaw rate r ..."   per column
+    ""
+    .BICYCLE_CRITICAL.Last_Run.time.Q<TAB>.BICYCLE_CRITICAL.Last_Run.steer_angle.Q<TAB>...
+    0.000000e+00<TAB>0.000000e+00<TAB>...             <- data: every line starting with a number
+
+Column names are ``.MODEL.ANALYSIS.RESULT.COMPONENT``, the way Adams names request
+components; the model is ``BICYCLE_<SCENARIO NAME>`` as in the study's files.
+"""
+from __future__ import annotations
+
+import csv
+import datetime
+import io
+import json
+import os
+import pathlib
+import re
+from typing import Any
+
+import numpy as np
+
+from .result import COLUMNS, Result
+
+ANALYSIS = "Last_Run"
+
+#: project column -> (Adams result name, component)
+ADAMS_NAMES: dict[str, tuple[str, str]] = {
+    "time_s": ("time", "Q"),
+    "steer_deg": ("steer_angle", "Q"),
+    "yaw_rate_deg_s": ("yaw_rate", "Q"),
+    "speed_m_s": ("cm_speed", "Q"),
+    "forward_speed_m_s": ("cm_velocity_body", "X"),
+    "lateral_speed_m_s": ("cm_velocity_body", "Y"),
+    "lateral_acceleration_m_s2": ("cm_acceleration_body", "Y"),
+    "sideslip_deg": ("sideslip_angle", "Q"),
+    "x_m": ("cm_position", "X"),
+    "y_m": ("cm_position", "Y"),
+    "heading_deg": ("yaw_angle", "Q"),
+    "slip_angle_front_deg": ("slip_angle", "FRONT"),
+    "slip_angle_rear_deg": ("slip_angle", "REAR"),
+    "lateral_force_front_N": ("LAT_F_LEAD_TYRE", "Q"),
+    "lateral_force_rear_N": ("LAT_F_REAR_TYRE", "Q"),
+}
+_UNIT_SUFFIX = re.compile(r"_(s|deg|deg_s|m_s|m_s2|m|N|percent|1_s)$")
+
+
+def adams_model_name(scenario_name: str) -> str:
+    """``critical`` -> ``BICYCLE_CRITICAL`` (the study's file names)."""
+    return "BICYCLE_" + re.sub(r"[^A-Za-z0-9]", "_", scenario_name).upper()
+
+
+def _adams_result(column: str) -> tuple[str, str]:
+    return ADAMS_NAMES.get(column, (_UNIT_SUFFIX.sub("", column), "Q"))
+
+
+def _write_atomically(path: pathlib.Path, text: str) -> pathlib.Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        temporary.write_text(text, encoding="utf-8", newline="")
+        os.replace(temporary, path)
+    except BaseException:
+        temporary.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def _metadata(result: Result) -> dict[str, Any]:
+    from . import __version__
+    meta = {"scenario_name": result.scenario.name,
+            "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+            "exu_bicycle_version": __version__}
+    meta.update({k: v for k, v in result.info.items()})
+    meta["units"] = {name: COLUMNS[name][0] for name in result.columns if name in COLUMNS}
+    meta["scenario"] = result.scenario.to_mapping()
+    return meta
+
+
+def write_csv(result: Result, path: str | pathlib.Path) -> pathlib.Path:
+    """Write a Result as CSV: ``# key: value`` metadata lines, header, one row per sample."""
+    buffer = io.StringIO()
+    buffer.write("# exu_bicycle result\n")
+    for key, value in _metadata(result).items():
+        buffer.write(f"# {key}: {json.dumps(value, default=str)}\n")
+    names = list(result.columns)
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(names)
+    table = np.column_stack([np.asarray(result.columns[n], dtype=float) for n in names])
+    writer.writerows([[repr(float(x)) for x in row] for row in table])
+    return _write_atomically(pathlib.Path(path), buffer.getvalue())
+
+
+def read_csv(path: str | pathlib.Path) -> Result:
+    """Read a CSV written by :func:`write_csv` back into a Result."""
+    from .scenario import scenario_from_mapping
+    meta: dict[str, Any] = {}
+    rows = []
+    with open(path, encoding="utf-8", newline="") as stream:
+        for line in stream:
+            if line.startswith("#"):
+                key, sep, value = line[1:].strip().partition(": ")
+                if sep:
+                    meta[key] = json.loads(value)
+            else:
+                rows.append(line)
+    reader = csv.reader(rows)
+    names = next(reader)
+    data = np.array([[float(x) for x in row] for row in reader], dtype=float).reshape(-1, len(names))
+    columns = {name: data[:, i] for i, name in enumerate(names)}
+    scenario = scenario_from_mapping(meta.pop("scenario"))
+    info = {k: v for k, v in meta.items() if k not in ("units", "scenario_name", "created")}
+    return Result(columns=columns, scenario=scenario, info=info)
+
+
+def write_adams(result: Result, path: str | pathlib.Path) -> pathlib.Path:
+    """Write a Result in the Adams PostProcessor spreadsheet layout (module docstring)."""
+    from . import __version__
+    model = adams_model_name(result.scenario.name)
+    prefix = f".{model}.{ANALYSIS}"
+    names = list(result.columns)
+    headers = [f"{prefix}.{'.'.join(_adams_result(n))}" for n in names]
+    created = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC")
+    lines = [f'"Model:      .{model}"',
+             f'"Analysis:   {ANALYSIS}"',
+             f'"Created:    {created}"',
+             f'"Program:    exu_bicycle {__version__}, {result.info.get("source", "")}"',
+             f'"Scenario:   {result.scenario.name}: {result.scenario.description}"',
+             f'"Result set: {prefix}"']
+    for name, header in zip(names, headers):
+        unit, meaning = COLUMNS.get(name, ("", ""))
+        lines.append(f'"  {header}  [{unit}]  {meaning}"')
+    lines += ['""', "\t".join(headers)]
+    table = np.column_stack([np.asarray(result.columns[n], dtype=float) for n in names])
+    table = table + 0.0  # no "-0.000000e+00"
+    lines += ["\t".join(f"{x:.6e}" for x in row) for row in table]
+    return _write_atomically(pathlib.Path(path), "\n".join(lines) + "\n")
+
+
+_NUMBER_START = re.compile(r"^\s*[-+]?(\d|\.\d|inf|nan)", re.IGNORECASE)
+
+
+def read_adams(path: str | pathlib.Path) -> tuple[dict[str, np.ndarray], dict[str, str]]:
+    """Read an ADAMS-style spreadsheet (as written by :func:`write_adams`).
+
+    Returns
+    -------
+    columns : dict of str -> numpy.ndarray
+        Keyed by project column name where the Adams name is known, else by the Adams name.
+    header : dict of str -> str
+        The quoted ``"Key: value"`` header lines.
+    """
+    header: dict[str, str] = {}
+    names: list[str] = []
+    rows: list[list[float]] = []
+    inverse = {".".join(v): k for k, v in ADAMS_NAMES.items()}
+    with open(path, encoding="utf-8") as stream:
+        for line in stream:
+            line = line.rstrip("\n")
+            if _NUMBER_START.match(line):
+                rows.append([float(x) for x in line.split("\t")])
+            elif line.startswith('"'):
+                key, sep, value = line.strip('"').partition(":")
+                if sep and not key.startswith(" "):
+                    header[key.strip()] = value.strip()
+            elif line.startswith("."):
+                for full in line.split("\t"):
+                    result_component = ".".join(full.split(".")[-2:])
+                    names.append(inverse.get(result_component, full))
+    data = np.array(rows, dtype=float).reshape(-1, len(names))
+    return {name: data[:, i] for i, name in enumerate(names)}, header

@@ -1,0 +1,87 @@
+"""Result of a run: time histories keyed by column name, the scenario and solver info.
+
+The multibody solve (:func:`exu_bicycle.simulate`) returns one; the linear theory of a
+later issue returns the same type, so export, metrics and plots treat both alike.
+"""
+from __future__ import annotations
+
+import pathlib
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .parameters import Scenario
+
+#: Output columns: name -> (unit, meaning). Vehicle-frame quantities use ISO 8855 axes.
+COLUMNS: dict[str, tuple[str, str]] = {
+    "time_s": ("s", "time"),
+    "steer_deg": ("deg", "road-wheel steer angle, + turns left"),
+    "yaw_rate_deg_s": ("deg/s", "yaw rate r, + counter-clockwise seen from above"),
+    "speed_m_s": ("m/s", "CoG speed |V|"),
+    "forward_speed_m_s": ("m/s", "CoG velocity along the body x axis, u"),
+    "lateral_speed_m_s": ("m/s", "CoG velocity along the body y axis (left), v"),
+    "lateral_acceleration_m_s2": ("m/s^2", "CoG acceleration along the body y axis"),
+    "sideslip_deg": ("deg", "body sideslip angle beta = atan2(v, u)"),
+    "x_m": ("m", "CoG position, ground x (initial heading)"),
+    "y_m": ("m", "CoG position, ground y (left of the initial heading)"),
+    "heading_deg": ("deg", "body yaw angle psi, unwrapped"),
+    "slip_angle_front_deg": ("deg", "front tyre slip angle alpha_f"),
+    "slip_angle_rear_deg": ("deg", "rear tyre slip angle alpha_r"),
+    "lateral_force_front_N": ("N", "front axle lateral force in the tyre frame, + left"),
+    "lateral_force_rear_N": ("N", "rear axle lateral force in the tyre frame, + left"),
+}
+
+
+@dataclass(frozen=True)
+class Result:
+    """Time histories of one run.
+
+    Attributes
+    ----------
+    columns : dict of str -> numpy.ndarray
+        Equal-length arrays keyed by column name (see :data:`COLUMNS`), sampled every
+        ``scenario.simulation.output_step`` from 0 to ``end_time``.
+    scenario : Scenario
+        The validated scenario that produced it.
+    info : dict
+        How it was computed: ``source`` ("multibody" or "linear"), solver, times [s], ...
+    """
+
+    columns: dict[str, np.ndarray]
+    scenario: Scenario
+    info: dict[str, Any] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.columns[name]
+
+    def __len__(self) -> int:
+        return len(self.columns["time_s"])
+
+    @property
+    def time(self) -> np.ndarray:
+        """Sample times [s]."""
+        return self.columns["time_s"]
+
+    def summary(self) -> dict[str, float]:
+        """Headline numbers: steady and peak yaw rate [deg/s], final speed [m/s], solve time [s]."""
+        from .metrics import peak_value, steady_value
+        peak_time, peak = peak_value(self.time, self["yaw_rate_deg_s"],
+                                     after=self.scenario.steer.start)
+        return {
+            "steady_yaw_rate_deg_s": steady_value(self.time, self["yaw_rate_deg_s"]),
+            "peak_yaw_rate_deg_s": peak,
+            "peak_time_s": peak_time,
+            "final_speed_m_s": float(self["speed_m_s"][-1]),
+            "solve_time_s": float(self.info.get("solve_time_s", float("nan"))),
+        }
+
+    def to_csv(self, path: str | pathlib.Path) -> pathlib.Path:
+        """Write the columns as CSV (``#`` metadata lines, a header, one row per sample)."""
+        from .export import write_csv
+        return write_csv(self, path)
+
+    def to_adams(self, path: str | pathlib.Path) -> pathlib.Path:
+        """Write an ADAMS PostProcessor-style spreadsheet (tab-separated ``%.6e``)."""
+        from .export import write_adams
+        return write_adams(self, path)

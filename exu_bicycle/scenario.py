@@ -1,0 +1,136 @@
+"""Scenario files (TOML) and ``table.key=value`` overrides -> validated :class:`Scenario`.
+
+A file states only what differs from the defaults in :mod:`exu_bicycle.parameters`; an
+unknown table or key is an error, so a typo never falls back to a default silently.
+"""
+from __future__ import annotations
+
+import copy
+import pathlib
+from typing import Any, Iterable, Mapping
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib  # type: ignore[no-redef]
+
+from .parameters import Scenario, ScenarioError
+
+
+def load_scenario(path: str | pathlib.Path,
+                  overrides: Mapping[str, Any] | Iterable[str] | None = None) -> Scenario:
+    """Read a scenario file and apply overrides.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        TOML scenario file. ``name`` defaults to the file's stem.
+    overrides : mapping or iterable of str, optional
+        Dotted file keys and values, ``{"steer.angle_deg": 0.5}``, or strings
+        ``"steer.angle_deg=0.5"`` as given to ``--set``.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioError
+        Missing or unreadable file, broken TOML, unknown key or bad value; the message
+        names the file, the key and the value.
+    """
+    path = pathlib.Path(path)
+    source = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ScenarioError("no such scenario file", source=source) from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise ScenarioError(f"cannot read the scenario file ({error})", source=source) from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ScenarioError(f"not valid TOML: {error}", source=source) from None
+    data.setdefault("name", path.stem)
+    try:
+        if overrides is not None:
+            data = merge_overrides(data, parse_overrides(overrides))
+        return scenario_from_mapping(data)
+    except ScenarioError as error:
+        raise error.with_source(source) from None
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """Split ``"table.key=value"``; the value is read as a TOML value, a bare word as a string.
+
+    >>> parse_override("speed.mode=constant")
+    ('speed.mode', 'constant')
+    >>> parse_override("steer.angle_deg=0.5")
+    ('steer.angle_deg', 0.5)
+    """
+    key, sep, raw = text.partition("=")
+    key, raw = key.strip(), raw.strip()
+    if not sep or not key:
+        raise ScenarioError("expected --set table.key=value", key=text or "--set", value=text)
+    try:
+        value = tomllib.loads(f"value = {raw}")["value"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key, value
+
+
+def parse_overrides(overrides: Mapping[str, Any] | Iterable[str]) -> dict[str, Any]:
+    """Overrides as a mapping of dotted key -> value (strings are parsed like ``--set``)."""
+    if isinstance(overrides, Mapping):
+        return dict(overrides)
+    if isinstance(overrides, str):
+        overrides = [overrides]
+    return dict(parse_override(item) for item in overrides)
+
+
+def merge_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """A copy of the nested scenario mapping with dotted keys replaced (not yet validated)."""
+    merged = copy.deepcopy(dict(data))
+    for dotted, value in overrides.items():
+        table, dot, key = str(dotted).partition(".")
+        if not dot:
+            if table in Scenario.tables():
+                raise ScenarioError("expected table.key=value, not a whole table",
+                                    key=dotted, value=value)
+            merged[table] = value
+            continue
+        if "." in key or table not in Scenario.tables():
+            raise ScenarioError(f"unknown key; tables are {', '.join(Scenario.tables())}",
+                                key=dotted, value=value)
+        section = merged.setdefault(table, {})
+        if not isinstance(section, dict):
+            raise ScenarioError("expected a table", key=table, value=section)
+        section[key] = value
+    return merged
+
+
+def scenario_from_mapping(data: Mapping[str, Any]) -> Scenario:
+    """Validate a nested mapping of file keys (as read from TOML) into a :class:`Scenario`."""
+    tables = Scenario.tables()
+    for key, value in data.items():
+        if key in tables:
+            if not isinstance(value, Mapping):
+                raise ScenarioError("expected a table", key=key, value=value)
+            allowed = {k.name for k in tables[key].KEYS}
+            for sub in value:
+                if sub not in allowed:
+                    raise ScenarioError(
+                        f"unknown key in [{key}]; allowed: {', '.join(sorted(allowed))}",
+                        key=f"{key}.{sub}", value=value[sub])
+        elif key not in Scenario.TOP_KEYS:
+            raise ScenarioError(
+                "unknown key or table; allowed: "
+                + ", ".join([*Scenario.TOP_KEYS, *(f"[{t}]" for t in tables)]),
+                key=key, value=value)
+    parts = {table: cls.from_file_values(data.get(table, {})) for table, cls in tables.items()}
+    top = {key: data[key] for key in Scenario.TOP_KEYS if key in data}
+    return Scenario(**top, **parts)
+
+
+__all__ = ["load_scenario", "merge_overrides", "parse_override", "parse_overrides",
+           "scenario_from_mapping"]

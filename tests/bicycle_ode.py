@@ -1,0 +1,62 @@
+"""An independent route to the multibody answer: the planar bicycle as six first-order ODEs.
+
+Written from the equations, not from the package's code: body-frame Newton-Euler for a
+rigid body with two massless axles,
+
+    m (du/dt - r v) = F_x - F_yf sin(delta)
+    m (dv/dt + r u) = F_yf cos(delta) + F_yr
+    I_z dr/dt       = a F_yf cos(delta) - b F_yr
+    dx/dt = u cos(psi) - v sin(psi),  dy/dt = u sin(psi) + v cos(psi),  dpsi/dt = r
+
+with each tyre's slip angle taken from the velocity of its axle point in the tyre frame.
+Only the scenario's numbers are read from the package.
+"""
+import numpy as np
+from scipy.integrate import solve_ivp
+
+
+def steer(t, start, duration, angle):
+    lam = min(max((t - start) / duration, 0.0), 1.0)
+    return angle * lam * lam * (3.0 - 2.0 * lam)
+
+
+def solve_reference(scenario, rtol=1e-10, atol=1e-10):
+    """Yaw rate [deg/s] and forward speed [m/s] on the scenario's output grid."""
+    veh, tyr, spd, st, sim = (scenario.vehicle, scenario.tyres, scenario.speed, scenario.steer,
+                              scenario.simulation)
+    m, iz, a = veh.mass, veh.yaw_inertia, veh.cog_to_front_axle
+    b = veh.wheelbase - a
+    cf, cr = tyr.cornering_stiffness_front, tyr.cornering_stiffness_rear
+
+    def rhs(t, s):
+        _, _, psi, u, v, r = s
+        d = steer(t, st.start, st.duration, st.angle)
+        vx_f = u * np.cos(d) + (v + a * r) * np.sin(d)
+        vy_f = -u * np.sin(d) + (v + a * r) * np.cos(d)
+        fyf = -cf * np.arctan2(vy_f, abs(vx_f))
+        fyr = -cr * np.arctan2(v - b * r, abs(u))
+        if spd.mode == "drive":
+            fx = spd.drive_force - spd.drag_coefficient * u * abs(u)
+        else:  # hold u: whatever force makes du/dt = 0
+            fx = -m * r * v + fyf * np.sin(d)
+        return [u * np.cos(psi) - v * np.sin(psi), u * np.sin(psi) + v * np.cos(psi), r,
+                (fx - fyf * np.sin(d)) / m + r * v,
+                (fyf * np.cos(d) + fyr) / m - r * u,
+                (a * fyf * np.cos(d) - b * fyr) / iz]
+
+    grid = np.arange(sim.sample_count) * sim.output_step
+    breaks = [0.0, st.start, st.start + st.duration, sim.end_time]
+    state = [0.0, 0.0, 0.0, spd.initial, 0.0, 0.0]
+    out = np.empty((6, grid.size))
+    for t0, t1 in zip(breaks[:-1], breaks[1:]):
+        if t1 <= t0:
+            continue
+        last = t1 == breaks[-1]
+        inside = (grid >= t0) & ((grid <= t1) if last else (grid < t1))
+        sol = solve_ivp(rhs, (t0, t1), state, method="DOP853", rtol=rtol, atol=atol,
+                        t_eval=grid[inside], dense_output=True)
+        assert sol.success, sol.message
+        out[:, inside] = sol.y
+        state = sol.sol(t1)
+    return {"time_s": grid, "yaw_rate_deg_s": np.degrees(out[5]), "forward_speed_m_s": out[3],
+            "x_m": out[0], "y_m": out[1]}

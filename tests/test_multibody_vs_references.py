@@ -1,0 +1,138 @@
+"""The Exudyn model against independent references: the scipy ODE of the same equations
+and the closed-form linear theory (constant speed, small steer)."""
+import math
+
+import numpy as np
+import pytest
+
+import exu_bicycle
+from exu_bicycle.linear import yaw_equation, yaw_rate_step_response
+
+from bicycle_ode import solve_reference
+from conftest import SCENARIOS, STUDY
+
+# ODE tolerance: the generalized-alpha solver at h = 0.01 s is measured 0.013 deg/s from the
+# converged ODE at 5 deg (it falls to ~1e-4 deg/s at h = 0.001 s); 0.05 deg/s leaves margin for
+# that discretisation error while any modelling slip (a 1 kg tyre block, a missing sin(delta)
+# term, a wrong lever arm) moves the yaw rate by tenths of a degree per second or more.
+ODE_TOLERANCE_DEG_S = 0.05
+
+OTHER_CARS = {
+    "front-heavy, 25 m/s, constant speed": {
+        "vehicle.cog_to_front_axle": 1.0, "speed.mode": "constant", "speed.initial": 25.0,
+        "steer.angle_deg": 2.0},
+    "heavier car, softer rear, drive": {
+        "vehicle.mass": 1250.0, "vehicle.yaw_inertia": 2100.0, "vehicle.wheelbase": 2.7,
+        "vehicle.cog_to_front_axle": 1.1, "tyres.cornering_stiffness_rear_N_per_deg": 1200.0,
+        "steer.angle_deg": -3.0, "steer.start": 1.0, "steer.duration": 0.2},
+}
+
+
+def _compare_with_ode(scenario):
+    result = exu_bicycle.simulate(scenario)
+    reference = solve_reference(scenario)
+    error = np.abs(result["yaw_rate_deg_s"] - reference["yaw_rate_deg_s"])
+    return result, reference, error
+
+
+def test_study_scenarios_match_independent_ode(study_file):
+    scenario = exu_bicycle.load_scenario(study_file)
+    result, reference, error = _compare_with_ode(scenario)
+    assert len(result) == 701
+    assert error.max() < ODE_TOLERANCE_DEG_S, f"max yaw-rate error {error.max():.4f} deg/s"
+    # the run really turns: steady yaw rate of tens of degrees per second
+    assert abs(result["yaw_rate_deg_s"][-1]) > 10.0
+    # and the path follows too (1 cm over ~200 m)
+    assert np.max(np.hypot(result["x_m"] - reference["x_m"], result["y_m"] - reference["y_m"])) < 0.05
+
+
+@pytest.mark.parametrize("label", sorted(OTHER_CARS))
+def test_other_cars_match_independent_ode(label):
+    scenario = exu_bicycle.Scenario(name="other").updated(OTHER_CARS[label])
+    result, reference, error = _compare_with_ode(scenario)
+    assert error.max() < ODE_TOLERANCE_DEG_S, f"{label}: max error {error.max():.4f} deg/s"
+    assert np.abs(result["forward_speed_m_s"] - reference["forward_speed_m_s"]).max() < 1e-3
+
+
+def test_drive_mode_settles_at_drive_drag_balance():
+    scenario = exu_bicycle.load_scenario(SCENARIOS / "critical.toml")
+    result = exu_bicycle.simulate(scenario)
+    before_steer = result["forward_speed_m_s"][result.time <= scenario.steer.start][-1]
+    assert before_steer == pytest.approx(math.sqrt(60000.0 / 53.0), abs=0.01)
+    assert math.sqrt(60000.0 / 53.0) == pytest.approx(33.65, abs=0.005)
+
+
+@pytest.mark.parametrize("a", sorted(STUDY.values()))
+def test_small_steer_constant_speed_matches_closed_form(a):
+    # 0.05 deg keeps the car linear (0.5 deg on the oversteering car already pulls 1 g and
+    # leaves linear theory by 1.5 %); 0.2 % of steady is the issue's bar, the solver and the
+    # 10 ms steer ramp (theory steps at its midpoint) account for ~0.03 % here.
+    scenario = exu_bicycle.Scenario(name="small").updated(
+        {"vehicle.cog_to_front_axle": a, "speed.mode": "constant", "steer.angle_deg": 0.05})
+    result = exu_bicycle.simulate(scenario)
+    theory = np.degrees(yaw_rate_step_response(scenario, result.time))
+    eq = yaw_equation(scenario)
+    steady = math.degrees(eq.C2 * scenario.steer.angle / eq.stiffness)
+    after = result.time >= scenario.steer.start
+    assert np.abs(result["yaw_rate_deg_s"] - theory)[after].max() < 2e-3 * abs(steady)
+    # and constant speed really is constant
+    assert np.abs(result["forward_speed_m_s"] - scenario.speed.initial).max() < 1e-6
+
+
+def test_constant_speed_is_held_at_large_steer():
+    scenario = exu_bicycle.load_scenario(SCENARIOS / "critical.toml", {"speed.mode": "constant"})
+    result = exu_bicycle.simulate(scenario)
+    assert np.abs(result["forward_speed_m_s"] - 33.3).max() < 1e-3
+
+
+def test_tyre_block_mass_does_not_change_the_answer():
+    base = exu_bicycle.load_scenario(SCENARIOS / "under.toml")
+    massless = exu_bicycle.simulate(base)["yaw_rate_deg_s"]
+    tiny = exu_bicycle.simulate(base.updated({"vehicle.tyre_block_mass": 1e-4}))["yaw_rate_deg_s"]
+    assert np.abs(massless - tiny).max() < 0.01
+
+
+def test_output_grid_and_columns(study_file):
+    scenario = exu_bicycle.load_scenario(study_file, {"simulation.end_time": 3.0})
+    result = exu_bicycle.simulate(scenario)
+    assert list(result.columns) == list(exu_bicycle.COLUMNS)
+    assert len(result) == 301
+    np.testing.assert_array_equal(result.time, np.arange(301) * 0.01)
+    # steer column is the ADAMS STEP: 0 before, 5 deg after, 2.5 at the middle of the ramp
+    assert result["steer_deg"][result.time <= 2.0].max() == 0.0
+    assert result["steer_deg"][-1] == pytest.approx(5.0)
+    # lateral acceleration agrees with v' + r u from the sampled histories (central differences)
+    u, v = result["forward_speed_m_s"], result["lateral_speed_m_s"]
+    r = np.radians(result["yaw_rate_deg_s"])
+    ay = np.gradient(v, result.time, edge_order=2) + r * u
+    settled = result.time > 2.5
+    assert np.abs(result["lateral_acceleration_m_s2"] - ay)[settled].max() < 0.01
+    # rear slip angle follows from the body motion, alpha_r = atan2(v - b r, u), to the
+    # velocity-constraint drift of the index-3 solver (~4e-7 rad)
+    b = scenario.vehicle.cog_to_rear_axle
+    np.testing.assert_allclose(np.radians(result["slip_angle_rear_deg"]),
+                               np.arctan2(v - b * r, u), atol=1e-5)
+
+
+def test_closed_form_matches_matrix_exponential():
+    """The closed-form helper against the exact 2x2 state-space solution (scipy expm)."""
+    from scipy.linalg import expm
+    for a in (0.89, 1.15, 1.27):
+        scenario = exu_bicycle.Scenario().updated({"vehicle.cog_to_front_axle": a})
+        eq = yaw_equation(scenario)
+        delta = scenario.steer.angle
+        # state z = (r, r'), z' = A z + B delta for tau > 0, z(0+) = (0, C1 delta / I)
+        A = np.array([[0.0, 1.0], [-eq.stiffness / eq.inertia, -eq.damping / eq.inertia]])
+        rhs = np.array([0.0, eq.C2 * delta / eq.inertia])
+        z0 = np.array([0.0, eq.C1 * delta / eq.inertia])
+        z_inf = -np.linalg.solve(A, rhs)
+        taus = np.linspace(0.0, 5.0, 51)
+        exact = [(z_inf + expm(A * tau) @ (z0 - z_inf))[0] for tau in taus]
+        closed = yaw_rate_step_response(scenario, scenario.steer.reference_time + taus)
+        np.testing.assert_allclose(closed, exact, rtol=1e-9, atol=1e-12 * abs(z_inf[0]))
+
+
+def test_damping_ratios_of_the_study():
+    for stem, zeta in {"critical": 0.99, "under": 0.65, "over": 1.69}.items():
+        scenario = exu_bicycle.load_scenario(SCENARIOS / f"{stem}.toml", {"speed.initial": 33.3})
+        assert round(yaw_equation(scenario).damping_ratio, 2) == zeta
