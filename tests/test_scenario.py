@@ -1,0 +1,171 @@
+"""Scenario files and overrides: defaults, the study's files, and every kind of bad input."""
+import math
+import string
+
+import pytest
+import tomli_w
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import exu_bicycle
+from exu_bicycle import Scenario, ScenarioError, load_scenario
+from exu_bicycle.parameters import DEG, keys_table
+from exu_bicycle.scenario import parse_override
+
+from conftest import SCENARIOS, STUDY
+
+
+def test_defaults_are_the_documented_ones():
+    s = Scenario()
+    assert (s.vehicle.mass, s.vehicle.yaw_inertia, s.vehicle.wheelbase) == (906.0, 1556.0, 2.54)
+    assert s.vehicle.cog_to_front_axle == 1.22 and s.vehicle.tyre_block_mass == 0.0
+    assert s.tyres.model == "linear"
+    assert s.tyres.cornering_stiffness_front == pytest.approx(1068.0 * 180.0 / math.pi)
+    assert s.tyres.cornering_stiffness_rear == pytest.approx(890.0 * 180.0 / math.pi)
+    assert (s.speed.mode, s.speed.initial, s.speed.drive_force, s.speed.drag_coefficient) == (
+        "drive", 33.3, 60000.0, 53.0)
+    assert (s.steer.shape, s.steer.start, s.steer.duration) == ("step", 2.0, 0.01)
+    assert s.steer.angle == pytest.approx(5.0 * DEG)
+    assert (s.simulation.end_time, s.simulation.output_step) == (7.0, 0.01)
+    assert s.simulation.sample_count == 701
+    # the Key table and the dataclass defaults say the same
+    for table, key in keys_table():
+        value = Scenario().to_mapping()[table][key.name]
+        assert value == pytest.approx(key.default) if key.choices is None else value == key.default
+
+
+@pytest.mark.parametrize("stem", sorted(STUDY))
+def test_study_files_set_the_cog(stem):
+    s = load_scenario(SCENARIOS / f"{stem}.toml")
+    assert s.name == stem
+    assert s.vehicle.cog_to_front_axle == STUDY[stem]
+    assert s.vehicle.cog_to_rear_axle == pytest.approx(2.54 - STUDY[stem])
+
+
+def test_baseline_file_states_every_default():
+    assert load_scenario(SCENARIOS / "baseline.toml") == Scenario(
+        name="baseline", description=load_scenario(SCENARIOS / "baseline.toml").description)
+
+
+def test_overrides_go_through_validation():
+    s = load_scenario(SCENARIOS / "critical.toml",
+                      ["speed.mode=constant", "steer.angle_deg=0.5", "name=quick"])
+    assert (s.speed.mode, s.name) == ("constant", "quick")
+    assert s.steer.angle == pytest.approx(0.5 * DEG)
+    assert s.updated({"vehicle.cog_to_front_axle": 1.0}).vehicle.cog_to_front_axle == 1.0
+    with pytest.raises(ScenarioError, match="vehicle.cog_to_front_axle"):
+        s.updated({"vehicle.cog_to_front_axle": 3.0})
+
+
+@pytest.mark.parametrize("text, value", [
+    ("speed.mode=constant", "constant"), ("steer.angle_deg=0.5", 0.5), ("vehicle.mass=900", 900),
+    ('name="a b"', "a b"), ("steer.angle_deg=-2", -2), ("speed.initial=nan", None),
+])
+def test_set_values_are_toml_or_bare_words(text, value):
+    key, parsed = parse_override(text)
+    assert key == text.split("=")[0]
+    if value is None:
+        assert math.isnan(parsed)
+    else:
+        assert parsed == value and type(parsed) is type(value)
+
+
+BAD = {
+    "unknown key": ('[vehicle]\nmas = 1.0\n', "vehicle.mas"),
+    "unknown table": ('[vehicel]\nmass = 1.0\n', "vehicel"),
+    "unknown top key": ('nmae = "x"\n', "nmae"),
+    "negative mass": ('[vehicle]\nmass = -906.0\n', "vehicle.mass"),
+    "zero inertia": ('[vehicle]\nyaw_inertia = 0\n', "vehicle.yaw_inertia"),
+    "CoG behind the rear axle": ('[vehicle]\ncog_to_front_axle = 2.6\n', "vehicle.cog_to_front_axle"),
+    "CoG on the front axle": ('[vehicle]\ncog_to_front_axle = 0.0\n', "vehicle.cog_to_front_axle"),
+    "string for a number": ('[vehicle]\nmass = "heavy"\n', "vehicle.mass"),
+    "bool for a number": ('[steer]\nangle_deg = true\n', "steer.angle_deg"),
+    "NaN": ('[speed]\ninitial = nan\n', "speed.initial"),
+    "infinity": ('[tyres]\ncornering_stiffness_front_N_per_deg = inf\n',
+                 "tyres.cornering_stiffness_front_N_per_deg"),
+    "SAE-signed stiffness": ('[tyres]\ncornering_stiffness_rear_N_per_deg = -890\n',
+                             "tyres.cornering_stiffness_rear_N_per_deg"),
+    "zero output step": ('[simulation]\noutput_step = 0.0\n', "simulation.output_step"),
+    "end time not a whole number of steps": ('[simulation]\noutput_step = 0.03\n',
+                                             "simulation.output_step"),
+    "unknown speed mode": ('[speed]\nmode = "cruise"\n', "speed.mode"),
+    "unknown tyre model": ('[tyres]\nmodel = "pacejka"\n', "tyres.model"),
+    "steer after the end": ('[steer]\nstart = 8.0\n', "steer.start"),
+    "table given as value": ('vehicle = 3\n', "vehicle"),
+    "bad name": ('name = "../etc"\n', "name"),
+    "broken TOML": ('[vehicle\nmass = 1\n', "TOML"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_scenarios_raise_naming_the_key(tmp_path, case):
+    text, named = BAD[case]
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(ScenarioError) as caught:
+        load_scenario(path)
+    message = str(caught.value)
+    assert named in message and str(path) in message
+    assert "\n" not in message
+
+
+def test_missing_file_is_a_scenario_error(tmp_path):
+    with pytest.raises(ScenarioError, match="no such scenario file"):
+        load_scenario(tmp_path / "nope.toml")
+
+
+def test_bad_override_names_key_and_value():
+    with pytest.raises(ScenarioError, match=r"steer\.angle_dg = 0\.5"):
+        load_scenario(SCENARIOS / "critical.toml", ["steer.angle_dg=0.5"])
+    with pytest.raises(ScenarioError, match=r"steer\.angle_deg = 'big'"):
+        load_scenario(SCENARIOS / "critical.toml", ["steer.angle_deg=big"])
+    with pytest.raises(ScenarioError, match="table.key=value"):
+        load_scenario(SCENARIOS / "critical.toml", ["steer"])
+
+
+def test_error_reports_the_value_in_file_units():
+    with pytest.raises(ScenarioError, match=r"steer\.angle_deg = 60\.0: expected .*<= 45"):
+        Scenario().updated({"steer.angle_deg": 60.0})
+
+
+# --- property: loading returns a Scenario or raises ScenarioError, nothing else --------------
+
+_KNOWN = [(t, k.name) for t, k in keys_table()]
+_scalars = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**6, 10**6),
+                     st.booleans(), st.text(max_size=8),
+                     st.sampled_from(["drive", "constant", "linear", "step"]),
+                     st.lists(st.integers(), max_size=3))
+_tables = st.dictionaries(
+    st.one_of(st.sampled_from([k for _, k in _KNOWN]), st.text(string.ascii_lowercase, min_size=1,
+                                                                 max_size=6)),
+    _scalars, max_size=5)
+_documents = st.dictionaries(
+    st.one_of(st.sampled_from(["vehicle", "tyres", "speed", "steer", "simulation", "name",
+                               "description"]), st.text(string.ascii_lowercase, min_size=1,
+                                                        max_size=6)),
+    st.one_of(_tables, _scalars), max_size=6)
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(document=_documents)
+def test_loading_returns_scenario_or_scenario_error(tmp_path, document):
+    path = tmp_path / "any.toml"
+    path.write_text(tomli_w.dumps(document))
+    try:
+        scenario = load_scenario(path)
+    except ScenarioError as error:
+        assert str(error).startswith(str(path)) and "\n" not in str(error)
+    else:
+        assert isinstance(scenario, exu_bicycle.Scenario)
+        assert 0 < scenario.vehicle.cog_to_front_axle < scenario.vehicle.wheelbase
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(text=st.text(max_size=80))
+def test_arbitrary_text_never_escapes_as_another_error(tmp_path, text):
+    path = tmp_path / "any.toml"
+    path.write_bytes(text.encode("utf-8", "surrogatepass"))
+    try:
+        load_scenario(path)
+    except ScenarioError:
+        pass
