@@ -258,7 +258,7 @@ class Speed(_Table):
             minimum=0.0, open_minimum=True, maximum=150.0),
         Key("drive_force", "drive_force", 60000.0, "N", "drive force (mode drive)", minimum=0.0),
         Key("drag_coefficient", "drag_coefficient", 53.0, "N s^2/m^2",
-            "drag = coefficient * u * |u| (mode drive)", minimum=0.0),
+            "drag = coefficient * u * abs(u) (mode drive)", minimum=0.0),
     )
 
 

@@ -18,7 +18,7 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "time_s": ("s", "time"),
     "steer_deg": ("deg", "road-wheel steer angle, + turns left"),
     "yaw_rate_deg_s": ("deg/s", "yaw rate r, + counter-clockwise seen from above"),
-    "speed_m_s": ("m/s", "CoG speed |V|"),
+    "speed_m_s": ("m/s", "CoG speed, magnitude of the velocity"),
     "forward_speed_m_s": ("m/s", "CoG velocity along the body x axis, u"),
     "lateral_speed_m_s": ("m/s", "CoG velocity along the body y axis (left), v"),
     "lateral_acceleration_m_s2": ("m/s^2", "CoG acceleration along the body y axis"),

@@ -20,7 +20,7 @@ def steer(t, start, duration, angle):
     return angle * lam * lam * (3.0 - 2.0 * lam)
 
 
-def solve_reference(scenario, rtol=1e-10, atol=1e-10):
+def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10):
     """Yaw rate [deg/s] and forward speed [m/s] on the scenario's output grid."""
     veh, tyr, spd, st, sim = (scenario.vehicle, scenario.tyres, scenario.speed, scenario.steer,
                               scenario.simulation)
@@ -53,7 +53,7 @@ def solve_reference(scenario, rtol=1e-10, atol=1e-10):
             continue
         last = t1 == breaks[-1]
         inside = (grid >= t0) & ((grid <= t1) if last else (grid < t1))
-        sol = solve_ivp(rhs, (t0, t1), state, method="DOP853", rtol=rtol, atol=atol,
+        sol = solve_ivp(rhs, (t0, t1), state, method=method, rtol=rtol, atol=atol,
                         t_eval=grid[inside], dense_output=True)
         assert sol.success, sol.message
         out[:, inside] = sol.y

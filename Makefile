@@ -1,0 +1,29 @@
+# Two entry points on a fresh machine with python3: `make study` and `make test`.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+
+.PHONY: study test bench clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(VENV)/.installed: $(BIN)/python setup.cfg pyproject.toml
+	$(BIN)/python -m pip install --quiet -e ".[test]"
+	touch $@
+
+## study: set up and run every scenario in scenarios/ into output/
+study: $(VENV)/.installed
+	$(BIN)/exu-bicycle run scenarios/*.toml --out output
+
+## test: set up and run the test suite
+test: $(VENV)/.installed
+	$(BIN)/python -m pytest
+
+## bench: solve-time benchmark (figures for the README)
+bench: $(VENV)/.installed
+	$(BIN)/python benchmarks/bench_solve.py
+
+clean:
+	rm -rf $(VENV) build *.egg-info .pytest_cache .hypothesis
