@@ -1,11 +1,18 @@
 """Solve-time benchmark: the Exudyn model against a user's own scipy ODE of the same equations.
 
-Prints, for each study scenario, the median build and solve time of the multibody model
-(``exu_bicycle.model``) and of scipy ``solve_ivp`` (RK45, rtol 1e-6, atol 1e-8) of the same
-six-state planar equations, both run in this process, their max yaw-rate error against a
-tight reference (DOP853, rtol = atol = 1e-10) and the time ratio.
+For each scenario, in one process, median of ``--repeat`` runs each:
 
-    python benchmarks/bench_solve.py [--repeat 7] [SCENARIO.toml ...]
+- the multibody model with symbolic (C++) user functions: build (incl. symbolic recording
+  and Assemble), solve (``SolveDynamic``), post-processing into columns, and end to end
+  (``exu_bicycle.simulate``);
+- the same model with plain-Python user functions (solve only);
+- scipy ``solve_ivp`` (RK45, rtol 1e-6, atol 1e-8, one call with ``t_eval`` on the output
+  grid) of the same six-state planar equations (``tests/bicycle_ode.py``);
+
+with each one's max yaw-rate error against a tight reference (DOP853, rtol = atol = 1e-10,
+break points at the steer ramp) and the ratio Exudyn (build + solve) / RK45.
+
+    python benchmarks/bench_solve.py [--repeat 9] [SCENARIO.toml ...]
 """
 from __future__ import annotations
 
@@ -22,13 +29,14 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
 import exu_bicycle  # noqa: E402
-from exu_bicycle.model import build_model, solve  # noqa: E402
+from exu_bicycle import model as exudyn_model  # noqa: E402
 from exu_bicycle.simulate import columns_from_histories  # noqa: E402
 
 from bicycle_ode import solve_reference  # noqa: E402
 
 
-def median_time(function, repeat):
+def timed(function, repeat):
+    """(median seconds, last value) of ``repeat`` calls."""
     times, value = [], None
     for _ in range(repeat):
         started = time.perf_counter()
@@ -37,29 +45,49 @@ def median_time(function, repeat):
     return statistics.median(times), value
 
 
+def exudyn_run(scenario, repeat):
+    """Median build, solve and post-processing times [s], the yaw rate and solver info."""
+    builds, solves, posts = [], [], []
+    for _ in range(repeat):
+        model = exudyn_model.build_model(scenario)
+        histories, info = exudyn_model.solve(model)
+        started = time.perf_counter()
+        columns = columns_from_histories(scenario, histories)
+        posts.append(time.perf_counter() - started)
+        builds.append(info["build_time_s"])
+        solves.append(info["solve_time_s"])
+    return (statistics.median(builds), statistics.median(solves), statistics.median(posts),
+            columns["yaw_rate_deg_s"], info)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scenarios", nargs="*", type=pathlib.Path,
                         default=[ROOT / "scenarios" / f"{n}.toml" for n in ("critical", "under", "over")])
-    parser.add_argument("--repeat", type=int, default=7)
+    parser.add_argument("--repeat", type=int, default=9)
     args = parser.parse_args(argv)
-    print(f"# {platform.processor() or platform.machine()}, Python {platform.python_version()}, "
-          f"Exudyn {exu_bicycle.model.exu.__version__}, median of {args.repeat}")
-    print(f"{'scenario':10s} {'build ms':>9s} {'solve ms':>9s} {'error deg/s':>12s} "
-          f"{'RK45 ms':>8s} {'RK45 err':>9s} {'ratio':>6s}")
+    exu = exudyn_model.exu
+    print(f"# {platform.machine()}, {platform.python_implementation()} {platform.python_version()}, "
+          f"Exudyn {exu.__version__} ({getattr(exu, '_compiledModuleName', '?')}), "
+          f"numpy {np.__version__}, median of {args.repeat}; times in ms, errors in deg/s")
+    header = (f"{'scenario':9s} {'build':>6s} {'solve':>6s} {'post':>5s} {'simulate':>8s} "
+              f"{'error':>7s} {'newton':>6s} | {'python':>6s} {'error':>7s} | {'RK45':>5s} "
+              f"{'error':>7s} | {'ratio':>5s}")
+    print(header)
     for path in args.scenarios:
         scenario = exu_bicycle.load_scenario(path)
         reference = solve_reference(scenario)["yaw_rate_deg_s"]
-        build, model = median_time(lambda: build_model(scenario), args.repeat)
-        solve_s, (histories, _) = median_time(lambda: solve(build_model(scenario)), args.repeat)
-        solve_s -= build  # solve() was timed on a fresh model each time
-        yaw = columns_from_histories(scenario, histories)["yaw_rate_deg_s"]
-        rk45, ode = median_time(lambda: solve_reference(scenario, method="RK45", rtol=1e-6,
-                                                        atol=1e-8), args.repeat)
-        error = np.abs(yaw - reference).max()
-        rk45_error = np.abs(ode["yaw_rate_deg_s"] - reference).max()
-        print(f"{scenario.name:10s} {1e3 * build:9.2f} {1e3 * solve_s:9.2f} {error:12.5f} "
-              f"{1e3 * rk45:8.2f} {rk45_error:9.5f} {(build + solve_s) / rk45:6.1f}")
+        build, solve, post, yaw, info = exudyn_run(scenario, args.repeat)
+        end_to_end, _ = timed(lambda: exu_bicycle.simulate(scenario), args.repeat)
+        python = scenario.updated({"simulation.user_functions": "python"})
+        _, python_solve, _, python_yaw, _ = exudyn_run(python, args.repeat)
+        rk45, ode = timed(lambda: solve_reference(scenario, method="RK45", rtol=1e-6, atol=1e-8,
+                                                  break_points=False), args.repeat)
+        error = lambda y: np.abs(y - reference).max()  # noqa: E731
+        print(f"{scenario.name:9s} {1e3 * build:6.2f} {1e3 * solve:6.2f} {1e3 * post:5.2f} "
+              f"{1e3 * end_to_end:8.2f} {error(yaw):7.4f} {info['newton_iterations']:6d} | "
+              f"{1e3 * python_solve:6.1f} {error(python_yaw):7.4f} | {1e3 * rk45:5.2f} "
+              f"{error(ode['yaw_rate_deg_s']):7.5f} | {(build + solve) / rk45:5.2f}")
 
 
 if __name__ == "__main__":

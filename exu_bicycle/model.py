@@ -2,45 +2,77 @@
 
 The study's ADAMS model, in Exudyn terms (DESIGN.md, "The model"):
 
-========================================  ==================================================
-ADAMS (the study)                         here
-========================================  ==================================================
-BODY part, planar joint at BODY.CM        rigid body at the CoG; ``ObjectJointGeneric`` to
-                                          ground with x, y and yaw free
-rear tyre block, fixed joint              rigid body b behind the CoG, ``ObjectJointGeneric``
-                                          with all six axes locked
-front tyre block, revolute + MOTION       rigid body a ahead of the CoG, all axes locked, its
-                                          yaw offset prescribed by the steer input
-LAT_F_LEAD_TYRE / LAT_F_REAR_TYRE         body-fixed ``LoadForceVector`` on each block, from
-                                          the block's own slip angle
-ACCELERATION_F - RETARDING_F              body-fixed ``LoadForceVector`` on the body
-========================================  ==================================================
+=====================================  ========================================================
+ADAMS (the study)                      here
+=====================================  ========================================================
+BODY part, planar joint at BODY.CM     planar rigid body (``ObjectRigidBody2D``) at the CoG: its
+                                       node has exactly the planar joint's freedoms x, y, yaw
+rear tyre block, fixed joint           planar rigid body b behind the CoG; revolute joint
+                                       (``ObjectJointRevolute2D``) at the axle + its yaw locked
+                                       to the body's (``ObjectConnectorCoordinate``)
+front tyre block, revolute + MOTION    planar rigid body a ahead; revolute joint at the axle +
+                                       its yaw relative to the body prescribed = steer input
+LAT_F_LEAD_TYRE / LAT_F_REAR_TYRE      user-defined force on each block from its slip angle
+ACCELERATION_F - RETARDING_F           user-defined force on the body along its heading
+=====================================  ========================================================
+
+Each user-defined force is the user function of a zero-stiffness
+``ObjectConnectorRigidBodySpringDamper`` between the part (marker 0) and ground (marker 1):
+Exudyn hands that function the relative velocity in the part's frame, which is what a tyre
+needs, and applies the returned force to the part in its own frame. The functions are
+written once against a math namespace and run either as Exudyn symbolic functions
+(recorded once, evaluated in C++; ``simulation.user_functions = "symbolic"``, default) or
+as plain-Python callbacks (``"python"``). Both call the pure physics of :mod:`.tyres`,
+:mod:`.speed_control` and :mod:`.steer`.
 
 Axes are ISO 8855: x forward, y left, z up; the car starts at the origin heading along +x.
-The loads are Python user functions that call the pure physics in :mod:`.tyres`,
-:mod:`.speed_control` and :mod:`.steer`; :func:`_python_loads` is the one place that binds
-them to Exudyn, so a faster implementation can replace it without touching the rest.
+
+The ``exudyn`` fast module (no range checks, AVX2) is loaded when this module is the first
+to import exudyn; set ``EXU_BICYCLE_EXUDYN=regular`` in the environment to keep the regular one.
 """
 from __future__ import annotations
 
+import contextlib
+import io
+import os
+import sys
 import time
 from dataclasses import dataclass, field
-from typing import Callable
+from types import SimpleNamespace
+from typing import Any, Callable
 
-import exudyn as exu
+if "exudyn" not in sys.modules and os.environ.get("EXU_BICYCLE_EXUDYN", "fast") != "regular":
+    sys.exudynFast = True
+with contextlib.redirect_stdout(io.StringIO()):  # exudyn announces the fast module on stdout
+    import exudyn as exu
 import exudyn.itemInterface as items
 import numpy as np
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.rigidBodyUtilities import RigidBodyInertia
 
+from .mathops import MATH
 from .parameters import Scenario
 from .speed_control import longitudinal_force
 from .steer import steer_angle
-from .tyres import lateral_force, slip_angle
+from .tyres import axle_velocity, lateral_force, slip_angle
 
-_VELOCITY_LOCAL = exu.OutputVariableType.VelocityLocal
-_ANGULAR_VELOCITY = exu.OutputVariableType.AngularVelocity
-_CURRENT = exu.ConfigurationType.Current
-_ORIGIN = [0.0, 0.0, 0.0]
+_symbolic = exu.symbolic
+SYMBOLIC = SimpleNamespace(sin=_symbolic.sin, cos=_symbolic.cos, atan=_symbolic.atan,
+                           atan2=_symbolic.atan2, abs=_symbolic.abs, minimum=_symbolic.min,
+                           maximum=_symbolic.max)
+"""Exudyn's symbolic math in the :mod:`exu_bicycle.mathops` layout."""
+
+NEWTON_RELATIVE_TOLERANCE = 1e-5
+"""Newton relative tolerance. Exudyn's default 1e-8 costs ~1.7x the iterations for no
+accuracy at h = 0.01 s (the step's discretisation error dominates); 1e-4 already costs
+accuracy on the overdamped car (0.029 deg/s from the converged ODE), 1e-5 does not."""
+
+JACOBIAN_CONTRACTIVITY = 0.2
+JACOBIAN_AFTER_ITERATIONS = 2
+"""Modified Newton keeps its Jacobian across steps; the tyre forces' Jacobian turns with
+the car's heading, so a stale one slows convergence. Updating it when an iteration
+contracts the error by less than 0.2, or after two iterations, measured 1700-1900
+iterations per 7 s run (Exudyn's defaults 0.5 and 8: 2000-3100) at unchanged accuracy."""
 
 #: Sensors recorded at every output step: name -> (part, output variable).
 SENSORS = {
@@ -63,13 +95,13 @@ class Model:
     """An assembled Exudyn model of one scenario, ready to solve."""
 
     scenario: Scenario
-    system: exu.SystemContainer
-    mbs: exu.MainSystem
-    settings: exu.SimulationSettings
+    system: Any
+    mbs: Any
+    settings: Any
     parts: dict[str, int]
     sensors: dict[str, int]
     build_time_s: float
-    user_functions: list[Callable] = field(default_factory=list)
+    user_functions: list[Any] = field(default_factory=list)  # kept alive with the model
 
 
 def build_model(scenario: Scenario) -> Model:
@@ -84,104 +116,106 @@ def build_model(scenario: Scenario) -> Model:
     Model
     """
     started = time.perf_counter()
-    vehicle, speed = scenario.vehicle, scenario.speed
+    vehicle = scenario.vehicle
     a, b = vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
     system = exu.SystemContainer()
     mbs = system.AddSystem()
-    velocity = [speed.initial, 0.0, 0.0]
+    velocity = [scenario.speed.initial, 0.0, 0.0]
+    # a planar body uses only I_zz; the other two just keep the tensor physical
+    body_inertia = RigidBodyInertia(mass=vehicle.mass, inertiaTensor=vehicle.yaw_inertia * np.eye(3))
+    block_inertia = RigidBodyInertia(mass=vehicle.tyre_block_mass, inertiaTensor=np.zeros((3, 3)))
+
+    def part(inertia, x):
+        return mbs.CreateRigidBody(inertia=inertia, referencePosition=[x, 0.0, 0.0],
+                                   initialVelocity=velocity, create2D=True, show=False)
 
     ground = mbs.CreateGround()
-    body_inertia = RigidBodyInertia(
-        mass=vehicle.mass,
-        # roll and pitch are locked by the planar joint; their inertias only need to be regular
-        inertiaTensor=np.diag([vehicle.yaw_inertia, vehicle.yaw_inertia, vehicle.yaw_inertia]))
-    block_inertia = RigidBodyInertia(mass=vehicle.tyre_block_mass, inertiaTensor=np.zeros((3, 3)))
-    parts = {
-        "body": mbs.CreateRigidBody(inertia=body_inertia, referencePosition=[0.0, 0.0, 0.0],
-                                    initialVelocity=velocity, show=False),
-        "front": mbs.CreateRigidBody(inertia=block_inertia, referencePosition=[a, 0.0, 0.0],
-                                     initialVelocity=velocity, show=False),
-        "rear": mbs.CreateRigidBody(inertia=block_inertia, referencePosition=[-b, 0.0, 0.0],
-                                    initialVelocity=velocity, show=False),
-    }
+    parts = {"body": part(body_inertia, 0.0), "front": part(block_inertia, a),
+             "rear": part(block_inertia, -b)}
 
-    def marker(part, position=(0.0, 0.0, 0.0)):
-        return mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=part, localPosition=list(position)))
+    def point(name, x=0.0):
+        return mbs.AddMarker(items.MarkerBodyPosition(bodyNumber=parts[name],
+                                                      localPosition=[x, 0.0, 0.0]))
 
-    body_marker = marker(parts["body"])
-    # planar joint at the CoG: x, y and yaw free
-    mbs.AddObject(items.ObjectJointGeneric(markerNumbers=[marker(ground), body_marker],
-                                           constrainedAxes=[0, 0, 1, 1, 1, 0]))
-    # rear block: fixed joint
-    rear_marker = marker(parts["rear"])
-    mbs.AddObject(items.ObjectJointGeneric(markerNumbers=[marker(parts["body"], (-b, 0, 0)),
-                                                          rear_marker],
-                                           constrainedAxes=[1, 1, 1, 1, 1, 1]))
-    # front block: revolute about z with prescribed yaw = steer angle
-    front_marker = marker(parts["front"])
-    steer = scenario.steer
+    def yaw(name):
+        node = mbs.GetObject(parts[name])["nodeNumber"]
+        return mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=2))
 
-    def steer_offset(mbs_, t, item_number, parameters):
-        return [0.0, 0.0, 0.0, 0.0, 0.0, steer_angle(steer, t)]
+    # rear block: fixed joint = revolute at the axle + yaw_rear - yaw_body = 0
+    mbs.AddObject(items.ObjectJointRevolute2D(markerNumbers=[point("body", -b), point("rear")]))
+    mbs.AddObject(items.ObjectConnectorCoordinate(markerNumbers=[yaw("body"), yaw("rear")]))
+    # front block: revolute at the axle + MOTION yaw_front - yaw_body = steer(t)
+    mbs.AddObject(items.ObjectJointRevolute2D(markerNumbers=[point("body", a), point("front")]))
+    steer_item = mbs.AddObject(items.ObjectConnectorCoordinate(
+        markerNumbers=[yaw("body"), yaw("front")]))
 
-    mbs.AddObject(items.ObjectJointGeneric(markerNumbers=[marker(parts["body"], (a, 0, 0)),
-                                                          front_marker],
-                                           constrainedAxes=[1, 1, 1, 1, 1, 1],
-                                           offsetUserFunction=steer_offset))
+    symbolic = scenario.simulation.user_functions == "symbolic"
+    functions = _user_functions(scenario, SYMBOLIC if symbolic else MATH)
+    kept = [_attach(mbs, steer_item, "offsetUserFunction", functions["steer"], symbolic)]
+    ground_frame = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=ground))
+    zero = np.zeros((6, 6))
+    for name, target in (("front", "front"), ("rear", "rear"), ("drive", "body")):
+        frame = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=parts[target]))
+        item = mbs.AddObject(items.ObjectConnectorRigidBodySpringDamper(
+            markerNumbers=[frame, ground_frame], stiffness=zero, damping=zero))
+        kept.append(_attach(mbs, item, "springForceTorqueUserFunction", functions[name], symbolic))
 
-    functions = _python_loads(scenario, parts)
-    mbs.AddLoad(items.LoadForceVector(markerNumber=front_marker, bodyFixed=True,
-                                      loadVectorUserFunction=functions["front"]))
-    mbs.AddLoad(items.LoadForceVector(markerNumber=rear_marker, bodyFixed=True,
-                                      loadVectorUserFunction=functions["rear"]))
-    mbs.AddLoad(items.LoadForceVector(markerNumber=body_marker, bodyFixed=True,
-                                      loadVectorUserFunction=functions["drive"]))
-
-    sensors = {name: mbs.AddSensor(items.SensorBody(bodyNumber=parts[part], storeInternal=True,
+    sensors = {name: mbs.AddSensor(items.SensorBody(bodyNumber=parts[p], storeInternal=True,
                                                     writeToFile=False, outputVariableType=kind))
-               for name, (part, kind) in SENSORS.items()}
+               for name, (p, kind) in SENSORS.items()}
     mbs.Assemble()
-    settings = _settings(scenario)
-    return Model(scenario=scenario, system=system, mbs=mbs, settings=settings, parts=parts,
-                 sensors=sensors, build_time_s=time.perf_counter() - started,
-                 user_functions=[steer_offset, *functions.values()])
+    return Model(scenario=scenario, system=system, mbs=mbs, settings=_settings(scenario),
+                 parts=parts, sensors=sensors, build_time_s=time.perf_counter() - started,
+                 user_functions=kept)
 
 
-def _python_loads(scenario: Scenario, parts: dict[str, int]) -> dict[str, Callable]:
-    """Plain-Python ``loadVectorUserFunction`` s: tyre lateral forces and speed control.
+def _attach(mbs, item, name: str, function: Callable, symbolic: bool):
+    """Set a user function on an item, recorded as an Exudyn symbolic function if asked."""
+    if symbolic:
+        function = CreateSymbolicUserFunction(mbs, function, name, item)
+    mbs.SetObjectParameter(item, name, function)
+    return function
 
-    Each reads the velocity of its block in the block's own frame at the current Newton
-    iterate and returns a body-fixed force vector.
+
+def _user_functions(scenario: Scenario, ops) -> dict[str, Callable]:
+    """The steer offset and the three forces, written once for any math namespace ``ops``.
+
+    Parameter names follow Exudyn's interfaces (symbolic recording matches them by name).
+    In a connector function marker 0 is the part and marker 1 ground, so ``velocity`` and
+    ``angularVelocity`` are ground relative to the part, in the part's frame: the part's own
+    velocity is their negative. The returned force acts on the part, in its frame.
     """
-    tyres, speed, mass, steer = scenario.tyres, scenario.speed, scenario.vehicle.mass, scenario.steer
+    tyres, speed, steer = scenario.tyres, scenario.speed, scenario.steer
+    mass, a = scenario.vehicle.mass, scenario.vehicle.cog_to_front_axle
 
-    def tyre_force(mbs, axle: str) -> float:
-        velocity = mbs.GetObjectOutputBody(parts[axle], _VELOCITY_LOCAL, _ORIGIN, _CURRENT)
-        return float(lateral_force(tyres, axle, slip_angle(velocity[0], velocity[1])))
+    def steer_offset(mbs, t, itemNumber, lOffset):
+        return steer_angle(steer, t, ops)
 
-    def front_load(mbs, t, load_vector):
-        return [0.0, tyre_force(mbs, "front"), 0.0]
+    def tyre(axle):
+        def force(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
+                  stiffness, damping, rotJ0, rotJ1, offset):
+            alpha = slip_angle(-velocity[0], -velocity[1], ops)
+            return [0.0, lateral_force(tyres, axle, alpha, ops), 0.0, 0.0, 0.0, 0.0]
+        return force
 
-    def rear_load(mbs, t, load_vector):
-        return [0.0, tyre_force(mbs, "rear"), 0.0]
+    def drive(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
+              stiffness, damping, rotJ0, rotJ1, offset):
+        u, v, r = -velocity[0], -velocity[1], -angularVelocity[2]
+        pull = 0.0
+        if speed.mode == "constant":  # the front tyre's longitudinal pull, from the body state
+            delta = steer_angle(steer, t, ops)
+            front_x, front_y = axle_velocity(u, v, r, a, delta, ops)
+            pull = lateral_force(tyres, "front", slip_angle(front_x, front_y, ops), ops) * ops.sin(delta)
+        return [longitudinal_force(speed, mass, u, v, r, pull, ops), 0.0, 0.0, 0.0, 0.0, 0.0]
 
-    body = parts["body"]
-
-    def drive_load(mbs, t, load_vector):
-        velocity = mbs.GetObjectOutputBody(body, _VELOCITY_LOCAL, _ORIGIN, _CURRENT)
-        yaw_rate = mbs.GetObjectOutputBody(body, _ANGULAR_VELOCITY, _ORIGIN, _CURRENT)[2]
-        pull = tyre_force(mbs, "front") * np.sin(steer_angle(steer, t)) if speed.mode == "constant" else 0.0
-        return [float(longitudinal_force(speed, mass, velocity[0], velocity[1], yaw_rate, pull)),
-                0.0, 0.0]
-
-    return {"front": front_load, "rear": rear_load, "drive": drive_load}
+    return {"steer": steer_offset, "front": tyre("front"), "rear": tyre("rear"), "drive": drive}
 
 
-def _settings(scenario: Scenario) -> exu.SimulationSettings:
+def _settings(scenario: Scenario):
     """Generalized-alpha (index 3) with modified Newton, one step per output sample.
 
     Modified Newton is Exudyn's default and is kept on purpose: full Newton, or a Jacobian
-    update every step, gave yaw rates 0.6-16 deg/s off on this model (DESIGN.md).
+    update every step, gave wrong yaw rates on this model (DESIGN.md).
     """
     simulation = scenario.simulation
     settings = exu.SimulationSettings()
@@ -190,6 +224,9 @@ def _settings(scenario: Scenario) -> exu.SimulationSettings:
     integration.numberOfSteps = simulation.sample_count - 1
     integration.verboseMode = 0
     integration.newton.useModifiedNewton = True
+    integration.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
+    integration.newton.modifiedNewtonContractivity = JACOBIAN_CONTRACTIVITY
+    integration.newton.maxModifiedNewtonIterations = JACOBIAN_AFTER_ITERATIONS
     settings.solution.file.write = False
     settings.solution.sensors.writePeriod = 0.0  # every step: exactly one row per output step
     settings.show.statistics = False
@@ -203,7 +240,7 @@ def solve(model: Model) -> tuple[dict[str, np.ndarray], dict]:
     Returns
     -------
     histories : dict of str -> numpy.ndarray
-        ``time`` [s] and each sensor of :data:`SENSORS` as an (n, 3) array in SI.
+        ``time`` [s] and each sensor of :data:`SENSORS` as an (n, k) array in SI.
     info : dict
         Solver statistics: solve and build time [s], Newton iterations, Jacobian updates.
 
@@ -223,10 +260,12 @@ def solve(model: Model) -> tuple[dict[str, np.ndarray], dict]:
     for name, sensor in model.sensors.items():
         data = model.mbs.GetSensorStoredData(sensor)
         histories.setdefault("time", data[:, 0])
-        histories[name] = data[:, 1:4]
+        histories[name] = data[:, 1:]
     info = {
         "solver": "Exudyn GeneralizedAlpha (index 3), modified Newton",
+        "user_functions": model.scenario.simulation.user_functions,
         "exudyn_version": exu.__version__,
+        "exudyn_module": getattr(exu, "_compiledModuleName", "exudynCPP"),
         "step_size_s": model.scenario.simulation.output_step,
         "build_time_s": model.build_time_s,
         "solve_time_s": solve_time,

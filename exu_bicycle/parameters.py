@@ -310,10 +310,14 @@ class Simulation(_Table):
     output_step : float
         Output sample interval [s], also the solver step; ``end_time`` must be a whole
         number of output steps.
+    user_functions : str
+        How the loads and the steer run inside Exudyn: ``"symbolic"`` (recorded once,
+        evaluated in C++) or ``"python"`` (plain-Python callbacks, the slow fallback).
     """
 
     end_time: float = 7.0
     output_step: float = 0.01
+    user_functions: str = "symbolic"
 
     TABLE: ClassVar[str] = "simulation"
     KEYS: ClassVar[tuple[Key, ...]] = (
@@ -321,6 +325,9 @@ class Simulation(_Table):
             maximum=3600.0),
         Key("output_step", "output_step", 0.01, "s", "output sample interval and solver step",
             minimum=0.0, open_minimum=True, maximum=1.0),
+        Key("user_functions", "user_functions", "symbolic", "",
+            "loads and steer as Exudyn symbolic (C++) or plain-Python user functions",
+            choices=("symbolic", "python")),
     )
 
     def _check_together(self) -> None:

@@ -45,7 +45,7 @@ def columns_from_histories(scenario: Scenario, histories: dict[str, np.ndarray])
     if histories["time"].shape != time.shape or not np.allclose(histories["time"], time,
                                                                 rtol=0, atol=1e-9):
         raise RuntimeError(f"solver output times do not match the {len(time)}-sample grid")
-    heading = np.unwrap(histories["body_rotation"][:, 2])
+    heading = np.unwrap(histories["body_rotation"][:, -1])  # planar body: yaw only
     u, v = histories["body_velocity_local"][:, 0], histories["body_velocity_local"][:, 1]
     ax, ay = histories["body_acceleration"][:, 0], histories["body_acceleration"][:, 1]
     front, rear = histories["front_velocity_local"], histories["rear_velocity_local"]

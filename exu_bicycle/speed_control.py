@@ -17,6 +17,7 @@ numerical drift. This is what the linear theory assumes (constant forward speed)
 """
 from __future__ import annotations
 
+from .mathops import NUMPY
 from .parameters import Speed
 
 SPEED_GAIN = 20.0
@@ -24,7 +25,7 @@ SPEED_GAIN = 20.0
 
 
 def longitudinal_force(speed: Speed, mass: float, forward_speed, lateral_speed, yaw_rate,
-                       front_pull=0.0):
+                       front_pull=0.0, ops=NUMPY):
     """Body-fixed longitudinal force F_x [N] of the speed controller.
 
     Parameters
@@ -39,9 +40,11 @@ def longitudinal_force(speed: Speed, mass: float, forward_speed, lateral_speed, 
     front_pull : float
         F_yf sin δ [N]: minus the body-x component of the front tyre force (used by
         ``constant`` only).
+    ops : namespace, optional
+        Math functions (:mod:`exu_bicycle.mathops`).
     """
     if speed.mode == "drive":
-        return speed.drive_force - speed.drag_coefficient * forward_speed * abs(forward_speed)
+        return speed.drive_force - speed.drag_coefficient * forward_speed * ops.abs(forward_speed)
     if speed.mode == "constant":
         return (mass * (SPEED_GAIN * (speed.initial - forward_speed) - yaw_rate * lateral_speed)
                 + front_pull)

@@ -9,8 +9,11 @@ rigid body with two massless axles,
     dx/dt = u cos(psi) - v sin(psi),  dy/dt = u sin(psi) + v cos(psi),  dpsi/dt = r
 
 with each tyre's slip angle taken from the velocity of its axle point in the tyre frame.
-Only the scenario's numbers are read from the package.
+Only the scenario's numbers are read from the package. The benchmark uses the same
+function as "a user's own scipy ODE" (RK45, one call, no break points).
 """
+from math import atan2, cos, sin
+
 import numpy as np
 from scipy.integrate import solve_ivp
 
@@ -20,32 +23,38 @@ def steer(t, start, duration, angle):
     return angle * lam * lam * (3.0 - 2.0 * lam)
 
 
-def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10):
-    """Yaw rate [deg/s] and forward speed [m/s] on the scenario's output grid."""
+def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_points=True):
+    """x, y [m], forward speed [m/s] and yaw rate [deg/s] on the scenario's output grid.
+
+    ``break_points`` integrates the steer ramp as its own segment (tight reference).
+    """
     veh, tyr, spd, st, sim = (scenario.vehicle, scenario.tyres, scenario.speed, scenario.steer,
                               scenario.simulation)
     m, iz, a = veh.mass, veh.yaw_inertia, veh.cog_to_front_axle
     b = veh.wheelbase - a
     cf, cr = tyr.cornering_stiffness_front, tyr.cornering_stiffness_rear
+    drive = spd.mode == "drive"
 
     def rhs(t, s):
         _, _, psi, u, v, r = s
         d = steer(t, st.start, st.duration, st.angle)
-        vx_f = u * np.cos(d) + (v + a * r) * np.sin(d)
-        vy_f = -u * np.sin(d) + (v + a * r) * np.cos(d)
-        fyf = -cf * np.arctan2(vy_f, abs(vx_f))
-        fyr = -cr * np.arctan2(v - b * r, abs(u))
-        if spd.mode == "drive":
+        cd, sd = cos(d), sin(d)
+        vx_f = u * cd + (v + a * r) * sd
+        vy_f = -u * sd + (v + a * r) * cd
+        fyf = -cf * atan2(vy_f, abs(vx_f))
+        fyr = -cr * atan2(v - b * r, abs(u))
+        if drive:
             fx = spd.drive_force - spd.drag_coefficient * u * abs(u)
         else:  # hold u: whatever force makes du/dt = 0
-            fx = -m * r * v + fyf * np.sin(d)
-        return [u * np.cos(psi) - v * np.sin(psi), u * np.sin(psi) + v * np.cos(psi), r,
-                (fx - fyf * np.sin(d)) / m + r * v,
-                (fyf * np.cos(d) + fyr) / m - r * u,
-                (a * fyf * np.cos(d) - b * fyr) / iz]
+            fx = -m * r * v + fyf * sd
+        return [u * cos(psi) - v * sin(psi), u * sin(psi) + v * cos(psi), r,
+                (fx - fyf * sd) / m + r * v,
+                (fyf * cd + fyr) / m - r * u,
+                (a * fyf * cd - b * fyr) / iz]
 
     grid = np.arange(sim.sample_count) * sim.output_step
-    breaks = [0.0, st.start, st.start + st.duration, sim.end_time]
+    breaks = [0.0, st.start, st.start + st.duration, sim.end_time] if break_points else [
+        0.0, sim.end_time]
     state = [0.0, 0.0, 0.0, spd.initial, 0.0, 0.0]
     out = np.empty((6, grid.size))
     for t0, t1 in zip(breaks[:-1], breaks[1:]):
@@ -54,9 +63,10 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10):
         last = t1 == breaks[-1]
         inside = (grid >= t0) & ((grid <= t1) if last else (grid < t1))
         sol = solve_ivp(rhs, (t0, t1), state, method=method, rtol=rtol, atol=atol,
-                        t_eval=grid[inside], dense_output=True)
+                        t_eval=grid[inside], dense_output=not last)
         assert sol.success, sol.message
         out[:, inside] = sol.y
-        state = sol.sol(t1)
+        if not last:
+            state = sol.sol(t1)
     return {"time_s": grid, "yaw_rate_deg_s": np.degrees(out[5]), "forward_speed_m_s": out[3],
             "x_m": out[0], "y_m": out[1]}

@@ -16,6 +16,8 @@ from conftest import SCENARIOS, STUDY
 # that discretisation error while any modelling slip (a 1 kg tyre block, a missing sin(delta)
 # term, a wrong lever arm) moves the yaw rate by tenths of a degree per second or more.
 ODE_TOLERANCE_DEG_S = 0.05
+# The speed work promises no accuracy lost on the study cars: 0.02 deg/s (measured 0.009-0.014).
+STUDY_TOLERANCE_DEG_S = 0.02
 
 OTHER_CARS = {
     "front-heavy, 25 m/s, constant speed": {
@@ -35,11 +37,12 @@ def _compare_with_ode(scenario):
     return result, reference, error
 
 
-def test_study_scenarios_match_independent_ode(study_file):
-    scenario = exu_bicycle.load_scenario(study_file)
+@pytest.mark.parametrize("user_functions", ["symbolic", "python"])
+def test_study_scenarios_match_independent_ode(study_file, user_functions):
+    scenario = exu_bicycle.load_scenario(study_file, {"simulation.user_functions": user_functions})
     result, reference, error = _compare_with_ode(scenario)
     assert len(result) == 701
-    assert error.max() < ODE_TOLERANCE_DEG_S, f"max yaw-rate error {error.max():.4f} deg/s"
+    assert error.max() < STUDY_TOLERANCE_DEG_S, f"max yaw-rate error {error.max():.4f} deg/s"
     # the run really turns: steady yaw rate of tens of degrees per second
     assert abs(result["yaw_rate_deg_s"][-1]) > 10.0
     # and the path follows too (1 cm over ~200 m)
@@ -52,6 +55,16 @@ def test_other_cars_match_independent_ode(label):
     result, reference, error = _compare_with_ode(scenario)
     assert error.max() < ODE_TOLERANCE_DEG_S, f"{label}: max error {error.max():.4f} deg/s"
     assert np.abs(result["forward_speed_m_s"] - reference["forward_speed_m_s"]).max() < 1e-3
+
+
+@pytest.mark.parametrize("mode", ["drive", "constant"])
+def test_symbolic_and_python_user_functions_agree(study_file, mode):
+    scenario = exu_bicycle.load_scenario(study_file, {"speed.mode": mode, "simulation.end_time": 4.0})
+    symbolic = exu_bicycle.simulate(scenario)
+    python = exu_bicycle.simulate(scenario.updated({"simulation.user_functions": "python"}))
+    assert (symbolic.info["user_functions"], python.info["user_functions"]) == ("symbolic", "python")
+    for column in ("yaw_rate_deg_s", "forward_speed_m_s", "lateral_force_front_N"):
+        np.testing.assert_allclose(symbolic[column], python[column], rtol=1e-9, atol=1e-9)
 
 
 def test_drive_mode_settles_at_drive_drag_balance():
