@@ -1,4 +1,9 @@
-"""Command line: ``exu-bicycle run SCENARIO.toml ... [--out DIR] [--set table.key=value ...]``.
+"""Command line: ``exu-bicycle COMMAND ...``.
+
+Commands (one function each, registered in :data:`COMMANDS`):
+
+- ``run SCENARIO.toml ... [--out DIR] [--set table.key=value ...]``: multibody runs, CSV and
+  ADAMS-style files.
 
 Exit codes: 0 success; 1 a solver failure; 2 bad input (file, key or value), with a
 one-line message and nothing written for that run.
@@ -8,6 +13,7 @@ from __future__ import annotations
 import argparse
 import pathlib
 import sys
+from typing import Callable
 
 from .parameters import ScenarioError
 from .scenario import load_scenario
@@ -18,25 +24,15 @@ EXIT_OK, EXIT_SOLVER, EXIT_INPUT = 0, 1, 2
 class _Parser(argparse.ArgumentParser):
     """argparse with the project's exit code for bad input."""
 
-    def error(self, message):  # pragma: no cover - exercised through the CLI tests
+    def error(self, message):
         self.print_usage(sys.stderr)
         self.exit(EXIT_INPUT, f"{self.prog}: error: {message}\n")
 
 
-def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="exu-bicycle",
-                     description="Three-block Exudyn bicycle model of a car's steering response.")
-    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    run = commands.add_parser("run", help="simulate scenarios and write CSV and ADAMS-style files",
-                              description="Simulate scenario files with the multibody model; "
-                                          "write DIR/<name>.csv and DIR/<name>.tab.")
-    _common(run)
-    return parser
-
-
-def _common(command: argparse.ArgumentParser) -> None:
-    command.add_argument("scenarios", nargs="+", type=pathlib.Path, metavar="SCENARIO.toml",
-                         help="scenario file(s)")
+def scenario_arguments(command: argparse.ArgumentParser, many: bool = True) -> None:
+    """SCENARIO.toml positional(s), ``--out DIR`` and ``--set`` shared by the commands."""
+    command.add_argument("scenarios", nargs="+" if many else 1, type=pathlib.Path,
+                         metavar="SCENARIO.toml", help="scenario file(s)")
     command.add_argument("--out", type=pathlib.Path, default=pathlib.Path("output"), metavar="DIR",
                          help="output directory (default: output/)")
     command.add_argument("--set", dest="overrides", action="append", default=[],
@@ -45,7 +41,7 @@ def _common(command: argparse.ArgumentParser) -> None:
                               "(TOML value; a bare word is a string); repeatable")
 
 
-def _load_all(args) -> list:
+def load_all(args) -> list:
     """Every scenario validated before anything runs; duplicate names would overwrite."""
     scenarios = [load_scenario(path, args.overrides) for path in args.scenarios]
     seen: dict[str, pathlib.Path] = {}
@@ -59,11 +55,19 @@ def _load_all(args) -> list:
     return scenarios
 
 
+def summary_line(result) -> str:
+    """One line of headline numbers for a multibody Result."""
+    s = result.summary()
+    return (f"{result.scenario.name}: steady yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s, "
+            f"peak {s['peak_yaw_rate_deg_s']:.3f} deg/s at {s['peak_time_s']:.2f} s, "
+            f"final speed {s['final_speed_m_s']:.3f} m/s, solve {1e3 * s['solve_time_s']:.0f} ms")
+
+
 def _run(args) -> int:
     from .model import SolverFailure
     from .simulate import simulate
     status = EXIT_OK
-    for scenario in _load_all(args):
+    for scenario in load_all(args):
         try:
             result = simulate(scenario)
         except SolverFailure as failure:
@@ -72,19 +76,37 @@ def _run(args) -> int:
             continue
         csv_path = result.to_csv(args.out / f"{scenario.name}.csv")
         tab_path = result.to_adams(args.out / f"{scenario.name}.tab")
-        s = result.summary()
-        print(f"{scenario.name}: steady yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s, "
-              f"peak {s['peak_yaw_rate_deg_s']:.3f} deg/s at {s['peak_time_s']:.2f} s, "
-              f"final speed {s['final_speed_m_s']:.3f} m/s, solve {1e3 * s['solve_time_s']:.0f} ms"
-              f" -> {csv_path}, {tab_path}", flush=True)
+        print(f"{summary_line(result)} -> {csv_path}, {tab_path}", flush=True)
     return status
+
+
+def _add_run(commands) -> None:
+    run = commands.add_parser("run", help="simulate scenarios; write CSV and ADAMS-style files",
+                              description="Simulate scenario files with the multibody model; "
+                                          "write DIR/<name>.csv and DIR/<name>.tab.")
+    scenario_arguments(run)
+
+
+#: command name -> (add its parser, run it)
+COMMANDS: dict[str, tuple[Callable, Callable]] = {
+    "run": (_add_run, _run),
+}
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="exu-bicycle",
+                     description="Three-block Exudyn bicycle model of a car's steering response.")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for add, _ in COMMANDS.values():
+        add(commands)
+    return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``exu-bicycle`` console script."""
     args = _parser().parse_args(argv)
     try:
-        return {"run": _run}[args.command](args)
+        return COMMANDS[args.command][1](args)
     except ScenarioError as error:
         print(f"exu-bicycle: error: {error}", file=sys.stderr)
         return EXIT_INPUT
