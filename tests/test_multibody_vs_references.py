@@ -75,19 +75,34 @@ def test_drive_mode_settles_at_drive_drag_balance():
     assert math.sqrt(60000.0 / 53.0) == pytest.approx(33.65, abs=0.005)
 
 
-@pytest.mark.parametrize("a", sorted(STUDY.values()))
-def test_small_steer_constant_speed_matches_closed_form(a):
+def _critically_damped_cog(speed):
+    from scipy.optimize import brentq
+    zeta = lambda a: yaw_equation(exu_bicycle.Scenario().updated(  # noqa: E731
+        {"vehicle.cog_to_front_axle": a, "speed.initial": speed})).damping_ratio - 1.0
+    return brentq(zeta, 1.0, 1.26, xtol=1e-12)
+
+
+# CoG positions from front-heavy (zeta 0.6-0.8) through critical damping to the study's
+# overdamped 50/50 car (zeta 1.15-1.69), at the study's speed and at 20 m/s.
+GRID = [(speed, a) for speed in (20.0, 33.3) for a in (0.8, 1.0, 1.15, "zeta=1", 1.2, 1.27)]
+
+
+@pytest.mark.parametrize("speed, a", GRID)
+def test_small_steer_constant_speed_matches_closed_form(speed, a):
     # 0.05 deg keeps the car linear (0.5 deg on the oversteering car already pulls 1 g and
     # leaves linear theory by 1.5 %); 0.2 % of steady is the issue's bar, the solver and the
     # 10 ms steer ramp (theory steps at its midpoint) account for ~0.03 % here.
+    a = _critically_damped_cog(speed) if a == "zeta=1" else a
     scenario = exu_bicycle.Scenario(name="small").updated(
-        {"vehicle.cog_to_front_axle": a, "speed.mode": "constant", "steer.angle_deg": 0.05})
+        {"vehicle.cog_to_front_axle": a, "speed.mode": "constant", "speed.initial": speed,
+         "steer.angle_deg": 0.05})
     result = exu_bicycle.simulate(scenario)
     theory = np.degrees(yaw_rate_step_response(scenario, result.time))
     eq = yaw_equation(scenario)
     steady = math.degrees(eq.C2 * scenario.steer.angle / eq.stiffness)
     after = result.time >= scenario.steer.start
-    assert np.abs(result["yaw_rate_deg_s"] - theory)[after].max() < 2e-3 * abs(steady)
+    error = np.abs(result["yaw_rate_deg_s"] - theory)[after].max() / abs(steady)
+    assert error < 2e-3, f"zeta {eq.damping_ratio:.3f}: {100 * error:.3f} % of steady"
     # and constant speed really is constant
     assert np.abs(result["forward_speed_m_s"] - scenario.speed.initial).max() < 1e-6
 
@@ -125,27 +140,3 @@ def test_output_grid_and_columns(study_file):
     b = scenario.vehicle.cog_to_rear_axle
     np.testing.assert_allclose(np.radians(result["slip_angle_rear_deg"]),
                                np.arctan2(v - b * r, u), atol=1e-5)
-
-
-def test_closed_form_matches_matrix_exponential():
-    """The closed-form helper against the exact 2x2 state-space solution (scipy expm)."""
-    from scipy.linalg import expm
-    for a in (0.89, 1.15, 1.27):
-        scenario = exu_bicycle.Scenario().updated({"vehicle.cog_to_front_axle": a})
-        eq = yaw_equation(scenario)
-        delta = scenario.steer.angle
-        # state z = (r, r'), z' = A z + B delta for tau > 0, z(0+) = (0, C1 delta / I)
-        A = np.array([[0.0, 1.0], [-eq.stiffness / eq.inertia, -eq.damping / eq.inertia]])
-        rhs = np.array([0.0, eq.C2 * delta / eq.inertia])
-        z0 = np.array([0.0, eq.C1 * delta / eq.inertia])
-        z_inf = -np.linalg.solve(A, rhs)
-        taus = np.linspace(0.0, 5.0, 51)
-        exact = [(z_inf + expm(A * tau) @ (z0 - z_inf))[0] for tau in taus]
-        closed = yaw_rate_step_response(scenario, scenario.steer.reference_time + taus)
-        np.testing.assert_allclose(closed, exact, rtol=1e-9, atol=1e-12 * abs(z_inf[0]))
-
-
-def test_damping_ratios_of_the_study():
-    for stem, zeta in {"critical": 0.99, "under": 0.65, "over": 1.69}.items():
-        scenario = exu_bicycle.load_scenario(SCENARIOS / f"{stem}.toml", {"speed.initial": 33.3})
-        assert round(yaw_equation(scenario).damping_ratio, 2) == zeta

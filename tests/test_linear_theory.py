@@ -1,0 +1,155 @@
+"""The linear bicycle ("the spreadsheet"): derivation table, closed forms, steady state."""
+import math
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+from scipy.optimize import brentq
+
+import exu_bicycle
+from exu_bicycle.linear import (GRAVITY, branch_yaw_rate, characteristic_speed, derivation,
+                                simulate_linear, step_response, steady_yaw_gain,
+                                understeer_gradient, yaw_equation)
+
+from conftest import SCENARIOS
+
+V = 33.3
+
+
+def table(scenario):
+    return {row.symbol: row.value for row in derivation(scenario)}
+
+
+def car(a, speed=V, **more):
+    return exu_bicycle.Scenario(name="car").updated(
+        {"vehicle.cog_to_front_axle": a, "speed.initial": speed, **more})
+
+
+def test_damping_ratios_of_the_study():
+    for stem, zeta in {"critical": 0.99, "under": 0.65, "over": 1.69}.items():
+        scenario = exu_bicycle.load_scenario(SCENARIOS / f"{stem}.toml")
+        assert round(table(scenario)["zeta"], 2) == zeta
+
+
+@pytest.mark.parametrize("a", [0.89, 1.15, 1.27])
+def test_every_symbol_matches_hand_written_formulas(a):
+    """Each row typed in from Milliken & Milliken / the study (corrected signs), in SI."""
+    m, iz, l, delta = 906.0, 1556.0, 2.54, math.radians(5.0)
+    b = l - a
+    cf, cr = -1068.0 * 180 / math.pi, -890.0 * 180 / math.pi  # SAE signs, N/rad
+    yb, yr, yd = cf + cr, (a * cf - b * cr) / V, -cf
+    nb, nr, nd = a * cf - b * cr, (a * a * cf + b * b * cr) / V, -a * cf
+    c = -(nr + iz * yb / (m * V))
+    k = nb + (yb * nr - nb * yr) / (m * V)
+    c1, c2 = nd, (yd * nb - nd * yb) / (m * V)
+    wn = math.sqrt(k / iz)
+    zeta = c / (2 * iz * wn)
+    r_inf, rdot0 = c2 * delta / k, nd * delta / iz
+    wf, wr = m * GRAVITY * b / l, m * GRAVITY * a / l
+    grad = wf / -cf - wr / -cr
+    expected = {"Y_beta": yb, "Y_r": yr, "Y_delta": yd, "N_beta": nb, "N_r": nr, "N_delta": nd,
+                "I": iz, "c": c, "k": k, "C1": c1, "C2": c2, "rdot_0": rdot0, "r_inf": r_inf,
+                "omega_n": wn, "c_c": 2 * iz * wn, "zeta": zeta,
+                "understeer_gradient": grad / GRAVITY}
+    if zeta < 1:
+        wd = wn * math.sqrt(1 - zeta ** 2)
+        phi = math.atan2(r_inf * wd, zeta * wn * r_inf - rdot0)
+        expected.update(omega_d=wd, Phi=phi, X=r_inf / math.sin(phi))
+    else:
+        f, g = (zeta - math.sqrt(zeta ** 2 - 1)) * wn, (zeta + math.sqrt(zeta ** 2 - 1)) * wn
+        big_a = (f * r_inf - rdot0) / (g - f)
+        expected.update(f=f, g=g, h=f / g, A=big_a, B=r_inf + big_a)
+    speed_name = "characteristic_speed" if grad > 0 else "critical_speed"
+    expected[speed_name] = math.sqrt(l * GRAVITY / abs(grad))
+    got = table(car(a))
+    for symbol, value in expected.items():
+        assert got[symbol] == pytest.approx(value, rel=1e-12), symbol
+    for symbol in set(got) - set(expected) - {"yaw_gain"}:
+        assert got[symbol] is None, f"{symbol} should not apply here"
+
+
+def test_steady_state_three_ways():
+    """r_inf = C2 delta / k, the gain formula (V/l)/(1 + K V^2/(g l)) and x_inf of the state space."""
+    for a in (0.89, 1.15, 1.27):
+        scenario = car(a)
+        eq = yaw_equation(scenario)
+        gain = steady_yaw_gain(scenario)
+        assert eq.C2 / eq.stiffness == pytest.approx(gain, rel=1e-12)
+        late = step_response(scenario, [1e4])["yaw_rate"][0]
+        assert late == pytest.approx(gain * scenario.steer.angle, rel=1e-9)
+
+
+def test_understeer_gradient_and_speeds():
+    under, over = car(0.89), car(1.27)
+    assert understeer_gradient(under) > 0 > understeer_gradient(over)
+    name, v_char = characteristic_speed(under)
+    assert name == "characteristic_speed"
+    # at the characteristic speed the gain is half the neutral-steer gain V/l
+    assert steady_yaw_gain(under, v_char) == pytest.approx(0.5 * v_char / 2.54, rel=1e-12)
+    name, v_crit = characteristic_speed(over)
+    assert name == "critical_speed"
+    assert yaw_equation(over, 0.999 * v_crit).stiffness > 0 > yaw_equation(over, 1.001 * v_crit).stiffness
+
+
+def _exact(scenario, tau):
+    """x(tau) of x' = A x + b delta, x(0) = 0, by the matrix exponential (scipy)."""
+    from exu_bicycle.linear import stability_derivatives
+    d = stability_derivatives(scenario)
+    mv, iz = scenario.vehicle.mass * V, scenario.vehicle.yaw_inertia
+    A = np.array([[d.Y_beta / mv, d.Y_r / mv - 1.0], [d.N_beta / iz, d.N_r / iz]])
+    bvec = np.array([d.Y_delta / mv, d.N_delta / iz]) * scenario.steer.angle
+    # augmented exponential: [[A, b], [0, 0]] integrates the constant input exactly
+    M = np.zeros((3, 3))
+    M[:2, :2], M[:2, 2] = A, bvec
+    return np.array([(expm(M * t) @ [0.0, 0.0, 1.0])[:2] for t in tau])
+
+
+def _cog_for_zeta(target):
+    zeta = lambda a: yaw_equation(car(a)).damping_ratio - target  # noqa: E731
+    return brentq(zeta, 1.0, 1.26, xtol=1e-15, rtol=1e-15)
+
+
+@pytest.mark.parametrize("target", [0.65, 0.988, 1.69, 1 - 1e-6, 1.0, 1 + 1e-6])
+def test_closed_form_matches_matrix_exponential(target):
+    a = {0.65: 0.89, 0.988: 1.15, 1.69: 1.27}.get(target) or _cog_for_zeta(target)
+    scenario = car(a)
+    assert yaw_equation(scenario).damping_ratio == pytest.approx(target, abs=2e-3 if target in (
+        0.65, 0.988, 1.69) else 1e-9)
+    tau = np.linspace(0.0, 6.0, 61)
+    exact = _exact(scenario, tau)
+    closed = step_response(scenario, scenario.steer.reference_time + tau)
+    scale_beta, scale_r = np.abs(exact[:, 0]).max(), np.abs(exact[:, 1]).max()
+    np.testing.assert_allclose(closed["sideslip"], exact[:, 0], rtol=1e-9, atol=1e-9 * scale_beta)
+    np.testing.assert_allclose(closed["yaw_rate"], exact[:, 1], rtol=1e-9, atol=1e-9 * scale_r)
+    # and the study's branch formulas from the derivation table give the same curve
+    np.testing.assert_allclose(branch_yaw_rate(derivation(scenario), tau), exact[:, 1],
+                               rtol=1e-7, atol=1e-7 * scale_r)
+
+
+def test_lateral_acceleration_is_v_times_beta_dot_plus_r():
+    scenario = car(0.89)
+    t = np.linspace(2.1, 6.0, 4001)
+    s = step_response(scenario, t)
+    beta_dot = np.gradient(s["sideslip"], t, edge_order=2)
+    np.testing.assert_allclose(s["lateral_acceleration"], V * (beta_dot + s["yaw_rate"]),
+                               atol=1e-4 * np.abs(s["lateral_acceleration"]).max())
+
+
+def test_linear_result_has_the_multibody_columns_on_the_same_grid():
+    scenario = exu_bicycle.load_scenario(SCENARIOS / "critical.toml")
+    result = simulate_linear(scenario)
+    assert list(result.columns) == list(exu_bicycle.COLUMNS)
+    assert len(result) == 701 and result.info["source"] == "linear" and result.info["stable"]
+    step = result["steer_deg"]
+    assert step[result.time < 2.005].max() == 0.0 and step[result.time > 2.005].min() == 5.0
+    assert not np.isnan(np.column_stack(list(result.columns.values()))).any()
+
+
+def test_unstable_car_is_flagged_not_nan():
+    over = car(1.27, speed=45.0)  # critical speed 41.4 m/s
+    result = simulate_linear(over)
+    assert result.info["stable"] is False and "critical speed" in result.info["warning"]
+    rows = {row.symbol: row for row in derivation(over)}
+    assert rows["zeta"].value is None and "unstable" in rows["zeta"].note
+    assert not np.isnan(result["yaw_rate_deg_s"]).any()
+    assert result["yaw_rate_deg_s"][-1] > 1e3  # diverges
