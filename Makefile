@@ -13,9 +13,13 @@ $(VENV)/.installed: $(BIN)/python setup.cfg pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	touch $@
 
-## study: set up and run every scenario in scenarios/ into output/
+STUDY := scenarios/critical.toml scenarios/under.toml scenarios/over.toml
+
+## study: set up; run every scenario in scenarios/, then the study (theory, comparison,
+## figures, reconciliation) into output/ with output/report.md
 study: $(VENV)/.installed
 	$(BIN)/exu-bicycle run scenarios/*.toml --out output
+	$(BIN)/exu-bicycle report $(STUDY) --out output
 
 ## test: set up and run the test suite
 test: $(VENV)/.installed

@@ -187,3 +187,23 @@ def read_adams(path: str | pathlib.Path) -> tuple[dict[str, np.ndarray], dict[st
                     names.append(inverse.get(result_component, full))
     data = np.array(rows, dtype=float).reshape(-1, len(names))
     return {name: data[:, i] for i, name in enumerate(names)}, header
+
+
+def write_table(path: str | pathlib.Path, header: list[str], rows, comments=()) -> pathlib.Path:
+    """Write a small CSV table: optional ``# comment`` lines, a header, rows.
+
+    Floats are written in their shortest exact form; None and NaN as an empty field.
+    """
+    def text(value):
+        if value is None or (isinstance(value, float) and value != value):
+            return ""
+        if isinstance(value, (float, np.floating)):
+            return repr(float(value))
+        return str(value)
+    buffer = io.StringIO()
+    for comment in comments:
+        buffer.write(f"# {comment}\n")
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    writer.writerows([[text(v) for v in row] for row in rows])
+    return _write_atomically(pathlib.Path(path), buffer.getvalue())

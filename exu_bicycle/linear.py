@@ -358,11 +358,10 @@ def derivation(scenario: Scenario, speed: float | None = None) -> list[Derivatio
     unstable = "" if eq.stiffness > 0.0 else "unstable (k <= 0): does not exist"
     names = [("natural frequency", "omega_n", "rad/s"), ("critical damping", "c_c", "N m s"),
              ("damping ratio", "zeta", "-"), ("damped natural frequency", "omega_d", "rad/s"),
-             ("phase angle", "Phi", "rad"), ("yaw constant (zeta < 1)", "X", "rad/s"),
-             ("response coefficient (zeta > 1)", "f", "1/s"),
-             ("response coefficient (zeta > 1)", "g", "1/s"),
+             ("phase angle", "Phi", "rad"), ("yaw constant", "X", "rad/s"),
+             ("response coefficient", "f", "1/s"), ("response coefficient", "g", "1/s"),
              ("overdamped response ratio f/g", "h", "-"),
-             ("yaw constant (zeta > 1)", "A", "rad/s"), ("yaw constant (zeta > 1)", "B", "rad/s")]
+             ("yaw constant", "A", "rad/s"), ("yaw constant", "B", "rad/s")]
     values: dict[str, float | None] = {symbol: None for _, symbol, _ in names}
     notes: dict[str, str] = {symbol: unstable for _, symbol, _ in names}
     if eq.stiffness > 0.0:
@@ -391,8 +390,8 @@ def derivation(scenario: Scenario, speed: float | None = None) -> list[Derivatio
     gradient = understeer_gradient(scenario)
     label, speed_value = characteristic_speed(scenario)
     rows += [
-        Derivation("understeer gradient", "understeer_gradient", gradient / GRAVITY, "rad/(m/s^2)",
-                   f"{math.degrees(gradient):.4g} deg/g"),
+        Derivation("understeer gradient", "understeer_gradient", gradient / GRAVITY, "rad/(m/s^2)"),
+        Derivation("understeer gradient", "understeer_gradient_deg_g", math.degrees(gradient), "deg/g"),
         Derivation(label.replace("_", " "), label if label != "neutral_steer" else "characteristic_speed",
                    speed_value if math.isfinite(speed_value) else None, "m/s",
                    "neutral steer: none" if label == "neutral_steer" else ""),
@@ -417,3 +416,14 @@ def branch_yaw_rate(rows: list[Derivation], tau) -> np.ndarray:
     if value["A"] is not None:
         return r_inf - value["B"] * np.exp(-value["f"] * tau) + value["A"] * np.exp(-value["g"] * tau)
     return r_inf + np.exp(-wn * tau) * (-r_inf + (value["rdot_0"] - wn * r_inf) * tau)
+
+
+def damping_class(zeta: float | None) -> str:
+    """"underdamped" (ζ < 1), "critically damped" (ζ = 1 to 1e-9), "overdamped" (ζ > 1),
+    with "near critical" added within 5 % of ζ = 1; "unstable" for None."""
+    if zeta is None:
+        return "unstable"
+    if abs(zeta - 1.0) <= 1e-9:
+        return "critically damped"
+    kind = "underdamped" if zeta < 1.0 else "overdamped"
+    return kind + (", near critical" if abs(zeta - 1.0) < 0.05 else "")

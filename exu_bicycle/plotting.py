@@ -1,10 +1,11 @@
 """Figures (matplotlib, Agg backend, never a window). Imported only when a figure is drawn.
 
-Every function takes computed data (Results, tables) and returns or saves a figure; no
-physics is computed here.
+Every ``*_figure`` function takes computed data (Results, tables) and returns a matplotlib
+Figure; :func:`save` writes it. No physics is computed here.
 """
 from __future__ import annotations
 
+import math
 import pathlib
 
 import matplotlib
@@ -38,3 +39,58 @@ def save(figure, path: str | pathlib.Path) -> pathlib.Path:
     plt.close(figure)
     temporary.replace(path)
     return path
+
+
+def _label(result, zeta: float | None = None) -> str:
+    a = result.scenario.vehicle.cog_to_front_axle
+    text = f"{result.scenario.name} (a = {a:.2f} m"
+    return text + (f", ζ = {zeta:.2f})" if zeta is not None else ")")
+
+
+def speed_figure(results, zetas=None):
+    """Speed vs time of multibody runs (the study's Fig. 2)."""
+    figure, axes = new_figure()
+    for result in results:
+        zeta = (zetas or {}).get(result.scenario.name)
+        axes.plot(result.time, result["speed_m_s"],
+                  label=f"{_label(result, zeta)}, {result.scenario.speed.mode}")
+    steer = results[0].scenario.steer
+    axes.axvline(steer.reference_time, color="0.5", linestyle=":", linewidth=1.0)
+    axes.set_xlabel("time [s]")
+    axes.set_ylabel("speed |V| [m/s]")
+    axes.set_title("Speed of the CoG, multibody model (steer at "
+                   f"{steer.reference_time:.3g} s, dotted)")
+    axes.legend(loc="best")
+    return figure
+
+
+def yaw_rate_figure(results, title: str, zetas=None):
+    """Yaw rate vs time of several runs of one kind (the study's Figs. 3 and 4)."""
+    figure, axes = new_figure()
+    for result in results:
+        axes.plot(result.time, result["yaw_rate_deg_s"],
+                  label=_label(result, (zetas or {}).get(result.scenario.name)))
+    axes.set_xlabel("time [s]")
+    axes.set_ylabel("yaw rate r [°/s]")
+    axes.set_title(title)
+    axes.legend(loc="best")
+    return figure
+
+
+def overlay_figure(multibody, theory, zeta: float, damping: str):
+    """Multibody and theory yaw rate of one car, and their difference (Figs. 5-7)."""
+    figure, (top, bottom) = new_figure(4.2, nrows=2, sharex=True,
+                                       gridspec_kw={"height_ratios": [3, 1]})
+    top.plot(multibody.time, multibody["yaw_rate_deg_s"],
+             label=f"multibody (Exudyn), {multibody.scenario.speed.mode} speed")
+    top.plot(theory.time, theory["yaw_rate_deg_s"], linestyle="--",
+             label=f"linear theory, V = {theory.info.get('speed_m_s', 0.0):.4g} m/s")
+    top.set_ylabel("yaw rate r [°/s]")
+    name = multibody.scenario.name
+    top.set_title(f"{name}: a = {multibody.scenario.vehicle.cog_to_front_axle:.2f} m, "
+                  f"ζ = {zeta:.3f} ({damping}), steer {math.degrees(multibody.scenario.steer.angle):.3g}°")
+    top.legend(loc="best")
+    bottom.plot(multibody.time, multibody["yaw_rate_deg_s"] - theory["yaw_rate_deg_s"], color="0.3")
+    bottom.set_xlabel("time [s]")
+    bottom.set_ylabel("difference [°/s]")
+    return figure

@@ -50,7 +50,7 @@ def test_every_symbol_matches_hand_written_formulas(a):
     expected = {"Y_beta": yb, "Y_r": yr, "Y_delta": yd, "N_beta": nb, "N_r": nr, "N_delta": nd,
                 "I": iz, "c": c, "k": k, "C1": c1, "C2": c2, "rdot_0": rdot0, "r_inf": r_inf,
                 "omega_n": wn, "c_c": 2 * iz * wn, "zeta": zeta,
-                "understeer_gradient": grad / GRAVITY}
+                "understeer_gradient": grad / GRAVITY, "understeer_gradient_deg_g": math.degrees(grad)}
     if zeta < 1:
         wd = wn * math.sqrt(1 - zeta ** 2)
         phi = math.atan2(r_inf * wd, zeta * wn * r_inf - rdot0)

@@ -1,0 +1,130 @@
+"""The study's outputs: linear/compare/report commands, their files, and the figures' content."""
+import csv
+import subprocess
+import sys
+
+import matplotlib
+import numpy as np
+import pytest
+
+import exu_bicycle
+from exu_bicycle import plotting
+from exu_bicycle.compare import compare
+from exu_bicycle.metrics import StepMetrics
+
+from conftest import ROOT, SCENARIOS
+
+STUDY_FILES = [SCENARIOS / f"{n}.toml" for n in ("critical", "under", "over")]
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "exu_bicycle", *map(str, args)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=300)
+
+
+def rows(path):
+    with open(path) as stream:
+        return list(csv.DictReader(line for line in stream if not line.startswith("#")))
+
+
+def test_linear_command_writes_derivation_and_response(tmp_path):
+    p = run("linear", *STUDY_FILES, "--out", tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert "zeta" in p.stdout and "omega_n" in p.stdout
+    derivation = {r["symbol"]: r for r in rows(tmp_path / "under_derivation.csv")}
+    assert list(rows(tmp_path / "under_derivation.csv")[0]) == ["quantity", "symbol", "value", "unit"]
+    assert round(float(derivation["zeta"]["value"]), 2) == 0.65
+    assert derivation["r_inf"]["unit"] == "rad/s"
+    assert derivation["omega_d"]["value"] != "" and derivation["f"]["value"] == ""
+    assert "critical_speed" in {r["symbol"] for r in rows(tmp_path / "over_derivation.csv")}
+    linear = rows(tmp_path / "critical_linear.csv")
+    assert len(linear) == 701 and set(exu_bicycle.COLUMNS) == set(linear[0])
+
+
+def test_compare_command_writes_metrics_and_figures(tmp_path):
+    p = run("compare", *STUDY_FILES, "--out", tmp_path)
+    assert p.returncode == 0, p.stderr
+    metrics = rows(tmp_path / "under_metrics.csv")
+    assert [r["metric"] for r in metrics] == list(StepMetrics.UNITS)
+    assert list(metrics[0]) == ["metric", "multibody", "theory", "unit"]
+    by_name = {r["metric"]: r for r in metrics}
+    # the underdamped car overshoots in both models, by about the same (19 %)
+    assert float(by_name["overshoot_percent"]["theory"]) == pytest.approx(19.35, abs=0.1)
+    assert float(by_name["overshoot_percent"]["multibody"]) == pytest.approx(
+        float(by_name["overshoot_percent"]["theory"]), abs=0.5)
+    compared = rows(tmp_path / "critical_compare.csv")
+    assert len(compared) == 701
+    for r in compared[::50]:
+        assert float(r["yaw_rate_difference_deg_s"]) == pytest.approx(
+            float(r["yaw_rate_multibody_deg_s"]) - float(r["yaw_rate_theory_deg_s"]))
+    pngs = sorted(x.name for x in tmp_path.glob("*.png"))
+    assert pngs == sorted(["fig2_speed.png", "fig3_yaw_rate_multibody.png", "fig4_yaw_rate_theory.png",
+                           "critical_overlay.png", "under_overlay.png", "over_overlay.png"])
+    assert "multibody" in p.stdout and "theory" in p.stdout
+
+
+def test_report_command_writes_the_study(tmp_path):
+    p = run("report", *STUDY_FILES, "--out", tmp_path)
+    assert p.returncode == 0, p.stderr
+    report = (tmp_path / "report.md").read_text()
+    for name in ("fig2_speed.png", "fig3_yaw_rate_multibody.png", "fig4_yaw_rate_theory.png",
+                 "critical_overlay.png", "under_overlay.png", "over_overlay.png"):
+        assert f"]({name})" in report and (tmp_path / name).exists()
+    assert "## Reconciliation" in report and "±13" in report
+    for name in ("critical", "under", "over"):
+        for suffix in (".csv", ".tab", "_linear.csv", "_derivation.csv", "_compare.csv", "_metrics.csv"):
+            assert (tmp_path / f"{name}{suffix}").exists(), name + suffix
+
+
+def test_bad_input_for_study_commands_exits_2(tmp_path):
+    for command in ("linear", "compare", "report"):
+        p = run(command, SCENARIOS / "critical.toml", "--set", "vehicle.mas=1", "--out", tmp_path / command)
+        assert p.returncode == 2 and "vehicle.mas" in p.stderr and "Traceback" not in p.stderr
+        assert not (tmp_path / command).exists()
+
+
+@pytest.fixture(scope="module")
+def comparisons():
+    return [compare(exu_bicycle.load_scenario(f)) for f in STUDY_FILES]
+
+
+def _lines(axes):
+    return [line for line in axes.get_lines() if len(line.get_xdata()) > 2]
+
+
+def test_overlay_figure_holds_both_curves(comparisons):
+    c = comparisons[1]
+    figure = plotting.overlay_figure(c.multibody, c.theory, c.damping_ratio, "underdamped")
+    top, bottom = figure.axes
+    assert "ζ = 0.649" in top.get_title() and "underdamped" in top.get_title()
+    assert "[°/s]" in top.get_ylabel() and "[s]" in bottom.get_xlabel()
+    lines = _lines(top)
+    assert len(lines) == 2
+    np.testing.assert_array_equal(lines[0].get_ydata(), c.multibody["yaw_rate_deg_s"])
+    np.testing.assert_array_equal(lines[1].get_ydata(), c.theory["yaw_rate_deg_s"])
+    labels = [t.get_text() for t in top.get_legend().get_texts()]
+    assert any("multibody" in t for t in labels) and any("theory" in t for t in labels)
+    np.testing.assert_allclose(_lines(bottom)[0].get_ydata(),
+                               c.multibody["yaw_rate_deg_s"] - c.theory["yaw_rate_deg_s"])
+    matplotlib.pyplot.close(figure)
+
+
+def test_study_figures_have_one_line_per_car_and_units(comparisons):
+    zetas = {c.scenario.name: c.damping_ratio for c in comparisons}
+    speed = plotting.speed_figure([c.multibody for c in comparisons], zetas)
+    yaw = plotting.yaw_rate_figure([c.theory for c in comparisons], "theory", zetas)
+    for figure, unit, column in ((speed, "[m/s]", "speed_m_s"), (yaw, "[°/s]", "yaw_rate_deg_s")):
+        (axes,) = figure.axes
+        assert unit in axes.get_ylabel() and "[s]" in axes.get_xlabel()
+        lines = _lines(axes)
+        assert len(lines) == 3
+        labels = [t.get_text() for t in axes.get_legend().get_texts()]
+        assert [l.split(" ")[0] for l in labels] == ["critical", "under", "over"]
+        assert any("ζ = 1.69" in l for l in labels)
+        source = [c.multibody if figure is speed else c.theory for c in comparisons]
+        for line, result in zip(lines, source):
+            np.testing.assert_array_equal(line.get_ydata(), result[column])
+        matplotlib.pyplot.close(figure)
+    # report-quality: drawn at A4 text width
+    assert speed.get_size_inches()[0] == pytest.approx(plotting.A4_WIDTH_IN)
+    assert matplotlib.get_backend().lower() == "agg"
