@@ -87,7 +87,22 @@ SENSORS = {
 
 
 class SolverFailure(RuntimeError):
-    """The Exudyn solver stopped before the end time."""
+    """The Exudyn solver stopped before the end time.
+
+    Attributes
+    ----------
+    histories : dict or None
+        The sensor histories up to the last completed step (as :func:`solve` returns them).
+    info : dict or None
+        Solver statistics of the failed run.
+    result : exu_bicycle.Result or None
+        The partial Result, set by :func:`exu_bicycle.simulate`.
+    """
+
+    def __init__(self, message: str, histories: dict | None = None, info: dict | None = None,
+                 result: Any = None):
+        super().__init__(message)
+        self.histories, self.info, self.result = histories, info, result
 
 
 @dataclass
@@ -186,7 +201,8 @@ def _user_functions(scenario: Scenario, ops) -> dict[str, Callable]:
     velocity is their negative. The returned force acts on the part, in its frame.
     """
     tyres, speed, steer = scenario.tyres, scenario.speed, scenario.steer
-    mass, a = scenario.vehicle.mass, scenario.vehicle.cog_to_front_axle
+    vehicle = scenario.vehicle
+    mass, a = vehicle.mass, vehicle.cog_to_front_axle
 
     def steer_offset(mbs, t, itemNumber, lOffset):
         return steer_angle(steer, t, ops)
@@ -195,7 +211,7 @@ def _user_functions(scenario: Scenario, ops) -> dict[str, Callable]:
         def force(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
                   stiffness, damping, rotJ0, rotJ1, offset):
             alpha = slip_angle(-velocity[0], -velocity[1], ops)
-            return [0.0, lateral_force(tyres, axle, alpha, ops), 0.0, 0.0, 0.0, 0.0]
+            return [0.0, lateral_force(tyres, axle, alpha, ops, vehicle), 0.0, 0.0, 0.0, 0.0]
         return force
 
     def drive(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
@@ -205,7 +221,8 @@ def _user_functions(scenario: Scenario, ops) -> dict[str, Callable]:
         if speed.mode == "constant":  # the front tyre's longitudinal pull, from the body state
             delta = steer_angle(steer, t, ops)
             front_x, front_y = axle_velocity(u, v, r, a, delta, ops)
-            pull = lateral_force(tyres, "front", slip_angle(front_x, front_y, ops), ops) * ops.sin(delta)
+            alpha = slip_angle(front_x, front_y, ops)
+            pull = lateral_force(tyres, "front", alpha, ops, vehicle) * ops.sin(delta)
         return [longitudinal_force(speed, mass, u, v, r, pull, ops), 0.0, 0.0, 0.0, 0.0, 0.0]
 
     return {"steer": steer_offset, "front": tyre("front"), "rear": tyre("rear"), "drive": drive}
@@ -240,25 +257,30 @@ def solve(model: Model) -> tuple[dict[str, np.ndarray], dict]:
     Returns
     -------
     histories : dict of str -> numpy.ndarray
-        ``time`` [s] and each sensor of :data:`SENSORS` as an (n, k) array in SI.
+        ``time`` [s] and each sensor of :data:`SENSORS` as an (n, k) array in SI, one row
+        per completed solver step (steps the solver halved to converge add rows between
+        output samples).
     info : dict
         Solver statistics: solve and build time [s], Newton iterations, Jacobian updates.
 
     Raises
     ------
     SolverFailure
-        If the solver did not reach the end time.
+        If the solver did not reach the end time; it carries the histories up to the last
+        completed step. Exudyn's own failure banner (printed to stdout) is swallowed.
     """
     started = time.perf_counter()
-    ok = model.mbs.SolveDynamic(model.settings, showHints=False, showCausingItems=False)
+    with contextlib.redirect_stdout(io.StringIO()):
+        try:
+            ok = model.mbs.SolveDynamic(model.settings, showHints=False, showCausingItems=False)
+        except exu.SolverError:
+            ok = False
     solve_time = time.perf_counter() - started
     stats = model.mbs.sys["dynamicSolver"].it
-    if not ok:
-        raise SolverFailure(f"{model.scenario.name}: the Exudyn solver stopped at "
-                            f"t = {stats.currentTime:.4g} s of {model.scenario.simulation.end_time:g} s")
     histories = {}
     for name, sensor in model.sensors.items():
-        data = model.mbs.GetSensorStoredData(sensor)
+        data = np.asarray(model.mbs.GetSensorStoredData(sensor), dtype=float)
+        data = data if data.ndim == 2 else data.reshape(0, 1)  # nothing stored yet
         histories.setdefault("time", data[:, 0])
         histories[name] = data[:, 1:]
     info = {
@@ -272,4 +294,8 @@ def solve(model: Model) -> tuple[dict[str, np.ndarray], dict]:
         "newton_iterations": int(stats.newtonStepsCount),
         "jacobian_updates": int(stats.newtonJacobiCount),
     }
+    if not ok:
+        raise SolverFailure(f"{model.scenario.name}: the Exudyn solver stopped at "
+                            f"t = {stats.currentTime:.4g} s of {model.scenario.simulation.end_time:g} s",
+                            histories=histories, info=info)
     return histories, info

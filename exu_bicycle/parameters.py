@@ -19,6 +19,10 @@ from typing import Any, ClassVar, Mapping
 DEG = math.pi / 180.0
 """One degree in radians."""
 
+GRAVITY = 9.81
+"""Gravitational acceleration g [m/s^2], the value of the study and of Milliken & Milliken
+(1995). Axle loads (:func:`exu_bicycle.tyres.axle_load`) and every "in g" figure use it."""
+
 
 class ScenarioError(ValueError):
     """A scenario value, key or file that cannot be used.
@@ -202,30 +206,52 @@ class Vehicle(_Table):
 
 @dataclass(frozen=True)
 class Tyres(_Table):
-    """Tyre lateral-force model.
+    """Tyre lateral-force model (formulas in :mod:`exu_bicycle.tyres`).
 
     Attributes
     ----------
     model : str
-        ``"linear"``: F_y = -C_alpha * alpha.
+        ``"linear"``: F_y = -C_alpha * alpha; ``"report"``: the study's function as printed,
+        from the static axle mass; ``"magic_formula"``: Pacejka's Magic Formula with peak
+        mu * F_z and slope C_alpha at zero slip.
     cornering_stiffness_front, cornering_stiffness_rear : float
         Axle cornering stiffness magnitudes C_alpha [N/rad] (positive; the study's SAE
-        values are the negatives of these).
+        values are the negatives of these). Used by ``linear`` and ``magic_formula``; the
+        study's function has its own slope (150 N/rad per kg of axle mass).
+    friction_coefficient : float
+        mu, peak lateral force / axle load (``magic_formula``) [-].
+    shape_factor : float
+        Magic Formula C [-]; 1 < C <= 2 gives a peak D at a finite slip and a force that
+        never turns against the slip.
+    curvature_factor : float
+        Magic Formula E [-], E <= 1 (Pacejka 2005, sec. 4.3.2); negative values round the
+        curve beyond the peak.
     """
 
     model: str = "linear"
     cornering_stiffness_front: float = 1068.0 / DEG
     cornering_stiffness_rear: float = 890.0 / DEG
+    friction_coefficient: float = 1.0
+    shape_factor: float = 1.3
+    curvature_factor: float = -1.0
 
+    MODELS: ClassVar[tuple[str, ...]] = ("linear", "report", "magic_formula")
     TABLE: ClassVar[str] = "tyres"
     KEYS: ClassVar[tuple[Key, ...]] = (
-        Key("model", "model", "linear", "", "lateral-force model", choices=("linear",)),
+        Key("model", "model", "linear", "", "lateral-force model", choices=MODELS),
         Key("cornering_stiffness_front_N_per_deg", "cornering_stiffness_front", 1068.0, "N/deg",
             "front axle cornering stiffness, magnitude (study: -1068 N/deg, SAE sign)",
             scale=1.0 / DEG, minimum=0.0, open_minimum=True),
         Key("cornering_stiffness_rear_N_per_deg", "cornering_stiffness_rear", 890.0, "N/deg",
             "rear axle cornering stiffness, magnitude (study: -890 N/deg, SAE sign)",
             scale=1.0 / DEG, minimum=0.0, open_minimum=True),
+        Key("friction_coefficient", "friction_coefficient", 1.0, "-",
+            "mu: Magic Formula peak D = mu * axle load", minimum=0.0, open_minimum=True,
+            maximum=3.0),
+        Key("shape_factor", "shape_factor", 1.3, "-", "Magic Formula shape factor C",
+            minimum=1.0, open_minimum=True, maximum=2.0),
+        Key("curvature_factor", "curvature_factor", -1.0, "-", "Magic Formula curvature factor E",
+            maximum=1.0),
     )
 
 
@@ -313,11 +339,15 @@ class Simulation(_Table):
     user_functions : str
         How the loads and the steer run inside Exudyn: ``"symbolic"`` (recorded once,
         evaluated in C++) or ``"python"`` (plain-Python callbacks, the slow fallback).
+    spin_sideslip : float
+        Spin-out threshold on the body sideslip angle |beta| [rad]
+        (:mod:`exu_bicycle.spin`).
     """
 
     end_time: float = 7.0
     output_step: float = 0.01
     user_functions: str = "symbolic"
+    spin_sideslip: float = 30.0 * DEG
 
     TABLE: ClassVar[str] = "simulation"
     KEYS: ClassVar[tuple[Key, ...]] = (
@@ -328,6 +358,9 @@ class Simulation(_Table):
         Key("user_functions", "user_functions", "symbolic", "",
             "loads and steer as Exudyn symbolic (C++) or plain-Python user functions",
             choices=("symbolic", "python")),
+        Key("spin_sideslip_deg", "spin_sideslip", 30.0, "deg",
+            "spin-out when the body sideslip |beta| first exceeds this", scale=DEG,
+            minimum=0.0, open_minimum=True, maximum=90.0),
     )
 
     def _check_together(self) -> None:
@@ -408,5 +441,5 @@ def keys_table() -> list[tuple[str, Key]]:
     return [(table, key) for table, cls in Scenario.tables().items() for key in cls.KEYS]
 
 
-__all__ = ["DEG", "Key", "Scenario", "ScenarioError", "Simulation", "Speed", "Steer", "Tyres",
+__all__ = ["DEG", "GRAVITY", "Key", "Scenario", "ScenarioError", "Simulation", "Speed", "Steer", "Tyres",
            "Vehicle", "keys_table"]

@@ -3,9 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import build_model, solve
+from .model import SolverFailure, build_model, solve
 from .parameters import Scenario
 from .result import Result
+from .spin import spin_record
 from .steer import steer_angle
 from .tyres import lateral_force, slip_angle
 
@@ -21,30 +22,67 @@ def simulate(scenario: Scenario) -> Result:
     -------
     Result
         Columns of :data:`exu_bicycle.result.COLUMNS` at every output step, with solver info
-        (build and solve time, Newton iterations) in ``info``.
+        (build and solve time, Newton iterations) and the spin-out record (``spun_out``,
+        ``spin_time_s``, ``spin_sideslip_deg``; :mod:`exu_bicycle.spin`) in ``info``. A spin
+        is a result, not an error: the run continues to the end time.
 
     Raises
     ------
     exu_bicycle.model.SolverFailure
-        If the solver stops before the end time.
+        If the solver stops before the end time. Its ``result`` is the partial Result: every
+        output sample up to the last completed step, with ``info["solver_failure"]`` the
+        message (None when it has no sample at all).
     """
     model = build_model(scenario)
-    histories, info = solve(model)
+    try:
+        histories, info = solve(model)
+    except SolverFailure as failure:
+        partial = None
+        if failure.histories is not None and len(failure.histories["time"]):
+            partial = _result(scenario, failure.histories,
+                              {**failure.info, "solver_failure": str(failure)})
+        raise SolverFailure(str(failure), failure.histories, failure.info, partial) from None
+    return _result(scenario, histories, {**info, "solver_failure": None})
+
+
+def _result(scenario: Scenario, histories: dict, info: dict) -> Result:
     columns = columns_from_histories(scenario, histories)
-    return Result(columns=columns, scenario=scenario, info={"source": "multibody", **info})
+    spin = spin_record(columns["time_s"], np.radians(columns["sideslip_deg"]),
+                       scenario.simulation.spin_sideslip)
+    return Result(columns=columns, scenario=scenario, info={"source": "multibody", **info, **spin})
+
+
+def output_rows(scenario: Scenario, times) -> np.ndarray:
+    """Indices of the solver rows that are output samples, in grid order.
+
+    The solver writes a row per completed step; when it halves a step to converge, extra
+    rows fall between output samples and are dropped here. The kept rows must be the grid
+    0, h, 2h, ... from the start, up to its end (a full run) or to where the solver stopped.
+    """
+    h = scenario.simulation.output_step
+    times = np.asarray(times, dtype=float)
+    k = np.rint(times / h)
+    on_grid = np.flatnonzero(np.abs(times - k * h) <= 1e-9 * max(1.0, scenario.simulation.end_time))
+    _, first = np.unique(k[on_grid], return_index=True)
+    rows = on_grid[first]
+    if not np.array_equal(k[rows], np.arange(rows.size)) or rows.size > scenario.simulation.sample_count:
+        raise RuntimeError(f"solver output times do not match the "
+                           f"{scenario.simulation.sample_count}-sample grid")
+    return rows
 
 
 def columns_from_histories(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
     """Output columns (SI inside, degrees at the edge) from the raw sensor histories.
 
-    Slip angles and lateral forces are recomputed from each block's sampled velocity with
-    the same functions the loads use, so they are the forces applied at that state.
+    The histories may stop short of the end time (a solver failure): the columns then hold
+    the output samples computed so far. Slip angles and lateral forces are recomputed from
+    each block's sampled velocity with the same functions the loads use, so they are the
+    forces applied at that state.
     """
-    simulation = scenario.simulation
-    time = np.arange(simulation.sample_count) * simulation.output_step
-    if histories["time"].shape != time.shape or not np.allclose(histories["time"], time,
-                                                                rtol=0, atol=1e-9):
-        raise RuntimeError(f"solver output times do not match the {len(time)}-sample grid")
+    rows = output_rows(scenario, histories["time"])
+    histories = {name: values[rows] for name, values in histories.items()}
+    time = np.arange(rows.size) * scenario.simulation.output_step
+    vehicle = scenario.vehicle
     heading = np.unwrap(histories["body_rotation"][:, -1])  # planar body: yaw only
     u, v = histories["body_velocity_local"][:, 0], histories["body_velocity_local"][:, 1]
     ax, ay = histories["body_acceleration"][:, 0], histories["body_acceleration"][:, 1]
@@ -65,6 +103,6 @@ def columns_from_histories(scenario: Scenario, histories: dict[str, np.ndarray])
         "heading_deg": np.degrees(heading),
         "slip_angle_front_deg": np.degrees(alpha_front),
         "slip_angle_rear_deg": np.degrees(alpha_rear),
-        "lateral_force_front_N": lateral_force(scenario.tyres, "front", alpha_front),
-        "lateral_force_rear_N": lateral_force(scenario.tyres, "rear", alpha_rear),
+        "lateral_force_front_N": lateral_force(scenario.tyres, "front", alpha_front, vehicle=vehicle),
+        "lateral_force_rear_N": lateral_force(scenario.tyres, "rear", alpha_rear, vehicle=vehicle),
     }

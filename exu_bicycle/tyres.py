@@ -9,7 +9,7 @@ symbolic evaluation.
 from __future__ import annotations
 
 from .mathops import NUMPY
-from .parameters import Tyres
+from .parameters import GRAVITY, Tyres, Vehicle
 
 
 def axle_velocity(forward_speed, lateral_speed, yaw_rate, axle_position, steer, ops=NUMPY):
@@ -39,28 +39,147 @@ def slip_angle(longitudinal_velocity, lateral_velocity, ops=NUMPY):
     return ops.atan2(lateral_velocity, ops.abs(longitudinal_velocity))
 
 
-def lateral_force(tyres: Tyres, axle: str, alpha, ops=NUMPY):
-    """Axle lateral force F_y [N] in the tyre frame for slip angle α [rad].
+def lateral_force(tyres: Tyres, axle: str, alpha, ops=NUMPY, vehicle: Vehicle | None = None):
+    """Axle lateral force F_y [N] in the tyre frame for slip angle α [rad], by ``tyres.model``.
 
-    ``model = "linear"``: :math:`F_y = -C_\\alpha\\,\\alpha` with C_α the axle cornering
-    stiffness magnitude [N/rad] (Milliken & Milliken 1995, ch. 5).
+    - ``"linear"``: :func:`linear_force` with the axle's C_α;
+    - ``"report"``: :func:`report_force` with the static axle mass of ``vehicle``;
+    - ``"magic_formula"``: :func:`magic_formula` with D = μ F_z (F_z the static axle load of
+      ``vehicle``), the scenario's C and E, and B = C_α / (C D).
+
+    The model is chosen here, in Python, once per call (so once when a symbolic user
+    function is recorded); the formula itself only uses ``ops``.
 
     Parameters
     ----------
     tyres : Tyres
     axle : {"front", "rear"}
-    alpha : float or numpy.ndarray
+    alpha : float, numpy.ndarray or symbolic
         Slip angle [rad].
     ops : namespace, optional
+        Math functions (:mod:`exu_bicycle.mathops`).
+    vehicle : Vehicle
+        The car, for the axle loads (required by the nonlinear models).
     """
     stiffness = cornering_stiffness(tyres, axle)
     if tyres.model == "linear":
-        return -stiffness * alpha
+        return linear_force(alpha, stiffness)
+    if vehicle is None:
+        raise ValueError(f"tyre model {tyres.model!r} needs the vehicle for its axle loads")
+    if tyres.model == "report":
+        return report_force(alpha, axle_mass(vehicle, axle), ops)
+    if tyres.model == "magic_formula":
+        return magic_formula(alpha, stiffness, tyres.friction_coefficient * axle_load(vehicle, axle),
+                             tyres.shape_factor, tyres.curvature_factor, ops)
     raise ValueError(f"unknown tyre model {tyres.model!r}")
 
 
+def linear_force(alpha, stiffness: float):
+    """Linear tyre :math:`F_y = -C_\\alpha\\,\\alpha` [N] (Milliken & Milliken 1995, ch. 5).
+
+    Parameters
+    ----------
+    alpha : float or numpy.ndarray
+        Slip angle [rad].
+    stiffness : float
+        Cornering stiffness magnitude C_α [N/rad].
+    """
+    return -stiffness * alpha
+
+
+REPORT_STIFFNESS_PER_KG = 150.0
+"""Slope at zero slip of the study's function per kg of axle mass, 15 * 10 [N/rad/kg]."""
+
+
+def report_force(alpha, mass: float, ops=NUMPY):
+    """The study's tyre function exactly as printed, signed to oppose the slip [N].
+
+    .. math:: F_y = -\\left[M \\cdot 15 \\sin(10\\alpha)
+              - 0.95\\,(10\\alpha - \\arctan(10\\alpha))\\right]
+
+    with M the static axle *mass* [kg] (588.9 front, 317.1 rear for a = 0.89 m). Source: the
+    study's "Tyre function" section (its Function 2, LAT_F_LEAD_TYRE / LAT_F_REAR_TYRE,
+    "multiplied by -1"). It is a garbled Magic Formula (DESIGN.md, errata): the curvature
+    term adds at most 0.95 * (10α - atan 10α), about 12 N at 12°, and is not scaled by M;
+    the force peaks at 15 M [N] (1.53 times the axle weight) near α = 9° and, because
+    sin(10α) is periodic, it *reverses* beyond α = 18° (π/10) - the study looked at ±12°
+    only. Its slope at zero is 150 M [N/rad], proportional to the axle load at both ends,
+    so the car is neutral-steer in its linear range.
+
+    Parameters
+    ----------
+    alpha : float or numpy.ndarray
+        Slip angle [rad].
+    mass : float
+        Static axle mass M [kg] (:func:`axle_mass`).
+    ops : namespace, optional
+    """
+    x = 10.0 * alpha
+    return -(mass * 15.0 * ops.sin(x) - 0.95 * (x - ops.atan(x)))
+
+
+def magic_formula(alpha, stiffness: float, peak: float, shape: float, curvature: float,
+                  ops=NUMPY):
+    """Pacejka's Magic Formula for the lateral force, signed to oppose the slip [N].
+
+    .. math:: F_y = -D \\sin\\left(C \\arctan\\left(B\\alpha
+              - E\\,(B\\alpha - \\arctan B\\alpha)\\right)\\right),
+              \\qquad B = \\frac{C_\\alpha}{C D}
+
+    so the slope at zero slip is -B C D = -C_α (the linear tyre's) and the peak is D
+    (reached at a finite slip for C > 1). Source: Pacejka, *Tyre and Vehicle Dynamics*
+    (2005), sec. 4.3.2, without the shifts S_H, S_V.
+
+    Parameters
+    ----------
+    alpha : float or numpy.ndarray
+        Slip angle [rad].
+    stiffness : float
+        Cornering stiffness magnitude C_α = B C D [N/rad].
+    peak : float
+        Peak factor D = μ F_z [N].
+    shape, curvature : float
+        Shape factor C and curvature factor E [-].
+    ops : namespace, optional
+    """
+    b = stiffness / (shape * peak)
+    x = b * alpha
+    return -peak * ops.sin(shape * ops.atan(x - curvature * (x - ops.atan(x))))
+
+
+def axle_mass(vehicle: Vehicle, axle: str) -> float:
+    """Static axle mass [kg]: m b / l on the front axle, m a / l on the rear.
+
+    The study's F_R_RATIO, MF and MR functions (its Functions 3-5): the mass splits by the
+    CoG position, so moving the CoG moves the loads (588.9 / 317.1 kg for a = 0.89 m).
+    """
+    if axle == "front":
+        lever = vehicle.cog_to_rear_axle
+    elif axle == "rear":
+        lever = vehicle.cog_to_front_axle
+    else:
+        raise ValueError(f"axle must be 'front' or 'rear', not {axle!r}")
+    return vehicle.mass * lever / vehicle.wheelbase
+
+
+def axle_load(vehicle: Vehicle, axle: str) -> float:
+    """Static axle load F_z = g * :func:`axle_mass` [N] (g = :data:`~exu_bicycle.parameters.GRAVITY`)."""
+    return GRAVITY * axle_mass(vehicle, axle)
+
+
+def slope_at_zero(tyres: Tyres, axle: str, vehicle: Vehicle) -> float:
+    """Cornering stiffness magnitude -dF_y/dα at α = 0 [N/rad] of the chosen model.
+
+    C_α for ``linear`` and ``magic_formula`` (B C D = C_α by construction), 150 M for the
+    study's function (the curvature term has zero slope at zero).
+    """
+    if tyres.model == "report":
+        return REPORT_STIFFNESS_PER_KG * axle_mass(vehicle, axle)
+    return cornering_stiffness(tyres, axle)
+
+
 def cornering_stiffness(tyres: Tyres, axle: str) -> float:
-    """Cornering stiffness magnitude C_α [N/rad] of the front or rear axle."""
+    """Cornering stiffness magnitude C_α [N/rad] of the front or rear axle (scenario keys)."""
     if axle == "front":
         return tyres.cornering_stiffness_front
     if axle == "rear":
