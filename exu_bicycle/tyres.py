@@ -4,9 +4,20 @@ Sign convention (ISO 8855): a tyre frame has x along the wheel heading and y to 
 The slip angle is the angle of the contact-point velocity in that frame and the lateral
 force opposes it. Each function takes an ``ops`` math namespace
 (:mod:`exu_bicycle.mathops`) so the same formula serves numpy, plain-Python and Exudyn
-symbolic evaluation.
+symbolic evaluation: the Exudyn loads, the result columns, the ``tyre-curve`` plot and
+the theory helpers all call :func:`lateral_force`.
+
+Tyre models (``[tyres] model``): ``linear`` (:func:`linear_force`), ``report`` (the study's
+function as printed, :func:`report_force`) and ``magic_formula`` (:func:`magic_formula`).
+The nonlinear ones take the static axle load from the CoG position (:func:`axle_mass`,
+:func:`axle_load`), as the study's F_R_RATIO / MF / MR functions did; there is no load
+transfer (the bicycle has no height).
 """
 from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
 
 from .mathops import NUMPY
 from .parameters import GRAVITY, Tyres, Vehicle
@@ -176,6 +187,20 @@ def slope_at_zero(tyres: Tyres, axle: str, vehicle: Vehicle) -> float:
     if tyres.model == "report":
         return REPORT_STIFFNESS_PER_KG * axle_mass(vehicle, axle)
     return cornering_stiffness(tyres, axle)
+
+
+def force_curves(tyres: Tyres, vehicle: Vehicle, alpha) -> dict[str, dict[str, np.ndarray]]:
+    """Front and rear lateral force [N] of every tyre model at the slip angles ``alpha`` [rad].
+
+    Each model keeps the other settings of ``tyres`` (cornering stiffness, μ, C, E), so the
+    curves compare like with like. Returns ``{model: {"front": F_yf, "rear": F_yr}}`` in the
+    order of :attr:`Tyres.MODELS`.
+    """
+    alpha = np.asarray(alpha, dtype=float)
+    return {model: {axle: np.asarray(lateral_force(replace(tyres, model=model), axle, alpha,
+                                                   vehicle=vehicle), dtype=float)
+                    for axle in ("front", "rear")}
+            for model in Tyres.MODELS}
 
 
 def cornering_stiffness(tyres: Tyres, axle: str) -> float:

@@ -8,11 +8,15 @@ rigid body with two massless axles,
     I_z dr/dt       = a F_yf cos(delta) - b F_yr
     dx/dt = u cos(psi) - v sin(psi),  dy/dt = u sin(psi) + v cos(psi),  dpsi/dt = r
 
-with each tyre's slip angle taken from the velocity of its axle point in the tyre frame.
+with each tyre's slip angle taken from the velocity of its axle point in the tyre frame and
+its force from one of three tyre laws (``axle_force``), written here from the issue's text:
+linear F = -C alpha; the study's printed function F = -(M 15 sin(10 alpha) - 0.95 (10 alpha -
+atan(10 alpha))) with M the static axle mass; the Magic Formula F = -D sin(C atan(B alpha -
+E (B alpha - atan(B alpha)))) with D = mu m g (b or a)/l and B = C_alpha/(C D).
 Only the scenario's numbers are read from the package. The benchmark uses the same
 function as "a user's own scipy ODE" (RK45, one call, no break points).
 """
-from math import atan2, cos, sin
+from math import atan, atan2, cos, sin
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -23,16 +27,35 @@ def steer(t, start, duration, angle):
     return angle * lam * lam * (3.0 - 2.0 * lam)
 
 
+G = 9.81  # m/s^2
+
+
+def axle_force(scenario, front, alpha):
+    """Lateral force [N] of the front (``front=True``) or rear axle at slip angle alpha [rad]."""
+    veh, tyr = scenario.vehicle, scenario.tyres
+    a, l = veh.cog_to_front_axle, veh.wheelbase
+    mass_on_axle = veh.mass * ((l - a) if front else a) / l
+    c = tyr.cornering_stiffness_front if front else tyr.cornering_stiffness_rear
+    if tyr.model == "linear":
+        return -c * alpha
+    if tyr.model == "report":
+        return -(mass_on_axle * 15.0 * sin(10.0 * alpha) - 0.95 * (10.0 * alpha - atan(10.0 * alpha)))
+    if tyr.model == "magic_formula":
+        d = tyr.friction_coefficient * mass_on_axle * G
+        shape, e = tyr.shape_factor, tyr.curvature_factor
+        bx = c / (shape * d) * alpha
+        return -d * sin(shape * atan(bx - e * (bx - atan(bx))))
+    raise ValueError(tyr.model)
+
+
 def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_points=True):
     """x, y [m], forward speed [m/s] and yaw rate [deg/s] on the scenario's output grid.
 
     ``break_points`` integrates the steer ramp as its own segment (tight reference).
     """
-    veh, tyr, spd, st, sim = (scenario.vehicle, scenario.tyres, scenario.speed, scenario.steer,
-                              scenario.simulation)
+    veh, spd, st, sim = scenario.vehicle, scenario.speed, scenario.steer, scenario.simulation
     m, iz, a = veh.mass, veh.yaw_inertia, veh.cog_to_front_axle
     b = veh.wheelbase - a
-    cf, cr = tyr.cornering_stiffness_front, tyr.cornering_stiffness_rear
     drive = spd.mode == "drive"
 
     def rhs(t, s):
@@ -41,8 +64,8 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
         cd, sd = cos(d), sin(d)
         vx_f = u * cd + (v + a * r) * sd
         vy_f = -u * sd + (v + a * r) * cd
-        fyf = -cf * atan2(vy_f, abs(vx_f))
-        fyr = -cr * atan2(v - b * r, abs(u))
+        fyf = axle_force(scenario, True, atan2(vy_f, abs(vx_f)))
+        fyr = axle_force(scenario, False, atan2(v - b * r, abs(u)))
         if drive:
             fx = spd.drive_force - spd.drag_coefficient * u * abs(u)
         else:  # hold u: whatever force makes du/dt = 0
@@ -69,4 +92,4 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
         if not last:
             state = sol.sol(t1)
     return {"time_s": grid, "yaw_rate_deg_s": np.degrees(out[5]), "forward_speed_m_s": out[3],
-            "x_m": out[0], "y_m": out[1]}
+            "x_m": out[0], "y_m": out[1], "sideslip_deg": np.degrees(np.arctan2(out[4], out[3]))}
