@@ -4,9 +4,12 @@ Commands (one function each, registered in :data:`COMMANDS`):
 
 - ``run SCENARIO.toml ... [--out DIR] [--set table.key=value ...]``: multibody runs, CSV and
   ADAMS-style files.
+- ``tyre-curve SCENARIO.toml [--out DIR] [--set ...]``: lateral force vs slip angle of each
+  tyre model, front and rear, as CSV and PNG.
 
-Exit codes: 0 success; 1 a solver failure; 2 bad input (file, key or value), with a
-one-line message and nothing written for that run.
+Exit codes: 0 success (a spin is a result); 1 a solver failure (the history computed so far
+is written, and the message says so); 2 bad input (file, key or value), with a one-line
+message and nothing written for that run.
 """
 from __future__ import annotations
 
@@ -60,7 +63,16 @@ def summary_line(result) -> str:
     s = result.summary()
     return (f"{result.scenario.name}: steady yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s, "
             f"peak {s['peak_yaw_rate_deg_s']:.3f} deg/s at {s['peak_time_s']:.2f} s, "
-            f"final speed {s['final_speed_m_s']:.3f} m/s, solve {1e3 * s['solve_time_s']:.0f} ms")
+            f"final speed {s['final_speed_m_s']:.3f} m/s, {_spin_words(result.info)}, "
+            f"solve {1e3 * s['solve_time_s']:.0f} ms")
+
+
+def _spin_words(info) -> str:
+    if "spun_out" not in info:
+        return "spin not checked"
+    if not info["spun_out"]:
+        return "no spin"
+    return f"SPUN OUT at {info['spin_time_s']:.2f} s (|sideslip| > {info['spin_sideslip_deg']:g} deg)"
 
 
 def _run(args) -> int:
@@ -71,7 +83,14 @@ def _run(args) -> int:
         try:
             result = simulate(scenario)
         except SolverFailure as failure:
-            print(f"exu-bicycle: error: {failure}", file=sys.stderr)
+            written = ""
+            if failure.result is not None:  # keep what was computed
+                partial = failure.result
+                files = (partial.to_csv(args.out / f"{scenario.name}.csv"),
+                         partial.to_adams(args.out / f"{scenario.name}.tab"))
+                written = (f"; partial results to t = {partial.time[-1]:g} s written to "
+                           f"{files[0]}, {files[1]}")
+            print(f"exu-bicycle: error: {failure}{written}", file=sys.stderr, flush=True)
             status = EXIT_SOLVER
             continue
         csv_path = result.to_csv(args.out / f"{scenario.name}.csv")
@@ -87,9 +106,35 @@ def _add_run(commands) -> None:
     scenario_arguments(run)
 
 
+def _tyre_curve(args) -> int:
+    from .export import write_table
+    from .plotting import tyre_curve_figure, save
+    from .tyres import TYRE_CURVE_RANGE_DEG, tyre_curve_table
+    scenario = load_all(args)[0]
+    columns = tyre_curve_table(scenario)
+    stem = args.out / f"{scenario.name}_tyre_curve"
+    meta = {"scenario_name": scenario.name, "tyre_model": scenario.tyres.model,
+            "slip_range_deg": TYRE_CURVE_RANGE_DEG, "scenario": scenario.to_mapping()}
+    csv_path = write_table(columns, stem.with_suffix(".csv"), "exu_bicycle tyre curve", meta)
+    png_path = save(tyre_curve_figure(columns, scenario), stem.with_suffix(".png"))
+    print(f"{scenario.name}: tyre model {scenario.tyres.model}, front and rear over "
+          f"+-{TYRE_CURVE_RANGE_DEG:g} deg -> {csv_path}, {png_path}", flush=True)
+    return EXIT_OK
+
+
+def _add_tyre_curve(commands) -> None:
+    curve = commands.add_parser(
+        "tyre-curve", help="plot and tabulate lateral force vs slip angle of the tyre models",
+        description="Lateral force vs slip angle over the study's +-12 deg, front and rear axle, "
+                    "for the scenario's tyre model (bold) and the others (faint); writes "
+                    "DIR/<name>_tyre_curve.csv and DIR/<name>_tyre_curve.png.")
+    scenario_arguments(curve, many=False)
+
+
 #: command name -> (add its parser, run it)
 COMMANDS: dict[str, tuple[Callable, Callable]] = {
     "run": (_add_run, _run),
+    "tyre-curve": (_add_tyre_curve, _tyre_curve),
 }
 
 

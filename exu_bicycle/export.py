@@ -109,6 +109,24 @@ def write_csv(result: Result, path: str | pathlib.Path) -> pathlib.Path:
     return _write_atomically(pathlib.Path(path), buffer.getvalue())
 
 
+def write_table(columns: dict[str, Any], path: str | pathlib.Path, title: str,
+                metadata: dict[str, Any]) -> pathlib.Path:
+    """Write equal-length columns as CSV in the result layout (``# key: JSON`` lines, header).
+
+    For tables that are not a run's time history (e.g. the tyre curve); the column names
+    carry their units.
+    """
+    buffer = io.StringIO()
+    buffer.write(f"# {title}\n")
+    for key, value in metadata.items():
+        buffer.write(f"# {key}: {json.dumps(value, default=str)}\n")
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(list(columns))
+    table = np.column_stack([np.asarray(v, dtype=float) for v in columns.values()])
+    writer.writerows([[repr(float(x)) for x in row] for row in table])
+    return _write_atomically(pathlib.Path(path), buffer.getvalue())
+
+
 def read_csv(path: str | pathlib.Path) -> Result:
     """Read a CSV written by :func:`write_csv` back into a Result."""
     from .scenario import scenario_from_mapping

@@ -17,7 +17,7 @@ Why 30° (measured with ``tests/test_spin.py`` and the README's "Spin-out" comma
   tyres, it is no longer steering along its heading.
 
 The spin time depends on the threshold: a lower one reports the same spin earlier (on
-``tyre_mf.toml``, 4.13 s at 20° against 4.91 s at 30°). The run itself continues to the end
+``tyre_mf.toml``, 4.13 s at 20° against 5.02 s at 30°). The run itself continues to the end
 time; the whole history is kept.
 """
 from __future__ import annotations
@@ -48,9 +48,14 @@ def spin_record(time, sideslip, threshold: float) -> dict:
     -------
     dict
         ``spun_out`` (bool), ``spin_time_s`` (time of the first sample beyond the threshold
-        [s], None if none) and ``spin_sideslip_deg`` (the threshold [deg]).
+        [s], to 12 digits; None if none) and ``spin_sideslip_deg`` (the threshold [deg]).
     """
     index = spin_index(sideslip, threshold)
     return {"spun_out": index is not None,
-            "spin_time_s": None if index is None else float(np.asarray(time)[index]),
-            "spin_sideslip_deg": float(f"{threshold / DEG:.12g}")}
+            "spin_time_s": None if index is None else _tidy(float(np.asarray(time)[index])),
+            "spin_sideslip_deg": _tidy(threshold / DEG)}
+
+
+def _tidy(value: float) -> float:
+    """Without the last-digit noise of i * h (5.0200000000000005 -> 5.02)."""
+    return float(f"{value:.12g}")

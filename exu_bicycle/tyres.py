@@ -203,6 +203,25 @@ def force_curves(tyres: Tyres, vehicle: Vehicle, alpha) -> dict[str, dict[str, n
             for model in Tyres.MODELS}
 
 
+TYRE_CURVE_RANGE_DEG = 12.0
+"""Slip-angle range of the study's tyre plot, ±12° (±π/15 rad) [deg]."""
+
+
+def tyre_curve_table(scenario, points: int = 241) -> dict[str, np.ndarray]:
+    """The ``tyre-curve`` table: slip angle [deg] and each model's axle forces [N].
+
+    Columns ``slip_angle_deg`` (``points`` values over ±:data:`TYRE_CURVE_RANGE_DEG`, 0.1°
+    apart by default) and ``<model>_front_N``, ``<model>_rear_N`` for every model of
+    :func:`force_curves`, from the scenario's vehicle and tyre settings.
+    """
+    slip_deg = np.linspace(-TYRE_CURVE_RANGE_DEG, TYRE_CURVE_RANGE_DEG, points)
+    columns = {"slip_angle_deg": slip_deg}
+    for model, axles in force_curves(scenario.tyres, scenario.vehicle, np.radians(slip_deg)).items():
+        for axle, force in axles.items():
+            columns[f"{model}_{axle}_N"] = force
+    return columns
+
+
 def cornering_stiffness(tyres: Tyres, axle: str) -> float:
     """Cornering stiffness magnitude C_α [N/rad] of the front or rear axle (scenario keys)."""
     if axle == "front":

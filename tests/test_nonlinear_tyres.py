@@ -92,7 +92,8 @@ def test_forward_cog_car_with_a_large_steer_spins_and_stable_cases_do_not():
     t = spun.info["spin_time_s"]
     assert spun.scenario.steer.start < t < spun.scenario.simulation.end_time
     beta = np.abs(spun["sideslip_deg"])
-    assert beta[spun.time < t].max() <= 30.0 < beta[spun.time == t][0]
+    first = int(np.flatnonzero(np.isclose(spun.time, t, rtol=0, atol=1e-9))[0])
+    assert beta[:first].max() <= 30.0 < beta[first]
     assert beta[-1] > 45.0  # it keeps sliding: a spin, not a blip
     assert len(spun) == 701  # the run finishes with its whole history
     # same car, small steer; and the study's linear cars, the over car at 24 deg of sideslip
