@@ -5,14 +5,15 @@ angle |β| = |atan2(v, u)| exceeds ``simulation.spin_sideslip_deg`` (default 30�
 A diverging yaw rate (the linear oversteering car above its critical speed) drives β to
 ±90° and so crosses the same threshold; one criterion covers both ways of losing the car.
 
-Why 30° (measured with ``tests/test_spin.py`` and the README's "Spin-out" commands):
+Why 30° (measured with ``benchmarks/tyre_measurements.py``; asserted in
+``tests/test_nonlinear_tyres.py``):
 
 - the study's cars with linear tyres at its 5° step are stable (the linear theory gives
   ζ = 0.65-1.69) yet reach up to |β| = 24.2° (over.toml, a = 1.27 m, at an unphysical
   3.7 g); they must not be flagged, so the threshold sits above that;
-- every run that does lose the car with saturating tyres passes 30° on its way to 50° and
-  more (Magic Formula, a = 0.89 m: 4° and 5° of steer), or to 90° (the linear car at
-  constant speed beyond its critical speed);
+- the runs seen to lose the car pass 30° on their way to 50° and more (Magic Formula,
+  a = 0.89 m, 5° and 10° of steer) or to 90° (the linear car at constant speed beyond its
+  critical speed);
 - at 30° the car slides sideways at tan 30° = 58 % of its forward speed: whatever the
   tyres, it is no longer steering along its heading.
 
