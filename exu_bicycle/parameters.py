@@ -20,8 +20,8 @@ DEG = math.pi / 180.0
 """One degree in radians."""
 
 GRAVITY = 9.81
-"""Gravitational acceleration g [m/s^2], the value of the study and of Milliken & Milliken
-(1995). Axle loads (:func:`exu_bicycle.tyres.axle_load`) and every "in g" figure use it."""
+"""Gravitational acceleration g [m/s^2] (standard gravity 9.80665, rounded as in vehicle-dynamics
+texts). Axle loads (:func:`exu_bicycle.tyres.axle_load`) and every "in g" figure use it."""
 
 
 class ScenarioError(ValueError):
@@ -224,8 +224,8 @@ class Tyres(_Table):
         Magic Formula C [-]; 1 < C <= 2 gives a peak D at a finite slip and a force that
         never turns against the slip.
     curvature_factor : float
-        Magic Formula E [-], E <= 1 (Pacejka 2005, sec. 4.3.2); negative values round the
-        curve beyond the peak.
+        Magic Formula E [-], E <= 1 (Pacejka 2005, sec. 4.3.2): E < 0 brings the peak to a
+        smaller slip and sharpens it, E -> 1 moves it out and flattens it.
     """
 
     model: str = "linear"
