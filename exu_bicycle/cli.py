@@ -7,15 +7,19 @@ Commands (one function each, registered in :data:`COMMANDS`):
 - ``linear SCENARIO.toml ...``: the linear theory's derivation table and response.
 - ``compare SCENARIO.toml ...``: multibody vs theory, metrics and the study's figures.
 - ``report SCENARIO.toml ...``: all of it plus the reconciliation runs and report.md.
+- ``tyre-curve SCENARIO.toml [--out DIR] [--set ...]``: lateral force vs slip angle of each
+  tyre model, front and rear, as CSV and PNG.
 
-Exit codes: 0 success; 1 a solver failure; 2 bad input (file, key or value), with a
-one-line message and nothing written for that run.
+Exit codes: 0 success (a spin is a result); 1 a solver failure (the history computed so far
+is written, and the message says so); 2 bad input (file, key or value), with a one-line
+message and nothing written for that run.
 """
 from __future__ import annotations
 
 import argparse
 import pathlib
 import sys
+from dataclasses import dataclass
 from typing import Callable
 
 from .parameters import ScenarioError
@@ -63,7 +67,16 @@ def summary_line(result) -> str:
     s = result.summary()
     return (f"{result.scenario.name}: steady yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s, "
             f"peak {s['peak_yaw_rate_deg_s']:.3f} deg/s at {s['peak_time_s']:.2f} s, "
-            f"final speed {s['final_speed_m_s']:.3f} m/s, solve {1e3 * s['solve_time_s']:.0f} ms")
+            f"final speed {s['final_speed_m_s']:.3f} m/s, {_spin_words(result.info)}, "
+            f"solve {1e3 * s['solve_time_s']:.0f} ms")
+
+
+def _spin_words(info) -> str:
+    if "spun_out" not in info:
+        return "spin not checked"
+    if not info["spun_out"]:
+        return "no spin"
+    return f"SPUN OUT at {info['spin_time_s']:.2f} s (|sideslip| > {info['spin_sideslip_deg']:g} deg)"
 
 
 def _run(args) -> int:
@@ -74,20 +87,20 @@ def _run(args) -> int:
         try:
             result = simulate(scenario)
         except SolverFailure as failure:
-            print(f"exu-bicycle: error: {failure}", file=sys.stderr)
+            written = ""
+            if failure.result is not None:  # keep what was computed
+                partial = failure.result
+                files = (partial.to_csv(args.out / f"{scenario.name}.csv"),
+                         partial.to_adams(args.out / f"{scenario.name}.tab"))
+                written = (f"; partial results to t = {partial.time[-1]:g} s written to "
+                           f"{files[0]}, {files[1]}")
+            print(f"exu-bicycle: error: {failure}{written}", file=sys.stderr, flush=True)
             status = EXIT_SOLVER
             continue
         csv_path = result.to_csv(args.out / f"{scenario.name}.csv")
         tab_path = result.to_adams(args.out / f"{scenario.name}.tab")
         print(f"{summary_line(result)} -> {csv_path}, {tab_path}", flush=True)
     return status
-
-
-def _add_run(commands) -> None:
-    run = commands.add_parser("run", help="simulate scenarios; write CSV and ADAMS-style files",
-                              description="Simulate scenario files with the multibody model; "
-                                          "write DIR/<name>.csv and DIR/<name>.tab.")
-    scenario_arguments(run)
 
 
 def _linear(args) -> int:
@@ -146,38 +159,57 @@ def _report(args) -> int:
     return EXIT_OK
 
 
-def _add_report(commands) -> None:
-    command = commands.add_parser(
-        "report", help="the whole study: runs, theory, comparison, figures and report.md",
-        description="Run multibody and theory for each scenario, the reconciliation runs "
-                    "(constant vs drive speed, 0.05/0.5/5 deg, steer ramp) and write every "
-                    "CSV, ADAMS-style file and figure with DIR/report.md.")
-    scenario_arguments(command)
+def _tyre_curve(args) -> int:
+    from .export import write_columns
+    from .plotting import tyre_curve_figure, save
+    from .tyres import TYRE_CURVE_RANGE_DEG, tyre_curve_table
+    scenario = load_all(args)[0]
+    columns = tyre_curve_table(scenario)
+    stem = args.out / f"{scenario.name}_tyre_curve"
+    meta = {"scenario_name": scenario.name, "tyre_model": scenario.tyres.model,
+            "slip_range_deg": TYRE_CURVE_RANGE_DEG, "scenario": scenario.to_mapping()}
+    csv_path = write_columns(stem.with_suffix(".csv"), columns, "exu_bicycle tyre curve", meta)
+    png_path = save(tyre_curve_figure(columns, scenario), stem.with_suffix(".png"))
+    print(f"{scenario.name}: tyre model {scenario.tyres.model}, front and rear over "
+          f"+-{TYRE_CURVE_RANGE_DEG:g} deg -> {csv_path}, {png_path}", flush=True)
+    return EXIT_OK
 
 
-def _add_linear(commands) -> None:
-    linear = commands.add_parser(
-        "linear", help="linear bicycle theory: derivation table and closed-form response",
-        description="Print the linear bicycle's derivation table; write DIR/<name>_linear.csv "
-                    "and DIR/<name>_derivation.csv.")
-    scenario_arguments(linear)
+@dataclass(frozen=True)
+class Command:
+    """A subcommand: what runs it and its help texts."""
+
+    run: Callable
+    help: str
+    description: str
+    many: bool = True
 
 
-def _add_compare(commands) -> None:
-    command = commands.add_parser(
-        "compare", help="multibody vs linear theory: metrics, CSV and the study's figures",
-        description="Run multibody and theory; write DIR/<name>_compare.csv, "
-                    "DIR/<name>_metrics.csv, DIR/<name>_overlay.png and the figures "
-                    "fig2_speed.png, fig3_yaw_rate_multibody.png, fig4_yaw_rate_theory.png.")
-    scenario_arguments(command)
-
-
-#: command name -> (add its parser, run it)
-COMMANDS: dict[str, tuple[Callable, Callable]] = {
-    "run": (_add_run, _run),
-    "linear": (_add_linear, _linear),
-    "compare": (_add_compare, _compare),
-    "report": (_add_report, _report),
+#: command name -> Command
+COMMANDS: dict[str, Command] = {
+    "run": Command(
+        _run, "simulate scenarios; write CSV and ADAMS-style files",
+        "Simulate scenario files with the multibody model; write DIR/<name>.csv and "
+        "DIR/<name>.tab."),
+    "linear": Command(
+        _linear, "linear bicycle theory: derivation table and closed-form response",
+        "Print the linear bicycle's derivation table; write DIR/<name>_linear.csv and "
+        "DIR/<name>_derivation.csv."),
+    "compare": Command(
+        _compare, "multibody vs linear theory: metrics, CSV and the study's figures",
+        "Run multibody and theory; write DIR/<name>_compare.csv, DIR/<name>_metrics.csv, "
+        "DIR/<name>_overlay.png and the figures fig2_speed.png, fig3_yaw_rate_multibody.png, "
+        "fig4_yaw_rate_theory.png."),
+    "report": Command(
+        _report, "the whole study: runs, theory, comparison, figures and report.md",
+        "Run multibody and theory for each scenario, the reconciliation runs (constant vs "
+        "drive speed, 0.05/0.5/5 deg, steer ramp) and write every CSV, ADAMS-style file and "
+        "figure with DIR/report.md."),
+    "tyre-curve": Command(
+        _tyre_curve, "plot and tabulate lateral force vs slip angle of the tyre models",
+        "Lateral force vs slip angle over the study's +-12 deg, front and rear axle, for the "
+        "scenario's tyre model (bold) and the others (faint); writes "
+        "DIR/<name>_tyre_curve.csv and DIR/<name>_tyre_curve.png.", many=False),
 }
 
 
@@ -185,8 +217,9 @@ def _parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="exu-bicycle",
                      description="Three-block Exudyn bicycle model of a car's steering response.")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for add, _ in COMMANDS.values():
-        add(commands)
+    for name, command in COMMANDS.items():
+        scenario_arguments(commands.add_parser(name, help=command.help,
+                                               description=command.description), command.many)
     return parser
 
 
@@ -194,7 +227,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``exu-bicycle`` console script."""
     args = _parser().parse_args(argv)
     try:
-        return COMMANDS[args.command][1](args)
+        return COMMANDS[args.command].run(args)
     except ScenarioError as error:
         print(f"exu-bicycle: error: {error}", file=sys.stderr)
         return EXIT_INPUT

@@ -97,14 +97,21 @@ def _metadata(result: Result) -> dict[str, Any]:
 
 def write_csv(result: Result, path: str | pathlib.Path) -> pathlib.Path:
     """Write a Result as CSV: ``# key: value`` metadata lines, header, one row per sample."""
+    return write_columns(path, result.columns, "exu_bicycle result", _metadata(result))
+
+
+def write_columns(path: str | pathlib.Path, columns: dict[str, Any], title: str,
+                  metadata: dict[str, Any]) -> pathlib.Path:
+    """Write equal-length numeric columns as CSV: ``# title``, ``# key: JSON`` metadata lines,
+    a header of column names (units in the names), one row per sample in shortest exact form.
+    """
     buffer = io.StringIO()
-    buffer.write("# exu_bicycle result\n")
-    for key, value in _metadata(result).items():
+    buffer.write(f"# {title}\n")
+    for key, value in metadata.items():
         buffer.write(f"# {key}: {json.dumps(value, default=str)}\n")
-    names = list(result.columns)
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(names)
-    table = np.column_stack([np.asarray(result.columns[n], dtype=float) for n in names])
+    writer.writerow(list(columns))
+    table = np.column_stack([np.asarray(v, dtype=float) for v in columns.values()])
     writer.writerows([[repr(float(x)) for x in row] for row in table])
     return _write_atomically(pathlib.Path(path), buffer.getvalue())
 

@@ -30,11 +30,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .parameters import Scenario
+from .parameters import GRAVITY, Scenario
 from .result import Result
+from .tyres import axle_load, slope_at_zero
 
-GRAVITY = 9.81
-"""Standard gravity g [m/s^2] (converts axle loads and the understeer gradient)."""
 
 
 @dataclass(frozen=True)
@@ -53,6 +52,14 @@ class StabilityDerivatives:
     N_delta: float
 
 
+def cornering_stiffnesses(scenario: Scenario) -> tuple[float, float]:
+    """Front and rear C_α [N/rad] of the linearised tyres: the slope at zero slip of the
+    scenario's tyre model (the keys' values for ``linear`` and ``magic_formula``, 150 M for
+    the study's function)."""
+    return (slope_at_zero(scenario.tyres, "front", scenario.vehicle),
+            slope_at_zero(scenario.tyres, "rear", scenario.vehicle))
+
+
 def stability_derivatives(scenario: Scenario, speed: float | None = None) -> StabilityDerivatives:
     """Stability derivatives of the scenario's car at forward speed V [m/s].
 
@@ -60,7 +67,7 @@ def stability_derivatives(scenario: Scenario, speed: float | None = None) -> Sta
     """
     v = scenario.speed.initial if speed is None else speed
     a, b = scenario.vehicle.cog_to_front_axle, scenario.vehicle.cog_to_rear_axle
-    cf, cr = -scenario.tyres.cornering_stiffness_front, -scenario.tyres.cornering_stiffness_rear
+    cf, cr = (-stiffness for stiffness in cornering_stiffnesses(scenario))
     return StabilityDerivatives(
         Y_beta=cf + cr, Y_r=(a * cf - b * cr) / v, Y_delta=-cf,
         N_beta=a * cf - b * cr, N_r=(a * a * cf + b * b * cr) / v, N_delta=-a * cf)
@@ -126,9 +133,7 @@ def yaw_equation(scenario: Scenario, speed: float | None = None) -> YawEquation:
 
 def axle_loads(scenario: Scenario) -> tuple[float, float]:
     """Static axle loads W_f = m g b / l, W_r = m g a / l [N]."""
-    v = scenario.vehicle
-    weight = v.mass * GRAVITY
-    return weight * v.cog_to_rear_axle / v.wheelbase, weight * v.cog_to_front_axle / v.wheelbase
+    return axle_load(scenario.vehicle, "front"), axle_load(scenario.vehicle, "rear")
 
 
 def understeer_gradient(scenario: Scenario) -> float:
@@ -137,7 +142,8 @@ def understeer_gradient(scenario: Scenario) -> float:
     Positive: understeer; negative: oversteer. K / g is the gradient in rad/(m/s^2).
     """
     front, rear = axle_loads(scenario)
-    return front / scenario.tyres.cornering_stiffness_front - rear / scenario.tyres.cornering_stiffness_rear
+    stiffness_front, stiffness_rear = cornering_stiffnesses(scenario)
+    return front / stiffness_front - rear / stiffness_rear
 
 
 def characteristic_speed(scenario: Scenario) -> tuple[str, float]:
@@ -287,8 +293,8 @@ def simulate_linear(scenario: Scenario, speed: float | None = None) -> Result:
         "heading_deg": np.degrees(heading),
         "slip_angle_front_deg": np.degrees(alpha_front),
         "slip_angle_rear_deg": np.degrees(alpha_rear),
-        "lateral_force_front_N": -scenario.tyres.cornering_stiffness_front * alpha_front,
-        "lateral_force_rear_N": -scenario.tyres.cornering_stiffness_rear * alpha_rear,
+        "lateral_force_front_N": -cornering_stiffnesses(scenario)[0] * alpha_front,
+        "lateral_force_rear_N": -cornering_stiffnesses(scenario)[1] * alpha_rear,
     }
     return Result(columns=columns, scenario=scenario, info=info)
 

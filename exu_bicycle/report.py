@@ -63,21 +63,16 @@ class Reconciliation:
     speed_limit: float
 
 
-SPIN_SIDESLIP_DEG = 30.0
-"""A run whose sideslip passes this has left the regime a steady yaw rate describes."""
-
-
 def _settled_yaw_rate(result) -> float | None:
     """Steady yaw rate of a run, or None if it has not settled or the car has spun."""
-    spun = np.abs(result["sideslip_deg"]).max() > SPIN_SIDESLIP_DEG
-    if spun or not has_settled(result.time, result["yaw_rate_deg_s"]):
+    if result.info["spun_out"] or not has_settled(result.time, result["yaw_rate_deg_s"]):
         return None
     return steady_value(result.time, result["yaw_rate_deg_s"])
 
 
 def reconcile(scenario: Scenario) -> Reconciliation:
     """Run the reconciliation set for one car (module docstring)."""
-    from .linear import GRAVITY
+    from .parameters import GRAVITY
     steer_deg = math.degrees(scenario.steer.angle)
     long = scenario.updated({"simulation.end_time": max(SETTLE_END_TIME_S, scenario.simulation.end_time)})
     constant_speed = long.updated({"speed.mode": "constant"})
