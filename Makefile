@@ -19,7 +19,7 @@ STUDY := scenarios/critical.toml scenarios/under.toml scenarios/over.toml
 ## figures, reconciliation) into output/ with output/report.md
 study: $(VENV)/.installed
 	$(BIN)/exu-bicycle run scenarios/*.toml --out output
-	$(BIN)/exu-bicycle report $(STUDY) --out output
+	$(BIN)/exu-bicycle report $(STUDY) --sweep scenarios/sweeps/cog.toml --out output
 
 ## test: set up and run the test suite
 test: $(VENV)/.installed

@@ -14,7 +14,9 @@ from .parameters import Scenario, ScenarioError, Simulation, Speed, Steer, Tyres
 from .result import COLUMNS, Result
 from .scenario import load_scenario
 from .simulate import simulate
+from .parameter_study import read_sweep, sweep
 
 __all__ = ["COLUMNS", "Result", "Scenario", "ScenarioError", "Simulation", "Speed", "Steer",
-           "Tyres", "Vehicle", "load_scenario", "read_adams", "read_csv", "simulate",
+           "Tyres", "Vehicle", "load_scenario", "read_adams", "read_csv", "read_sweep", "simulate",
+           "sweep",
            "__version__"]

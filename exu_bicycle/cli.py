@@ -154,7 +154,10 @@ def _compare(args) -> int:
 def _report(args) -> int:
     from .report import write_report
     scenarios = load_all(args)
-    report, paths = write_report(scenarios, args.out)
+    if args.sweep is not None:
+        from .parameter_study import load_sweep, prepare
+        prepare(*load_sweep(args.sweep)[:2])  # validate it before anything runs
+    report, paths = write_report(scenarios, args.out, args.sweep)
     print(f"{len(paths)} files and {report} written to {args.out}/")
     return EXIT_OK
 
@@ -183,6 +186,73 @@ class Command:
     help: str
     description: str
     many: bool = True
+    arguments: Callable | None = None  # adds the command's own options
+
+
+def _report_arguments(command: argparse.ArgumentParser) -> None:
+    command.add_argument("--sweep", type=pathlib.Path, default=None, metavar="SWEEP.toml",
+                         help="also run this sweep definition and show its curve "
+                              "(e.g. scenarios/sweeps/cog.toml)")
+
+
+def _sweep_arguments(command: argparse.ArgumentParser) -> None:
+    command.add_argument("--vary", action="append", default=[], required=True,
+                         metavar="TABLE.KEY=START:STOP:COUNT|v1,v2,...",
+                         help="a key to vary: evenly spaced START:STOP:COUNT or a list; repeat "
+                              "for a grid")
+    command.add_argument("--workers", type=int, default=None, metavar="N",
+                         help="local worker processes (default: all cores; 1 = this process)")
+    command.add_argument("--executor", default="local", choices=("local", "mpi", "dask"),
+                         help="where the points run (default: local)")
+    command.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                         help="Dask scheduler address, e.g. tcp://127.0.0.1:8786")
+    command.add_argument("--timeout", type=float, default=600.0, metavar="SECONDS",
+                         help="give up if one task takes longer (mpi, dask; default 600)")
+    command.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _sweep(args) -> int:
+    import time
+    from .executors import open_engine
+    from .parameter_study import SweepFile, header, parse_vary, prepare, run_sweep
+    (scenario,) = load_all(args)
+    variations: dict = {}
+    for text in args.vary:
+        key, values = parse_vary(text)
+        if key in variations:
+            raise ScenarioError("varied twice", key="--vary", value=text)
+        variations[key] = values
+    if args.workers is not None and args.workers < 1:
+        raise ScenarioError("expected a worker count >= 1", key="--workers", value=args.workers)
+    points = prepare(scenario, variations)  # every point validated before anything starts
+    path = args.out / f"{scenario.name}_sweep.csv"
+    already = SweepFile(path, header(variations)).done  # also refuses another sweep's file
+    skipped = sum(point["hash"] in already for point in points)
+    progress = not args.quiet and sys.stderr.isatty()
+    started = time.perf_counter()
+    with open_engine(args.executor, args.workers, args.scheduler) as engine:
+        rows = run_sweep(scenario, variations, executor=engine.executor, path=path,
+                         progress=progress, workers=engine.workers,
+                         timeout=None if args.executor == "local" else args.timeout)
+    elapsed = time.perf_counter() - started
+    failed = [row for row in rows if row["status"] != "ok"]
+    figures = _sweep_figures(rows, list(variations), args.out / scenario.name)
+    print(f"{scenario.name}: {len(points)} points ({skipped} already in the file), "
+          f"{len(points) - skipped} run on {engine.description} in {elapsed:.2f} s; "
+          f"{len(failed)} failed, {sum(bool(r['spun_out']) for r in rows)} spun out -> {path}"
+          + "".join(f", {f}" for f in figures), flush=True)
+    for row in failed[:5]:
+        print(f"  point {row['point']}: {row['error']}", file=sys.stderr)
+    return EXIT_OK
+
+
+def _sweep_figures(rows, keys, stem) -> list:
+    from . import plotting
+    if len(keys) == 1:
+        return [plotting.save(plotting.sweep_figure(rows, keys[0]), f"{stem}_sweep.png")]
+    if len(keys) == 2:
+        return [plotting.save(plotting.sweep_map_figure(rows, *keys), f"{stem}_sweep_map.png")]
+    return []
 
 
 #: command name -> Command
@@ -204,12 +274,18 @@ COMMANDS: dict[str, Command] = {
         _report, "the whole study: runs, theory, comparison, figures and report.md",
         "Run multibody and theory for each scenario, the reconciliation runs (constant vs "
         "drive speed, 0.05/0.5/5 deg, steer ramp) and write every CSV, ADAMS-style file and "
-        "figure with DIR/report.md."),
+        "figure with DIR/report.md.", arguments=_report_arguments),
     "tyre-curve": Command(
         _tyre_curve, "plot and tabulate lateral force vs slip angle of the tyre models",
         "Lateral force vs slip angle over the study's +-12 deg, front and rear axle, for the "
         "scenario's tyre model (bold) and the others (faint); writes "
         "DIR/<name>_tyre_curve.csv and DIR/<name>_tyre_curve.png.", many=False),
+    "sweep": Command(
+        _sweep, "parameter study over any scenario keys (CoG position, speed, ...)",
+        "Run the grid of the varied keys, multibody and theory at each point; append one row "
+        "per point to DIR/<name>_sweep.csv as points finish (a rerun skips the points already "
+        "there) and plot the curves (one key) or the damping-ratio map (two keys).",
+        many=False, arguments=_sweep_arguments),
 }
 
 
@@ -218,8 +294,10 @@ def _parser() -> argparse.ArgumentParser:
                      description="Three-block Exudyn bicycle model of a car's steering response.")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name, command in COMMANDS.items():
-        scenario_arguments(commands.add_parser(name, help=command.help,
-                                               description=command.description), command.many)
+        sub = commands.add_parser(name, help=command.help, description=command.description)
+        scenario_arguments(sub, command.many)
+        if command.arguments:
+            command.arguments(sub)
     return parser
 
 

@@ -138,3 +138,113 @@ def _draw_tyre_curves(columns, scenario, axle_load):
     figure.suptitle(f"{scenario.name}: tyre lateral force, a = "
                     f"{scenario.vehicle.cog_to_front_axle:g} m")
     return figure
+
+
+_REGIONS = {"underdamped": "#d6e6f5", "overdamped": "#fbe3c8", "unstable": "#dddddd"}
+
+
+def _region(row) -> str:
+    if not row["stable"] or row["zeta"] is None:
+        return "unstable"
+    return "underdamped" if row["zeta"] < 1.0 else "overdamped"
+
+
+def _shade_regions(axes, x, rows) -> None:
+    """Shade the x ranges where the theory is under-/overdamped or unstable; ζ = 1 dashed."""
+    import numpy as np
+    kinds = [_region(r) for r in rows]
+    edges = np.concatenate([[x[0]], 0.5 * (x[1:] + x[:-1]), [x[-1]]])
+    start = 0
+    for i in range(1, len(kinds) + 1):
+        if i == len(kinds) or kinds[i] != kinds[start]:
+            axes.axvspan(edges[start], edges[i], color=_REGIONS[kinds[start]], zorder=0, linewidth=0)
+            start = i
+    zeta = np.array([np.nan if r["zeta"] is None else r["zeta"] for r in rows])
+    for i in range(len(x) - 1):
+        if np.isfinite(zeta[i]) and np.isfinite(zeta[i + 1]) and (zeta[i] - 1) * (zeta[i + 1] - 1) < 0:
+            crossing = x[i] + (1 - zeta[i]) / (zeta[i + 1] - zeta[i]) * (x[i + 1] - x[i])
+            axes.axvline(crossing, color="0.3", linestyle="--", linewidth=0.8, zorder=1)
+
+
+def sweep_figure(rows, key: str, marks: dict[str, float] | None = None):
+    """ζ, steady yaw gain, overshoot and response time against one varied key.
+
+    Theory as lines, multibody as points (crosses where the car spun); the background is
+    blue where the theory is underdamped, orange where overdamped, grey where unstable, with
+    ζ = 1 dashed. ``marks`` labels particular values of the key (e.g. the study's cars).
+    """
+    import numpy as np
+    from matplotlib.patches import Patch
+    rows = sorted(rows, key=lambda r: r[key])
+    x = np.array([r[key] for r in rows], dtype=float)
+
+    def column(name):
+        return np.array([np.nan if r[name] is None else r[name] for r in rows], dtype=float)
+    figure, axes = new_figure(5.2, nrows=2, ncols=2, sharex=True)
+    panels = [("ζ [-]", "zeta", None), ("steady yaw gain r/δ [1/s]", "theory_yaw_gain_1_s", "yaw_gain_1_s"),
+              ("overshoot [%]", "theory_overshoot_percent", "overshoot_percent"),
+              ("yaw-rate response time [s]", "theory_response_time_s", "response_time_s")]
+    spun = np.array([bool(r["spun_out"]) for r in rows])
+    for ax, (label, theory, multibody) in zip(axes.flat, panels):
+        _shade_regions(ax, x, rows)
+        ax.plot(x, column(theory), color="C0", label="linear theory", zorder=3)
+        if multibody:
+            values = column(multibody)
+            ax.plot(x[~spun], values[~spun], "o", color="C1", markersize=3, label="multibody", zorder=4)
+            if spun.any():
+                ax.plot(x[spun], values[spun], "x", color="C3", markersize=4,
+                        label="multibody, spun out", zorder=4)
+        ax.set_ylabel(label)
+        if theory == "zeta" and np.nanmax(column("zeta")) > 3.0:
+            ax.set_ylim(0.0, 3.0)  # ζ -> infinity as k -> 0 at the stability limit
+        for name, value in (marks or {}).items():
+            ax.axvline(value, color="k", linewidth=0.8, zorder=2)
+            ax.annotate(name, (value, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
+                        textcoords="offset points", fontsize=7)
+    for ax in axes[1]:
+        ax.set_xlabel(f"{key} [{_unit_of(key)}]")
+    handles, labels = axes.flat[1].get_legend_handles_labels()
+    handles += [Patch(color=c, label=k) for k, c in _REGIONS.items()]
+    axes.flat[1].legend(handles=handles, loc="best", fontsize=7)
+    figure.suptitle(f"Sweep of {key}: theory (lines) and multibody (points)")
+    return figure
+
+
+def sweep_map_figure(rows, key_x: str, key_y: str):
+    """Map of the theory's damping ratio over two varied keys, with the stability boundary
+    (thick) and ζ = 1 (dashed); spun multibody runs are crossed."""
+    import numpy as np
+    xs = sorted({r[key_x] for r in rows})
+    ys = sorted({r[key_y] for r in rows})
+    zeta = np.full((len(ys), len(xs)), np.nan)
+    stable = np.zeros_like(zeta)
+    for r in rows:
+        i, j = ys.index(r[key_y]), xs.index(r[key_x])
+        zeta[i, j] = np.nan if r["zeta"] is None else r["zeta"]
+        stable[i, j] = 1.0 if r["stable"] else 0.0
+    figure, axes = new_figure(4.2)
+    X, Y = np.meshgrid(xs, ys)
+    filled = axes.contourf(X, Y, zeta, levels=20, cmap="viridis")
+    figure.colorbar(filled, ax=axes, label="damping ratio ζ [-] (theory)")
+    if np.nanmin(zeta) < 1.0 < np.nanmax(zeta):
+        axes.contour(X, Y, zeta, levels=[1.0], colors="w", linestyles="--", linewidths=1.0)
+    if 0.0 < stable.mean() < 1.0:
+        axes.contour(X, Y, stable, levels=[0.5], colors="r", linewidths=2.0)
+    spun = [(r[key_x], r[key_y]) for r in rows if r["spun_out"]]
+    if spun:
+        axes.plot(*zip(*spun), "x", color="r", markersize=4, label="multibody spun out")
+        axes.legend(loc="best")
+    axes.set_xlabel(f"{key_x} [{_unit_of(key_x)}]")
+    axes.set_ylabel(f"{key_y} [{_unit_of(key_y)}]")
+    axes.set_title("Damping ratio; red: stability boundary (critical speed), white dashed: ζ = 1")
+    return figure
+
+
+def _unit_of(key: str) -> str:
+    from .parameters import Scenario
+    table, _, name = key.partition(".")
+    cls = Scenario.tables().get(table)
+    for k in getattr(cls, "KEYS", ()):
+        if k.name == name:
+            return k.unit or "-"
+    return "-"

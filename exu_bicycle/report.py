@@ -297,12 +297,77 @@ def _speed_note(r: Reconciliation) -> str:
     return text + "."
 
 
-def write_report(scenarios: list[Scenario], out: pathlib.Path) -> tuple[pathlib.Path, list]:
-    """Run the study and write ``out/report.md`` with all the files it refers to."""
+@dataclass(frozen=True)
+class SweepSection:
+    """A parameter study shown in the report: its rows, varied key, marks and figure."""
+
+    rows: list
+    key: str
+    marks: dict[str, float]
+    figure: pathlib.Path
+    table: pathlib.Path
+
+
+def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int | None = None) -> SweepSection:
+    """Run a sweep definition (:func:`exu_bicycle.parameter_study.load_sweep`) on the local cores and
+    draw its curves with the marks."""
+    from . import plotting
+    from .executors import open_engine
+    from .parameter_study import load_sweep, run_sweep
+    base, variations, marks = load_sweep(definition)
+    key = next(iter(variations))
+    table = out / f"{base.name}_sweep.csv"
+    with open_engine("local", workers) as engine:
+        rows = run_sweep(base, variations, executor=engine.executor, path=table,
+                         workers=engine.workers)
+    figure = plotting.save(plotting.sweep_figure(rows, key, marks), out / f"{base.name}_sweep.png")
+    return SweepSection(rows, key, marks, figure, table)
+
+
+def _sweep_lines(section: SweepSection) -> list[str]:
+    rows = sorted(section.rows, key=lambda r: r[section.key])
+    unstable = [r[section.key] for r in rows if not r["stable"]]
+    spun = [r[section.key] for r in rows if r["spun_out"]]
+    critical = [(a[section.key], b[section.key]) for a, b in zip(rows, rows[1:])
+                if a["zeta"] is not None and b["zeta"] is not None and (a["zeta"] - 1) * (b["zeta"] - 1) <= 0]
+    lines = ["## The CoG curve", "",
+             f"![sweep]({section.figure.name})", "",
+             f"*{len(rows)} runs of `{section.key}` from {rows[0][section.key]:g} to "
+             f"{rows[-1][section.key]:g} (table: `{section.table.name}`); the study's cars are "
+             "marked. Theory as lines, multibody as points, crosses where the car spun.*", ""]
+    if critical:
+        lines.append(f"- ζ = 1 between {critical[0][0]:g} and {critical[0][1]:g}: forward of it the "
+                     "response is underdamped, behind it overdamped.")
+    if unstable:
+        lines.append(f"- From {min(unstable):g} on the linear car is past its critical speed "
+                     "(unstable) at this speed.")
+    if spun:
+        lines.append(f"- The multibody car spins (sideslip beyond the spin threshold) from "
+                     f"{min(spun):g} on.")
+    lines += ["", "| mark | " + section.key + " | ζ | theory gain [1/s] | multibody gain [1/s] | "
+              "overshoot theory / multibody [%] | spun out |", "|---|---|---|---|---|---|---|"]
+    for name, value in section.marks.items():
+        row = min(rows, key=lambda r: abs(r[section.key] - value))
+        lines.append(f"| {name} | {row[section.key]:g} | {_number(row['zeta'], 3)} | "
+                     f"{_number(row['theory_yaw_gain_1_s'], 4)} | {_number(row['yaw_gain_1_s'], 4)} | "
+                     f"{_number(row['theory_overshoot_percent'], 3)} / {_number(row['overshoot_percent'], 3)} | "
+                     f"{row['spun_out']} |")
+    return lines + [""]
+
+
+def write_report(scenarios: list[Scenario], out: pathlib.Path,
+                 sweep: pathlib.Path | None = None) -> tuple[pathlib.Path, list]:
+    """Run the study (and a sweep definition, if given) and write ``out/report.md`` with all
+    the files it refers to."""
     from .export import _write_atomically
     comparisons, paths = write_outputs(scenarios, out)
     reconciliations = [reconcile(s) for s in scenarios]
-    report = _write_atomically(out / "report.md", render(comparisons, reconciliations))
+    text = render(comparisons, reconciliations)
+    if sweep is not None:
+        section = run_sweep_section(sweep, out)
+        paths += [section.table, section.figure]
+        text += "\n" + "\n".join(_sweep_lines(section))
+    report = _write_atomically(out / "report.md", text)
     return report, paths
 
 

@@ -1,0 +1,100 @@
+"""Executors for sweeps: local processes, MPI (mpi4py.futures) and Dask distributed.
+
+Each is an existing engine behind the ``concurrent.futures.Executor`` interface; this
+module only opens and closes them and says how many workers they have.
+
+- ``local``: ``ProcessPoolExecutor`` with ``workers`` processes (default: all cores), each
+  warmed once (Exudyn imported, one model built). ``workers = 1`` runs in this process.
+- ``mpi``: ``mpi4py.futures.MPIPoolExecutor``. Launch as
+  ``mpiexec -n K+1 python -m mpi4py.futures -m exu_bicycle sweep ... --executor mpi``:
+  rank 0 runs the sweep, the other K ranks are the workers. Extra: ``pip install
+  exu_bicycle[mpi]`` (mpi4py and the ``mpich`` wheel).
+- ``dask``: ``distributed.Client(scheduler).get_executor()``; the workers need
+  exu_bicycle installed. A worker that cannot import the task's module makes Dask wait
+  forever without an error, so a probe task with a timeout runs first. Extra:
+  ``pip install exu_bicycle[dask]``.
+"""
+from __future__ import annotations
+
+import contextlib
+import os
+from dataclasses import dataclass
+from typing import Any, Iterator
+
+from .parameters import ScenarioError
+
+PROBE_TIMEOUT_S = 60.0
+"""How long a Dask cluster gets to run the probe task before the sweep gives up."""
+
+
+@dataclass
+class Engine:
+    """An open executor (None: this process) and a description for the user."""
+
+    executor: Any
+    workers: int
+    description: str
+
+
+def _probe() -> str:
+    """A task that only imports the package: proves a worker can run sweep tasks."""
+    import exu_bicycle
+    return exu_bicycle.__version__
+
+
+@contextlib.contextmanager
+def open_engine(kind: str = "local", workers: int | None = None,
+                scheduler: str | None = None) -> Iterator[Engine]:
+    """Open the executor of ``kind`` ("local", "mpi", "dask") and close it afterwards.
+
+    Raises
+    ------
+    ScenarioError
+        Unknown kind, missing extra, or a Dask scheduler that cannot be reached or whose
+        workers cannot import exu_bicycle (within :data:`PROBE_TIMEOUT_S`).
+    """
+    if kind == "local":
+        count = workers or os.cpu_count() or 1
+        if count == 1:
+            yield Engine(None, 1, "serial, in this process")
+            return
+        from concurrent.futures import ProcessPoolExecutor
+        from .parameter_study import _warm
+        with ProcessPoolExecutor(max_workers=count, initializer=_warm) as pool:
+            yield Engine(pool, count, f"local: {count} worker processes")
+        return
+    if kind == "mpi":
+        try:
+            from mpi4py.futures import MPIPoolExecutor
+        except ImportError:
+            raise ScenarioError("needs mpi4py: pip install 'exu_bicycle[mpi]'",
+                                key="--executor", value=kind) from None
+        with MPIPoolExecutor() as pool:
+            count = pool.num_workers
+            yield Engine(pool, count, f"mpi: {count} workers")
+        return
+    if kind == "dask":
+        if not scheduler:
+            raise ScenarioError("needs --scheduler tcp://HOST:PORT", key="--executor", value=kind)
+        try:
+            from distributed import Client
+        except ImportError:
+            raise ScenarioError("needs dask distributed: pip install 'exu_bicycle[dask]'",
+                                key="--executor", value=kind) from None
+        try:
+            client = Client(scheduler, timeout=PROBE_TIMEOUT_S)
+        except (OSError, TimeoutError) as error:
+            raise ScenarioError(f"cannot reach the Dask scheduler ({error})", key="--scheduler",
+                                value=scheduler) from None
+        with client:
+            try:
+                client.submit(_probe, pure=False).result(timeout=PROBE_TIMEOUT_S)
+            except Exception as error:  # includes the hang of workers that cannot import us
+                raise ScenarioError(f"the Dask workers did not run a probe task within "
+                                    f"{PROBE_TIMEOUT_S:g} s ({type(error).__name__}); is "
+                                    "exu_bicycle installed where they run?", key="--scheduler",
+                                    value=scheduler) from None
+            count = len(client.scheduler_info()["workers"])
+            yield Engine(client.get_executor(), count, f"dask: {count} workers at {scheduler}")
+        return
+    raise ScenarioError('expected "local", "mpi" or "dask"', key="--executor", value=kind)

@@ -1,0 +1,51 @@
+"""The study's CoG study as a script: move the CoG along the wheelbase and watch the yaw
+response change from underdamped through critical to overdamped and, at this speed, past
+the stability limit.
+
+    python scenarios/cog_study.py [--out output] [--steer 5.0] [--constant-speed]
+
+Runs the study's baseline car through ``exu_bicycle.sweep`` on all local cores, prints the
+table at the study's three CoG positions and writes output/cog_study.csv and .png.
+"""
+import argparse
+import sys
+import pathlib
+
+import exu_bicycle
+from exu_bicycle import plotting
+from exu_bicycle.executors import open_engine
+
+HERE = pathlib.Path(__file__).resolve().parent
+STUDY_CARS = {"under": 0.89, "critical": 1.15, "over": 1.27}  # a [m], the study's files
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=pathlib.Path, default=pathlib.Path("output"))
+    parser.add_argument("--steer", type=float, default=5.0, help="steer angle [deg]")
+    parser.add_argument("--constant-speed", action="store_true", help="hold 33.3 m/s")
+    args = parser.parse_args()
+    overrides = {"steer.angle_deg": args.steer, "name": "cog_study"}
+    if args.constant_speed:
+        overrides["speed.mode"] = "constant"
+    car = exu_bicycle.load_scenario(HERE / "baseline.toml", overrides)
+    positions = [round(0.70 + 0.01 * i, 2) for i in range(81)]  # 0.70 ... 1.50 m
+    with open_engine("local") as engine:
+        rows = exu_bicycle.sweep(car, {"vehicle.cog_to_front_axle": positions},
+                                 executor=engine.executor, workers=engine.workers,
+                                 path=args.out / "cog_study.csv", progress=sys.stderr.isatty())
+    figure = plotting.sweep_figure(rows, "vehicle.cog_to_front_axle", STUDY_CARS)
+    png = plotting.save(figure, args.out / "cog_study.png")
+    print(f"{len(rows)} CoG positions, {engine.description}; {args.out / 'cog_study.csv'}, {png}")
+    print(f"{'car':9s} {'a [m]':>6s} {'zeta':>6s} {'theory r/delta':>15s} {'multibody r/delta':>18s} "
+          f"{'overshoot %':>12s} spun")
+    by_a = {row["vehicle.cog_to_front_axle"]: row for row in rows}
+    for name, a in STUDY_CARS.items():
+        row = by_a[a]
+        zeta = "-" if row["zeta"] is None else f"{row['zeta']:.3f}"
+        print(f"{name:9s} {a:6.2f} {zeta:>6s} {row['theory_yaw_gain_1_s'] or float('nan'):15.3f} "
+              f"{row['yaw_gain_1_s']:18.3f} {row['overshoot_percent']:12.2f} {row['spun_out']}")
+
+
+if __name__ == "__main__":
+    main()
