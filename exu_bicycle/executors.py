@@ -25,6 +25,8 @@ from .parameters import ScenarioError
 
 PROBE_TIMEOUT_S = 60.0
 """How long a Dask cluster gets to run the probe task before the sweep gives up."""
+CONNECT_TIMEOUT_S = 10.0
+"""How long the Dask scheduler gets to answer."""
 
 
 @dataclass
@@ -82,7 +84,7 @@ def open_engine(kind: str = "local", workers: int | None = None,
             raise ScenarioError("needs dask distributed: pip install 'exu_bicycle[dask]'",
                                 key="--executor", value=kind) from None
         try:
-            client = Client(scheduler, timeout=PROBE_TIMEOUT_S)
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
         except (OSError, TimeoutError) as error:
             raise ScenarioError(f"cannot reach the Dask scheduler ({error})", key="--scheduler",
                                 value=scheduler) from None

@@ -1,0 +1,255 @@
+"""Parameter studies: grid, validation, resume, failures, and local/MPI/Dask == serial."""
+import csv
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+
+import pytest
+
+import exu_bicycle
+from exu_bicycle import ScenarioError, parameter_study
+from exu_bicycle.executors import open_engine
+from exu_bicycle.parameter_study import (SweepFile, grid, header, load_sweep, parse_vary, prepare,
+                                         read_sweep, run_sweep)
+
+from conftest import ROOT, SCENARIOS
+
+SHORT = {"simulation.end_time": 3.0}  # the steer is at 2 s; keeps each point ~6 ms
+VARY = {"vehicle.cog_to_front_axle": [0.9, 1.0, 1.1, 1.2, 1.3, 1.4]}
+
+
+@pytest.fixture(scope="module")
+def base():
+    return exu_bicycle.load_scenario(SCENARIOS / "baseline.toml", SHORT)
+
+
+@pytest.fixture(scope="module")
+def serial(base):
+    return run_sweep(base, VARY)
+
+
+def test_vary_syntax_and_grid():
+    assert parse_vary("vehicle.cog_to_front_axle=1.0:1.2:3") == (
+        "vehicle.cog_to_front_axle", [1.0, 1.1, 1.2])
+    assert parse_vary("speed.initial=20,25.5,30") == ("speed.initial", [20, 25.5, 30])
+    assert parse_vary("speed.mode=drive,constant")[1] == ["drive", "constant"]
+    points = grid({"a.x": [1, 2], "b.y": ["p", "q", "r"]})
+    assert points == [{"a.x": 1, "b.y": "p"}, {"a.x": 1, "b.y": "q"}, {"a.x": 1, "b.y": "r"},
+                      {"a.x": 2, "b.y": "p"}, {"a.x": 2, "b.y": "q"}, {"a.x": 2, "b.y": "r"}]
+    for bad in ("vehicle.mass", "vehicle.mass=1:2", "vehicle.mass=1:2:0", "vehicle.mass=a:b:3", "=1,2"):
+        with pytest.raises(ScenarioError, match="--vary"):
+            parse_vary(bad)
+
+
+def test_every_point_is_validated_before_any_run(base, monkeypatch):
+    calls = []
+    monkeypatch.setattr(parameter_study, "evaluate_chunk", lambda *a: calls.append(a) or [])
+    with pytest.raises(ScenarioError, match=r"vehicle\.cog_to_front_axle = 2\.6.*sweep point 2"):
+        run_sweep(base, {"vehicle.cog_to_front_axle": [1.0, 1.2, 2.6]})
+    with pytest.raises(ScenarioError, match=r"vehicle\.mas"):
+        prepare(base, {"vehicle.mas": [1.0]})
+    assert calls == []
+
+
+def test_rows_hold_theory_and_multibody(serial):
+    assert [row["point"] for row in serial] == list(range(6))
+    assert [row["vehicle.cog_to_front_axle"] for row in serial] == VARY["vehicle.cog_to_front_axle"]
+    under, over = serial[0], serial[-1]
+    assert under["status"] == "ok" and under["stable"] and under["zeta"] < 1
+    assert under["characteristic_speed_m_s"] > 0 and under["critical_speed_m_s"] is None
+    assert over["stable"] is False and over["zeta"] is None and over["critical_speed_m_s"] < 33.3
+    assert over["spun_out"] is True and under["spun_out"] is False
+    assert over["theory_yaw_gain_1_s"] is None and over["steady_yaw_rate_deg_s"] is not None
+    for row in serial:
+        assert set(header(VARY)) <= set(row)
+
+
+def test_resume_runs_every_point_exactly_once(base, tmp_path, monkeypatch, serial):
+    path = tmp_path / "baseline_sweep.csv"
+    original = parameter_study.evaluate_chunk
+    seen = []
+
+    def interrupt_after_two(base_mapping, points):
+        if len(seen) == 2:
+            raise KeyboardInterrupt
+        seen.extend(p["point"] for p in points)
+        return original(base_mapping, points)
+    monkeypatch.setattr(parameter_study, "evaluate_chunk", interrupt_after_two)
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(base, VARY, path=path, chunk_size=1)
+    assert sorted(int(r["point"]) for r in read_sweep(path)) == [0, 1]
+    seen.clear()
+
+    def counting(base_mapping, points):
+        seen.extend(p["point"] for p in points)
+        return original(base_mapping, points)
+    monkeypatch.setattr(parameter_study, "evaluate_chunk", counting)
+    rows = run_sweep(base, VARY, path=path, chunk_size=1)
+    assert sorted(seen) == [2, 3, 4, 5]  # none recomputed
+    on_disk = read_sweep(path)
+    assert [r["point"] for r in on_disk] == list(range(6))  # each exactly once
+    assert rows == serial and on_disk == serial
+    seen.clear()
+    assert run_sweep(base, VARY, path=path) == serial and seen == []
+
+
+def test_a_truncated_last_row_is_dropped_and_recomputed(base, tmp_path):
+    path = tmp_path / "s.csv"
+    run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]}, path=path, chunk_size=1)
+    text = path.read_text()
+    path.write_text(text[: len(text) - 20])  # killed while writing the last row
+    assert len(SweepFile(path, header(["vehicle.cog_to_front_axle"])).done) == 1
+    rows = run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]}, path=path)
+    assert len(read_sweep(path)) == 2 and len(rows) == 2
+
+
+def test_another_sweeps_file_is_refused_not_overwritten(base, tmp_path):
+    path = tmp_path / "s.csv"
+    run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=path)
+    before = path.read_text()
+    with pytest.raises(ScenarioError, match="other columns"):
+        run_sweep(base, {"speed.initial": [30.0]}, path=path)
+    assert path.read_text() == before
+
+
+def test_a_failing_point_is_recorded_and_the_others_complete(base, monkeypatch):
+    simulate_module = sys.modules["exu_bicycle.simulate"]  # the package exports the function
+    real = simulate_module.simulate
+
+    def flaky(scenario):
+        if scenario.vehicle.cog_to_front_axle == 1.1:
+            raise RuntimeError("injected failure")
+        return real(scenario)
+    monkeypatch.setattr(simulate_module, "simulate", flaky)
+    rows = run_sweep(base, VARY)
+    failed = [row for row in rows if row["status"] != "ok"]
+    assert [row["vehicle.cog_to_front_axle"] for row in failed] == [1.1]
+    assert "injected failure" in failed[0]["error"]
+    assert sum(row["status"] == "ok" for row in rows) == 5
+
+
+def test_local_processes_give_the_serial_rows(base, serial):
+    with open_engine("local", 2) as engine:
+        assert engine.workers == 2
+        rows = run_sweep(base, VARY, executor=engine.executor, workers=2, chunk_size=1)
+    assert rows == serial
+
+
+def test_api_sweep_and_definition_file(base, serial):
+    assert exu_bicycle.sweep(base, VARY) == serial
+    scenario, variations, marks = load_sweep(SCENARIOS / "sweeps" / "cog.toml")
+    assert scenario.name == "baseline" and marks == {"under": 0.89, "critical": 1.15, "over": 1.27}
+    values = variations["vehicle.cog_to_front_axle"]
+    assert len(values) == 81 and values[0] == 0.7 and values[-1] == 1.5
+    assert {0.89, 1.15, 1.27} <= set(values)
+
+
+# --- the command, and the distributed engines on loopback --------------------------------------
+
+CLI_ARGS = [SCENARIOS / "baseline.toml", "--vary", "vehicle.cog_to_front_axle=0.9:1.4:6",
+            "--set", "simulation.end_time=3.0", "--quiet"]
+
+
+def _cli(*args, runner=(sys.executable, "-m", "exu_bicycle"), timeout=240):
+    return subprocess.run([*runner, *map(str, args)], cwd=ROOT, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def _rows(path):
+    with open(path) as stream:
+        return sorted(csv.DictReader(stream), key=lambda r: int(r["point"]))
+
+
+@pytest.fixture(scope="module")
+def serial_csv(tmp_path_factory):
+    out = tmp_path_factory.mktemp("serial")
+    p = _cli("sweep", *CLI_ARGS, "--workers", "1", "--out", out)
+    assert p.returncode == 0, p.stderr
+    return _rows(out / "baseline_sweep.csv")
+
+
+def test_sweep_command_files_and_bad_input(tmp_path, serial_csv):
+    assert len(serial_csv) == 6 and {r["status"] for r in serial_csv} == {"ok"}
+    p = _cli("sweep", *CLI_ARGS, "--out", tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert _rows(tmp_path / "baseline_sweep.csv") == serial_csv
+    assert (tmp_path / "baseline_sweep.png").exists()
+    p = _cli("sweep", *CLI_ARGS, "--out", tmp_path)  # rerun: resumes, nothing to do
+    assert "(6 already in the file), 0 run" in p.stdout
+    p = _cli("sweep", SCENARIOS / "baseline.toml", "--vary", "vehicle.cog_to_front_axle=1.0,3.0",
+             "--out", tmp_path / "bad")
+    assert p.returncode == 2 and "vehicle.cog_to_front_axle = 3.0" in p.stderr
+    assert "Traceback" not in p.stderr and not (tmp_path / "bad").exists()
+
+
+def test_two_keys_draw_a_map(tmp_path):
+    p = _cli("sweep", SCENARIOS / "baseline.toml", "--vary", "vehicle.cog_to_front_axle=1.0:1.4:3",
+             "--vary", "speed.initial=20,40", "--set", "simulation.end_time=3.0", "--quiet",
+             "--out", tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert len(_rows(tmp_path / "baseline_sweep.csv")) == 6
+    assert (tmp_path / "baseline_sweep_map.png").exists()
+
+
+def test_mpi_three_ranks_two_workers(tmp_path, serial_csv):
+    mpiexec = shutil.which("mpiexec", path=os.path.dirname(sys.executable)) or shutil.which("mpiexec")
+    assert mpiexec, "mpiexec not found: install the [mpi] extra (mpi4py, mpich)"
+    p = _cli("sweep", *CLI_ARGS, "--executor", "mpi", "--out", tmp_path,
+             runner=(mpiexec, "-n", "3", sys.executable, "-m", "mpi4py.futures", "-m", "exu_bicycle"),
+             timeout=180)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "mpi: 2 workers" in p.stdout
+    assert _rows(tmp_path / "baseline_sweep.csv") == serial_csv
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_dask_scheduler_and_worker_processes_on_loopback(tmp_path, serial_csv):
+    bin_dir = os.path.dirname(sys.executable)
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+    scheduler = subprocess.Popen([os.path.join(bin_dir, "dask"), "scheduler", "--host", "127.0.0.1",
+                                  "--port", str(port), "--no-dashboard"], cwd=tmp_path, env=env,
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    worker = subprocess.Popen([os.path.join(bin_dir, "dask"), "worker", address, "--nworkers", "2",
+                               "--nthreads", "1", "--no-dashboard"], cwd=tmp_path, env=env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 60
+        from distributed import Client
+        while True:  # wait for both worker processes, at most a minute
+            try:
+                with Client(address, timeout=5) as client:
+                    if len(client.scheduler_info()["workers"]) == 2:
+                        break
+            except OSError:
+                pass
+            assert time.monotonic() < deadline, "dask workers did not come up"
+            time.sleep(0.5)
+        p = _cli("sweep", *CLI_ARGS, "--executor", "dask", "--scheduler", address, "--timeout", "120",
+                 "--out", tmp_path, timeout=180)
+        assert p.returncode == 0, p.stdout + p.stderr
+        assert "dask: 2 workers" in p.stdout
+        assert _rows(tmp_path / "baseline_sweep.csv") == serial_csv
+    finally:
+        for process in (worker, scheduler):
+            process.terminate()
+        for process in (worker, scheduler):
+            try:
+                process.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                process.kill()
+
+
+def test_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
+    p = _cli("sweep", *CLI_ARGS, "--executor", "dask", "--scheduler", f"tcp://127.0.0.1:{_free_port()}",
+             "--out", tmp_path, timeout=120)
+    assert p.returncode == 2 and "--scheduler" in p.stderr and "Traceback" not in p.stderr
