@@ -17,6 +17,7 @@ message and nothing written for that run.
 from __future__ import annotations
 
 import argparse
+import os
 import pathlib
 import sys
 from dataclasses import dataclass
@@ -25,7 +26,7 @@ from typing import Callable
 from .parameters import ScenarioError
 from .scenario import load_scenario
 
-EXIT_OK, EXIT_SOLVER, EXIT_INPUT = 0, 1, 2
+EXIT_OK, EXIT_FAILURE, EXIT_INPUT = 0, 1, 2
 
 
 class _Parser(argparse.ArgumentParser):
@@ -48,18 +49,32 @@ def scenario_arguments(command: argparse.ArgumentParser, many: bool = True) -> N
                               "(TOML value; a bare word is a string); repeatable")
 
 
-def load_all(args) -> list:
-    """Every scenario validated before anything runs; duplicate names would overwrite."""
+def load_all(args, make_out: bool = True) -> list:
+    """Every scenario validated before anything runs (duplicate names would overwrite), then
+    the output directory made (unless ``make_out`` is False: the caller validates more first)."""
     scenarios = [load_scenario(path, args.overrides) for path in args.scenarios]
     seen: dict[str, pathlib.Path] = {}
     for path, scenario in zip(args.scenarios, scenarios):
         if scenario.name in seen:
-            raise ScenarioError(f"the same name as {seen[scenario.name]}; outputs would overwrite "
-                                "each other", key="name", value=scenario.name, source=str(path))
+            other = ("given twice" if seen[scenario.name] == path
+                     else f"has the same name as {seen[scenario.name]}")
+            raise ScenarioError(f"{other}; outputs would overwrite each other", key="name",
+                                value=scenario.name, source=str(path))
         seen[scenario.name] = path
-    if args.out.exists() and not args.out.is_dir():
-        raise ScenarioError("is not a directory", key="--out", value=str(args.out))
+    if make_out:
+        check_output_directory(args.out)
     return scenarios
+
+
+def check_output_directory(out: pathlib.Path) -> None:
+    """Create --out (an empty directory) or refuse it, before anything runs."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise ScenarioError(f"cannot be made a directory ({error.strerror})", key="--out",
+                            value=str(out)) from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise ScenarioError("is not writable", key="--out", value=str(out))
 
 
 def summary_line(result) -> str:
@@ -95,7 +110,7 @@ def _run(args) -> int:
                 written = (f"; partial results to t = {partial.time[-1]:g} s written to "
                            f"{files[0]}, {files[1]}")
             print(f"exu-bicycle: error: {failure}{written}", file=sys.stderr, flush=True)
-            status = EXIT_SOLVER
+            status = EXIT_FAILURE
             continue
         csv_path = result.to_csv(args.out / f"{scenario.name}.csv")
         tab_path = result.to_adams(args.out / f"{scenario.name}.tab")
@@ -215,7 +230,7 @@ def _sweep(args) -> int:
     import time
     from .executors import open_engine
     from .parameter_study import SweepFile, header, parse_vary, prepare, run_sweep
-    (scenario,) = load_all(args)
+    (scenario,) = load_all(args, make_out=False)
     variations: dict = {}
     for text in args.vary:
         key, values = parse_vary(text)
@@ -225,6 +240,7 @@ def _sweep(args) -> int:
     if args.workers is not None and args.workers < 1:
         raise ScenarioError("expected a worker count >= 1", key="--workers", value=args.workers)
     points = prepare(scenario, variations)  # every point validated before anything starts
+    check_output_directory(args.out)
     path = args.out / f"{scenario.name}_sweep.csv"
     already = SweepFile(path, header(variations)).done  # also refuses another sweep's file
     skipped = sum(point["hash"] in already for point in points)
@@ -312,3 +328,6 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("exu-bicycle: interrupted", file=sys.stderr)
         return 130
+    except OSError as error:  # e.g. the disk filled up while writing
+        print(f"exu-bicycle: error: {error}", file=sys.stderr)
+        return EXIT_FAILURE

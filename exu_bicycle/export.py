@@ -146,11 +146,13 @@ def write_adams(result: Result, path: str | pathlib.Path) -> pathlib.Path:
     names = list(result.columns)
     headers = [f"{prefix}.{'.'.join(_adams_result(n))}" for n in names]
     created = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC")
+    def quoted(text: str) -> str:  # a header line must stay one quoted line
+        return '"' + " ".join(str(text).split()).replace('"', "'") + '"'
     lines = [f'"Model:      .{model}"',
              f'"Analysis:   {ANALYSIS}"',
              f'"Created:    {created}"',
              f'"Program:    exu_bicycle {__version__}, {result.info.get("source", "")}"',
-             f'"Scenario:   {result.scenario.name}: {result.scenario.description}"',
+             quoted(f"Scenario:   {result.scenario.name}: {result.scenario.description}"),
              f'"Result set: {prefix}"']
     for name, header in zip(names, headers):
         unit, meaning = COLUMNS.get(name, ("", ""))

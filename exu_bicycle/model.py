@@ -28,7 +28,9 @@ as plain-Python callbacks (``"python"``). Both call the pure physics of :mod:`.t
 Axes are ISO 8855: x forward, y left, z up; the car starts at the origin heading along +x.
 
 The ``exudyn`` fast module (no range checks, AVX2) is loaded when this module is the first
-to import exudyn; set ``EXU_BICYCLE_EXUDYN=regular`` in the environment to keep the regular one.
+to import exudyn and nobody chose: Exudyn's own switches win (``sys.exudynFast`` set before
+the import, or the environment variable ``EXUDYN_MODULE``; ``EXUDYN_MODULE=regular`` keeps
+the range-checked module).
 """
 from __future__ import annotations
 
@@ -41,8 +43,8 @@ from dataclasses import dataclass, field
 from types import SimpleNamespace
 from typing import Any, Callable
 
-if "exudyn" not in sys.modules and os.environ.get("EXU_BICYCLE_EXUDYN", "fast") != "regular":
-    sys.exudynFast = True
+if "exudyn" not in sys.modules and not hasattr(sys, "exudynFast") and "EXUDYN_MODULE" not in os.environ:
+    sys.exudynFast = True  # Exudyn's own switches (sys.exudynFast, EXUDYN_MODULE) win if set
 with contextlib.redirect_stdout(io.StringIO()):  # exudyn announces the fast module on stdout
     import exudyn as exu
 import exudyn.itemInterface as items

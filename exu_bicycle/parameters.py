@@ -67,8 +67,8 @@ class Key:
         SI value = file value * scale.
     minimum, maximum : float, optional
         Allowed range in file units.
-    open_minimum : bool
-        If True the minimum itself is not allowed (strictly greater).
+    open_minimum, open_maximum : bool
+        If True the minimum (maximum) itself is not allowed.
     choices : tuple of str, optional
         Allowed words for a string key.
     """
@@ -82,6 +82,7 @@ class Key:
     minimum: float | None = None
     maximum: float | None = None
     open_minimum: bool = False
+    open_maximum: bool = False
     choices: tuple[str, ...] | None = None
 
     def allowed(self) -> str:
@@ -92,7 +93,7 @@ class Key:
         if self.minimum is not None:
             parts.append(f"{'>' if self.open_minimum else '>='} {self.minimum:g}")
         if self.maximum is not None:
-            parts.append(f"<= {self.maximum:g}")
+            parts.append(f"{'<' if self.open_maximum else '<='} {self.maximum:g}")
         text = "a finite number" + (" " + " and ".join(parts) if parts else "")
         return text + (f" [{self.unit}]" if self.unit else "")
 
@@ -108,13 +109,15 @@ class Key:
         value = si_value / self.scale
         too_low = self.minimum is not None and (
             value <= self.minimum if self.open_minimum else value < self.minimum)
-        too_high = self.maximum is not None and value > self.maximum
+        too_high = self.maximum is not None and (
+            value >= self.maximum if self.open_maximum else value > self.maximum)
         if not math.isfinite(value) or too_low or too_high:
-            raise ScenarioError(f"expected {self.allowed()}", key=dotted, value=_tidy(value))
+            raise ScenarioError(f"expected {self.allowed()}", key=dotted, value=tidy(value))
 
 
-def _tidy(value: float) -> float:
-    """A file-unit value converted back from SI, without the last-digit noise."""
+def tidy(value: float) -> float:
+    """A value without the last-digit noise of unit conversion or i * h (5.0200000000000005
+    -> 5.02): 12 significant digits."""
     return float(f"{value:.12g}") if math.isfinite(value) else value
 
 
@@ -152,7 +155,7 @@ class _Table:
         out = {}
         for key in self.KEYS:
             value = getattr(self, key.attribute)
-            out[key.name] = value if key.choices is not None else _tidy(value / key.scale)
+            out[key.name] = value if key.choices is not None else tidy(value / key.scale)
         return out
 
 
@@ -196,7 +199,7 @@ class Vehicle(_Table):
         if self.cog_to_front_axle >= self.wheelbase:
             raise ScenarioError(
                 f"the CoG must lie between the axles: 0 < a < wheelbase = {self.wheelbase:g} m",
-                key="vehicle.cog_to_front_axle", value=_tidy(self.cog_to_front_axle))
+                key="vehicle.cog_to_front_axle", value=tidy(self.cog_to_front_axle))
 
     @property
     def cog_to_rear_axle(self) -> float:
@@ -251,7 +254,7 @@ class Tyres(_Table):
         Key("shape_factor", "shape_factor", 1.3, "-", "Magic Formula shape factor C",
             minimum=1.0, open_minimum=True, maximum=2.0),
         Key("curvature_factor", "curvature_factor", -1.0, "-", "Magic Formula curvature factor E",
-            maximum=1.0),
+            maximum=1.0, open_maximum=True),
     )
 
 
@@ -280,8 +283,8 @@ class Speed(_Table):
     TABLE: ClassVar[str] = "speed"
     KEYS: ClassVar[tuple[Key, ...]] = (
         Key("mode", "mode", "drive", "", "speed control", choices=("drive", "constant")),
-        Key("initial", "initial", 33.3, "m/s", "forward speed at t = 0",
-            minimum=0.0, open_minimum=True, maximum=150.0),
+        Key("initial", "initial", 33.3, "m/s", "forward speed at t = 0 (slip angles and the "
+            "linear theory divide by it)", minimum=1.0, maximum=150.0),
         Key("drive_force", "drive_force", 60000.0, "N", "drive force (mode drive)", minimum=0.0),
         Key("drag_coefficient", "drag_coefficient", 53.0, "N s^2/m^2",
             "drag = coefficient * u * abs(u) (mode drive)", minimum=0.0),
@@ -368,10 +371,10 @@ class Simulation(_Table):
         if abs(steps - round(steps)) > 1e-9 * max(1.0, steps):
             raise ScenarioError(
                 f"end_time = {self.end_time:g} s must be a whole number of output steps",
-                key="simulation.output_step", value=_tidy(self.output_step))
+                key="simulation.output_step", value=tidy(self.output_step))
         if round(steps) > 10_000_000:
             raise ScenarioError("more than 1e7 output samples; use a larger output_step",
-                                key="simulation.output_step", value=_tidy(self.output_step))
+                                key="simulation.output_step", value=tidy(self.output_step))
 
     @property
     def sample_count(self) -> int:
@@ -403,12 +406,14 @@ class Scenario:
             raise ScenarioError("expected a name of letters, digits, '_', '-', '.', "
                                 "starting with a letter (it names the output files)",
                                 key="name", value=self.name)
-        if not isinstance(self.description, str):
-            raise ScenarioError("expected a string", key="description", value=self.description)
-        if self.steer.start >= self.simulation.end_time:
+        if not isinstance(self.description, str) or "\n" in self.description:
+            raise ScenarioError("expected a one-line string", key="description",
+                                value=self.description)
+        if self.steer.start + self.steer.duration >= self.simulation.end_time:
             raise ScenarioError(
-                f"the steer must start before simulation.end_time = {self.simulation.end_time:g} s",
-                key="steer.start", value=_tidy(self.steer.start))
+                f"the steer ramp (start + duration = {self.steer.start + self.steer.duration:g} s) "
+                f"must end before simulation.end_time = {self.simulation.end_time:g} s",
+                key="steer.start", value=tidy(self.steer.start))
 
     @staticmethod
     def tables() -> dict[str, type]:

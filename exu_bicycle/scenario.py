@@ -71,7 +71,7 @@ def parse_override(text: str) -> tuple[str, Any]:
     key, sep, raw = text.partition("=")
     key, raw = key.strip(), raw.strip()
     if not sep or not key:
-        raise ScenarioError("expected --set table.key=value", key=text or "--set", value=text)
+        raise ScenarioError("expected table.key=value", key="--set", value=text)
     try:
         value = tomllib.loads(f"value = {raw}")["value"]
     except tomllib.TOMLDecodeError:

@@ -46,29 +46,44 @@ def simulate(scenario: Scenario) -> Result:
 
 
 def _result(scenario: Scenario, histories: dict, info: dict) -> Result:
-    columns = columns_from_histories(scenario, histories)
+    gridded, resampled = on_output_grid(scenario, histories)
+    columns = _columns(scenario, gridded)
+    info = {**info, "resampled": resampled}
     spin = spin_record(columns["time_s"], np.radians(columns["sideslip_deg"]),
                        scenario.simulation.spin_sideslip)
     return Result(columns=columns, scenario=scenario, info={"source": "multibody", **info, **spin})
 
 
-def output_rows(scenario: Scenario, times) -> np.ndarray:
-    """Indices of the solver rows that are output samples, in grid order.
+def on_output_grid(scenario: Scenario, histories: dict) -> tuple[dict, bool]:
+    """The histories at the output samples 0, h, 2h, ... up to the last solver time.
 
-    The solver writes a row per completed step; when it halves a step to converge, extra
-    rows fall between output samples and are dropped here. The kept rows must be the grid
-    0, h, 2h, ... from the start, up to its end (a full run) or to where the solver stopped.
+    The solver writes a row per completed step. When it halves a step to converge, extra
+    rows fall between output samples; they are dropped. If it then grows the step again off
+    the grid (seen at coarse output steps and large steer), some samples have no row of
+    their own: then every history is interpolated linearly between the solver's steps onto
+    the grid, and the second return value is True (recorded as ``info["resampled"]``).
     """
     h = scenario.simulation.output_step
-    times = np.asarray(times, dtype=float)
+    times = np.asarray(histories["time"], dtype=float)
+    tolerance = 1e-9 * max(1.0, scenario.simulation.end_time)
+    count = min(int(np.floor(times[-1] / h + 1e-9)) + 1, scenario.simulation.sample_count)
     k = np.rint(times / h)
-    on_grid = np.flatnonzero(np.abs(times - k * h) <= 1e-9 * max(1.0, scenario.simulation.end_time))
-    _, first = np.unique(k[on_grid], return_index=True)
-    rows = on_grid[first]
-    if not np.array_equal(k[rows], np.arange(rows.size)) or rows.size > scenario.simulation.sample_count:
-        raise RuntimeError(f"solver output times do not match the "
-                           f"{scenario.simulation.sample_count}-sample grid")
-    return rows
+    exact = np.flatnonzero((np.abs(times - k * h) <= tolerance) & (k < count))
+    _, first = np.unique(k[exact], return_index=True)
+    rows = exact[first]
+    if np.array_equal(k[rows], np.arange(count)):
+        return {name: values[rows] for name, values in histories.items()}, False
+    keep = np.concatenate([[True], np.diff(times) > tolerance])  # strictly increasing times
+    grid = np.arange(count) * h
+    resampled = {"time": grid}
+    for name, values in histories.items():
+        if name == "time":
+            continue
+        values = values[keep]
+        if name == "body_rotation":
+            values = np.unwrap(values, axis=0)
+        resampled[name] = np.column_stack([np.interp(grid, times[keep], column) for column in values.T])
+    return resampled, True
 
 
 def columns_from_histories(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
@@ -79,9 +94,11 @@ def columns_from_histories(scenario: Scenario, histories: dict[str, np.ndarray])
     each block's sampled velocity with the same functions the loads use, so they are the
     forces applied at that state.
     """
-    rows = output_rows(scenario, histories["time"])
-    histories = {name: values[rows] for name, values in histories.items()}
-    time = np.arange(rows.size) * scenario.simulation.output_step
+    return _columns(scenario, on_output_grid(scenario, histories)[0])
+
+
+def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
+    time = np.arange(len(histories["time"])) * scenario.simulation.output_step
     vehicle = scenario.vehicle
     heading = np.unwrap(histories["body_rotation"][:, -1])  # planar body: yaw only
     u, v = histories["body_velocity_local"][:, 0], histories["body_velocity_local"][:, 1]

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .parameters import DEG
+from .parameters import DEG, tidy
 
 
 def spin_index(sideslip, threshold: float) -> int | None:
@@ -53,10 +53,6 @@ def spin_record(time, sideslip, threshold: float) -> dict:
     """
     index = spin_index(sideslip, threshold)
     return {"spun_out": index is not None,
-            "spin_time_s": None if index is None else _tidy(float(np.asarray(time)[index])),
-            "spin_sideslip_deg": _tidy(threshold / DEG)}
+            "spin_time_s": None if index is None else tidy(float(np.asarray(time)[index])),
+            "spin_sideslip_deg": tidy(threshold / DEG)}
 
-
-def _tidy(value: float) -> float:
-    """Without the last-digit noise of i * h (5.0200000000000005 -> 5.02)."""
-    return float(f"{value:.12g}")
