@@ -80,10 +80,12 @@ def check_output_directory(out: pathlib.Path) -> None:
 def summary_line(result) -> str:
     """One line of headline numbers for a multibody Result."""
     s = result.summary()
-    return (f"{result.scenario.name}: steady yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s, "
-            f"peak {s['peak_yaw_rate_deg_s']:.3f} deg/s at {s['peak_time_s']:.2f} s, "
-            f"final speed {s['final_speed_m_s']:.3f} m/s, {_spin_words(result.info)}, "
-            f"solve {1e3 * s['solve_time_s']:.0f} ms")
+    steady = (f"steady yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s" if s["settled"] else
+              f"yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s over the last 0.5 s (NOT SETTLED)")
+    peak = (f"peak {s['peak_yaw_rate_deg_s']:.3f} deg/s {s['peak_response_time_s']:.2f} s after t0"
+            if s["peak_response_time_s"] == s["peak_response_time_s"] else "no peak")
+    return (f"{result.scenario.name}: {steady}, {peak}, final speed {s['final_speed_m_s']:.3f} m/s, "
+            f"{_spin_words(result.info)}, solve {1e3 * s['solve_time_s']:.0f} ms")
 
 
 def _spin_words(info) -> str:
@@ -328,6 +330,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("exu-bicycle: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader of our output went away (| head)
+        return 141
     except OSError as error:  # e.g. the disk filled up while writing
         print(f"exu-bicycle: error: {error}", file=sys.stderr)
         return EXIT_FAILURE

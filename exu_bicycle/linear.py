@@ -260,8 +260,10 @@ def simulate_linear(scenario: Scenario, speed: float | None = None) -> Result:
     are closed form; the step is ideal, at t0 = start + duration/2 (``steer_deg`` shows it).
     Forward speed is V throughout and v = V β (small angles). Heading and position are
     integrated from the closed-form r and β with the trapezoidal rule on the output grid.
-    ``info["stable"]`` is False past the critical speed: the response then grows without
-    bound, and ``info["warning"]`` says so.
+    ``info`` holds the exact steady state (``steady_yaw_rate_deg_s``,
+    ``steady_lateral_acceleration_m_s2``), which the step metrics use instead of an
+    end-of-run mean. ``info["stable"]`` is False past the critical speed: the response then
+    grows without bound, and ``info["warning"]`` says so.
     """
     v = scenario.speed.initial if speed is None else speed
     simulation = scenario.simulation
@@ -276,6 +278,9 @@ def simulate_linear(scenario: Scenario, speed: float | None = None) -> Result:
     eq = yaw_equation(scenario, v)
     info = {"source": "linear", "model": "linear 2-DOF bicycle, closed form (Milliken ch. 5)",
             "speed_m_s": v, "step_time_s": scenario.steer.reference_time, "stable": eq.stable}
+    if eq.stable:  # the exact steady state, r_inf = C2 delta / k and a_y = V r_inf
+        r_inf = eq.C2 * scenario.steer.angle / eq.stiffness
+        info.update(steady_yaw_rate_deg_s=math.degrees(r_inf), steady_lateral_acceleration_m_s2=v * r_inf)
     if not eq.stable:
         info["warning"] = (f"unstable: k = {eq.stiffness:.4g} N m, c = {eq.damping:.4g} N m s; "
                            f"{v:g} m/s is past the car's critical speed, the response diverges")

@@ -133,7 +133,8 @@ class StepMetrics:
 
 
 def response_metrics(time, yaw_rate_deg_s, lateral_acceleration, reference_time: float,
-                     steer_rad: float) -> StepMetrics:
+                     steer_rad: float, steady_yaw_rate: float | None = None,
+                     steady_lateral_acceleration: float | None = None) -> StepMetrics:
     """Step-steer metrics from time histories (definitions: :class:`StepMetrics`).
 
     Parameters
@@ -148,18 +149,23 @@ def response_metrics(time, yaw_rate_deg_s, lateral_acceleration, reference_time:
         t0 [s].
     steer_rad : float
         Final steer angle δ [rad].
+    steady_yaw_rate, steady_lateral_acceleration : float, optional
+        The exact steady values [deg/s, m/s^2] where they are known (the closed-form
+        theory); default: the end-of-run mean (:func:`steady_value`).
     """
-    steady = steady_value(time, yaw_rate_deg_s)
+    exact = steady_yaw_rate is not None
+    steady = steady_yaw_rate if exact else steady_value(time, yaw_rate_deg_s)
     peak_time, peak = peak_value(time, yaw_rate_deg_s, after=reference_time)
     # a peak is a maximum the response comes back down from, not a still-rising end
     final = float(np.asarray(yaw_rate_deg_s)[-1])
     overshoots = (steady != 0.0 and abs(peak) - abs(final) > 1e-9 * abs(peak)
                   and (peak - steady) / steady > 0.0)
-    steady_ay = steady_value(time, lateral_acceleration)
+    steady_ay = (steady_lateral_acceleration if steady_lateral_acceleration is not None
+                 else steady_value(time, lateral_acceleration))
     return StepMetrics(
         reference_time_s=reference_time,
         steady_yaw_rate_deg_s=steady,
-        settled=has_settled(time, yaw_rate_deg_s),
+        settled=exact or has_settled(time, yaw_rate_deg_s),
         peak_yaw_rate_deg_s=peak,
         overshoot_percent=100.0 * (peak - steady) / steady if overshoots else 0.0,
         response_time_s=crossing_time(time, yaw_rate_deg_s, 0.9 * steady, reference_time) - reference_time,
@@ -171,7 +177,10 @@ def response_metrics(time, yaw_rate_deg_s, lateral_acceleration, reference_time:
 
 
 def step_metrics(result) -> StepMetrics:
-    """Step-steer metrics of a Result (multibody or theory), t0 from its scenario."""
+    """Step-steer metrics of a Result (multibody or theory), t0 from its scenario; the exact
+    steady state where the Result carries one (the theory's ``info``)."""
     steer = result.scenario.steer
     return response_metrics(result.time, result["yaw_rate_deg_s"],
-                            result["lateral_acceleration_m_s2"], steer.reference_time, steer.angle)
+                            result["lateral_acceleration_m_s2"], steer.reference_time, steer.angle,
+                            result.info.get("steady_yaw_rate_deg_s"),
+                            result.info.get("steady_lateral_acceleration_m_s2"))

@@ -196,9 +196,15 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
     return row
 
 
+def _missing_as_none(row: dict) -> dict:
+    """NaN (a metric that does not exist, e.g. no peak) as None, as the CSV reads it back."""
+    return {k: None if isinstance(v, float) and math.isnan(v) else v for k, v in row.items()}
+
+
 def evaluate_chunk(base_mapping: Mapping[str, Any], points: Sequence[Mapping]) -> list[dict]:
     """The executor task: evaluate several points, return their rows (with ``point``)."""
-    return [{"point": p["point"], **evaluate(base_mapping, p["overrides"])} for p in points]
+    return [_missing_as_none({"point": p["point"], **evaluate(base_mapping, p["overrides"])})
+            for p in points]
 
 
 def _warm() -> None:

@@ -63,18 +63,15 @@ class Result:
         """Sample times [s]."""
         return self.columns["time_s"]
 
-    def summary(self) -> dict[str, float]:
-        """Headline numbers: steady and peak yaw rate [deg/s], final speed [m/s], solve time [s]."""
-        from .metrics import peak_value, steady_value
-        peak_time, peak = peak_value(self.time, self["yaw_rate_deg_s"],
-                                     after=self.scenario.steer.start)
-        return {
-            "steady_yaw_rate_deg_s": steady_value(self.time, self["yaw_rate_deg_s"]),
-            "peak_yaw_rate_deg_s": peak,
-            "peak_time_s": peak_time,
-            "final_speed_m_s": float(self["speed_m_s"][-1]),
-            "solve_time_s": float(self.info.get("solve_time_s", float("nan"))),
-        }
+    def summary(self) -> dict[str, Any]:
+        """Headline numbers: the step metrics (:mod:`exu_bicycle.metrics`: steady and peak
+        yaw rate [deg/s], whether it settled, peak time from t0 [s]), final speed [m/s] and
+        solve time [s]."""
+        from .metrics import step_metrics
+        metrics = step_metrics(self)
+        return {**metrics.table(), "settled": metrics.settled,
+                "final_speed_m_s": float(self["speed_m_s"][-1]),
+                "solve_time_s": float(self.info.get("solve_time_s", float("nan")))}
 
     def to_csv(self, path: str | pathlib.Path) -> pathlib.Path:
         """Write the columns as CSV (``#`` metadata lines, a header, one row per sample)."""

@@ -24,7 +24,7 @@ def test_run_writes_csv_and_adams_file_per_scenario(tmp_path):
     lines = p.stdout.strip().splitlines()
     assert [line.split(":")[0] for line in lines] == ["critical", "under"]
     for line in lines:
-        for word in ("steady yaw rate", "peak", "final speed", "solve"):
+        for word in ("yaw rate", "NOT SETTLED", "final speed", "spin", "solve"):  # 2.5 s: not settled
             assert word in line
     assert sorted(x.name for x in tmp_path.iterdir()) == [
         "critical.csv", "critical.tab", "under.csv", "under.tab"]
