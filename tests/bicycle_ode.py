@@ -1,18 +1,29 @@
 """An independent route to the multibody answer: the planar bicycle as six first-order ODEs.
 
 Written from the equations, not from the package's code: body-frame Newton-Euler for a
-rigid body with two massless axles,
+rigid body with two axles. u, v, r are the velocity of the reference point O (the body's own
+CoG, where the drive force acts) along the body axes and the yaw rate. The tyre blocks may
+carry point masses m_t at x = +a (front) and x = -b (rear) on the body axis, rigidly carried by
+the body (the front block turns with the steer about its own centre, but a point mass has no
+inertia, so its rotation does not matter). With M = m + 2 m_t, the combined CoG at
+c = m_t (a - b) / M ahead of O and I_O = I_z + m_t (a^2 + b^2) about O, the acceleration of a
+body point at x = p is (du/dt - r v - p r^2, dv/dt + r u + p dr/dt), and summing m a and the
+moments p m a_y over the parts gives
 
-    m (du/dt - r v) = F_x - F_yf sin(delta)
-    m (dv/dt + r u) = F_yf cos(delta) + F_yr
-    I_z dr/dt       = a F_yf cos(delta) - b F_yr
+    M (du/dt - r v - c r^2)       = F_x - F_yf sin(delta)
+    M (dv/dt + r u + c dr/dt)     = F_yf cos(delta) + F_yr
+    I_O dr/dt + M c (dv/dt + r u) = a F_yf cos(delta) - b F_yr
     dx/dt = u cos(psi) - v sin(psi),  dy/dt = u sin(psi) + v cos(psi),  dpsi/dt = r
 
-with each tyre's slip angle taken from the velocity of its axle point in the tyre frame and
-its force from one of three tyre laws (``axle_force``), written here from the issue's text:
+(for m_t = 0: m (du/dt - r v) = ..., m (dv/dt + r u) = ..., I_z dr/dt = ..., and the code
+then evaluates exactly the massless expressions). The last two are solved for dv/dt, dr/dt
+in ``body_accelerations``. Each tyre's slip angle is taken from the velocity of its axle point
+in the tyre frame and its force from one of three tyre laws (``axle_force``), written here
+from the issue's text:
 linear F = -C alpha; the study's printed function F = -(M 15 sin(10 alpha) - 0.95 (10 alpha -
 atan(10 alpha))) with M the static axle mass; the Magic Formula F = -D sin(C atan(B alpha -
-E (B alpha - atan(B alpha)))) with D = mu m g (b or a)/l and B = C_alpha/(C D).
+E (B alpha - atan(B alpha)))) with D = mu m g (b or a)/l and B = C_alpha/(C D) (m is the
+body mass: the axle loads do not include the tyre blocks).
 Only the scenario's numbers are read from the package. The benchmark uses the same
 function as "a user's own scipy ODE" (RK45, one call, no break points).
 """
@@ -48,14 +59,33 @@ def axle_force(scenario, front, alpha):
     raise ValueError(tyr.model)
 
 
+def body_accelerations(m, iz, a, b, tyre_block_mass, u, v, r, fx, fy, n):
+    """du/dt, dv/dt, dr/dt of O from the body-frame force (fx, fy) [N] and moment n [N m] about O.
+
+    Solves the module docstring's equations, with point masses ``tyre_block_mass`` [kg] at
+    x = +a and x = -b; for a mass of 0 every added term is an exact zero.
+    """
+    big_m = m + 2.0 * tyre_block_mass
+    c = tyre_block_mass * (a - b) / big_m
+    i_o = iz + tyre_block_mass * (a * a + b * b)
+    k = big_m * c / i_o
+    p = fy / big_m - r * u            # = dv/dt + c dr/dt
+    q = n / i_o                       # = dr/dt + k (dv/dt + r u)
+    r_dot = (q - k * (fy / big_m)) / (1.0 - k * c)
+    return fx / big_m + r * v + c * r * r, p - c * r_dot, r_dot
+
+
 def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_points=True):
     """x, y [m], forward speed [m/s] and yaw rate [deg/s] on the scenario's output grid.
 
-    ``break_points`` integrates the steer ramp as its own segment (tight reference).
+    ``break_points`` integrates the steer ramp as its own segment (tight reference). The tyre
+    blocks carry the scenario's ``vehicle.tyre_block_mass`` (0 for every study file).
     """
     veh, spd, st, sim = scenario.vehicle, scenario.speed, scenario.steer, scenario.simulation
     m, iz, a = veh.mass, veh.yaw_inertia, veh.cog_to_front_axle
     b = veh.wheelbase - a
+    m_t = veh.tyre_block_mass
+    big_m, c = m + 2.0 * m_t, m_t * (a - b) / (m + 2.0 * m_t)  # for the constant-speed force
     drive = spd.mode == "drive"
 
     def rhs(t, s):
@@ -69,11 +99,10 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
         if drive:
             fx = spd.drive_force - spd.drag_coefficient * u * abs(u)
         else:  # hold u: whatever force makes du/dt = 0
-            fx = -m * r * v + fyf * sd
-        return [u * cos(psi) - v * sin(psi), u * sin(psi) + v * cos(psi), r,
-                (fx - fyf * sd) / m + r * v,
-                (fyf * cd + fyr) / m - r * u,
-                (a * fyf * cd - b * fyr) / iz]
+            fx = -big_m * r * v - big_m * c * r * r + fyf * sd
+        u_dot, v_dot, r_dot = body_accelerations(m, iz, a, b, m_t, u, v, r, fx - fyf * sd,
+                                                 fyf * cd + fyr, a * fyf * cd - b * fyr)
+        return [u * cos(psi) - v * sin(psi), u * sin(psi) + v * cos(psi), r, u_dot, v_dot, r_dot]
 
     grid = np.arange(sim.sample_count) * sim.output_step
     breaks = [0.0, st.start, st.start + st.duration, sim.end_time] if break_points else [

@@ -8,13 +8,14 @@ import pytest
 import exu_bicycle
 from exu_bicycle.linear import yaw_equation, yaw_rate_step_response
 
-from bicycle_ode import solve_reference
+from bicycle_ode import body_accelerations, solve_reference
 from conftest import SCENARIOS, STUDY
 
-# ODE tolerance: the generalized-alpha solver at h = 0.01 s is measured 0.013 deg/s from the
-# converged ODE at 5 deg (it falls to ~1e-4 deg/s at h = 0.001 s); 0.05 deg/s leaves margin for
-# that discretisation error while any modelling slip (a 1 kg tyre block, a missing sin(delta)
-# term, a wrong lever arm) moves the yaw rate by tenths of a degree per second or more.
+# ODE tolerance: the generalized-alpha solver at h = 0.01 s is measured 0.009-0.014 deg/s from
+# the converged ODE at 5 deg (0.002-0.003 deg/s at h = 0.001 s); 0.05 deg/s leaves margin for
+# that discretisation error while a modelling slip (a 10 kg tyre block, a missing sin(delta)
+# term, a wrong lever arm) moves the yaw rate by tenths of a degree per second or more. (A 1 kg
+# block moves it only 0.04-0.09 deg/s: see test_tyre_block_mass_is_modelled.)
 ODE_TOLERANCE_DEG_S = 0.05
 # The speed work promises no accuracy lost on the study cars: 0.02 deg/s (measured 0.009-0.014).
 STUDY_TOLERANCE_DEG_S = 0.02
@@ -114,10 +115,72 @@ def test_constant_speed_is_held_at_large_steer():
 
 
 def test_tyre_block_mass_does_not_change_the_answer():
+    # the issue's bar for a "negligible" block. The shift of 1e-4 kg is ~4e-6 deg/s (1e-4 x the
+    # 1 kg shift below, measured 4e-6), so this only says 1e-4 kg is negligible; that the mass
+    # is modelled at all is test_tyre_block_mass_is_modelled
     base = exu_bicycle.load_scenario(SCENARIOS / "under.toml")
     massless = exu_bicycle.simulate(base)["yaw_rate_deg_s"]
     tiny = exu_bicycle.simulate(base.updated({"vehicle.tyre_block_mass": 1e-4}))["yaw_rate_deg_s"]
     assert np.abs(massless - tiny).max() < 0.01
+
+
+def _lagrange_accelerations(m, iz, a, b, m_t, psi, u, v, r, fx, fy, n):
+    """du/dt, dv/dt, dr/dt by a second route: Lagrange's equations in ground coordinates
+    q = (X_O, Y_O, psi), the body (m, I_z) at O and point masses m_t at x = +a, -b; mass
+    matrix sum of m J^T J, velocity terms m J^T (dJ/dt) dq/dt, forces rotated to ground."""
+    s, c = math.sin(psi), math.cos(psi)
+    mass, quadratic = np.diag([m, m, iz]), np.zeros(3)
+    for x in (a, -b):
+        jac = np.array([[1.0, 0.0, -x * s], [0.0, 1.0, x * c]])
+        mass = mass + m_t * jac.T @ jac
+        quadratic += m_t * jac.T @ np.array([-x * c * r * r, -x * s * r * r])
+    rot = np.array([[c, -s], [s, c]])
+    qdd = np.linalg.solve(mass, np.r_[rot @ [fx, fy], n] - quadratic)
+    a_body = rot.T @ qdd[:2]
+    return a_body[0] + r * v, a_body[1] - r * u, qdd[2]
+
+
+def test_reference_tyre_block_masses_agree_with_lagrange_equations():
+    # the ODE's body-frame equations with tyre-block masses against Lagrange's equations in
+    # ground coordinates, at random states, loads and layouts: the same physics by a different
+    # derivation, so to round-off (measured 5e-16 relative; a flipped sign of c r^2, c dr/dt or
+    # of the coupling term, or I_O without the blocks, is 4-25 % off)
+    rng = np.random.default_rng(7)
+    for _ in range(100):
+        a, b, m_t = rng.uniform(0.5, 2.0), rng.uniform(0.5, 2.0), rng.uniform(0.0, 50.0)
+        psi, u, v, r = rng.normal(size=4) * [1.0, 30.0, 3.0, 1.0]
+        fx, fy, n = rng.normal(size=3) * 5000.0
+        got = body_accelerations(906.0, 1556.0, a, b, m_t, u, v, r, fx, fy, n)
+        want = _lagrange_accelerations(906.0, 1556.0, a, b, m_t, psi, u, v, r, fx, fy, n)
+        np.testing.assert_allclose(got, want, rtol=0.0, atol=1e-12 * np.abs(want).max())
+    # and with no blocks it is plain F = m a, N = I_z dr/dt
+    assert body_accelerations(906.0, 1556.0, 1.0, 1.5, 0.0, 30.0, 1.0, 0.5, 900.0, 1812.0, 3112.0) \
+        == (900.0 / 906.0 + 0.5 * 1.0, 1812.0 / 906.0 - 0.5 * 30.0, 2.0)
+
+
+# (mass [kg], output step = solver step [s], yaw-rate tolerance [deg/s]). At the default step
+# 1 kg is not resolvable: its shift (0.04 deg/s on under.toml, 0.076 on critical.toml) is
+# below the foundation's 0.05 deg/s, so 1 kg is tested at h = 0.001 s (Exudyn measured 0.0022 /
+# 0.0028 deg/s from the ODE with masses; bar 0.01) and 10 kg at the default h = 0.01 s
+# (measured 0.009 / 0.012 deg/s; bar 0.05, shifts 0.39 / 0.76 deg/s).
+BLOCK_MASS_CASES = [(1.0, 0.001, 0.01), (10.0, 0.01, ODE_TOLERANCE_DEG_S)]
+
+
+@pytest.mark.parametrize("stem", ["under", "critical"])
+@pytest.mark.parametrize("block_mass, step, tolerance", BLOCK_MASS_CASES)
+def test_tyre_block_mass_is_modelled(stem, block_mass, step, tolerance):
+    base = exu_bicycle.load_scenario(SCENARIOS / f"{stem}.toml", {"simulation.output_step": step})
+    heavy = base.updated({"vehicle.tyre_block_mass": block_mass})
+    result = exu_bicycle.simulate(heavy)
+    with_masses = solve_reference(heavy)["yaw_rate_deg_s"]
+    massless = solve_reference(base)["yaw_rate_deg_s"]
+    error = np.abs(result["yaw_rate_deg_s"] - with_masses).max()
+    assert error < tolerance, f"{stem}, {block_mass} kg: {error:.4f} deg/s from the ODE with masses"
+    # the masses move the ODE's answer by more than 3x the bar, so a model that ignored them
+    # (measured 0.002-0.003 deg/s from the massless ODE at h = 0.001 s, 0.009-0.013 at 0.01 s)
+    # would be more than 2x the bar off here
+    shift = np.abs(with_masses - massless).max()
+    assert shift > 3.0 * tolerance, f"{stem}, {block_mass} kg: shift only {shift:.4f} deg/s"
 
 
 def test_output_grid_and_columns(study_file):
