@@ -73,7 +73,6 @@ def test_drive_mode_settles_at_drive_drag_balance():
     result = exu_bicycle.simulate(scenario)
     before_steer = result["forward_speed_m_s"][result.time <= scenario.steer.start][-1]
     assert before_steer == pytest.approx(math.sqrt(60000.0 / 53.0), abs=0.01)
-    assert math.sqrt(60000.0 / 53.0) == pytest.approx(33.65, abs=0.005)
 
 
 def _critically_damped_cog(speed):
