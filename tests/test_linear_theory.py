@@ -95,7 +95,7 @@ def _exact(scenario, tau):
     """x(tau) of x' = A x + b delta, x(0) = 0, by the matrix exponential (scipy)."""
     from exu_bicycle.linear import stability_derivatives
     d = stability_derivatives(scenario)
-    mv, iz = scenario.vehicle.mass * V, scenario.vehicle.yaw_inertia
+    mv, iz = scenario.vehicle.mass * scenario.speed.initial, scenario.vehicle.yaw_inertia
     A = np.array([[d.Y_beta / mv, d.Y_r / mv - 1.0], [d.N_beta / iz, d.N_r / iz]])
     bvec = np.array([d.Y_delta / mv, d.N_delta / iz]) * scenario.steer.angle
     # augmented exponential: [[A, b], [0, 0]] integrates the constant input exactly
@@ -115,6 +115,18 @@ def test_closed_form_matches_matrix_exponential(target):
     scenario = car(a)
     assert yaw_equation(scenario).damping_ratio == pytest.approx(target, abs=2e-3 if target in (
         0.65, 0.988, 1.69) else 1e-9)
+    _assert_closed_form_is_exact(scenario)
+
+
+@pytest.mark.parametrize("a", [0.89, 1.27])
+def test_closed_form_matches_matrix_exponential_at_another_speed(a):
+    # 20 m/s (zeta 0.82 and 1.15 instead of 0.65 and 1.69): the expm reference must take m V
+    # from the scenario - with the module's 33.3 m/s it misses the closed form by far more
+    # than the 1e-9 bar (checked: both cases fail)
+    _assert_closed_form_is_exact(car(a, speed=20.0))
+
+
+def _assert_closed_form_is_exact(scenario):
     tau = np.linspace(0.0, 6.0, 61)
     exact = _exact(scenario, tau)
     closed = step_response(scenario, scenario.steer.reference_time + tau)
