@@ -1,6 +1,5 @@
 """Nonlinear tyres in the Exudyn model: the independent ODE with each tyre law, the Magic
 Formula's linear limit and its saturation, spin-out detection, and runs that stop early."""
-import importlib
 import math
 
 import numpy as np
@@ -117,22 +116,7 @@ def test_spin_record_goes_to_the_csv_metadata(tmp_path):
     assert back.scenario == result.scenario
 
 
-def _failing_newton(monkeypatch):
-    """Make the real solver fail at the steer: two Newton iterations, no step halving."""
-    simulate_module = importlib.import_module("exu_bicycle.simulate")  # the package exports the function
-    build = simulate_module.build_model
-
-    def build_failing(scenario):
-        model = build(scenario)
-        model.settings.timeIntegration.adaptiveStep = False
-        model.settings.timeIntegration.newton.maxIterations = 2
-        return model
-
-    monkeypatch.setattr(simulate_module, "build_model", build_failing)
-
-
-def test_solver_failure_keeps_the_history_so_far(monkeypatch, capfd):
-    _failing_newton(monkeypatch)
+def test_solver_failure_keeps_the_history_so_far(failing_solver, capfd):
     scenario = load_scenario(SCENARIOS / "tyre_mf.toml")
     with pytest.raises(SolverFailure, match=r"stopped at t = 2\.01 s of 7 s") as failure:
         exu_bicycle.simulate(scenario)

@@ -1,6 +1,5 @@
 """The ``tyre-curve`` command and the spin / solver-failure reporting of ``run``."""
 import csv
-import importlib
 import math
 
 import numpy as np
@@ -97,17 +96,7 @@ def test_run_reports_a_spin_and_exits_0(tmp_path):
     assert len(rows) == 701
 
 
-def test_run_writes_partial_files_and_exits_1_on_a_solver_failure(tmp_path, monkeypatch, capsys):
-    simulate_module = importlib.import_module("exu_bicycle.simulate")
-    build = simulate_module.build_model
-
-    def build_failing(scenario):  # the real solver, made to fail at the steer
-        model = build(scenario)
-        model.settings.timeIntegration.adaptiveStep = False
-        model.settings.timeIntegration.newton.maxIterations = 2
-        return model
-
-    monkeypatch.setattr(simulate_module, "build_model", build_failing)
+def test_run_writes_partial_files_and_exits_1_on_a_solver_failure(tmp_path, failing_solver, capsys):
     status = main(["run", str(SCENARIOS / "tyre_mf.toml"), "--out", str(tmp_path)])
     out, err = capsys.readouterr()
     assert status == 1 and out == ""
