@@ -72,7 +72,7 @@ def _adams_result(column: str) -> tuple[str, str]:
     return ADAMS_NAMES.get(column, (_UNIT_SUFFIX.sub("", column), "Q"))
 
 
-def _write_atomically(path: pathlib.Path, text: str) -> pathlib.Path:
+def write_text(path: pathlib.Path, text: str) -> pathlib.Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
@@ -113,7 +113,7 @@ def write_columns(path: str | pathlib.Path, columns: dict[str, Any], title: str,
     writer.writerow(list(columns))
     table = np.column_stack([np.asarray(v, dtype=float) for v in columns.values()])
     writer.writerows([[repr(float(x)) for x in row] for row in table])
-    return _write_atomically(pathlib.Path(path), buffer.getvalue())
+    return write_text(pathlib.Path(path), buffer.getvalue())
 
 
 def read_csv(path: str | pathlib.Path) -> Result:
@@ -161,7 +161,7 @@ def write_adams(result: Result, path: str | pathlib.Path) -> pathlib.Path:
     table = np.column_stack([np.asarray(result.columns[n], dtype=float) for n in names])
     table = table + 0.0  # no "-0.000000e+00"
     lines += ["\t".join(f"{x:.6e}" for x in row) for row in table]
-    return _write_atomically(pathlib.Path(path), "\n".join(lines) + "\n")
+    return write_text(pathlib.Path(path), "\n".join(lines) + "\n")
 
 
 _NUMBER_START = re.compile(r"^\s*[-+]?(\d|\.\d|inf|nan)", re.IGNORECASE)
@@ -215,4 +215,4 @@ def write_table(path: str | pathlib.Path, header: list[str], rows, comments=()) 
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(header)
     writer.writerows([[text(v) for v in row] for row in rows])
-    return _write_atomically(pathlib.Path(path), buffer.getvalue())
+    return write_text(pathlib.Path(path), buffer.getvalue())
