@@ -58,8 +58,7 @@ def speed_figure(results, zetas=None):
     axes.axvline(steer.reference_time, color="0.5", linestyle=":", linewidth=1.0)
     axes.set_xlabel("time [s]")
     axes.set_ylabel("speed |V| [m/s]")
-    axes.set_title("Speed of the CoG, multibody model (steer at "
-                   f"{steer.reference_time:.3g} s, dotted)")
+    axes.set_title(f"Speed of the CoG, multibody model (t0 = {steer.reference_time:g} s, dotted)")
     axes.legend(loc="best")
     return figure
 
@@ -92,7 +91,7 @@ def overlay_figure(multibody, theory, zeta: float, damping: str):
     top.legend(loc="best")
     bottom.plot(multibody.time, multibody["yaw_rate_deg_s"] - theory["yaw_rate_deg_s"], color="0.3")
     bottom.set_xlabel("time [s]")
-    bottom.set_ylabel("difference [°/s]")
+    bottom.set_ylabel("multibody − theory [°/s]")
     return figure
 
 

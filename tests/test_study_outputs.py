@@ -48,8 +48,10 @@ def test_compare_command_writes_metrics_and_figures(tmp_path):
     assert [r["metric"] for r in metrics] == list(StepMetrics.UNITS)
     assert list(metrics[0]) == ["metric", "multibody", "theory", "unit"]
     by_name = {r["metric"]: r for r in metrics}
-    # the underdamped car overshoots in both models, by about the same (19 %)
-    assert float(by_name["overshoot_percent"]["theory"]) == pytest.approx(19.35, abs=0.1)
+    # the theory's overshoot against the exact 2x2 solution (matrix exponential): 0.01 points
+    # covers the peak's parabolic refinement between 10 ms samples (measured 1e-4)
+    assert float(by_name["overshoot_percent"]["theory"]) == pytest.approx(
+        _exact_overshoot(exu_bicycle.load_scenario(SCENARIOS / "under.toml")), abs=0.01)
     assert float(by_name["overshoot_percent"]["multibody"]) == pytest.approx(
         float(by_name["overshoot_percent"]["theory"]), abs=0.5)
     compared = rows(tmp_path / "critical_compare.csv")
@@ -63,6 +65,26 @@ def test_compare_command_writes_metrics_and_figures(tmp_path):
     assert "multibody" in p.stdout and "theory" in p.stdout
 
 
+def _exact_overshoot(scenario):
+    """Overshoot [%] of the linear step response from scipy's expm and a root of r'(tau)."""
+    from scipy.linalg import expm
+    from scipy.optimize import brentq
+    from exu_bicycle.linear import stability_derivatives
+    d = stability_derivatives(scenario)
+    mv, iz = scenario.vehicle.mass * scenario.speed.initial, scenario.vehicle.yaw_inertia
+    A = np.array([[d.Y_beta / mv, d.Y_r / mv - 1.0], [d.N_beta / iz, d.N_r / iz]])
+    b = np.array([d.Y_delta / mv, d.N_delta / iz]) * scenario.steer.angle
+    M = np.zeros((3, 3))
+    M[:2, :2], M[:2, 2] = A, b
+    state = lambda tau: (expm(M * tau) @ [0.0, 0.0, 1.0])[:2]  # noqa: E731
+    taus = np.linspace(0.0, 5.0, 501)
+    r = np.array([state(t)[1] for t in taus])
+    i = int(np.argmax(r))
+    peak_time = brentq(lambda t: (A @ state(t) + b)[1], taus[i - 1], taus[i + 1])
+    r_inf = -np.linalg.solve(A, b)[1]
+    return 100.0 * (state(peak_time)[1] - r_inf) / r_inf
+
+
 def test_report_command_writes_the_study(tmp_path):
     p = run("report", *STUDY_FILES, "--out", tmp_path)
     assert p.returncode == 0, p.stderr
@@ -70,10 +92,38 @@ def test_report_command_writes_the_study(tmp_path):
     for name in ("fig2_speed.png", "fig3_yaw_rate_multibody.png", "fig4_yaw_rate_theory.png",
                  "critical_overlay.png", "under_overlay.png", "over_overlay.png"):
         assert f"]({name})" in report and (tmp_path / name).exists()
-    assert "## Reconciliation" in report and "±13" in report
+    assert "## Reconciliation" in report
+    # the reconciliation table holds this run's numbers: theory = steady gain x steer
+    from exu_bicycle.linear import steady_yaw_gain
+    import math
+    for name in ("critical", "under", "over"):
+        scenario = exu_bicycle.load_scenario(SCENARIOS / f"{name}.toml")
+        theory = math.degrees(steady_yaw_gain(scenario) * scenario.steer.angle)
+        assert f"| {name} | 5° | {theory:.2f} |" in report
     for name in ("critical", "under", "over"):
         for suffix in (".csv", ".tab", "_linear.csv", "_derivation.csv", "_compare.csv", "_metrics.csv"):
             assert (tmp_path / f"{name}{suffix}").exists(), name + suffix
+
+
+@pytest.mark.parametrize("overrides, expected", [
+    (["speed.initial=45"], "past its critical speed (41.4 m/s)"),
+    (["steer.angle_deg=0"], "no steer, nothing to reconcile"),
+    (["tyres.model=magic_formula"], "magic formula tyres"),
+])
+def test_report_text_follows_the_numbers(tmp_path, overrides, expected):
+    args = [a for o in overrides for a in ("--set", o)]
+    p = run("report", SCENARIOS / "over.toml", *args, "--out", tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert expected in (tmp_path / "report.md").read_text()
+
+
+def test_report_with_the_cog_sweep(tmp_path):
+    p = run("report", SCENARIOS / "under.toml", "--sweep", SCENARIOS / "sweeps" / "cog.toml",
+            "--out", tmp_path)
+    assert p.returncode == 0, p.stderr
+    report = (tmp_path / "report.md").read_text()
+    assert "## The CoG curve" in report and "](baseline_sweep.png)" in report
+    assert "| under | 0.89 |" in report and len(exu_bicycle.read_sweep(tmp_path / "baseline_sweep.csv")) == 81
 
 
 def test_bad_input_for_study_commands_exits_2(tmp_path):
