@@ -25,9 +25,10 @@ study: $(VENV)/.installed
 test: $(VENV)/.installed
 	$(BIN)/python -m pytest
 
-## bench: solve-time benchmark (figures for the README)
+## bench: solve-time and sweep-throughput benchmarks (figures for the README)
 bench: $(VENV)/.installed
-	$(BIN)/python benchmarks/bench_solve.py
+	$(BIN)/python benchmarks/bench_solve.py --repeat 15
+	$(BIN)/python benchmarks/bench_sweep.py --points 1000
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache .hypothesis
