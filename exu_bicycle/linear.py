@@ -129,6 +129,10 @@ def yaw_equation(scenario: Scenario, speed: float | None = None) -> YawEquation:
         C2=(d.Y_delta * d.N_beta - d.N_delta * d.Y_beta) / mv)
 
 
+CRITICAL_TOLERANCE = 1e-9
+"""|ζ - 1| up to which a car counts as critically damped (branch constants and class)."""
+
+
 # --- steady state ---------------------------------------------------------------------------
 
 def axle_loads(scenario: Scenario) -> tuple[float, float]:
@@ -238,13 +242,15 @@ def step_response(scenario: Scenario, time, speed: float | None = None) -> dict[
     tau = np.asarray(time, dtype=float) - scenario.steer.reference_time
     after = tau >= 0.0
     tau = np.where(after, tau, 0.0)
-    e_c, e_s, m = _propagator_terms(A, tau)
-    shifted = (A - m * np.eye(2)) @ x_inf
-    beta = np.where(after, x_inf[0] - (e_c * x_inf[0] + e_s * shifted[0]), 0.0)
-    r = np.where(after, x_inf[1] - (e_c * x_inf[1] + e_s * shifted[1]), 0.0)
+    with np.errstate(over="ignore", invalid="ignore"):  # an unstable car overflows: see simulate_linear
+        e_c, e_s, m = _propagator_terms(A, tau)
+        shifted = (A - m * np.eye(2)) @ x_inf
+        beta = np.where(after, x_inf[0] - (e_c * x_inf[0] + e_s * shifted[0]), 0.0)
+        r = np.where(after, x_inf[1] - (e_c * x_inf[1] + e_s * shifted[1]), 0.0)
     d = stability_derivatives(scenario, v)
     steer = np.where(after, delta, 0.0)
-    lateral = (d.Y_beta * beta + d.Y_r * r + d.Y_delta * steer) / scenario.vehicle.mass
+    with np.errstate(over="ignore", invalid="ignore"):
+        lateral = (d.Y_beta * beta + d.Y_r * r + d.Y_delta * steer) / scenario.vehicle.mass
     return {"sideslip": beta, "yaw_rate": r, "lateral_acceleration": lateral, "steer": steer}
 
 
@@ -269,23 +275,37 @@ def simulate_linear(scenario: Scenario, speed: float | None = None) -> Result:
     simulation = scenario.simulation
     time = np.arange(simulation.sample_count) * simulation.output_step
     response = step_response(scenario, time, v)
-    beta, r, steer = response["sideslip"], response["yaw_rate"], response["steer"]
-    a, b = scenario.vehicle.cog_to_front_axle, scenario.vehicle.cog_to_rear_axle
-    alpha_front = beta + a * r / v - steer
-    alpha_rear = beta - b * r / v
-    heading = _cumulative_trapezoid(r, time)
-    course = heading + beta
+    with np.errstate(over="ignore", invalid="ignore"):  # unstable cars overflow: NaN'd below
+        columns = _linear_columns(scenario, v, time, response)
     eq = yaw_equation(scenario, v)
     info = {"source": "linear", "model": "linear 2-DOF bicycle, closed form (Milliken ch. 5)",
             "speed_m_s": v, "step_time_s": scenario.steer.reference_time, "stable": eq.stable}
     if eq.stable:  # the exact steady state, r_inf = C2 delta / k and a_y = V r_inf
         r_inf = eq.C2 * scenario.steer.angle / eq.stiffness
         info.update(steady_yaw_rate_deg_s=math.degrees(r_inf), steady_lateral_acceleration_m_s2=v * r_inf)
-    if not eq.stable:
+    else:
         info["warning"] = (f"unstable: k = {eq.stiffness:.4g} N m, c = {eq.damping:.4g} N m s; "
                            f"{v:g} m/s is past the car's critical speed, the response diverges")
-    columns = {
-        "time_s": time,
+    finite = np.isfinite(np.column_stack(list(columns.values()))).all(axis=1)
+    if not finite.all():  # an unstable car's response leaves the float range
+        first = int(np.argmin(finite))
+        for name, values in columns.items():
+            if name != "time_s":
+                values[first:] = np.nan
+        info["warning"] = (info.get("warning", "") + f"; the response leaves the float range at "
+                           f"t = {time[first]:g} s: later samples are NaN").lstrip("; ")
+    return Result(columns=columns, scenario=scenario, info=info)
+
+
+def _linear_columns(scenario: Scenario, v: float, time: np.ndarray, response: dict) -> dict:
+    beta, r, steer = response["sideslip"], response["yaw_rate"], response["steer"]
+    a, b = scenario.vehicle.cog_to_front_axle, scenario.vehicle.cog_to_rear_axle
+    heading = _cumulative_trapezoid(r, time)
+    course = heading + beta
+    alpha_front, alpha_rear = beta + a * r / v - steer, beta - b * r / v
+    stiffness_front, stiffness_rear = cornering_stiffnesses(scenario)
+    return {
+        "time_s": time.copy(),
         "steer_deg": np.degrees(steer),
         "yaw_rate_deg_s": np.degrees(r),
         "speed_m_s": np.full_like(time, v),
@@ -298,10 +318,9 @@ def simulate_linear(scenario: Scenario, speed: float | None = None) -> Result:
         "heading_deg": np.degrees(heading),
         "slip_angle_front_deg": np.degrees(alpha_front),
         "slip_angle_rear_deg": np.degrees(alpha_rear),
-        "lateral_force_front_N": -cornering_stiffnesses(scenario)[0] * alpha_front,
-        "lateral_force_rear_N": -cornering_stiffnesses(scenario)[1] * alpha_rear,
+        "lateral_force_front_N": -stiffness_front * alpha_front,
+        "lateral_force_rear_N": -stiffness_rear * alpha_rear,
     }
-    return Result(columns=columns, scenario=scenario, info=info)
 
 
 def _cumulative_trapezoid(values: np.ndarray, time: np.ndarray) -> np.ndarray:
@@ -339,7 +358,7 @@ def derivation(scenario: Scenario, speed: float | None = None) -> list[Derivatio
     - ζ > 1: f, g = (ζ ∓ sqrt(ζ² - 1)) ω_n, h = f / g, r(τ) = r∞ - B e^{-fτ} + A e^{-gτ}
       with A = (f r∞ - ṙ0) / (g - f), B = r∞ + A. (The study's A = (ṙ0 + r∞ f)/(g - f) is
       this with its ṙ0 = C_f δ a / l < 0, which has the wrong units.)
-    - ζ = 1 (to 1e-12): r(τ) = r∞ + e^{-ω_n τ} (-r∞ + (ṙ0 - ω_n r∞) τ).
+    - ζ = 1 (to :data:`CRITICAL_TOLERANCE`): r(τ) = r∞ + e^{-ω_n τ} (-r∞ + (ṙ0 - ω_n r∞) τ).
 
     Past the critical speed (k <= 0) ω_n, ζ and the branch constants do not exist: their
     rows have no value and a note saying the car is unstable.
@@ -381,13 +400,13 @@ def derivation(scenario: Scenario, speed: float | None = None) -> list[Derivatio
         r_inf, rdot0, sigma = eq.C2 * delta / eq.stiffness, eq.C1 * delta / eq.inertia, zeta * wn
         values.update(omega_n=wn, c_c=2.0 * eq.inertia * wn, zeta=zeta)
         notes.update(omega_n="", c_c="", zeta="")
-        if zeta < 1.0 - 1e-12:
+        if zeta < 1.0 - CRITICAL_TOLERANCE:
             wd = wn * math.sqrt(1.0 - zeta * zeta)
             phi = math.atan2(r_inf * wd, sigma * r_inf - rdot0)
             values.update(omega_d=wd, Phi=phi, X=r_inf / math.sin(phi) if r_inf else 0.0)
             notes.update({s: "applies to zeta > 1 only" for s in "f g h A B".split()})
             notes.update(omega_d="", Phi="", X="")
-        elif zeta > 1.0 + 1e-12:
+        elif zeta > 1.0 + CRITICAL_TOLERANCE:
             root = math.sqrt(zeta * zeta - 1.0)
             f, g = (zeta - root) * wn, (zeta + root) * wn
             big_a = (f * r_inf - rdot0) / (g - f)
@@ -430,11 +449,12 @@ def branch_yaw_rate(rows: list[Derivation], tau) -> np.ndarray:
 
 
 def damping_class(zeta: float | None) -> str:
-    """"underdamped" (ζ < 1), "critically damped" (ζ = 1 to 1e-9), "overdamped" (ζ > 1),
+    """"underdamped" (ζ < 1), "critically damped" (|ζ - 1| <= :data:`CRITICAL_TOLERANCE`),
+    "overdamped" (ζ > 1),
     with "near critical" added within 5 % of ζ = 1; "unstable" for None."""
     if zeta is None:
         return "unstable"
-    if abs(zeta - 1.0) <= 1e-9:
+    if abs(zeta - 1.0) <= CRITICAL_TOLERANCE:
         return "critically damped"
     kind = "underdamped" if zeta < 1.0 else "overdamped"
     return kind + (", near critical" if abs(zeta - 1.0) < 0.05 else "")

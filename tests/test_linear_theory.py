@@ -165,3 +165,11 @@ def test_unstable_car_is_flagged_not_nan():
     assert rows["zeta"].value is None and "unstable" in rows["zeta"].note
     assert not np.isnan(result["yaw_rate_deg_s"]).any()
     assert result["yaw_rate_deg_s"][-1] > 1e3  # diverges
+
+
+def test_divergence_past_the_float_range_is_said_not_silent():
+    over = car(1.27, speed=45.0, **{"simulation.end_time": 3600.0, "simulation.output_step": 0.1})
+    result = simulate_linear(over)
+    nan = np.isnan(result["yaw_rate_deg_s"])
+    assert nan.any() and not nan[:100].any() and not np.isnan(result.time).any()
+    assert "later samples are NaN" in result.info["warning"]
