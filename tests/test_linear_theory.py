@@ -3,7 +3,6 @@ import math
 
 import numpy as np
 import pytest
-from scipy.linalg import expm
 from scipy.optimize import brentq
 
 import exu_bicycle
@@ -12,6 +11,7 @@ from exu_bicycle.linear import (GRAVITY, branch_yaw_rate, characteristic_speed, 
                                 understeer_gradient, yaw_equation)
 
 from conftest import SCENARIOS
+from state_space import exact_state
 
 V = 33.3
 
@@ -91,19 +91,6 @@ def test_understeer_gradient_and_speeds():
     assert yaw_equation(over, 0.999 * v_crit).stiffness > 0 > yaw_equation(over, 1.001 * v_crit).stiffness
 
 
-def _exact(scenario, tau):
-    """x(tau) of x' = A x + b delta, x(0) = 0, by the matrix exponential (scipy)."""
-    from exu_bicycle.linear import stability_derivatives
-    d = stability_derivatives(scenario)
-    mv, iz = scenario.vehicle.mass * scenario.speed.initial, scenario.vehicle.yaw_inertia
-    A = np.array([[d.Y_beta / mv, d.Y_r / mv - 1.0], [d.N_beta / iz, d.N_r / iz]])
-    bvec = np.array([d.Y_delta / mv, d.N_delta / iz]) * scenario.steer.angle
-    # augmented exponential: [[A, b], [0, 0]] integrates the constant input exactly
-    M = np.zeros((3, 3))
-    M[:2, :2], M[:2, 2] = A, bvec
-    return np.array([(expm(M * t) @ [0.0, 0.0, 1.0])[:2] for t in tau])
-
-
 def _cog_for_zeta(target):
     zeta = lambda a: yaw_equation(car(a)).damping_ratio - target  # noqa: E731
     return brentq(zeta, 1.0, 1.26, xtol=1e-15, rtol=1e-15)
@@ -128,7 +115,7 @@ def test_closed_form_matches_matrix_exponential_at_another_speed(a):
 
 def _assert_closed_form_is_exact(scenario):
     tau = np.linspace(0.0, 6.0, 61)
-    exact = _exact(scenario, tau)
+    exact = exact_state(scenario, tau)
     closed = step_response(scenario, scenario.steer.reference_time + tau)
     scale_beta, scale_r = np.abs(exact[:, 0]).max(), np.abs(exact[:, 1]).max()
     np.testing.assert_allclose(closed["sideslip"], exact[:, 0], rtol=1e-9, atol=1e-9 * scale_beta)

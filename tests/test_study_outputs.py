@@ -66,23 +66,16 @@ def test_compare_command_writes_metrics_and_figures(tmp_path):
 
 
 def _exact_overshoot(scenario):
-    """Overshoot [%] of the linear step response from scipy's expm and a root of r'(tau)."""
-    from scipy.linalg import expm
+    """Overshoot [%] of the linear step response from the matrix exponential and a root of r'."""
     from scipy.optimize import brentq
-    from exu_bicycle.linear import stability_derivatives
-    d = stability_derivatives(scenario)
-    mv, iz = scenario.vehicle.mass * scenario.speed.initial, scenario.vehicle.yaw_inertia
-    A = np.array([[d.Y_beta / mv, d.Y_r / mv - 1.0], [d.N_beta / iz, d.N_r / iz]])
-    b = np.array([d.Y_delta / mv, d.N_delta / iz]) * scenario.steer.angle
-    M = np.zeros((3, 3))
-    M[:2, :2], M[:2, 2] = A, b
-    state = lambda tau: (expm(M * tau) @ [0.0, 0.0, 1.0])[:2]  # noqa: E731
+    from state_space import exact_state, state_matrices
+    A, b = state_matrices(scenario)
     taus = np.linspace(0.0, 5.0, 501)
-    r = np.array([state(t)[1] for t in taus])
+    r = exact_state(scenario, taus)[:, 1]
     i = int(np.argmax(r))
-    peak_time = brentq(lambda t: (A @ state(t) + b)[1], taus[i - 1], taus[i + 1])
+    peak_time = brentq(lambda t: (A @ exact_state(scenario, t) + b)[1], taus[i - 1], taus[i + 1])
     r_inf = -np.linalg.solve(A, b)[1]
-    return 100.0 * (state(peak_time)[1] - r_inf) / r_inf
+    return 100.0 * (exact_state(scenario, peak_time)[1] - r_inf) / r_inf
 
 
 def test_report_command_writes_the_study(tmp_path):
