@@ -9,6 +9,8 @@ Commands (one function each, registered in :data:`COMMANDS`):
 - ``report SCENARIO.toml ...``: all of it plus the reconciliation runs and report.md.
 - ``tyre-curve SCENARIO.toml [--out DIR] [--set ...]``: lateral force vs slip angle of each
   tyre model, front and rear, as CSV and PNG.
+- ``sweep SCENARIO.toml --vary table.key=... [--workers N] [--executor local|mpi|dask]``:
+  a parameter study, one CSV row per grid point.
 
 Exit codes: 0 success (a spin is a result); 1 a solver failure (the history computed so far
 is written, and the message says so); 2 bad input (file, key or value), with a one-line
@@ -17,6 +19,7 @@ message and nothing written for that run.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import pathlib
 import sys
@@ -24,6 +27,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from .parameters import ScenarioError
+from .result import SolverFailure
 from .scenario import load_scenario
 
 EXIT_OK, EXIT_FAILURE, EXIT_INPUT = 0, 1, 2
@@ -83,7 +87,7 @@ def summary_line(result) -> str:
     steady = (f"steady yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s" if s["settled"] else
               f"yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s over the last 0.5 s (NOT SETTLED)")
     peak = (f"peak {s['peak_yaw_rate_deg_s']:.3f} deg/s {s['peak_response_time_s']:.2f} s after t0"
-            if s["peak_response_time_s"] == s["peak_response_time_s"] else "no peak")
+            if not math.isnan(s["peak_response_time_s"]) else "no peak")
     return (f"{result.scenario.name}: {steady}, {peak}, final speed {s['final_speed_m_s']:.3f} m/s, "
             f"{_spin_words(result.info)}, solve {1e3 * s['solve_time_s']:.0f} ms")
 
@@ -97,7 +101,6 @@ def _spin_words(info) -> str:
 
 
 def _run(args) -> int:
-    from .model import SolverFailure
     from .simulate import simulate
     status = EXIT_OK
     for scenario in load_all(args):
@@ -327,6 +330,9 @@ def main(argv: list[str] | None = None) -> int:
     except ScenarioError as error:
         print(f"exu-bicycle: error: {error}", file=sys.stderr)
         return EXIT_INPUT
+    except SolverFailure as failure:  # compare, report: a run the solver could not finish
+        print(f"exu-bicycle: error: {failure}", file=sys.stderr)
+        return EXIT_FAILURE
     except KeyboardInterrupt:
         print("exu-bicycle: interrupted", file=sys.stderr)
         return 130

@@ -54,6 +54,7 @@ from exudyn.rigidBodyUtilities import RigidBodyInertia
 
 from .mathops import MATH
 from .parameters import Scenario
+from .result import SolverFailure
 from .speed_control import longitudinal_force
 from .steer import steer_angle
 from .tyres import axle_velocity, lateral_force, slip_angle
@@ -88,23 +89,6 @@ SENSORS = {
 }
 
 
-class SolverFailure(RuntimeError):
-    """The Exudyn solver stopped before the end time.
-
-    Attributes
-    ----------
-    histories : dict or None
-        The sensor histories up to the last completed step (as :func:`solve` returns them).
-    info : dict or None
-        Solver statistics of the failed run.
-    result : exu_bicycle.Result or None
-        The partial Result, set by :func:`exu_bicycle.simulate`.
-    """
-
-    def __init__(self, message: str, histories: dict | None = None, info: dict | None = None,
-                 result: Any = None):
-        super().__init__(message)
-        self.histories, self.info, self.result = histories, info, result
 
 
 @dataclass

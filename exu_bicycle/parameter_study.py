@@ -154,7 +154,7 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
     """
     from .linear import characteristic_speed, derivation, simulate_linear, yaw_equation
     from .metrics import step_metrics
-    from .model import SolverFailure
+    from .result import SolverFailure
     from .simulate import simulate
     scenario = scenario_from_mapping(merge_overrides(base_mapping, overrides))
     row: dict[str, Any] = dict(overrides)

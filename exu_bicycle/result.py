@@ -13,6 +13,25 @@ import numpy as np
 
 from .parameters import Scenario
 
+class SolverFailure(RuntimeError):
+    """The Exudyn solver stopped before the end time.
+
+    Attributes
+    ----------
+    histories : dict or None
+        The sensor histories up to the last completed step (as :func:`solve` returns them).
+    info : dict or None
+        Solver statistics of the failed run.
+    result : Result or None
+        The partial Result, set by :func:`exu_bicycle.simulate`.
+    """
+
+    def __init__(self, message: str, histories: dict | None = None, info: dict | None = None,
+                 result: Any = None):
+        super().__init__(message)
+        self.histories, self.info, self.result = histories, info, result
+
+
 #: Output columns: name -> (unit, meaning). Vehicle-frame quantities use ISO 8855 axes.
 COLUMNS: dict[str, tuple[str, str]] = {
     "time_s": ("s", "time"),

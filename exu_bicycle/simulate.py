@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import SolverFailure, build_model, solve
+from .model import build_model, solve
+from .result import SolverFailure
 from .parameters import Scenario
 from .result import Result
 from .spin import spin_record
@@ -28,7 +29,7 @@ def simulate(scenario: Scenario) -> Result:
 
     Raises
     ------
-    exu_bicycle.model.SolverFailure
+    exu_bicycle.result.SolverFailure
         If the solver stops before the end time. Its ``result`` is the partial Result: every
         output sample up to the last completed step, with ``info["solver_failure"]`` the
         message (None when it has no sample at all).
