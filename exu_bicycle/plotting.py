@@ -210,9 +210,11 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None):
 
 
 def sweep_map_figure(rows, key_x: str, key_y: str):
-    """Map of the theory's damping ratio over two varied keys, with the stability boundary
-    (thick) and ζ = 1 (dashed); spun multibody runs are crossed."""
+    """Map of the theory's damping ratio over two varied keys (colours capped at ζ = 3), with
+    the stability boundary (red; the exact critical speed where one key is the speed) and
+    ζ = 1 (white dashed); spun multibody runs are crossed."""
     import numpy as np
+    from matplotlib.lines import Line2D
     xs = sorted({r[key_x] for r in rows})
     ys = sorted({r[key_y] for r in rows})
     zeta = np.full((len(ys), len(xs)), np.nan)
@@ -223,19 +225,30 @@ def sweep_map_figure(rows, key_x: str, key_y: str):
         stable[i, j] = 1.0 if r["stable"] else 0.0
     figure, axes = new_figure(4.2)
     X, Y = np.meshgrid(xs, ys)
-    filled = axes.contourf(X, Y, zeta, levels=20, cmap="viridis")
-    figure.colorbar(filled, ax=axes, label="damping ratio ζ [-] (theory)")
+    filled = axes.contourf(X, Y, np.minimum(zeta, 3.0), levels=np.linspace(0.0, 3.0, 31),
+                           cmap="viridis", extend="max")
+    figure.colorbar(filled, ax=axes, label="damping ratio ζ [-] (theory; ≥ 3 in yellow)")
+    handles = []
     if np.nanmin(zeta) < 1.0 < np.nanmax(zeta):
         axes.contour(X, Y, zeta, levels=[1.0], colors="w", linestyles="--", linewidths=1.0)
+        handles.append(Line2D([], [], color="w", linestyle="--", label="ζ = 1"))
     if 0.0 < stable.mean() < 1.0:
-        axes.contour(X, Y, stable, levels=[0.5], colors="r", linewidths=2.0)
+        if key_y == "speed.initial" and any(r["critical_speed_m_s"] for r in rows):
+            boundary = sorted({(r[key_x], r["critical_speed_m_s"]) for r in rows if r["critical_speed_m_s"]})
+            axes.plot(*zip(*boundary), color="r", linewidth=2.0)
+        else:
+            axes.contour(X, Y, stable, levels=[0.5], colors="r", linewidths=2.0)
+        handles.append(Line2D([], [], color="r", linewidth=2.0, label="stability limit (theory)"))
     spun = [(r[key_x], r[key_y]) for r in rows if r["spun_out"]]
     if spun:
-        axes.plot(*zip(*spun), "x", color="r", markersize=4, label="multibody spun out")
-        axes.legend(loc="best")
+        handles.append(axes.plot(*zip(*spun), "x", color="r", markersize=4,
+                                 label="multibody spun out")[0])
+    axes.set_ylim(min(ys), max(ys))
+    if handles:
+        axes.legend(handles=handles, loc="upper left", facecolor="0.85")
     axes.set_xlabel(f"{key_x} [{_unit_of(key_x)}]")
     axes.set_ylabel(f"{key_y} [{_unit_of(key_y)}]")
-    axes.set_title("Damping ratio; red: stability boundary (critical speed), white dashed: ζ = 1")
+    axes.set_title("Damping ratio of the linear theory over two keys")
     return figure
 
 

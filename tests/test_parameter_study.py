@@ -253,3 +253,20 @@ def test_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
     p = _cli("sweep", *CLI_ARGS, "--executor", "dask", "--scheduler", f"tcp://127.0.0.1:{_free_port()}",
              "--out", tmp_path, timeout=120)
     assert p.returncode == 2 and "--scheduler" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_sweep_figure_holds_theory_lines_and_multibody_points(serial):
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from exu_bicycle import plotting
+    figure = plotting.sweep_figure(serial, "vehicle.cog_to_front_axle", {"under": 0.9})
+    axes = figure.axes
+    assert len(axes) == 4 and axes[2].get_xlabel() == "vehicle.cog_to_front_axle [m]"
+    assert [ax.get_ylabel() for ax in axes] == ["ζ [-]", "steady yaw gain r/δ [1/s]",
+                                                 "overshoot [%]", "yaw-rate response time [s]"]
+    theory = [line for line in axes[1].get_lines() if line.get_label() == "linear theory"][0]
+    expected = [np.nan if r["theory_yaw_gain_1_s"] is None else r["theory_yaw_gain_1_s"] for r in serial]
+    np.testing.assert_array_equal(theory.get_ydata(), expected)
+    points = {line.get_label(): line for line in axes[1].get_lines()}
+    assert "multibody" in points and "multibody, spun out" in points  # a = 1.4 m spins
+    plt.close(figure)
