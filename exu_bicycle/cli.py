@@ -234,7 +234,7 @@ def _sweep_arguments(command: argparse.ArgumentParser) -> None:
 def _sweep(args) -> int:
     import time
     from .executors import open_engine
-    from .parameter_study import SweepFile, header, parse_vary, prepare, run_sweep
+    from .parameter_study import SweepFile, header, identity, parse_vary, prepare, run_sweep
     (scenario,) = load_all(args, make_out=False)
     variations: dict = {}
     for text in args.vary:
@@ -244,27 +244,43 @@ def _sweep(args) -> int:
         variations[key] = values
     if args.workers is not None and args.workers < 1:
         raise ScenarioError("expected a worker count >= 1", key="--workers", value=args.workers)
+    if not args.timeout > 0:
+        raise ScenarioError("expected a positive number of seconds", key="--timeout", value=args.timeout)
     points = prepare(scenario, variations)  # every point validated before anything starts
     check_output_directory(args.out)
     path = args.out / f"{scenario.name}_sweep.csv"
-    already = SweepFile(path, header(variations)).done  # also refuses another sweep's file
+    keys = list(variations)
+    already = SweepFile(path, header(keys), identity(scenario, keys)).done  # refuses another sweep's file
+    if "speed.initial" in variations and scenario.speed.mode == "drive":
+        print("exu-bicycle: warning: speed.initial is varied in drive mode: the multibody car "
+              "settles at sqrt(drive_force/drag_coefficient) before the steer whatever its "
+              "initial speed, the theory runs at speed.initial; add --set speed.mode=constant "
+              "to compare like with like", file=sys.stderr)
     skipped = sum(point["hash"] in already for point in points)
     progress = not args.quiet and sys.stderr.isatty()
     started = time.perf_counter()
     with open_engine(args.executor, args.workers, args.scheduler) as engine:
-        rows = run_sweep(scenario, variations, executor=engine.executor, path=path,
-                         progress=progress, workers=engine.workers,
-                         timeout=None if args.executor == "local" else args.timeout)
+        try:
+            rows = run_sweep(scenario, variations, executor=engine.executor, path=path,
+                             progress=progress, workers=engine.workers,
+                             timeout=None if args.executor == "local" else args.timeout)
+        except TimeoutError as error:
+            print(f"exu-bicycle: error: {error}; the finished points are in {path}", file=sys.stderr)
+            return EXIT_FAILURE
     elapsed = time.perf_counter() - started
     failed = [row for row in rows if row["status"] != "ok"]
-    figures = _sweep_figures(rows, list(variations), args.out / scenario.name)
+    try:
+        figures = _sweep_figures(rows, keys, args.out / scenario.name)
+    except Exception as error:  # a figure must not turn a finished sweep into a failure
+        print(f"exu-bicycle: warning: no sweep figure ({type(error).__name__}: {error})", file=sys.stderr)
+        figures = []
     print(f"{scenario.name}: {len(points)} points ({skipped} already in the file), "
           f"{len(points) - skipped} run on {engine.description} in {elapsed:.2f} s; "
           f"{len(failed)} failed, {sum(bool(r['spun_out']) for r in rows)} spun out -> {path}"
           + "".join(f", {f}" for f in figures), flush=True)
     for row in failed[:5]:
         print(f"  point {row['point']}: {row['error']}", file=sys.stderr)
-    return EXIT_OK
+    return EXIT_FAILURE if rows and len(failed) == len(rows) else EXIT_OK
 
 
 def _sweep_figures(rows, keys, stem) -> list:

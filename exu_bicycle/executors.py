@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import sys
 from dataclasses import dataclass
 from typing import Any, Iterator
 
@@ -67,10 +68,17 @@ def open_engine(kind: str = "local", workers: int | None = None,
         return
     if kind == "mpi":
         try:
+            from mpi4py import MPI
             from mpi4py.futures import MPIPoolExecutor
         except ImportError:
             raise ScenarioError("needs mpi4py: pip install 'exu_bicycle[mpi]'",
                                 key="--executor", value=kind) from None
+        if "mpi4py.run" not in sys.modules or MPI.COMM_WORLD.Get_size() < 2:
+            # plain `mpiexec ... -m exu_bicycle` runs the whole sweep on every rank; without
+            # mpiexec, MPIPoolExecutor tries to spawn workers and may hang
+            raise ScenarioError("launch as: mpiexec -n K+1 python -m mpi4py.futures -m exu_bicycle "
+                                "sweep ... --executor mpi (rank 0 runs the sweep, K ranks work)",
+                                key="--executor", value=kind)
         with MPIPoolExecutor() as pool:
             count = pool.num_workers
             yield Engine(pool, count, f"mpi: {count} workers")

@@ -16,6 +16,8 @@ and runs anywhere the package is installed.
 from __future__ import annotations
 
 import concurrent.futures
+import concurrent.futures.process
+import contextlib
 import csv
 import hashlib
 import io
@@ -30,6 +32,9 @@ import numpy as np
 
 from .parameters import Scenario, ScenarioError
 from .scenario import merge_overrides, parse_override, scenario_from_mapping
+
+MAX_POINTS = 1_000_000
+"""Largest grid a sweep accepts (a typo in COUNT should not fill the memory)."""
 
 THEORY_COLUMNS = ["zeta", "omega_n", "r_inf_deg_s", "understeer_gradient_deg_g",
                   "characteristic_speed_m_s", "critical_speed_m_s", "stable",
@@ -74,14 +79,31 @@ def parse_vary(text: str) -> tuple[str, list]:
         except (ValueError, IndexError):
             raise ScenarioError("expected START:STOP:COUNT with finite numbers and COUNT >= 1",
                                 key="--vary", value=text) from None
+        if count == 1 and start != stop:
+            raise ScenarioError("COUNT = 1 with START != STOP; give one value or COUNT >= 2",
+                                key="--vary", value=text)
+        if count > MAX_POINTS:
+            raise ScenarioError(f"COUNT above {MAX_POINTS}", key="--vary", value=text)
         return key, [float(f"{v:.12g}") for v in np.linspace(start, stop, count)]
-    return key, [parse_override(f"{key}={item}")[1] for item in spec.split(",")]
+    values = [parse_override(f"{key}={item}")[1] for item in spec.split(",")]
+    if len({json.dumps(v) for v in values}) < len(values):
+        raise ScenarioError("a value is given twice", key="--vary", value=text)
+    return key, values
+
+
+def _plain(value):
+    """numpy scalars as Python numbers (they pickle, hash and print as plain values)."""
+    return value.item() if isinstance(value, np.generic) else value
 
 
 def grid(variations: Mapping[str, Sequence]) -> list[dict[str, Any]]:
     """The full grid of the varied keys, the last key varying fastest."""
     keys = list(variations)
-    return [dict(zip(keys, values)) for values in itertools.product(*variations.values())]
+    size = math.prod(len(v) for v in variations.values())
+    if size > MAX_POINTS:
+        raise ScenarioError(f"the grid has {size} points, more than {MAX_POINTS}", key="--vary",
+                            value=" x ".join(str(len(v)) for v in variations.values()))
+    return [dict(zip(keys, map(_plain, values))) for values in itertools.product(*variations.values())]
 
 
 def input_hash(mapping: Mapping[str, Any]) -> str:
@@ -192,8 +214,19 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
             row["steady_difference_percent"] = 100.0 * (m.steady_yaw_rate_deg_s - theory_steady) / theory_steady
         row["status"] = row["status"] or "ok"
     except Exception as error:  # a failing point is recorded, the sweep goes on
+        if _interrupted(error):
+            raise KeyboardInterrupt from error
         row.update(status="failed", error=f"{type(error).__name__}: {error}".replace("\n", " "))
     return row
+
+
+def _interrupted(error: BaseException) -> bool:
+    """True if Ctrl-C caused this error (Exudyn hands it back as a SystemError)."""
+    while error is not None:
+        if isinstance(error, KeyboardInterrupt):
+            return True
+        error = error.__cause__ or error.__context__
+    return False
 
 
 def _missing_as_none(row: dict) -> dict:
@@ -223,80 +256,122 @@ def header(keys: Iterable[str]) -> list[str]:
 def _text(value) -> str:
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return ""
-    if isinstance(value, float):
-        return repr(value)
+    if isinstance(value, (float, np.floating)):
+        return repr(float(value))
     return str(value)
+
+
+def identity(base: Scenario, keys: Sequence[str]) -> dict[str, Any]:
+    """What makes two runs the same sweep: the base scenario and the varied keys, in order."""
+    return {"base": input_hash(base.to_mapping()), "keys": list(keys)}
 
 
 class SweepFile:
     """The ``<name>_sweep.csv`` of a sweep: read once for resuming, then appended to.
 
+    The first line, ``# sweep: {...}``, names the base scenario (a hash) and the varied
+    keys; a file of another sweep is refused (nothing is overwritten or mixed). Points with
+    ``status = ok`` are done; a failed point is run again on resume and its newest row
+    counts (:func:`read_sweep`).
+
     Parameters
     ----------
     path : pathlib.Path
     columns : list of str
-        The expected header. An existing file with another header is an error (it belongs
-        to another sweep; nothing is overwritten).
+        The header.
+    sweep : dict
+        :func:`identity` of the sweep.
     """
 
-    def __init__(self, path: pathlib.Path, columns: list[str]):
-        self.path, self.columns = pathlib.Path(path), columns
+    def __init__(self, path: pathlib.Path, columns: list[str], sweep: dict[str, Any]):
+        self.path, self.columns, self.sweep = pathlib.Path(path), columns, sweep
         self.done: set[str] = set()
         if self.path.exists():
             self._read_existing()
+
+    def _refuse(self, why: str):
+        raise ScenarioError(f"{why}; choose another --out or remove the file", key="sweep file",
+                            value=str(self.path))
 
     def _read_existing(self) -> None:
         text = self.path.read_text(encoding="utf-8")
         if text and not text.endswith("\n"):  # interrupted mid-row: drop the partial row
             text = text[: text.rfind("\n") + 1]
             self.path.write_text(text, encoding="utf-8")
-        lines = [line for line in text.splitlines() if not line.startswith("#")]
+        lines = text.splitlines()
         if not lines:
             return
-        found = next(csv.reader([lines[0]]))
-        if found != self.columns:
-            raise ScenarioError("exists with other columns (another sweep); choose another --out "
-                                "or remove it", key="sweep file", value=str(self.path))
-        position = self.columns.index("input_hash")
-        for row in csv.reader(lines[1:]):
-            if len(row) == len(self.columns):
+        marker = "# sweep: "
+        if not lines[0].startswith(marker) or json.loads(lines[0][len(marker):]) != self.sweep:
+            self._refuse("belongs to another sweep (another base scenario or other varied keys)")
+        data = [line for line in lines if not line.startswith("#")]
+        if not data or next(csv.reader([data[0]])) != self.columns:
+            self._refuse("has other columns")
+        position, status = self.columns.index("input_hash"), self.columns.index("status")
+        for row in csv.reader(data[1:]):
+            if len(row) == len(self.columns) and row[status] == "ok":
                 self.done.add(row[position])
 
     def append(self, rows: Iterable[Mapping[str, Any]]) -> None:
         """Append rows (one write, flushed), writing the header first if the file is new."""
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
-        new = not self.path.exists() or self.path.stat().st_size == 0
-        if new:
+        if not self.path.exists() or self.path.stat().st_size == 0:
             self.path.parent.mkdir(parents=True, exist_ok=True)
+            buffer.write(f"# sweep: {json.dumps(self.sweep)}\n")
             writer.writerow(self.columns)
         for row in rows:
             writer.writerow([_text(row.get(name)) for name in self.columns])
-            self.done.add(row["input_hash"])
+            if row.get("status") == "ok":
+                self.done.add(row["input_hash"])
         with open(self.path, "a", encoding="utf-8", newline="") as stream:
             stream.write(buffer.getvalue())
             stream.flush()
             os.fsync(stream.fileno())
 
+    @contextlib.contextmanager
+    def locked(self):
+        """Hold an exclusive lock beside the file: two runs never append to one sweep."""
+        import fcntl
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with open(self.path.with_name(self.path.name + ".lock"), "w") as lock:
+            try:
+                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                self._refuse("is being written by another run")
+            try:
+                yield self
+            finally:
+                fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+_TEXT_COLUMNS = {"status", "error", "input_hash"}
+_BOOLEAN_COLUMNS = {"stable", "settled", "spun_out"}
+
 
 def read_sweep(path: str | pathlib.Path) -> list[dict[str, Any]]:
-    """Rows of a sweep CSV, numbers as floats, booleans as bool, empty fields as None,
-    in grid order."""
-    def value(text):
+    """Rows of a sweep CSV in grid order, the newest row of each point: numbers as floats
+    (``point`` as int), ``stable``/``settled``/``spun_out`` as bool, empty fields as None,
+    ``status``/``error``/``input_hash`` and non-numeric varied values as text."""
+    def value(name, text):
         if text == "":
             return None
-        if text in ("True", "False"):
+        if name in _TEXT_COLUMNS:
+            return text
+        if name in _BOOLEAN_COLUMNS:
             return text == "True"
         try:
             return float(text)
         except ValueError:
             return text
     with open(path, encoding="utf-8", newline="") as stream:
-        rows = [{k: value(v) for k, v in row.items()}
+        rows = [{k: value(k, v) for k, v in row.items()}
                 for row in csv.DictReader(line for line in stream if not line.startswith("#"))]
+    newest = {}
     for row in rows:
         row["point"] = int(row["point"])
-    return sorted(rows, key=lambda row: row["point"])
+        newest[row["input_hash"]] = row
+    return sorted(newest.values(), key=lambda row: row["point"])
 
 
 # --- running ------------------------------------------------------------------------------------
@@ -319,8 +394,8 @@ def run_sweep(base: Scenario, variations: Mapping[str, Sequence], executor=None,
     executor : concurrent.futures.Executor, optional
         Where the points run; None: in this process, one after another.
     path : path, optional
-        Sweep CSV: rows are appended as chunks finish and points already in it (same
-        complete scenario) are not run again; their rows are read back from it.
+        Sweep CSV (:class:`SweepFile`): rows are appended as chunks finish; points already
+        done in it are not run again and their rows are read back from it.
     progress : bool
         Show a tqdm bar (points done, rate, ETA).
     chunk_size : int, optional
@@ -328,19 +403,36 @@ def run_sweep(base: Scenario, variations: Mapping[str, Sequence], executor=None,
     workers : int
         Worker count, for the default chunk size.
     timeout : float, optional
-        Seconds to wait for any one task before giving up (TimeoutError); guards against
-        a cluster whose workers cannot run the task.
+        Give up (TimeoutError) when no task has finished for this many seconds: guards
+        against a cluster whose workers cannot run the task or have stopped.
+
+    A worker process that dies (``BrokenProcessPool``) fails the points it still had; they
+    are recorded as failed and run again on resume.
     """
     points = prepare(base, variations)
     keys = list(variations)
-    store = SweepFile(pathlib.Path(path), header(keys)) if path is not None else None
+    store = (SweepFile(pathlib.Path(path), header(keys), identity(base, keys))
+             if path is not None else None)
+    with store.locked() if store is not None else contextlib.nullcontext():
+        rows = _run(points, base.to_mapping(), store, executor, progress, chunk_size, workers,
+                    timeout)
+        if store is not None and len(rows) < len(points):
+            fresh = {row["input_hash"] for row in rows}
+            rows += [row for row in read_sweep(store.path)
+                     if row["input_hash"] not in fresh and row["input_hash"] in store.done]
+    index = {p["hash"]: p["point"] for p in points}
+    rows = [{**row, "point": index[row["input_hash"]]} for row in rows if row["input_hash"] in index]
+    return sorted(rows, key=lambda row: row["point"])
+
+
+def _run(points, base_mapping, store, executor, progress, chunk_size, workers, timeout) -> list:
+    """Evaluate the points not yet done; append each finished chunk; return the new rows."""
+    from tqdm import tqdm
     todo = [p for p in points if store is None or p["hash"] not in store.done]
     size = chunk_size or max(1, min(32, math.ceil(len(todo) / (8 * max(1, workers)))))
-    base_mapping = base.to_mapping()
     rows: list[dict[str, Any]] = []
-    from tqdm import tqdm
-    with tqdm(total=len(points), initial=len(points) - len(todo), unit="run", disable=not progress,
-              dynamic_ncols=True) as bar:
+    with tqdm(total=len(points), initial=len(points) - len(todo), unit="run",
+              disable=not progress, dynamic_ncols=True) as bar:
         def finished(chunk_rows):
             rows.extend(chunk_rows)
             if store is not None:
@@ -349,23 +441,35 @@ def run_sweep(base: Scenario, variations: Mapping[str, Sequence], executor=None,
         if executor is None:
             for chunk in _chunks(todo, size):
                 finished(evaluate_chunk(base_mapping, chunk))
-        else:
-            futures = [executor.submit(evaluate_chunk, base_mapping, chunk)
-                       for chunk in _chunks(todo, size)]
-            try:
-                for future in concurrent.futures.as_completed(futures, timeout=None if timeout is None
-                                                              else timeout * len(futures)):
-                    finished(future.result(timeout=timeout))
-            except BaseException:
-                for future in futures:
-                    future.cancel()
-                raise
-    if store is not None and len(rows) < len(points):
-        done_rows = {row["input_hash"]: row for row in read_sweep(store.path)}
-        fresh = {row["input_hash"] for row in rows}
-        rows += [done_rows[p["hash"]] for p in points if p["hash"] not in fresh and p["hash"] in done_rows]
-    order = {p["hash"]: p["point"] for p in points}
-    return sorted(rows, key=lambda row: order.get(row["input_hash"], row["point"]))
+            return rows
+        pending = {executor.submit(evaluate_chunk, base_mapping, chunk): chunk
+                   for chunk in _chunks(todo, size)}
+        try:
+            while pending:
+                done, _ = concurrent.futures.wait(pending, timeout=timeout,
+                                                  return_when=concurrent.futures.FIRST_COMPLETED)
+                if not done:
+                    outstanding = sum(len(chunk) for chunk in pending.values())
+                    raise TimeoutError(f"no task finished within --timeout {timeout:g} s; "
+                                       f"{outstanding} points outstanding (rerun to resume)")
+                for future in done:
+                    chunk = pending.pop(future)
+                    try:
+                        finished(future.result())
+                    except concurrent.futures.process.BrokenProcessPool as error:
+                        finished([_failed_row(base_mapping, p, f"worker process died ({error})")
+                                  for p in chunk])
+        except BaseException:
+            for future in pending:
+                future.cancel()
+            raise
+    return rows
+
+
+def _failed_row(base_mapping, point, message: str) -> dict[str, Any]:
+    row = {"point": point["point"], **point["overrides"], **{name: None for name in COLUMNS}}
+    row.update(status="failed", error=message, input_hash=point["hash"])
+    return row
 
 
 def sweep(scenario: Scenario, variations: Mapping[str, Sequence], executor=None,

@@ -12,8 +12,8 @@ import pytest
 import exu_bicycle
 from exu_bicycle import ScenarioError, parameter_study
 from exu_bicycle.executors import open_engine
-from exu_bicycle.parameter_study import (SweepFile, grid, header, load_sweep, parse_vary, prepare,
-                                         read_sweep, run_sweep)
+from exu_bicycle.parameter_study import (SweepFile, grid, header, identity, load_sweep, parse_vary,
+                                         prepare, read_sweep, run_sweep)
 
 from conftest import ROOT, SCENARIOS
 
@@ -101,7 +101,8 @@ def test_a_truncated_last_row_is_dropped_and_recomputed(base, tmp_path):
     run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]}, path=path, chunk_size=1)
     text = path.read_text()
     path.write_text(text[: len(text) - 20])  # killed while writing the last row
-    assert len(SweepFile(path, header(["vehicle.cog_to_front_axle"])).done) == 1
+    keys = ["vehicle.cog_to_front_axle"]
+    assert len(SweepFile(path, header(keys), identity(base, keys)).done) == 1
     rows = run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]}, path=path)
     assert len(read_sweep(path)) == 2 and len(rows) == 2
 
@@ -110,9 +111,53 @@ def test_another_sweeps_file_is_refused_not_overwritten(base, tmp_path):
     path = tmp_path / "s.csv"
     run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=path)
     before = path.read_text()
-    with pytest.raises(ScenarioError, match="other columns"):
-        run_sweep(base, {"speed.initial": [30.0]}, path=path)
+    with pytest.raises(ScenarioError, match="another sweep"):
+        run_sweep(base, {"speed.initial": [30.0]}, path=path)  # other key
+    with pytest.raises(ScenarioError, match="another sweep"):  # same key, other base car
+        run_sweep(base.updated({"steer.angle_deg": 0.5}), {"vehicle.cog_to_front_axle": [0.9]}, path=path)
     assert path.read_text() == before
+
+
+def test_hashes_that_look_like_numbers_stay_text(base, tmp_path):
+    path = tmp_path / "s.csv"
+    rows = run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=path)
+    text = path.read_text().replace(rows[0]["input_hash"], "3312486504861e76")
+    path.write_text(text)
+    assert read_sweep(path)[0]["input_hash"] == "3312486504861e76"
+
+
+def test_a_failed_point_is_run_again_on_resume_and_its_newest_row_counts(base, tmp_path, monkeypatch):
+    simulate_module = sys.modules["exu_bicycle.simulate"]
+    real = simulate_module.simulate
+    path = tmp_path / "s.csv"
+    monkeypatch.setattr(simulate_module, "simulate", lambda s: (_ for _ in ()).throw(RuntimeError("transient")))
+    first = run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]}, path=path)
+    assert {r["status"] for r in first} == {"failed"}
+    monkeypatch.setattr(simulate_module, "simulate", real)
+    second = run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]}, path=path)
+    assert {r["status"] for r in second} == {"ok"} and read_sweep(path) == second
+
+
+def test_real_ctrl_c_stops_a_serial_sweep_and_loses_nothing(tmp_path):
+    import signal
+    args = [sys.executable, "-m", "exu_bicycle", "sweep", SCENARIOS / "baseline.toml", "--vary",
+            "vehicle.cog_to_front_axle=0.9:1.3:400", "--workers", "1", "--quiet", "--out", tmp_path]
+    process = subprocess.Popen(list(map(str, args)), cwd=ROOT, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    path = tmp_path / "baseline_sweep.csv"
+    deadline = time.monotonic() + 60
+    while not (path.exists() and len(read_sweep(path)) >= 10):
+        assert time.monotonic() < deadline and process.poll() is None
+        time.sleep(0.05)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    done = read_sweep(path)
+    assert 10 <= len(done) < 400 and {r["status"] for r in done} == {"ok"}
+    p = _cli("sweep", *args[4:])
+    assert p.returncode == 0, p.stderr
+    rows = read_sweep(path)
+    assert [r["point"] for r in rows] == list(range(400)) and {r["status"] for r in rows} == {"ok"}
 
 
 def test_a_failing_point_is_recorded_and_the_others_complete(base, monkeypatch):
@@ -160,7 +205,8 @@ def _cli(*args, runner=(sys.executable, "-m", "exu_bicycle"), timeout=240):
 
 def _rows(path):
     with open(path) as stream:
-        return sorted(csv.DictReader(stream), key=lambda r: int(r["point"]))
+        return sorted(csv.DictReader(line for line in stream if not line.startswith("#")),
+                      key=lambda r: int(r["point"]))
 
 
 @pytest.fixture(scope="module")
