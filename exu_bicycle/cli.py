@@ -174,9 +174,18 @@ def _compare(args) -> int:
 def _report(args) -> int:
     from .report import write_report
     scenarios = load_all(args)
-    if args.sweep is not None:
+    if args.sweep is not None:  # validate it before anything runs
         from .parameter_study import load_sweep, prepare
-        prepare(*load_sweep(args.sweep)[:2])  # validate it before anything runs
+        base, variations, marks = load_sweep(args.sweep)
+        if len(variations) != 1:
+            raise ScenarioError("a report sweep varies exactly one key", key="vary",
+                                value=", ".join(variations), source=str(args.sweep))
+        values = next(iter(variations.values()))
+        for name, value in marks.items():
+            if not min(values) <= value <= max(values):
+                raise ScenarioError(f"outside the swept range {min(values):g} ... {max(values):g}",
+                                    key=f"marks.{name}", value=value, source=str(args.sweep))
+        prepare(base, variations)
     report, paths = write_report(scenarios, args.out, args.sweep)
     print(f"{len(paths)} files and {report} written to {args.out}/")
     return EXIT_OK
@@ -251,7 +260,7 @@ def _sweep(args) -> int:
     path = args.out / f"{scenario.name}_sweep.csv"
     keys = list(variations)
     already = SweepFile(path, header(keys), identity(scenario, keys)).done  # refuses another sweep's file
-    if "speed.initial" in variations and scenario.speed.mode == "drive":
+    if len(variations.get("speed.initial", ())) > 1 and scenario.speed.mode == "drive":
         print("exu-bicycle: warning: speed.initial is varied in drive mode: the multibody car "
               "settles at sqrt(drive_force/drag_coefficient) before the steer whatever its "
               "initial speed, the theory runs at speed.initial; add --set speed.mode=constant "
@@ -284,11 +293,14 @@ def _sweep(args) -> int:
 
 
 def _sweep_figures(rows, keys, stem) -> list:
+    """Curves over the one key that varies, or the map over two; none for more."""
     from . import plotting
-    if len(keys) == 1:
-        return [plotting.save(plotting.sweep_figure(rows, keys[0]), f"{stem}_sweep.png")]
-    if len(keys) == 2:
-        return [plotting.save(plotting.sweep_map_figure(rows, *keys), f"{stem}_sweep_map.png")]
+    varying = [k for k in keys if len({str(r[k]) for r in rows}) > 1]
+    numeric = all(isinstance(r[k], (int, float)) for r in rows for k in varying)
+    if len(varying) == 1:
+        return [plotting.save(plotting.sweep_figure(rows, varying[0]), f"{stem}_sweep.png")]
+    if len(varying) == 2 and numeric:
+        return [plotting.save(plotting.sweep_map_figure(rows, *varying), f"{stem}_sweep_map.png")]
     return []
 
 

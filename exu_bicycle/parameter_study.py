@@ -164,7 +164,12 @@ def load_sweep(path: str | pathlib.Path) -> tuple[Scenario, dict[str, list], dic
             variations.update([parse_vary(f"{key}={spec}")])
         except ScenarioError as error:
             raise error.with_source(str(path)) from None
-    return base, variations, {str(k): float(v) for k, v in data.get("marks", {}).items()}
+    marks = data.get("marks", {})
+    for name, value in marks.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ScenarioError("expected a number (a value of the varied key)", key=f"marks.{name}",
+                                value=value, source=str(path))
+    return base, variations, {str(k): float(v) for k, v in marks.items()}
 
 
 # --- one point ----------------------------------------------------------------------------------

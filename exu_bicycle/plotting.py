@@ -174,8 +174,10 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None):
     """
     import numpy as np
     from matplotlib.patches import Patch
-    rows = sorted(rows, key=lambda r: r[key])
-    x = np.array([r[key] for r in rows], dtype=float)
+    numeric = all(isinstance(r[key], (int, float)) and not isinstance(r[key], bool) for r in rows)
+    rows = sorted(rows, key=lambda r: r[key]) if numeric else list(rows)
+    labels = [str(r[key]) for r in rows]
+    x = np.array([r[key] for r in rows], dtype=float) if numeric else np.arange(len(rows), dtype=float)
 
     def column(name):
         return np.array([np.nan if r[name] is None else r[name] for r in rows], dtype=float)
@@ -194,8 +196,15 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None):
                 ax.plot(x[spun], values[spun], "x", color="C3", markersize=4,
                         label="multibody, spun out", zorder=4)
         ax.set_ylabel(label)
-        if theory == "zeta" and np.nanmax(column("zeta")) > 3.0:
+        if theory == "zeta" and np.nanmax(np.append(column("zeta"), 0.0)) > 3.0:
             ax.set_ylim(0.0, 3.0)  # ζ -> infinity as k -> 0 at the stability limit
+        if multibody:  # near the stability limit the theory runs away: keep the points readable
+            values = np.append(column(multibody), np.nan)
+            top = np.nanmax(np.abs(values)) if np.isfinite(values).any() else np.nan
+            if np.isfinite(top) and np.nanmax(np.append(np.abs(column(theory)), 0.0)) > 3.0 * top:
+                ax.set_ylim(min(0.0, np.nanmin(values) * 1.2), 1.5 * top)
+        if not numeric:
+            ax.set_xticks(x, labels)
         for name, value in (marks or {}).items():
             ax.axvline(value, color="k", linewidth=0.8, zorder=2)
             ax.annotate(name, (value, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),

@@ -20,10 +20,22 @@ from .parameters import Scenario
 from .reconciliation import RAMPS_S, SETTLE_END_TIME_S, SMALL_STEER_DEG, Reconciliation, reconcile
 
 #: The study's printed numbers (reference/steering-response-report.txt): its ζ column and
-#: the steady yaw-rate gaps between its ADAMS model and its spreadsheet [deg/s], by car.
-STUDY_PRINTED = {"critical": {"zeta": 0.99, "gap_deg_s": 13.0},
-                 "under": {"zeta": 0.65, "gap_deg_s": 5.0},
-                 "over": {"zeta": 1.69, "gap_deg_s": 10.0}}
+#: the steady yaw-rate gaps between its ADAMS model and its spreadsheet [deg/s], by car (a [m]).
+STUDY_PRINTED = {"critical": {"a": 1.15, "zeta": 0.99, "gap_deg_s": 13.0},
+                 "under": {"a": 0.89, "zeta": 0.65, "gap_deg_s": 5.0},
+                 "over": {"a": 1.27, "zeta": 1.69, "gap_deg_s": 10.0}}
+
+
+def study_numbers(scenario: Scenario) -> dict | None:
+    """The study's printed numbers if this scenario is one of the study's cars (its name, CoG
+    and otherwise the study's car, tyres, speed control and steer), else None."""
+    printed = STUDY_PRINTED.get(scenario.name)
+    if printed is None:
+        return None
+    study_car = Scenario(name=scenario.name).updated({"vehicle.cog_to_front_axle": printed["a"]})
+    same = all(getattr(scenario, part) == getattr(study_car, part)
+               for part in ("vehicle", "tyres", "speed", "steer"))
+    return printed if same else None
 
 
 def write_outputs(scenarios: list[Scenario], out: pathlib.Path) -> tuple[list[Comparison], list]:
@@ -87,7 +99,7 @@ def _cars_section(comparisons: list[Comparison]) -> list[str]:
         r_inf = None if table["zeta"] is None else math.degrees(table["r_inf"])
         lines.append(
             f"| {s.name} | {s.vehicle.cog_to_front_axle:.2f} | {front:.0f}/{100 - front:.0f} | "
-            f"{s.speed.initial:g} | {_number(STUDY_PRINTED.get(s.name, {}).get('zeta'))} | "
+            f"{s.speed.initial:g} | {_number((study_numbers(s) or {}).get('zeta'))} | "
             f"{_number(table['zeta'], 4)} | {damping_class(table['zeta'])} | "
             f"{_number(table['omega_n'], 4)} | {_number(r_inf, 4)} | "
             f"{_number(math.degrees(understeer_gradient(s)), 3)} | "
@@ -133,8 +145,11 @@ def _metrics_section(comparisons: list[Comparison]) -> list[str]:
     for c in comparisons:
         lines += [f"**{c.scenario.name}**", "", "| metric | multibody | theory | unit |",
                   "|---|---|---|---|"]
-        lines += [f"| {name} | {_number(mb, 4)} | {_number(th, 4)} | {unit} |"
+        stable = c.theory.info["stable"]
+        lines += [f"| {name} | {_number(mb, 4)} | {_number(th if stable else None, 4)} | {unit} |"
                   for name, mb, th, unit in c.metric_rows()]
+        if not stable:
+            lines.append("\n*The linear car is past its critical speed: theory has no metrics.*")
         if not c.multibody_metrics.settled:
             lines.append(f"\n*The multibody yaw rate has not settled by the end of the "
                          f"{c.scenario.simulation.end_time:g} s run: its steady values are "
@@ -172,21 +187,30 @@ def _car_sentence(r: Reconciliation) -> str:
                        "drive force along the heading and the drag on u describe no real car, so "
                        "its speed and yaw rate are not compared." if r.drive_spin_time_s is not None
                        else f"has not settled within {SETTLE_END_TIME_S:g} s."))
-    text += (f"In drive mode it enters the steer at {r.speed_at_steer:.2f} m/s and ends at "
-             f"{r.final_speed:.2f} m/s, turning at {r.drive:.2f} °/s "
-             f"({_percent(r.drive, r.theory)} from theory at {r.speed:g} m/s). ")
+    lost = r.final_speed < r.speed_at_steer
+    text += (f"In drive mode (the study's setup) it enters the steer at {r.speed_at_steer:.2f} m/s "
+             f"— not the theory's {r.speed:g} m/s — and ends at {r.final_speed:.2f} m/s, turning at "
+             f"{r.drive:.2f} °/s ({_percent(r.drive, r.theory)} from theory at {r.speed:g} m/s). ")
     if r.theory_at_final_speed is None:
-        return text + "At its end speed the linear car would be unstable."
-    speed_explains = abs(r.drive - r.theory_at_final_speed) < abs(r.drive - r.theory)
-    text += (f"Theory at that end speed gives {r.theory_at_final_speed:.2f} °/s "
+        return text + "At that end speed the linear car would be unstable."
+    text += (f"Theory at the end speed gives {r.theory_at_final_speed:.2f} °/s "
              f"({_percent(r.drive, r.theory_at_final_speed)}): ")
-    text += ("the speed lost in the turn accounts for most of the gap, the rest is the large-angle "
-             "effect (slip and steer angles no longer small)." if speed_explains else
-             "the speed change does not explain the gap; the large-angle effect above does.")
-    return text
+    gap, rest = r.drive - r.theory, r.drive - r.theory_at_final_speed
+    change = f"the speed {'lost' if lost else 'gained'} in the turn"
+    if abs(rest) <= 0.5 * abs(gap):
+        text += f"{change} accounts for most of the gap"
+    elif rest * gap < 0:
+        text += f"{change} more than accounts for the gap"
+    else:
+        text += f"{change} explains less than half of the gap"
+    large = None if r.constant is None else r.constant - r.theory
+    if large is not None and rest * large > 0:
+        return text + "; what remains has the sign of the large-angle effect above."
+    return text + "; what remains is not the large-angle effect measured at constant speed."
 
 
-def _reconciliation_section(reconciliations: list[Reconciliation]) -> list[str]:
+def _reconciliation_section(reconciliations: list[Reconciliation],
+                            study: dict[str, dict]) -> list[str]:
     if not reconciliations:
         return []
     steer = _angle(reconciliations[0].steer_deg)
@@ -200,7 +224,7 @@ def _reconciliation_section(reconciliations: list[Reconciliation]) -> list[str]:
              "MB drive | drive − theory | study's gap | speed at steer → end [m/s] | "
              "theory at those speeds |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in reconciliations:
-        printed = STUDY_PRINTED.get(r.name, {}).get("gap_deg_s")
+        printed = study.get(r.name, {}).get("gap_deg_s")
         gap = "—" if r.drive is None or r.theory is None else f"{r.drive - r.theory:+.2f}"
         lines.append(
             f"| {r.name} | {_angle(r.steer_deg)} | {_yaw(r.theory)} | "
@@ -217,22 +241,22 @@ def _reconciliation_section(reconciliations: list[Reconciliation]) -> list[str]:
             f"{RAMPS_S[0]:g} s ramp the largest transient difference (constant speed, {small[0]}) is "
             f"{max(ramps[RAMPS_S[0]]):.3g} % of the steady yaw rate, with a {RAMPS_S[1]:g} s ramp "
             f"{max(ramps[RAMPS_S[1]]):.3g} %.")
-    return lines + [""] + _study_lines(reconciliations, steer)
+    return lines + [""] + _study_lines(reconciliations, study, steer)
 
 
-def _study_lines(reconciliations: list[Reconciliation], steer: str) -> list[str]:
-    """The study's printed numbers beside this run's (only for the study's car names)."""
-    by_name = {r.name: r for r in reconciliations if r.name in STUDY_PRINTED}
+def _study_lines(reconciliations: list[Reconciliation], study: dict[str, dict], steer: str) -> list[str]:
+    """The study's printed numbers beside this run's (only for the study's own cars)."""
+    by_name = {r.name: r for r in reconciliations if r.name in study}
     if not by_name:
         return []
     lines = ["**The study's printed numbers beside these.**", ""]
-    zetas = [(n, STUDY_PRINTED[n]["zeta"], r.zeta) for n, r in by_name.items()]
+    zetas = [(n, study[n]["zeta"], r.zeta) for n, r in by_name.items()]
     same = all(z is not None and round(z, 2) == zs for _, zs, z in zetas)
     lines.append("- ζ: " + ", ".join(f"{n} {zs:g} in the study, {_number(z, 3)} here" for n, zs, z in zetas)
                  + (" — the same to the study's two decimals." if same else "."))
     linear = [abs(r.small_steer[SMALL_STEER_DEG[0]] - r.theory) / abs(r.theory) for r in by_name.values()
               if r.theory and r.small_steer[SMALL_STEER_DEG[0]] is not None]
-    gaps = [(n, STUDY_PRINTED[n]["gap_deg_s"], r.drive - r.theory) for n, r in by_name.items()
+    gaps = [(n, study[n]["gap_deg_s"], r.drive - r.theory) for n, r in by_name.items()
             if r.drive is not None and r.theory is not None]
     if gaps:
         text = ("- Gaps: the study's ADAMS and spreadsheet steady yaw rates were "
@@ -274,7 +298,8 @@ def render(comparisons: list[Comparison], reconciliations: list[Reconciliation])
              "and the theory is the corrected closed form. Every number below comes from this run; "
              "the scenarios are in each CSV's metadata.", ""]
     lines += _cars_section(comparisons) + _figures_section(comparisons) + _metrics_section(comparisons)
-    lines += _reconciliation_section(reconciliations)
+    study = {c.scenario.name: study_numbers(c.scenario) for c in comparisons}
+    lines += _reconciliation_section(reconciliations, {n: v for n, v in study.items() if v})
     return "\n".join(lines) + "\n"
 
 
@@ -289,6 +314,7 @@ class SweepSection:
     marks: dict[str, float]
     figure: pathlib.Path
     table: pathlib.Path
+    base: Scenario
 
 
 def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int | None = None) -> SweepSection:
@@ -299,24 +325,29 @@ def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int 
     from .parameter_study import load_sweep, run_sweep
     base, variations, marks = load_sweep(definition)
     key = next(iter(variations))
-    table = out / f"{base.name}_sweep.csv"
+    stem = pathlib.Path(definition).stem  # cog.toml -> cog_sweep.csv: not a user's own sweep file
+    table = out / f"{stem}_sweep.csv"
     with open_engine("local", workers) as engine:
         rows = run_sweep(base, variations, executor=engine.executor, path=table, workers=engine.workers)
-    figure = plotting.save(plotting.sweep_figure(rows, key, marks), out / f"{base.name}_sweep.png")
-    return SweepSection(rows, key, marks, figure, table)
+    figure = plotting.save(plotting.sweep_figure(rows, key, marks), out / f"{stem}_sweep.png")
+    return SweepSection(rows, key, marks, figure, table, base)
 
 
 def _sweep_lines(section: SweepSection) -> list[str]:
     rows = sorted(section.rows, key=lambda r: r[section.key])
-    unstable = [r[section.key] for r in rows if not r["stable"]]
+    unstable = [r[section.key] for r in rows if r["stable"] is False]
     spun = [r[section.key] for r in rows if r["spun_out"]]
     critical = [(a[section.key], b[section.key]) for a, b in zip(rows, rows[1:])
                 if a["zeta"] is not None and b["zeta"] is not None and (a["zeta"] - 1) * (b["zeta"] - 1) <= 0]
-    lines = ["## The CoG curve", "", f"![sweep]({section.figure.name})", "",
+    base = section.base
+    title = "The CoG curve" if section.key == "vehicle.cog_to_front_axle" else f"Sweep of {section.key}"
+    lines = [f"## {title}", "", f"![sweep]({section.figure.name})", "",
              f"*{len(rows)} runs of `{section.key}` from {rows[0][section.key]:g} to "
-             f"{rows[-1][section.key]:g} (table: `{section.table.name}`); marked: "
-             f"{', '.join(section.marks) or 'none'}. Theory as lines, multibody as points, crosses "
-             "where the car spun.*", ""]
+             f"{rows[-1][section.key]:g} on the `{base.name}` car: steer "
+             f"{math.degrees(base.steer.angle):g}°, {base.speed.mode} speed from "
+             f"{base.speed.initial:g} m/s, {base.tyres.model} tyres (table: `{section.table.name}`); "
+             f"marked: {', '.join(section.marks) or 'none'}. Theory as lines, multibody as points, "
+             "crosses where the car spun.*", ""]
     if critical:
         lines.append(f"- ζ = 1 between {critical[0][0]:g} and {critical[0][1]:g}: below it the "
                      "response is underdamped, above it overdamped.")

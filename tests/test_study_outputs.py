@@ -115,8 +115,8 @@ def test_report_with_the_cog_sweep(tmp_path):
             "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     report = (tmp_path / "report.md").read_text()
-    assert "## The CoG curve" in report and "](baseline_sweep.png)" in report
-    assert "| under | 0.89 |" in report and len(exu_bicycle.read_sweep(tmp_path / "baseline_sweep.csv")) == 81
+    assert "## The CoG curve" in report and "](cog_sweep.png)" in report
+    assert "| under | 0.89 |" in report and len(exu_bicycle.read_sweep(tmp_path / "cog_sweep.csv")) == 81
 
 
 def test_bad_input_for_study_commands_exits_2(tmp_path):
