@@ -171,9 +171,9 @@ def steady_yaw_gain(scenario: Scenario, speed: float | None = None) -> float:
     Infinite at the critical speed, negative past it (no steady state there).
     """
     v = scenario.speed.initial if speed is None else speed
-    l = scenario.vehicle.wheelbase
-    denominator = 1.0 + understeer_gradient(scenario) * v * v / (GRAVITY * l)
-    return math.inf if denominator == 0.0 else (v / l) / denominator
+    wheelbase = scenario.vehicle.wheelbase
+    denominator = 1.0 + understeer_gradient(scenario) * v * v / (GRAVITY * wheelbase)
+    return math.inf if denominator == 0.0 else (v / wheelbase) / denominator
 
 
 # --- step response ---------------------------------------------------------------------------

@@ -42,7 +42,7 @@ class ScenarioError(ValueError):
             return where + self.reason
         return f"{where}{self.key} = {self.value!r}: {self.reason}"
 
-    def with_source(self, source: str) -> "ScenarioError":
+    def with_source(self, source: str) -> ScenarioError:
         """The same error, naming the file it came from."""
         return ScenarioError(self.reason, key=self.key, value=self.value, source=source)
 
@@ -427,7 +427,7 @@ class Scenario:
             out[table] = getattr(self, table).file_values()
         return out
 
-    def updated(self, overrides: Mapping[str, Any]) -> "Scenario":
+    def updated(self, overrides: Mapping[str, Any]) -> Scenario:
         """A new scenario with dotted file keys replaced, validated as a file would be.
 
         >>> Scenario().updated({"steer.angle_deg": 0.5}).steer.angle  # doctest: +ELLIPSIS
@@ -436,7 +436,7 @@ class Scenario:
         from .scenario import scenario_from_mapping, merge_overrides  # one way in for all input
         return scenario_from_mapping(merge_overrides(self.to_mapping(), overrides))
 
-    def renamed(self, name: str) -> "Scenario":
+    def renamed(self, name: str) -> Scenario:
         """The same scenario under another name."""
         return replace(self, name=name)
 
