@@ -48,4 +48,7 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except exu_bicycle.ScenarioError as error:  # e.g. --out holds another sweep's cog_study.csv
+        sys.exit(f"cog_study: error: {error}")

@@ -316,3 +316,15 @@ def test_sweep_figure_holds_theory_lines_and_multibody_points(serial):
     points = {line.get_label(): line for line in axes[1].get_lines()}
     assert "multibody" in points and "multibody, spun out" in points  # a = 1.4 m spins
     plt.close(figure)
+
+
+def test_the_cog_study_script_runs(tmp_path):
+    p = subprocess.run([sys.executable, str(SCENARIOS / "cog_study.py"), "--out", str(tmp_path),
+                        "--steer", "0.5", "--constant-speed"], capture_output=True, text=True,
+                       timeout=240)
+    assert p.returncode == 0, p.stderr
+    assert "critical" in p.stdout and len(read_sweep(tmp_path / "cog_study.csv")) == 81
+    assert (tmp_path / "cog_study.png").exists()
+    again = subprocess.run([sys.executable, str(SCENARIOS / "cog_study.py"), "--out", str(tmp_path)],
+                           capture_output=True, text=True, timeout=240)
+    assert again.returncode == 1 and "another sweep" in again.stderr and "Traceback" not in again.stderr
