@@ -172,20 +172,11 @@ def _compare(args) -> int:
 
 
 def _report(args) -> int:
-    from .report import write_report
-    scenarios = load_all(args)
-    if args.sweep is not None:  # validate it before anything runs
-        from .parameter_study import load_sweep, prepare
-        base, variations, marks = load_sweep(args.sweep)
-        if len(variations) != 1:
-            raise ScenarioError("a report sweep varies exactly one key", key="vary",
-                                value=", ".join(variations), source=str(args.sweep))
-        values = next(iter(variations.values()))
-        for name, value in marks.items():
-            if not min(values) <= value <= max(values):
-                raise ScenarioError(f"outside the swept range {min(values):g} ... {max(values):g}",
-                                    key=f"marks.{name}", value=value, source=str(args.sweep))
-        prepare(base, variations)
+    from .report import load_report_sweep, write_report
+    scenarios = load_all(args, make_out=False)
+    if args.sweep is not None:
+        load_report_sweep(args.sweep)  # validate it before anything runs
+    check_output_directory(args.out)
     report, paths = write_report(scenarios, args.out, args.sweep)
     print(f"{len(paths)} files and {report} written to {args.out}/")
     return EXIT_OK

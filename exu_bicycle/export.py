@@ -89,7 +89,7 @@ def _metadata(result: Result) -> dict[str, Any]:
     meta = {"scenario_name": result.scenario.name,
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "exu_bicycle_version": __version__}
-    meta.update({k: v for k, v in result.info.items()})
+    meta.update(result.info)
     meta["units"] = {name: COLUMNS[name][0] for name in result.columns if name in COLUMNS}
     meta["scenario"] = result.scenario.to_mapping()
     return meta
@@ -198,21 +198,21 @@ def read_adams(path: str | pathlib.Path) -> tuple[dict[str, np.ndarray], dict[st
     return {name: data[:, i] for i, name in enumerate(names)}, header
 
 
-def write_table(path: str | pathlib.Path, header: list[str], rows, comments=()) -> pathlib.Path:
-    """Write a small CSV table: optional ``# comment`` lines, a header, rows.
+def cell_text(value) -> str:
+    """A CSV field: floats in shortest exact form, None and NaN empty, anything else str()."""
+    if value is None or (isinstance(value, (float, np.floating)) and np.isnan(value)):
+        return ""
+    if isinstance(value, (float, np.floating)):
+        return repr(float(value))
+    return str(value)
 
-    Floats are written in their shortest exact form; None and NaN as an empty field.
-    """
-    def text(value):
-        if value is None or (isinstance(value, float) and value != value):
-            return ""
-        if isinstance(value, (float, np.floating)):
-            return repr(float(value))
-        return str(value)
+
+def write_table(path: str | pathlib.Path, header: list[str], rows, comments=()) -> pathlib.Path:
+    """Write a small CSV table: optional ``# comment`` lines, a header, rows (:func:`cell_text`)."""
     buffer = io.StringIO()
     for comment in comments:
         buffer.write(f"# {comment}\n")
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(header)
-    writer.writerows([[text(v) for v in row] for row in rows])
+    writer.writerows([[cell_text(v) for v in row] for row in rows])
     return write_text(pathlib.Path(path), buffer.getvalue())

@@ -89,8 +89,6 @@ SENSORS = {
 }
 
 
-
-
 @dataclass
 class Model:
     """An assembled Exudyn model of one scenario, ready to solve."""
@@ -142,13 +140,13 @@ def build_model(scenario: Scenario) -> Model:
         node = mbs.GetObject(parts[name])["nodeNumber"]
         return mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=2))
 
+    body_yaw = yaw("body")
     # rear block: fixed joint = revolute at the axle + yaw_rear - yaw_body = 0
     mbs.AddObject(items.ObjectJointRevolute2D(markerNumbers=[point("body", -b), point("rear")]))
-    mbs.AddObject(items.ObjectConnectorCoordinate(markerNumbers=[yaw("body"), yaw("rear")]))
+    mbs.AddObject(items.ObjectConnectorCoordinate(markerNumbers=[body_yaw, yaw("rear")]))
     # front block: revolute at the axle + MOTION yaw_front - yaw_body = steer(t)
     mbs.AddObject(items.ObjectJointRevolute2D(markerNumbers=[point("body", a), point("front")]))
-    steer_item = mbs.AddObject(items.ObjectConnectorCoordinate(
-        markerNumbers=[yaw("body"), yaw("front")]))
+    steer_item = mbs.AddObject(items.ObjectConnectorCoordinate(markerNumbers=[body_yaw, yaw("front")]))
 
     symbolic = scenario.simulation.user_functions == "symbolic"
     functions = _user_functions(scenario, SYMBOLIC if symbolic else MATH)
@@ -217,8 +215,9 @@ def _user_functions(scenario: Scenario, ops) -> dict[str, Callable]:
 def _settings(scenario: Scenario):
     """Generalized-alpha (index 3) with modified Newton, one step per output sample.
 
-    Modified Newton is Exudyn's default and is kept on purpose: full Newton, or a Jacobian
-    update every step, gave wrong yaw rates on this model (DESIGN.md).
+    Modified Newton is Exudyn's default and is kept on purpose: on the first, 3D-node version
+    of this model full Newton or a Jacobian update every step gave wrong yaw rates
+    (DESIGN.md); on the planar model full Newton is right but slower (855 Jacobians a run).
     """
     simulation = scenario.simulation
     settings = exu.SimulationSettings()

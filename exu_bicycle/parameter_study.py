@@ -30,6 +30,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
+from .export import cell_text
 from .parameters import Scenario, ScenarioError
 from .scenario import merge_overrides, parse_override, scenario_from_mapping
 
@@ -258,14 +259,6 @@ def header(keys: Iterable[str]) -> list[str]:
     return ["point", *keys, *COLUMNS]
 
 
-def _text(value) -> str:
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return ""
-    if isinstance(value, (float, np.floating)):
-        return repr(float(value))
-    return str(value)
-
-
 def identity(base: Scenario, keys: Sequence[str]) -> dict[str, Any]:
     """What makes two runs the same sweep: the base scenario and the varied keys, in order."""
     return {"base": input_hash(base.to_mapping()), "keys": list(keys)}
@@ -326,7 +319,7 @@ class SweepFile:
             buffer.write(f"# sweep: {json.dumps(self.sweep)}\n")
             writer.writerow(self.columns)
         for row in rows:
-            writer.writerow([_text(row.get(name)) for name in self.columns])
+            writer.writerow([cell_text(row.get(name)) for name in self.columns])
             if row.get("status") == "ok":
                 self.done.add(row["input_hash"])
         with open(self.path, "a", encoding="utf-8", newline="") as stream:
@@ -462,7 +455,7 @@ def _run(points, base_mapping, store, executor, progress, chunk_size, workers, t
                     try:
                         finished(future.result())
                     except concurrent.futures.process.BrokenProcessPool as error:
-                        finished([_failed_row(base_mapping, p, f"worker process died ({error})")
+                        finished([_failed_row(p, f"worker process died ({error})")
                                   for p in chunk])
         except BaseException:
             for future in pending:
@@ -471,7 +464,7 @@ def _run(points, base_mapping, store, executor, progress, chunk_size, workers, t
     return rows
 
 
-def _failed_row(base_mapping, point, message: str) -> dict[str, Any]:
+def _failed_row(point, message: str) -> dict[str, Any]:
     row = {"point": point["point"], **point["overrides"], **{name: None for name in COLUMNS}}
     row.update(status="failed", error=message, input_hash=point["hash"])
     return row

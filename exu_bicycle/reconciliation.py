@@ -22,7 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .linear import characteristic_speed, derivation, steady_yaw_gain, yaw_rate_step_response
+from .linear import (characteristic_speed, derivation, steady_yaw_gain, yaw_equation,
+                     yaw_rate_step_response)
 from .metrics import has_settled, steady_value
 from .parameters import GRAVITY, Scenario
 from .simulate import simulate
@@ -73,7 +74,6 @@ def _steady(result) -> float | None:
 
 def _theory(scenario: Scenario, speed: float) -> float | None:
     """Steady yaw rate of the linear theory at a speed [deg/s]; None past the critical speed."""
-    from .linear import yaw_equation
     if not yaw_equation(scenario, speed).stable:
         return None
     return math.degrees(steady_yaw_gain(scenario, speed) * scenario.steer.angle)

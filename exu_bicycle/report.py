@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from .compare import Comparison, compare, write_comparison, write_derivation, write_figures
 from .linear import (characteristic_speed, damping_class, derivation, stability_derivatives,
                      understeer_gradient)
-from .parameters import Scenario
+from .parameters import Scenario, ScenarioError
 from .reconciliation import RAMPS_S, SETTLE_END_TIME_S, SMALL_STEER_DEG, Reconciliation, reconcile
 
 #: The study's printed numbers (reference/steering-response-report.txt): its ζ column and
@@ -317,13 +317,33 @@ class SweepSection:
     base: Scenario
 
 
+def load_report_sweep(definition: pathlib.Path) -> tuple[Scenario, dict, dict[str, float]]:
+    """A sweep definition (:func:`exu_bicycle.parameter_study.load_sweep`) fit for the
+    report: one varied key, marks inside its range, every point valid (ScenarioError)."""
+    from .parameter_study import load_sweep, prepare
+    base, variations, marks = load_sweep(definition)
+    if len(variations) != 1:
+        raise ScenarioError("a report sweep varies exactly one key", key="vary",
+                            value=", ".join(variations), source=str(definition))
+    values = next(iter(variations.values()))
+    for name, value in marks.items():
+        if not min(values) <= value <= max(values):
+            raise ScenarioError(f"outside the swept range {min(values):g} ... {max(values):g}",
+                                key=f"marks.{name}", value=value, source=str(definition))
+    try:
+        prepare(base, variations)
+    except ScenarioError as error:
+        raise error.with_source(str(definition)) from None
+    return base, variations, marks
+
+
 def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int | None = None) -> SweepSection:
-    """Run a sweep definition (:func:`exu_bicycle.parameter_study.load_sweep`) on the local
-    cores and draw its curves with the marks."""
+    """Run a report sweep definition (:func:`load_report_sweep`) on the local cores and draw
+    its curves with the marks."""
     from . import plotting
     from .executors import open_engine
-    from .parameter_study import load_sweep, run_sweep
-    base, variations, marks = load_sweep(definition)
+    from .parameter_study import run_sweep
+    base, variations, marks = load_report_sweep(definition)
     key = next(iter(variations))
     stem = pathlib.Path(definition).stem  # cog.toml -> cog_sweep.csv: not a user's own sweep file
     table = out / f"{stem}_sweep.csv"

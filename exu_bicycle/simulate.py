@@ -4,9 +4,8 @@ from __future__ import annotations
 import numpy as np
 
 from .model import build_model, solve
-from .result import SolverFailure
 from .parameters import Scenario
-from .result import Result
+from .result import Result, SolverFailure
 from .spin import spin_record
 from .steer import steer_angle
 from .tyres import lateral_force, slip_angle
