@@ -11,6 +11,38 @@ SCENARIOS = ROOT / "scenarios"
 STUDY = {"critical": 1.15, "under": 0.89, "over": 1.27}
 
 
+#: bad scenario files: case -> (TOML text, the key (or word) the one-line error must name)
+BAD_SCENARIOS = {
+    "unknown key": ('[vehicle]\nmas = 1.0\n', "vehicle.mas"),
+    "unknown table": ('[vehicel]\nmass = 1.0\n', "vehicel"),
+    "unknown top key": ('nmae = "x"\n', "nmae"),
+    "negative mass": ('[vehicle]\nmass = -906.0\n', "vehicle.mass"),
+    "zero inertia": ('[vehicle]\nyaw_inertia = 0\n', "vehicle.yaw_inertia"),
+    "CoG behind the rear axle": ('[vehicle]\ncog_to_front_axle = 2.6\n', "vehicle.cog_to_front_axle"),
+    "CoG on the front axle": ('[vehicle]\ncog_to_front_axle = 0.0\n', "vehicle.cog_to_front_axle"),
+    "string for a number": ('[vehicle]\nmass = "heavy"\n', "vehicle.mass"),
+    "bool for a number": ('[steer]\nangle_deg = true\n', "steer.angle_deg"),
+    "NaN": ('[speed]\ninitial = nan\n', "speed.initial"),
+    "infinity": ('[tyres]\ncornering_stiffness_front_N_per_deg = inf\n',
+                 "tyres.cornering_stiffness_front_N_per_deg"),
+    "SAE-signed stiffness": ('[tyres]\ncornering_stiffness_rear_N_per_deg = -890\n',
+                             "tyres.cornering_stiffness_rear_N_per_deg"),
+    "zero output step": ('[simulation]\noutput_step = 0.0\n', "simulation.output_step"),
+    "end time not a whole number of steps": ('[simulation]\noutput_step = 0.03\n',
+                                             "simulation.output_step"),
+    "unknown speed mode": ('[speed]\nmode = "cruise"\n', "speed.mode"),
+    "unknown tyre model": ('[tyres]\nmodel = "pacejka"\n', "tyres.model"),
+    "steer after the end": ('[steer]\nstart = 8.0\n', "steer.start"),
+    "table given as value": ('vehicle = 3\n', "vehicle"),
+    "bad name": ('name = "../etc"\n', "name"),
+    "broken TOML": ('[vehicle\nmass = 1\n', "TOML"),
+}
+
+#: the cases the issue lists, run again through the command line (exit 2, nothing written)
+CLI_CASES = ("unknown key", "negative mass", "CoG behind the rear axle", "string for a number",
+             "NaN", "zero output step", "broken TOML")
+
+
 @pytest.fixture(scope="session")
 def root():
     return ROOT

@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from conftest import ROOT, SCENARIOS
+from conftest import BAD_SCENARIOS, CLI_CASES, ROOT, SCENARIOS
 
 SHORT = ["--set", "simulation.end_time=2.5"]  # steer at 2.0 s; keeps the CLI tests quick
 
@@ -49,15 +49,6 @@ def test_console_script_is_installed():
     assert p.returncode == 0 and "--set" in p.stdout
 
 
-BAD_FILES = {
-    "unknown key": ('[vehicle]\nmas = 1.0\n', "vehicle.mas"),
-    "negative mass": ('[vehicle]\nmass = -1.0\n', "vehicle.mass"),
-    "CoG outside the wheelbase": ('[vehicle]\ncog_to_front_axle = 3.0\n', "vehicle.cog_to_front_axle"),
-    "string for a number": ('[steer]\nangle_deg = "five"\n', "steer.angle_deg"),
-    "NaN": ('[speed]\ninitial = nan\n', "speed.initial"),
-    "zero output step": ('[simulation]\noutput_step = 0\n', "simulation.output_step"),
-    "broken TOML": ('[vehicle]\nmass = = 3\n', "TOML"),
-}
 
 
 def _assert_clean_failure(p, *named):
@@ -69,9 +60,9 @@ def _assert_clean_failure(p, *named):
         assert word in message[0]
 
 
-@pytest.mark.parametrize("case", sorted(BAD_FILES))
+@pytest.mark.parametrize("case", CLI_CASES)
 def test_bad_file_exits_2_and_writes_nothing(tmp_path, case):
-    text, key = BAD_FILES[case]
+    text, key = BAD_SCENARIOS[case]
     bad = tmp_path / "bad.toml"
     bad.write_text(text)
     out = tmp_path / "out"

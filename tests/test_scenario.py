@@ -12,7 +12,7 @@ from exu_bicycle import Scenario, ScenarioError, load_scenario
 from exu_bicycle.parameters import DEG, keys_table
 from exu_bicycle.scenario import parse_override
 
-from conftest import SCENARIOS, STUDY
+from conftest import BAD_SCENARIOS, SCENARIOS, STUDY
 
 
 def test_defaults_are_the_documented_ones():
@@ -70,36 +70,11 @@ def test_set_values_are_toml_or_bare_words(text, value):
         assert parsed == value and type(parsed) is type(value)
 
 
-BAD = {
-    "unknown key": ('[vehicle]\nmas = 1.0\n', "vehicle.mas"),
-    "unknown table": ('[vehicel]\nmass = 1.0\n', "vehicel"),
-    "unknown top key": ('nmae = "x"\n', "nmae"),
-    "negative mass": ('[vehicle]\nmass = -906.0\n', "vehicle.mass"),
-    "zero inertia": ('[vehicle]\nyaw_inertia = 0\n', "vehicle.yaw_inertia"),
-    "CoG behind the rear axle": ('[vehicle]\ncog_to_front_axle = 2.6\n', "vehicle.cog_to_front_axle"),
-    "CoG on the front axle": ('[vehicle]\ncog_to_front_axle = 0.0\n', "vehicle.cog_to_front_axle"),
-    "string for a number": ('[vehicle]\nmass = "heavy"\n', "vehicle.mass"),
-    "bool for a number": ('[steer]\nangle_deg = true\n', "steer.angle_deg"),
-    "NaN": ('[speed]\ninitial = nan\n', "speed.initial"),
-    "infinity": ('[tyres]\ncornering_stiffness_front_N_per_deg = inf\n',
-                 "tyres.cornering_stiffness_front_N_per_deg"),
-    "SAE-signed stiffness": ('[tyres]\ncornering_stiffness_rear_N_per_deg = -890\n',
-                             "tyres.cornering_stiffness_rear_N_per_deg"),
-    "zero output step": ('[simulation]\noutput_step = 0.0\n', "simulation.output_step"),
-    "end time not a whole number of steps": ('[simulation]\noutput_step = 0.03\n',
-                                             "simulation.output_step"),
-    "unknown speed mode": ('[speed]\nmode = "cruise"\n', "speed.mode"),
-    "unknown tyre model": ('[tyres]\nmodel = "pacejka"\n', "tyres.model"),
-    "steer after the end": ('[steer]\nstart = 8.0\n', "steer.start"),
-    "table given as value": ('vehicle = 3\n', "vehicle"),
-    "bad name": ('name = "../etc"\n', "name"),
-    "broken TOML": ('[vehicle\nmass = 1\n', "TOML"),
-}
 
 
-@pytest.mark.parametrize("case", sorted(BAD))
+@pytest.mark.parametrize("case", sorted(BAD_SCENARIOS))
 def test_bad_scenarios_raise_naming_the_key(tmp_path, case):
-    text, named = BAD[case]
+    text, named = BAD_SCENARIOS[case]
     path = tmp_path / "bad.toml"
     path.write_text(text)
     with pytest.raises(ScenarioError) as caught:
