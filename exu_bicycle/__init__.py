@@ -10,13 +10,13 @@ Scenario file -> validated :class:`Scenario` -> Exudyn model -> :class:`Result` 
 __version__ = "0.1.0"
 
 from .export import read_adams, read_csv
-from .parameters import Scenario, ScenarioError, Simulation, Speed, Steer, Tyres, Vehicle
+from .parameters import Manoeuvre, Scenario, ScenarioError, Simulation, Speed, Steer, Tyres, Vehicle
 from .result import COLUMNS, Result
 from .scenario import load_scenario
 from .simulate import simulate
 from .parameter_study import read_sweep, sweep
 
-__all__ = ["COLUMNS", "Result", "Scenario", "ScenarioError", "Simulation", "Speed", "Steer",
+__all__ = ["COLUMNS", "Manoeuvre", "Result", "Scenario", "ScenarioError", "Simulation", "Speed", "Steer",
            "Tyres", "Vehicle", "load_scenario", "read_adams", "read_csv", "read_sweep", "simulate",
            "sweep",
            "__version__"]

@@ -260,7 +260,7 @@ def yaw_rate_step_response(scenario: Scenario, time, speed: float | None = None)
 
 
 def simulate_linear(scenario: Scenario, speed: float | None = None) -> Result:
-    """The linear theory as a :class:`Result` on the scenario's output grid.
+    """The linear theory of an ideal step as a :class:`Result` on the scenario's output grid.
 
     Columns as the multibody Result where theory has them. β, r, a_y and the slip angles
     are closed form; the step is ideal, at t0 = start + duration/2 (``steer_deg`` shows it).
@@ -274,16 +274,40 @@ def simulate_linear(scenario: Scenario, speed: float | None = None) -> Result:
     v = scenario.speed.initial if speed is None else speed
     simulation = scenario.simulation
     time = np.arange(simulation.sample_count) * simulation.output_step
-    response = step_response(scenario, time, v)
+    result = finish_linear(scenario, v, time, step_response(scenario, time, v),
+                           "linear 2-DOF bicycle, closed form (Milliken ch. 5)")
+    result.info["step_time_s"] = scenario.steer.reference_time
+    eq = yaw_equation(scenario, v)
+    if eq.stable:  # the exact steady state, r_inf = C2 delta / k and a_y = V r_inf
+        r_inf = eq.C2 * scenario.steer.angle / eq.stiffness
+        result.info.update(steady_yaw_rate_deg_s=math.degrees(r_inf),
+                           steady_lateral_acceleration_m_s2=v * r_inf)
+    return result
+
+
+def state_space(scenario: Scenario, speed: float):
+    """(A, B, C, D) of the linear bicycle: x = (β, r), input δ, outputs (β, r, a_y).
+
+    .. math:: \\dot x = A x + B δ, \\quad y = C x + D δ, \\quad
+              a_y = (Y_β β + Y_r r + Y_δ δ)/m
+    """
+    A, b = _state_matrices(scenario, speed)
+    d = stability_derivatives(scenario, speed)
+    m = scenario.vehicle.mass
+    C = np.array([[1.0, 0.0], [0.0, 1.0], [d.Y_beta / m, d.Y_r / m]])
+    D = np.array([[0.0], [0.0], [d.Y_delta / m]])
+    return A, b.reshape(2, 1), C, D
+
+
+def finish_linear(scenario: Scenario, v: float, time: np.ndarray, response: dict,
+                  model: str) -> Result:
+    """A theory Result from β, r, a_y and δ histories: the other columns, the stability record,
+    and NaN from the first sample where an unstable car's response leaves the float range."""
     with np.errstate(over="ignore", invalid="ignore"):  # unstable cars overflow: NaN'd below
         columns = _linear_columns(scenario, v, time, response)
     eq = yaw_equation(scenario, v)
-    info = {"source": "linear", "model": "linear 2-DOF bicycle, closed form (Milliken ch. 5)",
-            "speed_m_s": v, "step_time_s": scenario.steer.reference_time, "stable": eq.stable}
-    if eq.stable:  # the exact steady state, r_inf = C2 delta / k and a_y = V r_inf
-        r_inf = eq.C2 * scenario.steer.angle / eq.stiffness
-        info.update(steady_yaw_rate_deg_s=math.degrees(r_inf), steady_lateral_acceleration_m_s2=v * r_inf)
-    else:
+    info = {"source": "linear", "model": model, "speed_m_s": v, "stable": eq.stable}
+    if not eq.stable:
         info["warning"] = (f"unstable: k = {eq.stiffness:.4g} N m, c = {eq.damping:.4g} N m s; "
                            f"{v:g} m/s is past the car's critical speed, the response diverges")
     finite = np.isfinite(np.column_stack(list(columns.values()))).all(axis=1)

@@ -52,17 +52,18 @@ import numpy as np
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.rigidBodyUtilities import RigidBodyInertia
 
-from .mathops import MATH
+from .mathops import MATH, interp_clamped_sum
 from .parameters import Scenario
 from .result import SolverFailure
 from .speed_control import longitudinal_force
-from .steer import steer_angle
 from .tyres import axle_velocity, lateral_force, slip_angle
 
 _symbolic = exu.symbolic
 SYMBOLIC = SimpleNamespace(sin=_symbolic.sin, cos=_symbolic.cos, atan=_symbolic.atan,
-                           atan2=_symbolic.atan2, abs=_symbolic.abs, minimum=_symbolic.min,
-                           maximum=_symbolic.max)
+                           atan2=_symbolic.atan2, abs=_symbolic.abs, exp=_symbolic.exp,
+                           minimum=_symbolic.min, maximum=_symbolic.max,
+                           where=_symbolic.IfThenElse)
+SYMBOLIC.interp = interp_clamped_sum(SYMBOLIC)
 """Exudyn's symbolic math in the :mod:`exu_bicycle.mathops` layout."""
 
 NEWTON_RELATIVE_TOLERANCE = 1e-5
@@ -189,7 +190,7 @@ def _user_functions(scenario: Scenario, ops) -> dict[str, Callable]:
     mass, a = vehicle.mass, vehicle.cog_to_front_axle
 
     def steer_offset(mbs, t, itemNumber, lOffset):
-        return steer_angle(steer, t, ops)
+        return steer.steer_angle(t, ops)
 
     def tyre(axle):
         def force(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
@@ -203,7 +204,7 @@ def _user_functions(scenario: Scenario, ops) -> dict[str, Callable]:
         u, v, r = -velocity[0], -velocity[1], -angularVelocity[2]
         pull = 0.0
         if speed.mode == "constant":  # the front tyre's longitudinal pull, from the body state
-            delta = steer_angle(steer, t, ops)
+            delta = steer.steer_angle(t, ops)
             front_x, front_y = axle_velocity(u, v, r, a, delta, ops)
             alpha = slip_angle(front_x, front_y, ops)
             pull = lateral_force(tyres, "front", alpha, ops, vehicle) * ops.sin(delta)

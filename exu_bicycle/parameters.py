@@ -11,153 +11,14 @@ the scenario file keys whose names say so (``angle_deg``,
 """
 from __future__ import annotations
 
+import copy
 import math
 import re
 from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar, Mapping
 
-DEG = math.pi / 180.0
-"""One degree in radians."""
-
-GRAVITY = 9.81
-"""Gravitational acceleration g [m/s^2] (standard gravity 9.80665, rounded as in vehicle-dynamics
-texts). Axle loads (:func:`exu_bicycle.tyres.axle_load`) and every "in g" figure use it."""
-
-
-class ScenarioError(ValueError):
-    """A scenario value, key or file that cannot be used.
-
-    The message is one line that names the file (when known), the key and the value,
-    and says what is allowed.
-    """
-
-    def __init__(self, message: str, *, key: str | None = None, value: Any = None,
-                 source: str | None = None):
-        self.key, self.value, self.source, self.reason = key, value, source, message
-        super().__init__(self._text())
-
-    def _text(self) -> str:
-        where = f"{self.source}: " if self.source else ""
-        if self.key is None:
-            return where + self.reason
-        return f"{where}{self.key} = {self.value!r}: {self.reason}"
-
-    def with_source(self, source: str) -> ScenarioError:
-        """The same error, naming the file it came from."""
-        return ScenarioError(self.reason, key=self.key, value=self.value, source=source)
-
-
-@dataclass(frozen=True)
-class Key:
-    """One scenario-file key and how it maps onto a dataclass field.
-
-    Parameters
-    ----------
-    name : str
-        Key in the scenario file (units in the name where they are not SI).
-    attribute : str
-        Field of the dataclass, in SI.
-    default : float or str
-        Default, in file units.
-    unit : str
-        Unit of the file value (for messages and docs).
-    doc : str
-        One-line meaning.
-    scale : float
-        SI value = file value * scale.
-    minimum, maximum : float, optional
-        Allowed range in file units.
-    open_minimum, open_maximum : bool
-        If True the minimum (maximum) itself is not allowed.
-    choices : tuple of str, optional
-        Allowed words for a string key.
-    """
-
-    name: str
-    attribute: str
-    default: float | str
-    unit: str
-    doc: str
-    scale: float = 1.0
-    minimum: float | None = None
-    maximum: float | None = None
-    open_minimum: bool = False
-    open_maximum: bool = False
-    choices: tuple[str, ...] | None = None
-
-    def allowed(self) -> str:
-        """Human-readable description of the allowed values."""
-        if self.choices:
-            return "one of " + ", ".join(f'"{c}"' for c in self.choices)
-        parts = []
-        if self.minimum is not None:
-            parts.append(f"{'>' if self.open_minimum else '>='} {self.minimum:g}")
-        if self.maximum is not None:
-            parts.append(f"{'<' if self.open_maximum else '<='} {self.maximum:g}")
-        text = "a finite number" + (" " + " and ".join(parts) if parts else "")
-        return text + (f" [{self.unit}]" if self.unit else "")
-
-    def check(self, table: str, si_value: Any) -> None:
-        """Raise :class:`ScenarioError` unless ``si_value`` is allowed for this key."""
-        dotted = f"{table}.{self.name}" if table else self.name
-        if self.choices is not None:
-            if not isinstance(si_value, str) or si_value not in self.choices:
-                raise ScenarioError(f"expected {self.allowed()}", key=dotted, value=si_value)
-            return
-        if isinstance(si_value, bool) or not isinstance(si_value, (int, float)):
-            raise ScenarioError(f"expected {self.allowed()}", key=dotted, value=si_value)
-        value = si_value / self.scale
-        too_low = self.minimum is not None and (
-            value <= self.minimum if self.open_minimum else value < self.minimum)
-        too_high = self.maximum is not None and (
-            value >= self.maximum if self.open_maximum else value > self.maximum)
-        if not math.isfinite(value) or too_low or too_high:
-            raise ScenarioError(f"expected {self.allowed()}", key=dotted, value=tidy(value))
-
-
-def tidy(value: float) -> float:
-    """A value without the last-digit noise of unit conversion or i * h (5.0200000000000005
-    -> 5.02): 12 significant digits."""
-    return float(f"{value:.12g}") if math.isfinite(value) else value
-
-
-class _Table:
-    """Mixin: validation and file-unit conversion driven by ``KEYS``."""
-
-    TABLE: ClassVar[str]
-    KEYS: ClassVar[tuple[Key, ...]]
-
-    def __post_init__(self) -> None:
-        for key in self.KEYS:
-            key.check(self.TABLE, getattr(self, key.attribute))
-        for key in self.KEYS:  # store plain floats, so int input and numpy scalars compare alike
-            value = getattr(self, key.attribute)
-            if key.choices is None:
-                object.__setattr__(self, key.attribute, float(value))
-        self._check_together()
-
-    def _check_together(self) -> None:
-        """Checks that involve more than one key (override where needed)."""
-
-    @classmethod
-    def from_file_values(cls, values: Mapping[str, Any]):
-        """Build from a mapping of file keys (file units); missing keys take defaults."""
-        kwargs = {}
-        for key in cls.KEYS:
-            value = values.get(key.name, key.default)
-            if key.choices is None and isinstance(value, (int, float)) and not isinstance(value, bool):
-                value = value * key.scale
-            kwargs[key.attribute] = value
-        return cls(**kwargs)
-
-    def file_values(self) -> dict[str, Any]:
-        """The table as file keys and file-unit values."""
-        out = {}
-        for key in self.KEYS:
-            value = getattr(self, key.attribute)
-            out[key.name] = value if key.choices is not None else tidy(value / key.scale)
-        return out
-
+from .manoeuvres import Manoeuvre, Steer, Step
+from .schema import DEG, GRAVITY, Key, KeyTable, ScenarioError, _Table, tidy
 
 @dataclass(frozen=True)
 class Vehicle(_Table):
@@ -292,43 +153,6 @@ class Speed(_Table):
 
 
 @dataclass(frozen=True)
-class Steer(_Table):
-    """Road-wheel steer input.
-
-    Attributes
-    ----------
-    shape : str
-        ``"step"``: the ADAMS STEP function, a cubic ramp from 0 to ``angle``.
-    start : float
-        Time the ramp starts [s].
-    duration : float
-        Ramp duration [s] (the study: 0.01 s).
-    angle : float
-        Final road-wheel steer angle [rad]; positive turns left (ISO 8855).
-    """
-
-    shape: str = "step"
-    start: float = 2.0
-    duration: float = 0.01
-    angle: float = 5.0 * DEG
-
-    TABLE: ClassVar[str] = "steer"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        Key("shape", "shape", "step", "", "steer input shape", choices=("step",)),
-        Key("start", "start", 2.0, "s", "time the steer ramp starts", minimum=0.0),
-        Key("duration", "duration", 0.01, "s", "duration of the steer ramp",
-            minimum=0.0, open_minimum=True),
-        Key("angle_deg", "angle", 5.0, "deg", "final road-wheel steer angle, + turns left",
-            scale=DEG, minimum=-45.0, maximum=45.0),
-    )
-
-    @property
-    def reference_time(self) -> float:
-        """t0 of ISO 7401: the instant the steer reaches 50 % of its final value [s]."""
-        return self.start + 0.5 * self.duration
-
-
-@dataclass(frozen=True)
 class Simulation(_Table):
     """Time span and output sampling.
 
@@ -396,7 +220,7 @@ class Scenario:
     vehicle: Vehicle = field(default_factory=Vehicle)
     tyres: Tyres = field(default_factory=Tyres)
     speed: Speed = field(default_factory=Speed)
-    steer: Steer = field(default_factory=Steer)
+    steer: Manoeuvre = field(default_factory=Step)
     simulation: Simulation = field(default_factory=Simulation)
 
     TOP_KEYS: ClassVar[tuple[str, ...]] = ("name", "description")
@@ -409,11 +233,10 @@ class Scenario:
         if not isinstance(self.description, str) or "\n" in self.description:
             raise ScenarioError("expected a one-line string", key="description",
                                 value=self.description)
-        if self.steer.start + self.steer.duration >= self.simulation.end_time:
-            raise ScenarioError(
-                f"the steer ramp (start + duration = {self.steer.start + self.steer.duration:g} s) "
-                f"must end before simulation.end_time = {self.simulation.end_time:g} s",
-                key="steer.start", value=tidy(self.steer.start))
+        if not isinstance(self.steer, Manoeuvre):
+            raise ScenarioError("expected a manoeuvre (exu_bicycle.manoeuvres)", key="steer",
+                                value=self.steer)
+        self.steer.check_timing(self.simulation.end_time)
 
     @staticmethod
     def tables() -> dict[str, type]:
@@ -433,7 +256,6 @@ class Scenario:
         >>> Scenario().updated({"steer.angle_deg": 0.5}).steer.angle  # doctest: +ELLIPSIS
         0.0087...
         """
-        from .scenario import scenario_from_mapping, merge_overrides  # one way in for all input
         return scenario_from_mapping(merge_overrides(self.to_mapping(), overrides))
 
     def renamed(self, name: str) -> Scenario:
@@ -442,9 +264,63 @@ class Scenario:
 
 
 def keys_table() -> list[tuple[str, Key]]:
-    """All scenario keys as (table, Key), in file order (for documentation)."""
-    return [(table, key) for table, cls in Scenario.tables().items() for key in cls.KEYS]
+    """All scenario keys as (table, Key), in file order (for documentation); the steer keys of
+    every shape as ("steer", Key) after ``steer.shape``."""
+    rows: list[tuple[str, Key]] = []
+    for table, cls in Scenario.tables().items():
+        if table == "steer":
+            seen = set()
+            for _, key in Steer.keys():
+                if key.name not in seen:
+                    seen.add(key.name)
+                    rows.append((table, key))
+        else:
+            rows += [(table, key) for key in cls.KEYS]
+    return rows
 
 
-__all__ = ["DEG", "GRAVITY", "Key", "Scenario", "ScenarioError", "Simulation", "Speed", "Steer", "Tyres",
-           "Vehicle", "keys_table"]
+def merge_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """A copy of the nested scenario mapping with dotted keys replaced (not yet validated)."""
+    merged = copy.deepcopy(dict(data))
+    for dotted, value in overrides.items():
+        table, dot, key = str(dotted).partition(".")
+        if not dot:
+            if table in Scenario.tables():
+                raise ScenarioError("expected table.key=value, not a whole table",
+                                    key=dotted, value=value)
+            merged[table] = value
+            continue
+        if "." in key or table not in Scenario.tables():
+            raise ScenarioError(f"unknown key; tables are {', '.join(Scenario.tables())}",
+                                key=dotted, value=value)
+        section = merged.setdefault(table, {})
+        if not isinstance(section, dict):
+            raise ScenarioError("expected a table", key=table, value=section)
+        if table == "steer" and key == "shape" and section.get("shape", "step") != value:
+            # another shape: the old shape's keys do not carry over (they would be refused)
+            section.clear()
+        section[key] = value
+    return merged
+
+
+def scenario_from_mapping(data: Mapping[str, Any]) -> Scenario:
+    """Validate a nested mapping of file keys (as read from TOML) into a :class:`Scenario`."""
+    tables = Scenario.tables()
+    for key, value in data.items():
+        if key in tables:
+            if not isinstance(value, Mapping):
+                raise ScenarioError("expected a table", key=key, value=value)
+            tables[key].check_keys(value)
+        elif key not in Scenario.TOP_KEYS:
+            raise ScenarioError(
+                "unknown key or table; allowed: "
+                + ", ".join([*Scenario.TOP_KEYS, *(f"[{t}]" for t in tables)]),
+                key=key, value=value)
+    parts = {table: cls.from_file_values(data.get(table, {})) for table, cls in tables.items()}
+    top = {key: data[key] for key in Scenario.TOP_KEYS if key in data}
+    return Scenario(**top, **parts)
+
+
+__all__ = ["DEG", "GRAVITY", "Key", "KeyTable", "Manoeuvre", "Scenario", "ScenarioError",
+           "Simulation", "Speed", "Steer", "Tyres", "Vehicle", "keys_table", "merge_overrides",
+           "scenario_from_mapping"]

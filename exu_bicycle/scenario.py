@@ -5,7 +5,6 @@ unknown table or key is an error, so a typo never falls back to a default silent
 """
 from __future__ import annotations
 
-import copy
 import pathlib
 from typing import Any, Iterable, Mapping
 
@@ -14,7 +13,7 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib  # type: ignore[no-redef]
 
-from .parameters import Scenario, ScenarioError
+from .parameters import Scenario, ScenarioError, merge_overrides, scenario_from_mapping
 
 
 def load_scenario(path: str | pathlib.Path,
@@ -52,12 +51,22 @@ def load_scenario(path: str | pathlib.Path,
     except tomllib.TOMLDecodeError as error:
         raise ScenarioError(f"not valid TOML: {error}", source=source) from None
     data.setdefault("name", path.stem)
+    _resolve_paths(data, path.parent)
     try:
         if overrides is not None:
             data = merge_overrides(data, parse_overrides(overrides))
         return scenario_from_mapping(data)
     except ScenarioError as error:
         raise error.with_source(source) from None
+
+
+def _resolve_paths(data: dict, folder: pathlib.Path) -> None:
+    """Make the file's own relative paths (a steer table) relative to the scenario file."""
+    steer = data.get("steer")
+    if isinstance(steer, dict) and isinstance(steer.get("file"), str):
+        file = pathlib.Path(steer["file"])
+        if not file.is_absolute():
+            steer["file"] = str(folder / file)
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -86,50 +95,6 @@ def parse_overrides(overrides: Mapping[str, Any] | Iterable[str]) -> dict[str, A
     if isinstance(overrides, str):
         overrides = [overrides]
     return dict(parse_override(item) for item in overrides)
-
-
-def merge_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
-    """A copy of the nested scenario mapping with dotted keys replaced (not yet validated)."""
-    merged = copy.deepcopy(dict(data))
-    for dotted, value in overrides.items():
-        table, dot, key = str(dotted).partition(".")
-        if not dot:
-            if table in Scenario.tables():
-                raise ScenarioError("expected table.key=value, not a whole table",
-                                    key=dotted, value=value)
-            merged[table] = value
-            continue
-        if "." in key or table not in Scenario.tables():
-            raise ScenarioError(f"unknown key; tables are {', '.join(Scenario.tables())}",
-                                key=dotted, value=value)
-        section = merged.setdefault(table, {})
-        if not isinstance(section, dict):
-            raise ScenarioError("expected a table", key=table, value=section)
-        section[key] = value
-    return merged
-
-
-def scenario_from_mapping(data: Mapping[str, Any]) -> Scenario:
-    """Validate a nested mapping of file keys (as read from TOML) into a :class:`Scenario`."""
-    tables = Scenario.tables()
-    for key, value in data.items():
-        if key in tables:
-            if not isinstance(value, Mapping):
-                raise ScenarioError("expected a table", key=key, value=value)
-            allowed = {k.name for k in tables[key].KEYS}
-            for sub in value:
-                if sub not in allowed:
-                    raise ScenarioError(
-                        f"unknown key in [{key}]; allowed: {', '.join(sorted(allowed))}",
-                        key=f"{key}.{sub}", value=value[sub])
-        elif key not in Scenario.TOP_KEYS:
-            raise ScenarioError(
-                "unknown key or table; allowed: "
-                + ", ".join([*Scenario.TOP_KEYS, *(f"[{t}]" for t in tables)]),
-                key=key, value=value)
-    parts = {table: cls.from_file_values(data.get(table, {})) for table, cls in tables.items()}
-    top = {key: data[key] for key in Scenario.TOP_KEYS if key in data}
-    return Scenario(**top, **parts)
 
 
 __all__ = ["load_scenario", "merge_overrides", "parse_override", "parse_overrides",

@@ -7,7 +7,6 @@ from .model import build_model, solve
 from .parameters import Scenario
 from .result import Result, SolverFailure
 from .spin import spin_record
-from .steer import steer_angle
 from .tyres import lateral_force, slip_angle
 
 
@@ -108,7 +107,7 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
     alpha_rear = slip_angle(rear[:, 0], rear[:, 1])
     return {
         "time_s": time,
-        "steer_deg": np.degrees(steer_angle(scenario.steer, time)),
+        "steer_deg": np.degrees(scenario.steer.steer_angle(time)),
         "yaw_rate_deg_s": np.degrees(histories["body_angular_velocity"][:, 2]),
         "speed_m_s": np.hypot(u, v),
         "forward_speed_m_s": u,

@@ -1,0 +1,59 @@
+"""The linear bicycle's response to any steer input δ(t), solved exactly for the sampled,
+linearly interpolated input (``scipy.signal.lsim``).
+
+State x = (β, r), input δ, at constant forward speed V (the model of :mod:`exu_bicycle.linear`,
+Milliken & Milliken 1995, ch. 5):
+
+.. math:: \\dot x = A x + b δ, \\qquad
+          a_y = V(\\dot β + r) = (Y_β β + Y_r r + Y_δ δ)/m
+
+``lsim`` integrates this exactly for an input that is linear between samples (a first-order
+hold, through the matrix exponential of the augmented system). The samples are the input on
+a grid :data:`SUBSTEPS` times finer than the multibody solver's step, so the hold differs from
+the true δ(t) by at most A (2π f h)²/8 (0.001 % of the amplitude for a 2 Hz sine at
+h = 2.5 ms); the response is then picked at the output samples.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+SUBSTEPS = 4
+"""Input samples per solver step for the theory's first-order hold."""
+
+
+def theory_grid(scenario) -> tuple[np.ndarray, int]:
+    """The fine time grid [s] and the stride that picks the output samples from it."""
+    simulation = scenario.simulation
+    h = simulation.output_step
+    solver_step = getattr(simulation, "max_solver_step", h)
+    per_output = max(1, math.ceil(h / solver_step - 1e-9)) * SUBSTEPS
+    count = (simulation.sample_count - 1) * per_output + 1
+    return np.arange(count) * (h / per_output), per_output
+
+
+def forced_response(scenario, speed: float | None = None):
+    """The linear theory's :class:`~exu_bicycle.result.Result` for the scenario's steer input.
+
+    Same columns as :func:`exu_bicycle.linear.simulate_linear`; ``info["model"]`` says how it
+    was computed. Past the critical speed the response diverges: ``info["stable"]`` is False
+    and the samples after it leaves the float range are NaN.
+    """
+    from scipy.signal import StateSpace, lsim
+
+    from .linear import finish_linear, state_space
+
+    v = scenario.speed.initial if speed is None else speed
+    A, B, C, D = state_space(scenario, v)
+    fine, stride = theory_grid(scenario)
+    steer = np.asarray(scenario.steer.steer_angle(fine), dtype=float)
+    with np.errstate(over="ignore", invalid="ignore"):
+        _, outputs, _ = lsim(StateSpace(A, B, C, D), steer, fine)
+    outputs = np.atleast_2d(outputs.T).T[::stride]
+    time = fine[::stride]
+    response = {"sideslip": outputs[:, 0], "yaw_rate": outputs[:, 1],
+                "lateral_acceleration": outputs[:, 2], "steer": steer[::stride]}
+    return finish_linear(scenario, v, time, response,
+                         "linear 2-DOF bicycle, exact response to the sampled input "
+                         "(scipy.signal.lsim, first-order hold)")

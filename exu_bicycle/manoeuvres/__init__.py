@@ -1,0 +1,110 @@
+"""The manoeuvres: one class per ``steer.shape`` and the registry the rest of the package asks.
+
+======================  =================================================================
+shape                   input (module)
+======================  =================================================================
+``step``                ADAMS STEP cubic ramp to a held angle, ISO 7401 (:mod:`.step`)
+``ramp``                slowly increasing steer, ISO 4138 / FMVSS 126 (:mod:`.ramp`)
+``sine``                sine of whole or half periods, ISO 7401 (:mod:`.sine`)
+``pulse``               triangular pulse, ISO 7401 (:mod:`.pulse`)
+``swept_sine``          constant-amplitude chirp, ISO 7401 (:mod:`.swept_sine`)
+``sine_with_dwell``     FMVSS 126 / UN R140 ESC input (:mod:`.sine_with_dwell`)
+``table``               steer record from a CSV file (:mod:`.table`)
+======================  =================================================================
+
+A new manoeuvre is a subclass of :class:`Manoeuvre` passed to :func:`register`; no other
+module changes (the CLI, the sweep engine and the exporters only ask the scenario's
+manoeuvre).
+"""
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+from ..schema import ScenarioError
+from .base import Manoeuvre
+from .pulse import Pulse
+from .ramp import Ramp
+from .sine import Sine
+from .sine_with_dwell import SineWithDwell
+from .step import Step
+from .swept_sine import SweptSine
+from .table import Table
+
+SHAPES: dict[str, type[Manoeuvre]] = {}
+"""``steer.shape`` -> its class, in registration order."""
+
+DEFAULT_SHAPE = "step"
+
+
+def register(cls: type[Manoeuvre]) -> type[Manoeuvre]:
+    """Add a manoeuvre class under its ``SHAPE`` (usable as a class decorator)."""
+    if not cls.SHAPE or not isinstance(cls.SHAPE, str):
+        raise ValueError(f"{cls.__name__} has no SHAPE")
+    SHAPES[cls.SHAPE] = cls
+    return cls
+
+
+def unregister(shape: str) -> None:
+    """Remove a registered shape (tests add and remove their own)."""
+    SHAPES.pop(shape, None)
+
+
+for _cls in (Step, Ramp, Sine, Pulse, SweptSine, SineWithDwell, Table):
+    register(_cls)
+
+
+def manoeuvre_class(shape: Any) -> type[Manoeuvre]:
+    """The class of a ``steer.shape``; ScenarioError naming the shapes if there is none."""
+    if not isinstance(shape, str) or shape not in SHAPES:
+        raise ScenarioError("expected one of " + ", ".join(f'"{s}"' for s in SHAPES),
+                            key="steer.shape", value=shape)
+    return SHAPES[shape]
+
+
+def allowed_keys(shape: str) -> list[str]:
+    """The ``[steer]`` keys of a shape, ``shape`` first."""
+    return ["shape", *(key.name for key in manoeuvre_class(shape).KEYS)]
+
+
+def steer_from_file_values(values: Mapping[str, Any]) -> Manoeuvre:
+    """The ``[steer]`` table (file keys, file units) -> its validated manoeuvre.
+
+    ``shape`` picks the class (default ``step``); a key the shape does not have is an error
+    that names the shape and its keys.
+    """
+    shape = values.get("shape", DEFAULT_SHAPE)
+    cls = manoeuvre_class(shape)
+    allowed = allowed_keys(shape)
+    for key, value in values.items():
+        if key not in allowed:
+            raise ScenarioError(f'not a key of steer.shape = "{shape}"; its keys: '
+                                + ", ".join(allowed), key=f"steer.{key}", value=value)
+    return cls.from_file_values({k: v for k, v in values.items() if k != "shape"})
+
+
+class Steer:
+    """The ``[steer]`` table: its ``shape`` picks the manoeuvre class that validates the rest.
+
+    Plays the part of a key table for the scenario loader (:meth:`check_keys`,
+    :meth:`from_file_values`) and the documentation (:meth:`keys`).
+    """
+
+    TABLE = "steer"
+
+    @staticmethod
+    def check_keys(values: Mapping[str, Any]) -> None:
+        """Done by :func:`steer_from_file_values`, which knows the shape."""
+
+    @staticmethod
+    def from_file_values(values: Mapping[str, Any]) -> Manoeuvre:
+        return steer_from_file_values(values)
+
+    @staticmethod
+    def keys() -> list[tuple[str, Any]]:
+        """(shape, Key) of every registered shape, in registration order."""
+        return [(shape, key) for shape, cls in SHAPES.items() for key in cls.KEYS]
+
+
+__all__ = ["Steer", "DEFAULT_SHAPE", "Manoeuvre", "Pulse", "Ramp", "SHAPES", "Sine", "SineWithDwell",
+           "Step", "SweptSine", "Table", "allowed_keys", "manoeuvre_class", "register",
+           "steer_from_file_values", "unregister"]

@@ -1,0 +1,146 @@
+"""The manoeuvre seam: everything about one steer input lives in one class.
+
+A manoeuvre is the ``[steer]`` table of a scenario. Its class says
+
+- which keys it has (:attr:`Manoeuvre.KEYS`, validated like every scenario key; ``shape`` and
+  ``start`` are common to all),
+- the road-wheel steer angle δ(t) (:meth:`Manoeuvre.steer_angle`), written once against a
+  math namespace (:mod:`exu_bicycle.mathops`) so the same formula runs vectorised in numpy,
+  as a plain-Python Exudyn user function and as an Exudyn symbolic (C++) function,
+- where the input has corners (:meth:`Manoeuvre.breakpoints`: δ or its slope jumps),
+- its reference instant (:attr:`Manoeuvre.reference_time`, where the metrics' times start),
+- its metrics (:meth:`Manoeuvre.metrics`, with units in :attr:`Manoeuvre.METRICS`),
+- its linear theory (:meth:`Manoeuvre.theory`; by default the exact response of the linear
+  bicycle to the sampled input, :func:`exu_bicycle.forced.forced_response`).
+
+Every command (``run``, ``compare``, ``report``, ``sweep``) asks the scenario's manoeuvre
+and never which one it is; :mod:`exu_bicycle.manoeuvres` keeps the registry of shapes.
+Angles are road-wheel angles, positive turns left (ISO 8855); SI inside (rad, s).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any, ClassVar
+
+from ..mathops import NUMPY
+from ..schema import DEG, Key, ScenarioError, _Table, tidy
+
+START = Key("start", "start", 2.0, "s", "time the steer input begins", minimum=0.0)
+"""The ``start`` key every shape has."""
+
+
+def angle_key(meaning: str, default: float = 5.0) -> Key:
+    """An ``angle_deg`` key (road-wheel degrees, ±45°)."""
+    return Key("angle_deg", "angle", default, "deg", meaning, scale=DEG, minimum=-45.0,
+               maximum=45.0)
+
+
+@dataclass(frozen=True)
+class Manoeuvre(_Table):
+    """Base of the steer inputs (one subclass per ``steer.shape``).
+
+    Attributes
+    ----------
+    start : float
+        Time the input begins [s].
+    """
+
+    start: float = 2.0
+
+    TABLE: ClassVar[str] = "steer"
+    SHAPE: ClassVar[str] = ""
+    TITLE: ClassVar[str] = ""
+    """What the input is, for titles and docs, with the standard that defines it."""
+    METRICS: ClassVar[dict[str, str]] = {}
+    """The manoeuvre's metrics and their units, in the order of the metrics CSV."""
+    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ()
+    """Up to three metrics drawn against a swept key (theory as lines, multibody as points)."""
+    HEADLINE: ClassVar[str] = ""
+    """The metric the one-line summaries and the sweep's difference column use."""
+
+    # --- the input -----------------------------------------------------------------------------
+
+    @property
+    def shape(self) -> str:
+        """The ``steer.shape`` word of this manoeuvre."""
+        return self.SHAPE
+
+    def steer_angle(self, t, ops=NUMPY):
+        """Road-wheel steer angle δ(t) [rad], positive turns left.
+
+        Parameters
+        ----------
+        t : float, numpy.ndarray or Exudyn symbolic
+            Time [s].
+        ops : namespace
+            Math functions (:mod:`exu_bicycle.mathops`); the formula only uses these, never a
+            Python ``if`` on ``t``.
+        """
+        raise NotImplementedError
+
+    def breakpoints(self) -> tuple[float, ...]:
+        """Times [s] where δ(t) or its slope jumps (sorted, ``start`` included)."""
+        raise NotImplementedError
+
+    @property
+    def input_end(self) -> float:
+        """Time [s] after which δ(t) no longer changes."""
+        return max(self.breakpoints())
+
+    @property
+    def final_angle(self) -> float:
+        """δ held after the input ends [rad] (0 for inputs that return to straight ahead)."""
+        return float(self.steer_angle(self.input_end + 1.0))
+
+    @property
+    def amplitude(self) -> float:
+        """Size of the input [rad]: its largest |δ| (gains are per unit of it)."""
+        return abs(self.angle)
+
+    @property
+    def reference_time(self) -> float:
+        """The instant the metrics' times are measured from [s] (``start`` unless the shape
+        says otherwise)."""
+        return self.start
+
+    def scaled(self, factor: float) -> Manoeuvre:
+        """The same input with every angle multiplied by ``factor`` (validated)."""
+        return replace(self, angle=self.angle * factor)
+
+    def describe(self) -> str:
+        """One line for titles and printouts, e.g. ``5° step at 2 s (0.01 s ramp)``."""
+        return f"{self.SHAPE} from {self.start:g} s"
+
+    def check_timing(self, end_time: float) -> None:
+        """Raise :class:`ScenarioError` if the input does not begin before ``end_time``."""
+        if self.start >= end_time:
+            raise ScenarioError(f"the steer input must begin before simulation.end_time = "
+                                f"{end_time:g} s", key="steer.start", value=tidy(self.start))
+
+    # --- what it measures ----------------------------------------------------------------------
+
+    def metrics(self, result) -> dict[str, Any]:
+        """The manoeuvre's metrics of a Result (multibody or theory), keyed as :attr:`METRICS`.
+
+        NaN means "does not exist in this run" (no peak, a spin before the instant a metric
+        needs); the CSV writes it empty.
+        """
+        raise NotImplementedError
+
+    def theory(self, scenario):
+        """The linear theory's Result for this input (default: the exact response of the
+        linear bicycle to the sampled, linearly interpolated δ(t))."""
+        from ..forced import forced_response
+        return forced_response(scenario)
+
+    # --- file values ---------------------------------------------------------------------------
+
+    def file_values(self) -> dict[str, Any]:
+        """The table as file keys and file-unit values, ``shape`` first."""
+        return {"shape": self.SHAPE, **super().file_values()}
+
+
+def degrees(value: float) -> str:
+    """``5.0`` -> ``5°`` for descriptions."""
+    return f"{math.degrees(value):.3g}°"

@@ -1,0 +1,69 @@
+"""Pulse steer (ISO 7401, pulse input): a triangle of base ``duration`` and peak ``angle``.
+
+.. math:: δ(t) = A \\max\\left(0,\\ 1 - \\left|\\frac{2 (t - t_s)}{T} - 1\\right|\\right)
+
+δ rises linearly from ``start`` to A at t_s + T/2 and falls back to 0 at t_s + T. Metrics:
+:mod:`.transient`, with the steer peak at t_s + T/2; the answering lobe is looked for from
+the start to the end of the run (a pulse is answered once).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+from ..mathops import NUMPY
+from ..schema import DEG, Key
+from .base import START, Manoeuvre, angle_key, degrees
+from .transient import PEAK_METRICS, peak_response
+
+
+@dataclass(frozen=True)
+class Pulse(Manoeuvre):
+    """Triangular steer pulse.
+
+    Attributes
+    ----------
+    duration : float
+        Base T of the triangle [s].
+    angle : float
+        Peak A [rad].
+    """
+
+    duration: float = 0.5
+    angle: float = 1.0 * DEG
+
+    SHAPE: ClassVar[str] = "pulse"
+    TITLE: ClassVar[str] = "triangular pulse steer (ISO 7401)"
+    KEYS: ClassVar[tuple[Key, ...]] = (
+        START,
+        Key("duration", "duration", 0.5, "s", "base of the triangular pulse", minimum=0.0,
+            open_minimum=True),
+        angle_key("peak road-wheel angle, + turns left", default=1.0),
+    )
+    METRICS: ClassVar[dict[str, str]] = dict(PEAK_METRICS)
+    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("yaw_rate_gain_deg_s_per_deg",
+                                               "lateral_acceleration_gain_m_s2_per_deg",
+                                               "yaw_rate_lag_s")
+    HEADLINE: ClassVar[str] = "peak_yaw_rate_deg_s"
+
+    def steer_angle(self, t, ops=NUMPY):
+        phase = (t - self.start) * (2.0 / self.duration) - 1.0
+        return self.angle * ops.maximum(1.0 - ops.abs(phase), 0.0)
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return (self.start, self.start + 0.5 * self.duration, self.start + self.duration)
+
+    @property
+    def final_angle(self) -> float:
+        return 0.0
+
+    @property
+    def reference_time(self) -> float:
+        """The steer peak, t_s + T/2 [s]: the lags are measured from it."""
+        return self.start + 0.5 * self.duration
+
+    def describe(self) -> str:
+        return f"{degrees(self.angle)} pulse of {self.duration:g} s from {self.start:g} s"
+
+    def metrics(self, result) -> dict[str, Any]:
+        return peak_response(result, self.reference_time, self.angle, float(result.time[-1]))

@@ -1,0 +1,84 @@
+"""Sinusoidal steer (ISO 7401, sinusoidal input; one period or several).
+
+.. math:: δ(t) = A \\sin(2π f\\,τ), \\quad τ = \\min(\\max(t - t_s, 0), N/f)
+
+for ``cycles`` = N periods from ``start``, then 0 (the clamp ends the input at a zero of the
+sine, so δ is continuous; its slope jumps at both ends). Metrics: :mod:`.transient`, with the
+first steer peak at t_s + 1/(4f) and the answering lobe looked for up to one period later.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+from ..mathops import NUMPY
+from ..schema import Key
+from .base import START, Manoeuvre, angle_key, degrees
+from .transient import PEAK_METRICS, peak_response
+
+
+@dataclass(frozen=True)
+class Sine(Manoeuvre):
+    """Sine steer of ``cycles`` periods.
+
+    Attributes
+    ----------
+    frequency : float
+        f [Hz].
+    angle : float
+        Amplitude A [rad] (its sign: the first half-wave's direction).
+    cycles : float
+        Number of periods N (whole or half periods end at a zero of the sine).
+    """
+
+    frequency: float = 0.5
+    angle: float = 1.0 * math.pi / 180.0
+    cycles: float = 1.0
+
+    SHAPE: ClassVar[str] = "sine"
+    TITLE: ClassVar[str] = "sinusoidal steer (ISO 7401)"
+    KEYS: ClassVar[tuple[Key, ...]] = (
+        START,
+        Key("frequency_hz", "frequency", 0.5, "Hz", "frequency of the sine", minimum=0.0,
+            open_minimum=True, maximum=50.0),
+        angle_key("amplitude, + turns left first", default=1.0),
+        Key("cycles", "cycles", 1.0, "-", "number of periods (a multiple of 0.5 ends at a zero)",
+            minimum=0.5, maximum=10000.0),
+    )
+    METRICS: ClassVar[dict[str, str]] = dict(PEAK_METRICS)
+    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("yaw_rate_gain_deg_s_per_deg",
+                                               "lateral_acceleration_gain_m_s2_per_deg",
+                                               "yaw_rate_lag_s")
+    HEADLINE: ClassVar[str] = "peak_yaw_rate_deg_s"
+
+    def _check_together(self) -> None:
+        from ..schema import ScenarioError, tidy
+        if abs(2.0 * self.cycles - round(2.0 * self.cycles)) > 1e-9:
+            raise ScenarioError("expected a whole number of half periods (0.5, 1, 1.5, ...) so "
+                                "the sine ends at a zero", key="steer.cycles", value=tidy(self.cycles))
+
+    @property
+    def duration(self) -> float:
+        """Length of the input N/f [s]."""
+        return self.cycles / self.frequency
+
+    def steer_angle(self, t, ops=NUMPY):
+        tau = ops.minimum(ops.maximum(t - self.start, 0.0), self.duration)
+        return self.angle * ops.sin((2.0 * math.pi * self.frequency) * tau)
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return (self.start, self.start + self.duration)
+
+    @property
+    def final_angle(self) -> float:
+        return 0.0
+
+    def describe(self) -> str:
+        return (f"{degrees(self.angle)} sine at {self.frequency:g} Hz, {self.cycles:g} "
+                f"period{'s' if self.cycles != 1 else ''} from {self.start:g} s")
+
+    def metrics(self, result) -> dict[str, Any]:
+        period = 1.0 / self.frequency
+        peak_time = self.start + 0.25 * period
+        return peak_response(result, peak_time, self.angle, peak_time + period)

@@ -1,0 +1,100 @@
+"""Step steer (ISO 7401, step input): the study's manoeuvre.
+
+δ(t) is the ADAMS ``STEP(t, start, 0, start + duration, angle)`` cubic blend
+
+.. math:: δ(t) = δ_1\\,Λ^2 (3 - 2Λ), \\quad Λ = \\min(\\max((t - t_s)/T, 0), 1)
+
+(MSC Adams/Solver function reference, STEP): its slope is continuous, zero at both ends.
+Reference instant t0 (ISO 7401): the steer at 50 % of its final value, ``start +
+duration/2`` (the cubic is symmetric about its midpoint). Metrics: the ISO 7401 step set
+(:mod:`exu_bicycle.metrics`). Theory: the closed-form response of the linear bicycle to an
+ideal step at t0 (:func:`exu_bicycle.linear.simulate_linear`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+from ..mathops import NUMPY
+from ..schema import DEG, Key, ScenarioError, tidy
+from .base import START, Manoeuvre, angle_key, degrees
+
+
+def adams_step(t, t0: float, h0: float, t1: float, h1: float, ops=NUMPY):
+    """The ADAMS ``STEP(t, t0, h0, t1, h1)`` function: a cubic blend from h0 to h1.
+
+    .. math:: h(t) = h_0 + (h_1 - h_0)\\,Λ^2 (3 - 2Λ),
+              \\quad Λ = \\min\\left(\\max\\left(\\frac{t - t_0}{t_1 - t_0}, 0\\right), 1\\right)
+
+    Source: MSC Adams/Solver function reference, STEP.
+    """
+    lam = ops.minimum(ops.maximum((t - t0) * (1.0 / (t1 - t0)), 0.0), 1.0)
+    return h0 + (h1 - h0) * lam * lam * (3.0 - 2.0 * lam)
+
+
+@dataclass(frozen=True)
+class Step(Manoeuvre):
+    """Step steer: a cubic ramp of ``duration`` from 0 to ``angle``, then held.
+
+    Attributes
+    ----------
+    start : float
+        Time the ramp starts [s].
+    duration : float
+        Ramp duration [s] (the study: 0.01 s).
+    angle : float
+        Final road-wheel steer angle [rad].
+    """
+
+    duration: float = 0.01
+    angle: float = 5.0 * DEG
+
+    SHAPE: ClassVar[str] = "step"
+    TITLE: ClassVar[str] = "step steer (ISO 7401), ADAMS STEP cubic ramp"
+    KEYS: ClassVar[tuple[Key, ...]] = (
+        Key("start", "start", 2.0, "s", "time the steer ramp starts", minimum=0.0),
+        Key("duration", "duration", 0.01, "s", "duration of the steer ramp", minimum=0.0,
+            open_minimum=True),
+        angle_key("final road-wheel steer angle, + turns left"),
+    )
+    METRICS: ClassVar[dict[str, str]] = {
+        "steady_yaw_rate_deg_s": "deg/s", "peak_yaw_rate_deg_s": "deg/s",
+        "overshoot_percent": "%", "response_time_s": "s", "peak_response_time_s": "s",
+        "yaw_gain_1_s": "1/s", "lateral_acceleration_response_time_s": "s"}
+    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("yaw_gain_1_s", "overshoot_percent",
+                                               "response_time_s")
+    HEADLINE: ClassVar[str] = "steady_yaw_rate_deg_s"
+
+    def steer_angle(self, t, ops=NUMPY):
+        return adams_step(t, self.start, 0.0, self.start + self.duration, self.angle, ops)
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return (self.start, self.start + self.duration)
+
+    @property
+    def final_angle(self) -> float:
+        return self.angle
+
+    @property
+    def reference_time(self) -> float:
+        """t0 of ISO 7401: the instant the steer reaches 50 % of its final value [s]."""
+        return self.start + 0.5 * self.duration
+
+    def describe(self) -> str:
+        return f"{degrees(self.angle)} step at {self.start:g} s ({self.duration:g} s ramp)"
+
+    def check_timing(self, end_time: float) -> None:
+        if self.start + self.duration >= end_time:
+            raise ScenarioError(
+                f"the steer ramp (start + duration = {self.start + self.duration:g} s) must end "
+                f"before simulation.end_time = {end_time:g} s", key="steer.start",
+                value=tidy(self.start))
+
+    def metrics(self, result) -> dict[str, Any]:
+        from ..metrics import step_metrics
+        measured = step_metrics(result)
+        return {**measured.table(), "settled": measured.settled}
+
+    def theory(self, scenario):
+        from ..linear import simulate_linear
+        return simulate_linear(scenario)

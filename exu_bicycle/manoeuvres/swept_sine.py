@@ -1,0 +1,104 @@
+"""Swept-sine steer (ISO 7401, continuous sinusoidal input of varying frequency): a
+constant-amplitude chirp from ``frequency_start_hz`` f_0 to ``frequency_end_hz`` f_1 over
+``duration`` T, then 0.
+
+With τ = t - t_s clamped to [0, T], the phase is
+
+.. math:: φ(τ) = 2π\\left(f_0 τ + \\frac{f_1 - f_0}{2T} τ^2\\right) \\quad\\text{(linear)},
+          \\qquad φ(τ) = \\frac{2π f_0 T}{\\ln k}\\left(k^{τ/T} - 1\\right),\\ k = f_1/f_0
+          \\quad\\text{(logarithmic)}
+
+(the instantaneous frequency φ'/2π runs linearly, or geometrically, from f_0 to f_1;
+``scipy.signal.chirp`` uses the same phases) and δ = A sin φ(τ) until t_s + T. After that δ
+is 0: unless φ(T) is a multiple of π the input steps back to 0 there (a breakpoint). Metrics:
+the peak yaw rate and lateral acceleration; the frequency analysis is a separate step.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+from ..mathops import NUMPY
+from ..schema import Key, ScenarioError, tidy
+from .base import START, Manoeuvre, angle_key, degrees
+from .signals import before_spin, extremum
+
+
+@dataclass(frozen=True)
+class SweptSine(Manoeuvre):
+    """Constant-amplitude chirp.
+
+    Attributes
+    ----------
+    angle : float
+        Amplitude A [rad].
+    frequency_start, frequency_end : float
+        f_0, f_1 [Hz].
+    duration : float
+        T [s].
+    spacing : str
+        ``"linear"`` or ``"logarithmic"`` frequency sweep.
+    """
+
+    angle: float = 0.5 * math.pi / 180.0
+    frequency_start: float = 0.2
+    frequency_end: float = 2.0
+    duration: float = 20.0
+    spacing: str = "logarithmic"
+
+    SHAPE: ClassVar[str] = "swept_sine"
+    TITLE: ClassVar[str] = "swept-sine steer (ISO 7401, continuous sinusoidal input)"
+    KEYS: ClassVar[tuple[Key, ...]] = (
+        START,
+        angle_key("amplitude, + turns left first", default=0.5),
+        Key("frequency_start_hz", "frequency_start", 0.2, "Hz", "frequency at the start",
+            minimum=0.0, open_minimum=True, maximum=50.0),
+        Key("frequency_end_hz", "frequency_end", 2.0, "Hz", "frequency at the end",
+            minimum=0.0, open_minimum=True, maximum=50.0),
+        Key("duration", "duration", 20.0, "s", "length of the sweep", minimum=0.0,
+            open_minimum=True),
+        Key("spacing", "spacing", "logarithmic", "", "how the frequency runs from start to end",
+            choices=("linear", "logarithmic")),
+    )
+    METRICS: ClassVar[dict[str, str]] = {"peak_yaw_rate_deg_s": "deg/s",
+                                         "peak_lateral_acceleration_m_s2": "m/s^2"}
+    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("peak_yaw_rate_deg_s",
+                                               "peak_lateral_acceleration_m_s2")
+    HEADLINE: ClassVar[str] = "peak_yaw_rate_deg_s"
+
+    def _check_together(self) -> None:
+        if self.frequency_end == self.frequency_start:
+            raise ScenarioError("equals frequency_start_hz: a sweep needs two frequencies "
+                                "(shape = \"sine\" is the one-frequency input)",
+                                key="steer.frequency_end_hz", value=tidy(self.frequency_end))
+
+    def phase(self, tau, ops=NUMPY):
+        """φ(τ) [rad] of the module docstring, τ in [0, T]."""
+        f0, f1, big_t = self.frequency_start, self.frequency_end, self.duration
+        if self.spacing == "linear":
+            return (2.0 * math.pi) * (f0 * tau + (f1 - f0) / (2.0 * big_t) * tau * tau)
+        log_k = math.log(f1 / f0)
+        return (2.0 * math.pi * f0 * big_t / log_k) * (ops.exp(tau * (log_k / big_t)) - 1.0)
+
+    def steer_angle(self, t, ops=NUMPY):
+        tau = ops.minimum(ops.maximum(t - self.start, 0.0), self.duration)
+        chirp = self.angle * ops.sin(self.phase(tau, ops))
+        return ops.where(t > self.start + self.duration, 0.0 * chirp, chirp)
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return (self.start, self.start + self.duration)
+
+    @property
+    def final_angle(self) -> float:
+        return 0.0
+
+    def describe(self) -> str:
+        return (f"{degrees(self.angle)} {self.spacing} sweep {self.frequency_start:g}-"
+                f"{self.frequency_end:g} Hz over {self.duration:g} s from {self.start:g} s")
+
+    def metrics(self, result) -> dict[str, Any]:
+        end = before_spin(result)
+        return {"peak_yaw_rate_deg_s": extremum(result.time, result["yaw_rate_deg_s"], self.start, end)[1],
+                "peak_lateral_acceleration_m_s2":
+                    extremum(result.time, result["lateral_acceleration_m_s2"], self.start, end)[1]}

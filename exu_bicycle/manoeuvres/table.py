@@ -1,0 +1,167 @@
+"""Steer table: a measured or designed steer record from a CSV file.
+
+The file has the columns ``time_s`` and ``steer_deg`` (road-wheel degrees, + left), one row
+per sample; ``#`` lines are comments. Times are from ``start`` (a record starting at 0 s and
+``start = 0`` plays it as recorded). δ(t) interpolates linearly between rows, is 0 before the
+first row and holds the last row's value after the last:
+
+.. math:: δ(t) = \\begin{cases} 0 & t - t_s < t_1 \\\\
+          \\operatorname{interp}(t - t_s;\\ t_i, δ_i) & \\text{otherwise} \\end{cases}
+
+The file is validated like any input: readable, at most :data:`MAX_ROWS` rows, both columns,
+finite numbers, strictly increasing times from 0, angles within ±45°. A relative path is
+relative to the scenario file. Metrics: peak yaw rate, lateral acceleration and sideslip.
+"""
+from __future__ import annotations
+
+import csv
+import math
+import pathlib
+from dataclasses import dataclass, field, replace
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ..mathops import NUMPY
+from ..schema import Key, ScenarioError
+from .base import START, Manoeuvre
+from .signals import before_spin, extremum
+
+MAX_ROWS = 100_000
+MAX_BYTES = 8 * 1024 * 1024
+
+
+class PathKey(Key):
+    """A key whose value is a path (text), not a number or a word from a list."""
+
+    def allowed(self) -> str:
+        return "a path to a CSV file with columns time_s, steer_deg"
+
+    def check(self, table: str, si_value: Any) -> None:
+        if not isinstance(si_value, str) or not si_value.strip():
+            raise ScenarioError(f"expected {self.allowed()}", key=f"{table}.{self.name}",
+                                value=si_value)
+
+
+def read_steer_table(path: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """(times [s], angles [rad]) of a steer table; ScenarioError naming the file and line."""
+    def refuse(reason: str):
+        raise ScenarioError(reason, key="steer.file", value=str(path))
+    file = pathlib.Path(path)
+    try:
+        with open(file, "rb") as stream:
+            raw = stream.read(MAX_BYTES + 1)
+    except OSError as error:
+        refuse(f"cannot read the steer table ({error.strerror or error})")
+    if len(raw) > MAX_BYTES:
+        refuse(f"the steer table is larger than {MAX_BYTES // (1024 * 1024)} MiB")
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        refuse("the steer table is not UTF-8 text")
+    lines = [(n, line) for n, line in enumerate(text.splitlines(), start=1)
+             if line.strip() and not line.lstrip().startswith("#")]
+    if not lines:
+        refuse("the steer table is empty")
+    header = [name.strip() for name in next(csv.reader([lines[0][1]]))]
+    if "time_s" not in header or "steer_deg" not in header:
+        refuse(f"line {lines[0][0]}: expected a header with time_s and steer_deg, got {header}")
+    it, isteer = header.index("time_s"), header.index("steer_deg")
+    times, angles = [], []
+    for number, line in lines[1:]:
+        cells = next(csv.reader([line]))
+        try:
+            t, d = float(cells[it]), float(cells[isteer])
+        except (ValueError, IndexError):
+            refuse(f"line {number}: expected two numbers time_s, steer_deg, got {line.strip()!r}")
+        if not (math.isfinite(t) and math.isfinite(d)):
+            refuse(f"line {number}: not a finite number ({line.strip()!r})")
+        if abs(d) > 45.0:
+            refuse(f"line {number}: steer_deg = {d:g} outside -45 ... 45 deg")
+        if times and t <= times[-1]:
+            refuse(f"line {number}: time_s = {t:g} does not increase (previous {times[-1]:g})")
+        if t < 0.0:
+            refuse(f"line {number}: time_s = {t:g} < 0 (times are from steer.start)")
+        times.append(t)
+        angles.append(math.radians(d))
+        if len(times) > MAX_ROWS:
+            refuse(f"more than {MAX_ROWS} rows")
+    if len(times) < 2:
+        refuse("expected at least two rows")
+    return tuple(times), tuple(angles)
+
+
+@dataclass(frozen=True)
+class Table(Manoeuvre):
+    """Steer from a table of (time, angle) rows.
+
+    Attributes
+    ----------
+    file : str
+        The CSV file (absolute, or relative to the working directory when built directly;
+        the scenario loader makes it relative to the scenario file).
+    times, angles : tuple of float
+        The rows, read from the file [s, rad] (times from ``start``).
+    """
+
+    file: str = "steer.csv"
+    times: tuple = field(default=(), compare=False, repr=False)
+    angles: tuple = field(default=(), compare=False, repr=False)
+
+    SHAPE: ClassVar[str] = "table"
+    TITLE: ClassVar[str] = "steer table (measured or designed record)"
+    KEYS: ClassVar[tuple[Key, ...]] = (
+        START,
+        PathKey("file", "file", "steer.csv", "", "CSV of time_s, steer_deg (relative to the "
+                "scenario file; times from start)", choices=()),
+    )
+    METRICS: ClassVar[dict[str, str]] = {"peak_yaw_rate_deg_s": "deg/s",
+                                         "peak_lateral_acceleration_m_s2": "m/s^2",
+                                         "peak_sideslip_deg": "deg"}
+    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("peak_yaw_rate_deg_s",
+                                               "peak_lateral_acceleration_m_s2", "peak_sideslip_deg")
+    HEADLINE: ClassVar[str] = "peak_yaw_rate_deg_s"
+
+    def _check_together(self) -> None:
+        if not self.times:
+            times, angles = read_steer_table(self.file)
+            object.__setattr__(self, "times", times)
+            object.__setattr__(self, "angles", angles)
+
+    def steer_angle(self, t, ops=NUMPY):
+        tau = t - self.start
+        return ops.where(tau < self.times[0], 0.0 * tau, ops.interp(tau, self.times, self.angles))
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return tuple(self.start + t for t in self.times)
+
+    @property
+    def final_angle(self) -> float:
+        return self.angles[-1]
+
+    @property
+    def amplitude(self) -> float:
+        return max(abs(a) for a in self.angles)
+
+    @property
+    def reference_time(self) -> float:
+        """The first row [s]."""
+        return self.start + self.times[0]
+
+    def scaled(self, factor: float) -> Table:
+        angles = tuple(a * factor for a in self.angles)
+        if max(abs(a) for a in angles) > math.radians(45.0):
+            raise ScenarioError("scaled beyond 45 deg", key="steer.file", value=self.file)
+        return replace(self, angles=angles)
+
+    def describe(self) -> str:
+        return (f"steer table {pathlib.Path(self.file).name} ({len(self.times)} rows, "
+                f"{self.times[-1] - self.times[0]:g} s) from {self.start:g} s")
+
+    def metrics(self, result) -> dict[str, Any]:
+        end = before_spin(result)
+        start = self.reference_time
+        return {name: extremum(result.time, result[column], start, end)[1]
+                for name, column in (("peak_yaw_rate_deg_s", "yaw_rate_deg_s"),
+                                     ("peak_lateral_acceleration_m_s2", "lateral_acceleration_m_s2"),
+                                     ("peak_sideslip_deg", "sideslip_deg"))}

@@ -1,0 +1,172 @@
+"""The scenario schema: keys, their units and limits, and validation driven by them.
+
+Every field of a scenario dataclass is described once by a :class:`Key`: its name in the
+scenario file, its unit there, the factor to SI, its default and the values it accepts.
+Validation (:class:`KeyTable`), the loader's unknown-key check and the documentation's key
+tables all read these descriptions, so a key cannot be documented one way and checked
+another.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar, Mapping
+
+DEG = math.pi / 180.0
+"""One degree in radians."""
+
+GRAVITY = 9.81
+"""Gravitational acceleration g [m/s^2] (standard gravity 9.80665, rounded as in vehicle-dynamics
+texts). Axle loads (:func:`exu_bicycle.tyres.axle_load`) and every "in g" figure use it."""
+
+
+class ScenarioError(ValueError):
+    """A scenario value, key or file that cannot be used.
+
+    The message is one line that names the file (when known), the key and the value,
+    and says what is allowed.
+    """
+
+    def __init__(self, message: str, *, key: str | None = None, value: Any = None,
+                 source: str | None = None):
+        self.key, self.value, self.source, self.reason = key, value, source, message
+        super().__init__(self._text())
+
+    def _text(self) -> str:
+        where = f"{self.source}: " if self.source else ""
+        if self.key is None:
+            return where + self.reason
+        return f"{where}{self.key} = {self.value!r}: {self.reason}"
+
+    def with_source(self, source: str) -> ScenarioError:
+        """The same error, naming the file it came from."""
+        return ScenarioError(self.reason, key=self.key, value=self.value, source=source)
+
+
+@dataclass(frozen=True)
+class Key:
+    """One scenario-file key and how it maps onto a dataclass field.
+
+    Parameters
+    ----------
+    name : str
+        Key in the scenario file (units in the name where they are not SI).
+    attribute : str
+        Field of the dataclass, in SI.
+    default : float or str
+        Default, in file units.
+    unit : str
+        Unit of the file value (for messages and docs).
+    doc : str
+        One-line meaning.
+    scale : float
+        SI value = file value * scale.
+    minimum, maximum : float, optional
+        Allowed range in file units.
+    open_minimum, open_maximum : bool
+        If True the minimum (maximum) itself is not allowed.
+    choices : tuple of str, optional
+        Allowed words for a string key.
+    """
+
+    name: str
+    attribute: str
+    default: float | str
+    unit: str
+    doc: str
+    scale: float = 1.0
+    minimum: float | None = None
+    maximum: float | None = None
+    open_minimum: bool = False
+    open_maximum: bool = False
+    choices: tuple[str, ...] | None = None
+
+    def allowed(self) -> str:
+        """Human-readable description of the allowed values."""
+        if self.choices:
+            return "one of " + ", ".join(f'"{c}"' for c in self.choices)
+        parts = []
+        if self.minimum is not None:
+            parts.append(f"{'>' if self.open_minimum else '>='} {self.minimum:g}")
+        if self.maximum is not None:
+            parts.append(f"{'<' if self.open_maximum else '<='} {self.maximum:g}")
+        text = "a finite number" + (" " + " and ".join(parts) if parts else "")
+        return text + (f" [{self.unit}]" if self.unit else "")
+
+    def check(self, table: str, si_value: Any) -> None:
+        """Raise :class:`ScenarioError` unless ``si_value`` is allowed for this key."""
+        dotted = f"{table}.{self.name}" if table else self.name
+        if self.choices is not None:
+            if not isinstance(si_value, str) or si_value not in self.choices:
+                raise ScenarioError(f"expected {self.allowed()}", key=dotted, value=si_value)
+            return
+        if isinstance(si_value, bool) or not isinstance(si_value, (int, float)):
+            raise ScenarioError(f"expected {self.allowed()}", key=dotted, value=si_value)
+        value = si_value / self.scale
+        too_low = self.minimum is not None and (
+            value <= self.minimum if self.open_minimum else value < self.minimum)
+        too_high = self.maximum is not None and (
+            value >= self.maximum if self.open_maximum else value > self.maximum)
+        if not math.isfinite(value) or too_low or too_high:
+            raise ScenarioError(f"expected {self.allowed()}", key=dotted, value=tidy(value))
+
+
+def tidy(value: float) -> float:
+    """A value without the last-digit noise of unit conversion or i * h (5.0200000000000005
+    -> 5.02): 12 significant digits."""
+    return float(f"{value:.12g}") if math.isfinite(value) else value
+
+
+class KeyTable:
+    """Mixin: validation and file-unit conversion driven by ``KEYS``."""
+
+    TABLE: ClassVar[str]
+    KEYS: ClassVar[tuple[Key, ...]]
+
+    def __post_init__(self) -> None:
+        for key in self.KEYS:
+            key.check(self.TABLE, getattr(self, key.attribute))
+        for key in self.KEYS:  # store plain floats, so int input and numpy scalars compare alike
+            value = getattr(self, key.attribute)
+            if key.choices is None:
+                object.__setattr__(self, key.attribute, float(value))
+        self._check_together()
+
+    def _check_together(self) -> None:
+        """Checks that involve more than one key (override where needed)."""
+
+    @classmethod
+    def check_keys(cls, values: Mapping[str, Any]) -> None:
+        """Refuse a key this table does not have (ScenarioError naming it and the allowed)."""
+        allowed = {key.name for key in cls.KEYS}
+        for name in values:
+            if name not in allowed:
+                raise ScenarioError(
+                    f"unknown key in [{cls.TABLE}]; allowed: {', '.join(sorted(allowed))}",
+                    key=f"{cls.TABLE}.{name}", value=values[name])
+
+    @classmethod
+    def from_file_values(cls, values: Mapping[str, Any]):
+        """Build from a mapping of file keys (file units); missing keys take defaults."""
+        kwargs = {}
+        for key in cls.KEYS:
+            value = values.get(key.name, key.default)
+            if key.choices is None and isinstance(value, (int, float)) and not isinstance(value, bool):
+                value = value * key.scale
+            kwargs[key.attribute] = value
+        return cls(**kwargs)
+
+    def file_values(self) -> dict[str, Any]:
+        """The table as file keys and file-unit values."""
+        out = {}
+        for key in self.KEYS:
+            value = getattr(self, key.attribute)
+            out[key.name] = value if key.choices is not None else tidy(value / key.scale)
+        return out
+
+
+
+_Table = KeyTable  # the name the package used first
+
+
+__all__ = ["DEG", "GRAVITY", "Key", "KeyTable", "ScenarioError", "tidy"]
