@@ -34,8 +34,20 @@ from scipy.integrate import solve_ivp
 
 
 def steer(t, start, duration, angle):
+    """The study's ADAMS STEP cubic, written here from its definition (the step tests' input)."""
     lam = min(max((t - start) / duration, 0.0), 1.0)
     return angle * lam * lam * (3.0 - 2.0 * lam)
+
+
+def steer_input(scenario):
+    """delta(t) [rad] and its break points: the step's cubic as written above; any other
+    manoeuvre drives the ODE with the same input the model gets (its own steer function,
+    evaluated with scalar math) - the equations of motion stay this file's own."""
+    from exu_bicycle.mathops import MATH
+    st = scenario.steer
+    if st.shape == "step":
+        return (lambda t: steer(t, st.start, st.duration, st.angle)), [st.start, st.start + st.duration]
+    return (lambda t: float(st.steer_angle(t, MATH))), list(st.breakpoints())
 
 
 G = 9.81  # m/s^2
@@ -88,9 +100,11 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
     big_m, c = m + 2.0 * m_t, m_t * (a - b) / (m + 2.0 * m_t)  # for the constant-speed force
     drive = spd.mode == "drive"
 
+    delta, corners = steer_input(scenario)
+
     def rhs(t, s):
         _, _, psi, u, v, r = s
-        d = steer(t, st.start, st.duration, st.angle)
+        d = delta(t)
         cd, sd = cos(d), sin(d)
         vx_f = u * cd + (v + a * r) * sd
         vy_f = -u * sd + (v + a * r) * cd
@@ -105,8 +119,8 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
         return [u * cos(psi) - v * sin(psi), u * sin(psi) + v * cos(psi), r, u_dot, v_dot, r_dot]
 
     grid = np.arange(sim.sample_count) * sim.output_step
-    breaks = [0.0, st.start, st.start + st.duration, sim.end_time] if break_points else [
-        0.0, sim.end_time]
+    inside_run = sorted({c for c in corners if 0.0 < c < sim.end_time})
+    breaks = [0.0, *inside_run, sim.end_time] if break_points else [0.0, sim.end_time]
     state = [0.0, 0.0, 0.0, spd.initial, 0.0, 0.0]
     out = np.empty((6, grid.size))
     for t0, t1 in zip(breaks[:-1], breaks[1:]):

@@ -9,9 +9,12 @@ With τ = t - t_s clamped to [0, T], the phase is
           \\quad\\text{(logarithmic)}
 
 (the instantaneous frequency φ'/2π runs linearly, or geometrically, from f_0 to f_1;
-``scipy.signal.chirp`` uses the same phases) and δ = A sin φ(τ) until t_s + T. After that δ
-is 0: unless φ(T) is a multiple of π the input steps back to 0 there (a breakpoint). Metrics:
-the peak yaw rate and lateral acceleration; the frequency analysis is a separate step.
+``scipy.signal.chirp`` uses the same phases) and δ = A sin φ(τ). The sweep stops at the last
+zero of the sine at or before T, τ_e with φ(τ_e) = π·floor(φ(T)/π) (at most half a period
+early), and δ is 0 after it: so δ stays continuous, as a steering robot's input does — a
+sweep cut off at T itself would step back to 0 there, an infinite steer rate that neither
+a car nor an implicit solver follows. Metrics: the peak yaw rate and lateral acceleration;
+the frequency analysis is a separate step.
 """
 from __future__ import annotations
 
@@ -81,13 +84,24 @@ class SweptSine(Manoeuvre):
         log_k = math.log(f1 / f0)
         return (2.0 * math.pi * f0 * big_t / log_k) * (ops.exp(tau * (log_k / big_t)) - 1.0)
 
+    @property
+    def sweep_end(self) -> float:
+        """τ_e [s]: the last zero of sin φ at or before T (module docstring)."""
+        f0, f1, big_t = self.frequency_start, self.frequency_end, self.duration
+        half_periods = math.floor(float(self.phase(big_t)) / math.pi + 1e-12)
+        if self.spacing == "linear":
+            c = (f1 - f0) / (2.0 * big_t)      # 2π (f0 τ + c τ²) = n π
+            return (-f0 + math.sqrt(f0 * f0 + 2.0 * c * half_periods)) / (2.0 * c)
+        scale = 2.0 * math.pi * f0 * big_t / math.log(f1 / f0)   # φ = scale (k^(τ/T) - 1)
+        return big_t * math.log(1.0 + half_periods * math.pi / scale) / math.log(f1 / f0)
+
     def steer_angle(self, t, ops=NUMPY):
-        tau = ops.minimum(ops.maximum(t - self.start, 0.0), self.duration)
+        tau = ops.minimum(ops.maximum(t - self.start, 0.0), self.sweep_end)
         chirp = self.angle * ops.sin(self.phase(tau, ops))
-        return ops.where(t > self.start + self.duration, 0.0 * chirp, chirp)
+        return ops.where(t > self.start + self.sweep_end, 0.0 * chirp, chirp)  # exactly 0 after
 
     def breakpoints(self) -> tuple[float, ...]:
-        return (self.start, self.start + self.duration)
+        return (self.start, self.start + self.sweep_end)
 
     @property
     def final_angle(self) -> float:
