@@ -46,6 +46,7 @@ ANALYSIS = "Last_Run"
 ADAMS_NAMES: dict[str, tuple[str, str]] = {
     "time_s": ("time", "Q"),
     "steer_deg": ("steer_angle", "Q"),
+    "steering_wheel_deg": ("steering_wheel_angle", "Q"),
     "yaw_rate_deg_s": ("yaw_rate", "Q"),
     "speed_m_s": ("cm_speed", "Q"),
     "forward_speed_m_s": ("cm_velocity_body", "X"),

@@ -331,6 +331,7 @@ def _linear_columns(scenario: Scenario, v: float, time: np.ndarray, response: di
     return {
         "time_s": time.copy(),
         "steer_deg": np.degrees(steer),
+        "steering_wheel_deg": np.degrees(steer) * scenario.vehicle.steering_ratio,
         "yaw_rate_deg_s": np.degrees(r),
         "speed_m_s": np.full_like(time, v),
         "forward_speed_m_s": np.full_like(time, v),

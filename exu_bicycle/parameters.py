@@ -36,6 +36,9 @@ class Vehicle(_Table):
         a, distance CoG -> front axle [m]; b = l - a.
     tyre_block_mass : float
         Mass of each tyre block [kg]; 0 reproduces the study's massless blocks.
+    steering_ratio : float
+        Steering-wheel angle over road-wheel angle [-]; the model steers the road wheels, the
+        ratio only converts (``steering_wheel_deg``, FMVSS 126's steering-wheel amplitudes).
     """
 
     mass: float = 906.0
@@ -43,6 +46,7 @@ class Vehicle(_Table):
     wheelbase: float = 2.54
     cog_to_front_axle: float = 1.22
     tyre_block_mass: float = 0.0
+    steering_ratio: float = 16.0
 
     TABLE: ClassVar[str] = "vehicle"
     KEYS: ClassVar[tuple[Key, ...]] = (
@@ -54,6 +58,10 @@ class Vehicle(_Table):
             "a, CoG to front axle (b = l - a); 0 < a < l", minimum=0.0, open_minimum=True),
         Key("tyre_block_mass", "tyre_block_mass", 0.0, "kg",
             "mass of each tyre block (the study: 0)", minimum=0.0),
+        Key("steering_ratio", "steering_ratio", 16.0, "-",
+            "steering-wheel angle / road-wheel angle (a typical passenger car; the study has "
+            "none): the steering_wheel_deg column and FMVSS 126 amplitudes", minimum=1.0,
+            maximum=50.0),
     )
 
     def _check_together(self) -> None:

@@ -36,6 +36,7 @@ class SolverFailure(RuntimeError):
 COLUMNS: dict[str, tuple[str, str]] = {
     "time_s": ("s", "time"),
     "steer_deg": ("deg", "road-wheel steer angle, + turns left"),
+    "steering_wheel_deg": ("deg", "steering-wheel angle = steer_deg * vehicle.steering_ratio"),
     "yaw_rate_deg_s": ("deg/s", "yaw rate r, + counter-clockwise seen from above"),
     "speed_m_s": ("m/s", "CoG speed, magnitude of the velocity"),
     "forward_speed_m_s": ("m/s", "CoG velocity along the body x axis, u"),

@@ -99,6 +99,7 @@ def columns_from_histories(scenario: Scenario, histories: dict[str, np.ndarray])
 def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
     time = np.arange(len(histories["time"])) * scenario.simulation.output_step
     vehicle = scenario.vehicle
+    steer = scenario.steer.steer_angle(time)
     heading = np.unwrap(histories["body_rotation"][:, -1])  # planar body: yaw only
     u, v = histories["body_velocity_local"][:, 0], histories["body_velocity_local"][:, 1]
     ax, ay = histories["body_acceleration"][:, 0], histories["body_acceleration"][:, 1]
@@ -107,7 +108,8 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
     alpha_rear = slip_angle(rear[:, 0], rear[:, 1])
     return {
         "time_s": time,
-        "steer_deg": np.degrees(scenario.steer.steer_angle(time)),
+        "steer_deg": np.degrees(steer),
+        "steering_wheel_deg": np.degrees(steer) * vehicle.steering_ratio,
         "yaw_rate_deg_s": np.degrees(histories["body_angular_velocity"][:, 2]),
         "speed_m_s": np.hypot(u, v),
         "forward_speed_m_s": u,

@@ -123,8 +123,8 @@ def test_forced_response_against_an_independent_state_space(shape):
     m, iz, v = scenario.vehicle.mass, scenario.vehicle.yaw_inertia, scenario.speed.initial
     a, b = scenario.vehicle.cog_to_front_axle, scenario.vehicle.cog_to_rear_axle
     cf, cr = -scenario.tyres.cornering_stiffness_front, -scenario.tyres.cornering_stiffness_rear
-    if scenario.tyres.model != "linear":
-        pytest.skip("linearised tyres of the nonlinear model are checked in test_linear_theory")
+    # linear and Magic Formula tyres both have the keys' C_alpha as their slope at zero
+    assert scenario.tyres.model in ("linear", "magic_formula")
     A = [[(cf + cr) / (m * v), (a * cf - b * cr) / (m * v * v) - 1.0],
          [(a * cf - b * cr) / iz, (a * a * cf + b * b * cr) / (iz * v)]]
     B = [[-cf / (m * v)], [-a * cf / iz]]

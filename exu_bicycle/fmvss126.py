@@ -1,0 +1,181 @@
+"""The FMVSS 126 sine-with-dwell procedure as one run of the tool (49 CFR 571.126).
+
+1. **Slowly increasing steer** (S7.6): the steering wheel turns at 13.5 °/s
+   (:data:`SIS_RATE_SW_DEG_S`; road wheels: divided by ``vehicle.steering_ratio``) at
+   80 km/h; A is the steering-wheel angle at 0.3 g from a linear regression
+   (:mod:`exu_bicycle.manoeuvres.ramp`, ``steer_at_0_3g_deg`` times the steering ratio).
+   The standard averages six runs, three each way; a simulated car is symmetric and
+   noise-free, so one run to the left gives A.
+2. **Sine with dwell series** (S7.9): 0.7 Hz, 0.5 s dwell, steering-wheel amplitudes from
+   1.5A in 0.5A steps up to 6.5A; the last run is the greater of 6.5A and 270°, and no
+   amplitude exceeds 300° (the series stops at 300° if a step passes it). Each amplitude is
+   run counter-clockwise (left first) and clockwise (right first).
+3. **Limits** (S5.2): yaw rate 1.00 s after the completion of steer at most 35 % and 1.75 s
+   after at most 20 % of the first yaw-rate peak after the steer reverses; lateral displacement
+   of the CoG 1.07 s after the beginning of steer at least 1.83 m (vehicles up to 3500 kg
+   GVWR), required at amplitudes of 5A and more.
+
+Departures from the test track, stated: the speed is held constant at 80 km/h
+(``speed.mode = "constant"``) where the standard releases the throttle for the manoeuvre
+(the bicycle model has no engine braking or rolling resistance to coast against); inputs are
+exact (beginning and completion of steer are known, no filtering, no 5° threshold); the model
+has no ESC, so it shows what the passive car does. The runs go through the sweep engine
+(parallel and resumable: ``<name>_sine_with_dwell_sweep.csv``).
+"""
+from __future__ import annotations
+
+import math
+import pathlib
+from dataclasses import dataclass
+
+from .manoeuvres.sine_with_dwell import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
+from .parameters import GRAVITY, Scenario, ScenarioError
+
+SIS_RATE_SW_DEG_S = 13.5
+"""Steering-wheel rate of the slowly increasing steer [deg/s] (S7.6)."""
+SPEED_KMH = 80.0
+"""Test speed [km/h] (S7.6, S7.9)."""
+FIRST_MULTIPLE, STEP_MULTIPLE, LAST_MULTIPLE = 1.5, 0.5, 6.5
+MIN_LAST_SW_DEG, MAX_SW_DEG = 270.0, 300.0
+"""The series' amplitudes in multiples of A and the steering-wheel bounds [deg] (S7.9.4)."""
+DISPLACEMENT_FROM_MULTIPLE = 5.0
+"""The displacement limit applies from 5A (S5.2.3)."""
+START_S = 1.0
+SETTLE_AFTER_COMPLETION_S = 2.0
+"""Each run lasts until 2 s after the completion of steer (the last metric needs 1.75 s)."""
+
+
+def amplitude_series(reference_sw_deg: float) -> list[float]:
+    """Steering-wheel amplitudes [deg] of a series for A = ``reference_sw_deg`` (S7.9.4).
+
+    >>> amplitude_series(40.0)[:3], amplitude_series(40.0)[-2:]
+    ([60.0, 80.0, 100.0], [260.0, 270.0])
+    >>> amplitude_series(70.0)[-3:]
+    [245.0, 280.0, 300.0]
+    """
+    if not reference_sw_deg > 0.0:
+        raise ValueError(f"A must be positive, not {reference_sw_deg!r}")
+    amplitudes = []
+    multiple = FIRST_MULTIPLE
+    while multiple <= LAST_MULTIPLE + 1e-9:
+        amplitude = multiple * reference_sw_deg
+        if amplitude > MAX_SW_DEG:
+            if not amplitudes or amplitudes[-1] < MAX_SW_DEG:
+                amplitudes.append(MAX_SW_DEG)
+            return amplitudes
+        amplitudes.append(round(amplitude, 9))
+        multiple += STEP_MULTIPLE
+    if amplitudes[-1] < MIN_LAST_SW_DEG:
+        amplitudes.append(MIN_LAST_SW_DEG)
+    return amplitudes
+
+
+def test_scenarios(scenario: Scenario, speed_kmh: float = SPEED_KMH) -> tuple[Scenario, Scenario]:
+    """(slowly increasing steer, sine-with-dwell base) for a car: its vehicle and tyres, the
+    standard's inputs, constant speed."""
+    from .linear import understeer_gradient
+    speed = speed_kmh / 3.6
+    vehicle = scenario.vehicle
+    # road-wheel angle for 0.6 g in the linear theory, l/R + K a_y, to size the ramp
+    per_g = vehicle.wheelbase * GRAVITY / speed ** 2 + understeer_gradient(scenario)
+    if per_g <= 0.0:
+        raise ScenarioError(f"the car is past its critical speed at {speed_kmh:g} km/h: no "
+                            "slowly increasing steer reaches 0.3 g", key="--speed-kmh",
+                            value=speed_kmh)
+    rate = SIS_RATE_SW_DEG_S / vehicle.steering_ratio
+    angle = min(45.0, math.degrees(per_g * 0.6))
+    common = {"speed.mode": "constant", "speed.initial": speed}
+    ramp = scenario.updated({**common, "steer.shape": "ramp", "steer.start": START_S,
+                             "steer.rate_deg_s": rate, "steer.angle_deg": angle,
+                             "simulation.end_time": math.ceil(START_S + angle / rate + 1.0)})
+    dwell = scenario.updated({**common, "steer.shape": "sine_with_dwell", "steer.start": START_S,
+                              "steer.angle_deg": 1.0, "steer.frequency_hz": 0.7,
+                              "steer.dwell": 0.5})
+    end = math.ceil(dwell.steer.completion_time + SETTLE_AFTER_COMPLETION_S)
+    return ramp, dwell.updated({"simulation.end_time": end})
+
+
+@dataclass(frozen=True)
+class Procedure:
+    """The outcome: A, the runs (one dict per run) and whether the car passes."""
+
+    scenario: Scenario
+    reference_road_deg: float
+    reference_sw_deg: float
+    runs: list[dict]
+
+    @property
+    def passes(self) -> bool:
+        """True if every run meets every limit that applies to it."""
+        return all(run["passes"] for run in self.runs)
+
+
+COLUMNS = ["amplitude_steering_wheel_deg", "amplitude_road_wheel_deg", "multiple_of_A", "direction",
+           "peak_yaw_rate_after_reversal_deg_s", "yaw_rate_ratio_1_00_s", "yaw_rate_ratio_1_75_s",
+           "lateral_displacement_1_07_s_m", "lateral_displacement_1_07_s_integrated_m",
+           "passes_yaw_rate_ratio_1_00_s", "passes_yaw_rate_ratio_1_75_s",
+           "passes_lateral_displacement", "passes", "spun_out", "status"]
+"""The rows of ``<name>_sine_with_dwell.csv``; ``passes_lateral_displacement`` is empty below
+5A, where the standard does not ask for it."""
+
+
+def run_procedure(scenario: Scenario, out: pathlib.Path, executor=None, workers: int = 1,
+                  speed_kmh: float = SPEED_KMH, progress: bool = False) -> Procedure:
+    """Run the slowly increasing steer, then the series, through the sweep engine."""
+    from .parameter_study import run_sweep
+    from .simulate import simulate
+    ramp, dwell = test_scenarios(scenario, speed_kmh)
+    reference = ramp.steer.metrics(simulate(ramp))["steer_at_0_3g_deg"]
+    if not math.isfinite(reference) or reference <= 0.0:
+        raise ScenarioError("the slowly increasing steer did not reach 0.375 g before the end of "
+                            "its ramp (or the car spun): no reference angle A", key="scenario",
+                            value=scenario.name)
+    ratio = scenario.vehicle.steering_ratio
+    reference_sw = reference * ratio
+    series = amplitude_series(reference_sw)
+    if max(series) / ratio > 45.0:
+        raise ScenarioError(f"the series reaches {max(series):g} deg at the steering wheel, "
+                            f"{max(series) / ratio:.1f} deg at the road wheels, beyond the "
+                            "model's 45 deg; raise vehicle.steering_ratio",
+                            key="vehicle.steering_ratio", value=ratio)
+    road = [sign * round(a / ratio, 9) for a in series for sign in (1.0, -1.0)]
+    rows = run_sweep(dwell, {"steer.angle_deg": road}, executor=executor, workers=workers,
+                     path=out / f"{scenario.name}_sine_with_dwell_sweep.csv", progress=progress)
+    runs = [_run_row(row, reference_sw, ratio) for row in rows]
+    return Procedure(scenario, reference, reference_sw, runs)
+
+
+def _run_row(row: dict, reference_sw: float, ratio: float) -> dict:
+    road = row["steer.angle_deg"]
+    multiple = abs(road) * ratio / reference_sw
+    out = {"amplitude_steering_wheel_deg": abs(road) * ratio, "amplitude_road_wheel_deg": abs(road),
+           "multiple_of_A": multiple,
+           "direction": "counter-clockwise" if road > 0 else "clockwise",
+           **{name: row.get(name) for name in COLUMNS[4:12]},
+           "spun_out": row.get("spun_out"), "status": row.get("status")}
+    if multiple < DISPLACEMENT_FROM_MULTIPLE - 1e-9:
+        out["passes_lateral_displacement"] = None
+    checks = [out["passes_yaw_rate_ratio_1_00_s"], out["passes_yaw_rate_ratio_1_75_s"],
+              out["passes_lateral_displacement"]]
+    out["passes"] = row.get("status") == "ok" and all(c is not False for c in checks) \
+        and None not in checks[:2]
+    return out
+
+
+def write_procedure(procedure: Procedure, out: pathlib.Path) -> list[pathlib.Path]:
+    """``<name>_sine_with_dwell.csv`` (one row per run) and ``<name>_sine_with_dwell.png``."""
+    from . import plotting_fmvss126
+    from .export import write_table
+    name = procedure.scenario.name
+    comments = [f"FMVSS 126 sine with dwell of {name}: A = {procedure.reference_sw_deg:.1f} deg "
+                f"steering wheel ({procedure.reference_road_deg:.3f} deg road wheel, steering ratio "
+                f"{procedure.scenario.vehicle.steering_ratio:g}); limits: yaw-rate ratio <= "
+                f"{RATIO_LIMITS['yaw_rate_ratio_1_00_s'][1]:g} at 1.00 s and <= "
+                f"{RATIO_LIMITS['yaw_rate_ratio_1_75_s'][1]:g} at 1.75 s after completion of steer, "
+                f"lateral displacement >= {DISPLACEMENT_LIMIT_M:g} m at 1.07 s from 5A; "
+                f"overall: {'pass' if procedure.passes else 'FAIL'}"]
+    table = write_table(out / f"{name}_sine_with_dwell.csv", COLUMNS,
+                        [[run[c] for c in COLUMNS] for run in procedure.runs], comments)
+    figure = plotting_fmvss126.save(plotting_fmvss126.sine_with_dwell_figure(procedure),
+                                    out / f"{name}_sine_with_dwell.png")
+    return [table, figure]
