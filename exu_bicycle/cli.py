@@ -89,7 +89,13 @@ def summary_line(result) -> str:
     peak = (f"peak {s['peak_yaw_rate_deg_s']:.3f} deg/s {s['peak_response_time_s']:.2f} s after t0"
             if not math.isnan(s["peak_response_time_s"]) else "no peak")
     return (f"{result.scenario.name}: {steady}, {peak}, final speed {s['final_speed_m_s']:.3f} m/s, "
-            f"{_spin_words(result.info)}, solve {1e3 * s['solve_time_s']:.0f} ms")
+            f"{_spin_words(result.info)}{_force_limit_words(result.info)}, solve {1e3 * s['solve_time_s']:.0f} ms")
+
+
+def _force_limit_words(info) -> str:
+    if not info.get("speed_force_limited"):
+        return ""
+    return f", speed force limited from {info['speed_force_limit_time_s']:.2f} s"
 
 
 def _spin_words(info) -> str:
@@ -120,7 +126,36 @@ def _run(args) -> int:
         csv_path = result.to_csv(args.out / f"{scenario.name}.csv")
         tab_path = result.to_adams(args.out / f"{scenario.name}.tab")
         print(f"{summary_line(result)} -> {csv_path}, {tab_path}", flush=True)
+        note = drive_speed_note(result)
+        if note:
+            print(f"exu-bicycle: note: {note}", file=sys.stderr, flush=True)
     return status
+
+
+def drive_speed_note(result) -> str | None:
+    """In drive mode, what the speed at the steer is when it is not ``speed.initial``.
+
+    The drive force and the drag set the speed, u -> sqrt(drive_force / drag_coefficient),
+    whatever the car starts at. Returns a one-line note when the speed at ``steer.start``
+    (interpolated between samples) differs from ``speed.initial`` by more than 1 %, else
+    None (also in constant mode, where the controller holds ``speed.initial``).
+    """
+    import numpy as np
+    scenario = result.scenario
+    speed, start = scenario.speed, scenario.steer.start
+    if speed.mode != "drive" or not len(result) or result.time[-1] < start:
+        return None
+    at_steer = float(np.interp(start, result.time, result["speed_m_s"]))
+    if abs(at_steer - speed.initial) <= 0.01 * speed.initial:
+        return None
+    if speed.drag_coefficient > 0.0:
+        tends = (f"the drive force and drag take it to sqrt(drive_force/drag_coefficient) = "
+                 f"{math.sqrt(speed.drive_force / speed.drag_coefficient):.2f} m/s whatever it starts at")
+    else:
+        tends = "with no drag the drive force keeps accelerating it"
+    return (f"{scenario.name}: in drive mode the speed at the steer (t = {start:g} s) is "
+            f"{at_steer:.2f} m/s, not speed.initial = {speed.initial:g} m/s: {tends}; "
+            f'use speed.mode = "constant" to run at speed.initial')
 
 
 def _linear(args) -> int:

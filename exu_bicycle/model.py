@@ -55,7 +55,7 @@ from exudyn.rigidBodyUtilities import RigidBodyInertia
 from .mathops import MATH
 from .parameters import Scenario
 from .result import SolverFailure
-from .speed_control import longitudinal_force
+from .speed_control import longitudinal_force, traction_limit
 from .steer import steer_angle
 from .tyres import axle_velocity, lateral_force, slip_angle
 
@@ -187,6 +187,7 @@ def _user_functions(scenario: Scenario, ops) -> dict[str, Callable]:
     tyres, speed, steer = scenario.tyres, scenario.speed, scenario.steer
     vehicle = scenario.vehicle
     mass, a = vehicle.mass, vehicle.cog_to_front_axle
+    limit = traction_limit(scenario)
 
     def steer_offset(mbs, t, itemNumber, lOffset):
         return steer_angle(steer, t, ops)
@@ -207,13 +208,16 @@ def _user_functions(scenario: Scenario, ops) -> dict[str, Callable]:
             front_x, front_y = axle_velocity(u, v, r, a, delta, ops)
             alpha = slip_angle(front_x, front_y, ops)
             pull = lateral_force(tyres, "front", alpha, ops, vehicle) * ops.sin(delta)
-        return [longitudinal_force(speed, mass, u, v, r, pull, ops), 0.0, 0.0, 0.0, 0.0, 0.0]
+        force = longitudinal_force(speed, mass, u, v, r, pull, ops, force_limit=limit)
+        return [force, 0.0, 0.0, 0.0, 0.0, 0.0]
 
     return {"steer": steer_offset, "front": tyre("front"), "rear": tyre("rear"), "drive": drive}
 
 
 def _settings(scenario: Scenario):
-    """Generalized-alpha (index 3) with modified Newton, one step per output sample.
+    """Generalized-alpha (index 3) with modified Newton, ``solver_substeps`` steps per output
+    sample (steps of ``simulation.solver_step`` <= ``max_solver_step``); the sensors write
+    every output step (:func:`sensor_write_period`).
 
     Modified Newton is Exudyn's default and is kept on purpose: on the first, 3D-node version
     of this model full Newton or a Jacobian update every step gave wrong yaw rates
@@ -223,30 +227,53 @@ def _settings(scenario: Scenario):
     settings = exu.SimulationSettings()
     integration = settings.timeIntegration
     integration.endTime = simulation.end_time
-    integration.numberOfSteps = simulation.sample_count - 1
+    integration.numberOfSteps = (simulation.sample_count - 1) * simulation.solver_substeps
     integration.verboseMode = 0
     integration.newton.useModifiedNewton = True
     integration.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
     integration.newton.modifiedNewtonContractivity = JACOBIAN_CONTRACTIVITY
     integration.newton.maxModifiedNewtonIterations = JACOBIAN_AFTER_ITERATIONS
     settings.solution.file.write = False
-    settings.solution.sensors.writePeriod = 0.0  # every step: exactly one row per output step
+    settings.solution.sensors.writePeriod = sensor_write_period(simulation)
     settings.show.statistics = False
     settings.show.computationTime = False
     return settings
 
 
-def solve(model: Model) -> tuple[dict[str, np.ndarray], dict]:
+def sensor_write_period(simulation) -> float:
+    """Exudyn's sensor write period [s] that gives one row at each output sample.
+
+    Exudyn writes the sensors at the first step with time t >= t_w - 1e-10 and then advances
+    t_w by the write period. Its clock t is the running sum of the steps: after 3600 s at
+    h = 0.01 s it is 3e-8 s off the grid (measured), past the 1e-10 s tolerance from ~270 s
+    on, and a period of exactly ``output_step`` then writes each sample one solver step late.
+    The period used is shorter by the fraction h / (2 T) (h the solver step, T the end time):
+    t_w falls behind the grid by t h / (2 T) <= h / 2, ahead of the clock's drift (~ t^2 eps / h)
+    yet less than one step, so each write lands on the solver step at the sample. When the
+    solver has halved steps and regrown them off the grid no period can do it; the rows then
+    miss samples and :func:`exu_bicycle.simulate.simulate` solves again writing every step.
+    """
+    return simulation.output_step * (1.0 - 0.5 * simulation.solver_step / simulation.end_time)
+
+
+def solve(model: Model, every_solver_step: bool = False) -> tuple[dict[str, np.ndarray], dict]:
     """Run the dynamic solver and read the sensors back.
+
+    Parameters
+    ----------
+    model : Model
+    every_solver_step : bool
+        Write the sensors at every completed solver step instead of every output step.
 
     Returns
     -------
     histories : dict of str -> numpy.ndarray
-        ``time`` [s] and each sensor of :data:`SENSORS` as an (n, k) array in SI, one row
-        per completed solver step (steps the solver halved to converge add rows between
-        output samples).
+        ``time`` [s] and each sensor of :data:`SENSORS` as an (n, k) array in SI: one row per
+        output sample, at the first solver step at or after it (the sample itself while the
+        solver's steps stay on the output grid), or one row per completed solver step.
     info : dict
-        Solver statistics: solve and build time [s], Newton iterations, Jacobian updates.
+        Solver statistics: solver and output step [s], completed solver steps, how the
+        sensors wrote, solve and build time [s], Newton iterations, Jacobian updates.
 
     Raises
     ------
@@ -254,6 +281,9 @@ def solve(model: Model) -> tuple[dict[str, np.ndarray], dict]:
         If the solver did not reach the end time; it carries the histories up to the last
         completed step. Exudyn's own failure banner (printed to stdout) is swallowed.
     """
+    simulation = model.scenario.simulation
+    model.settings.solution.sensors.writePeriod = (
+        0.0 if every_solver_step else sensor_write_period(simulation))
     started = time.perf_counter()
     with contextlib.redirect_stdout(io.StringIO()):
         try:
@@ -273,7 +303,10 @@ def solve(model: Model) -> tuple[dict[str, np.ndarray], dict]:
         "user_functions": model.scenario.simulation.user_functions,
         "exudyn_version": exu.__version__,
         "exudyn_module": getattr(exu, "_compiledModuleName", "exudynCPP"),
-        "step_size_s": model.scenario.simulation.output_step,
+        "solver_step_s": simulation.solver_step,
+        "output_step_s": simulation.output_step,
+        "solver_steps": max(int(stats.currentStepIndex) - 1, 0),
+        "sensor_rows": "every solver step" if every_solver_step else "every output step",
         "build_time_s": model.build_time_s,
         "solve_time_s": solve_time,
         "newton_iterations": int(stats.newtonStepsCount),

@@ -337,8 +337,12 @@ class Simulation(_Table):
     end_time : float
         Simulated time [s].
     output_step : float
-        Output sample interval [s], also the solver step; ``end_time`` must be a whole
-        number of output steps.
+        Output sample interval [s]: the sensors write every ``output_step``;
+        ``end_time`` must be a whole number of output steps.
+    max_solver_step : float
+        Largest solver step [s]. The solver takes ``solver_substeps`` equal steps per
+        output step, ``solver_step = output_step / ceil(output_step / max_solver_step)``,
+        so a coarse output grid does not coarsen the integration.
     user_functions : str
         How the loads and the steer run inside Exudyn: ``"symbolic"`` (recorded once,
         evaluated in C++) or ``"python"`` (plain-Python callbacks, the slow fallback).
@@ -349,6 +353,7 @@ class Simulation(_Table):
 
     end_time: float = 7.0
     output_step: float = 0.01
+    max_solver_step: float = 0.01
     user_functions: str = "symbolic"
     spin_sideslip: float = 30.0 * DEG
 
@@ -356,8 +361,11 @@ class Simulation(_Table):
     KEYS: ClassVar[tuple[Key, ...]] = (
         Key("end_time", "end_time", 7.0, "s", "simulated time", minimum=0.0, open_minimum=True,
             maximum=3600.0),
-        Key("output_step", "output_step", 0.01, "s", "output sample interval and solver step",
-            minimum=0.0, open_minimum=True, maximum=1.0),
+        Key("output_step", "output_step", 0.01, "s", "output sample interval (the sensors write "
+            "every output_step)", minimum=0.0, open_minimum=True, maximum=1.0),
+        Key("max_solver_step", "max_solver_step", 0.01, "s", "largest solver step: the step is "
+            "output_step / ceil(output_step / max_solver_step)", minimum=0.0, open_minimum=True,
+            maximum=1.0),
         Key("user_functions", "user_functions", "symbolic", "",
             "loads and steer as Exudyn symbolic (C++) or plain-Python user functions",
             choices=("symbolic", "python")),
@@ -375,11 +383,27 @@ class Simulation(_Table):
         if round(steps) > 10_000_000:
             raise ScenarioError("more than 1e7 output samples; use a larger output_step",
                                 key="simulation.output_step", value=tidy(self.output_step))
+        if round(steps) * self.solver_substeps > 10_000_000:
+            raise ScenarioError(f"more than 1e7 solver steps in end_time = {self.end_time:g} s; "
+                                "use a larger max_solver_step",
+                                key="simulation.max_solver_step", value=tidy(self.max_solver_step))
 
     @property
     def sample_count(self) -> int:
         """Number of output samples, t = 0 and t = end_time included."""
         return int(round(self.end_time / self.output_step)) + 1
+
+    @property
+    def solver_substeps(self) -> int:
+        """Solver steps per output step, ceil(output_step / max_solver_step) (a ratio within
+        1e-9 of a whole number counts as that number: 0.07 / 0.01 = 7.000000000000001)."""
+        ratio = self.output_step / self.max_solver_step
+        return max(1, math.ceil(ratio * (1.0 - 1e-9)))
+
+    @property
+    def solver_step(self) -> float:
+        """The solver's step [s]: output_step / solver_substeps, <= max_solver_step."""
+        return self.output_step / self.solver_substeps
 
 
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_.-]{0,63}$")

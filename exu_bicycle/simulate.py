@@ -6,6 +6,7 @@ import numpy as np
 from .model import build_model, solve
 from .parameters import Scenario
 from .result import Result, SolverFailure
+from .speed_control import force_limit_record
 from .spin import spin_record
 from .steer import steer_angle
 from .tyres import lateral_force, slip_angle
@@ -22,9 +23,19 @@ def simulate(scenario: Scenario) -> Result:
     -------
     Result
         Columns of :data:`exu_bicycle.result.COLUMNS` at every output step, with solver info
-        (build and solve time, Newton iterations) and the spin-out record (``spun_out``,
-        ``spin_time_s``, ``spin_sideslip_deg``; :mod:`exu_bicycle.spin`) in ``info``. A spin
-        is a result, not an error: the run continues to the end time.
+        (solver and output step, build and solve time, Newton iterations), the spin-out
+        record (``spun_out``, ``spin_time_s``, ``spin_sideslip_deg``; :mod:`exu_bicycle.spin`)
+        and the speed controller's force-limit record (``speed_force_limited``,
+        ``speed_force_limit_time_s``, ``speed_force_limit_N``;
+        :func:`exu_bicycle.speed_control.force_limit_record`) in ``info``. A spin is a
+        result, not an error: the run continues to the end time.
+
+    Notes
+    -----
+    The sensors write every output step. If the solver halved steps to converge and regrew
+    them off the output grid, some samples have no row; the model is then solved again
+    writing every solver step, and the histories are interpolated onto the grid
+    (:func:`on_output_grid`; ``info["sensor_rows"]``, ``info["resampled"]``).
 
     Raises
     ------
@@ -35,7 +46,7 @@ def simulate(scenario: Scenario) -> Result:
     """
     model = build_model(scenario)
     try:
-        histories, info = solve(model)
+        histories, info = _solve_on_grid(model)
     except SolverFailure as failure:
         partial = None
         if failure.histories is not None and len(failure.histories["time"]):
@@ -45,34 +56,105 @@ def simulate(scenario: Scenario) -> Result:
     return _result(scenario, histories, {**info, "solver_failure": None})
 
 
+def _solve_on_grid(model) -> tuple[dict, dict]:
+    """Solve writing the sensors every output step; if the rows miss output samples, solve
+    again writing every solver step (a failure of either solve propagates; ``solve_time_s``
+    of a second solve includes the first)."""
+    scenario = model.scenario
+    try:
+        histories, info = solve(model)
+    except SolverFailure as failure:
+        if failure.histories is None or grid_rows(scenario, failure.histories["time"]) is not None:
+            raise
+        first = failure.info["solve_time_s"]
+    else:
+        if grid_rows(scenario, histories["time"]) is not None:
+            return histories, info
+        first = info["solve_time_s"]
+    try:
+        histories, info = solve(model, every_solver_step=True)
+    except SolverFailure as failure:
+        failure.info["solve_time_s"] += first
+        raise
+    return histories, {**info, "solve_time_s": info["solve_time_s"] + first}
+
+
 def _result(scenario: Scenario, histories: dict, info: dict) -> Result:
-    gridded, resampled = on_output_grid(scenario, histories)
+    gridded, resampled = on_output_grid(scenario, histories,
+                                        info.get("sensor_rows") == "every solver step")
     columns = _columns(scenario, gridded)
     info = {**info, "resampled": resampled}
     spin = spin_record(columns["time_s"], np.radians(columns["sideslip_deg"]),
                        scenario.simulation.spin_sideslip)
-    return Result(columns=columns, scenario=scenario, info={"source": "multibody", **info, **spin})
+    force = force_limit_record(scenario, columns)
+    return Result(columns=columns, scenario=scenario,
+                  info={"source": "multibody", **info, **spin, **force})
 
 
-def on_output_grid(scenario: Scenario, histories: dict) -> tuple[dict, bool]:
-    """The histories at the output samples 0, h, 2h, ... up to the last solver time.
+def _time_tolerance(scenario: Scenario) -> float:
+    """[s] how far a row's time may sit from its output sample: 1e-9 of the end time (at
+    least 1e-9 s). Exudyn's clock, a running sum of the steps, drifts 3e-8 s in 3600 s at
+    h = 0.01 s; a row one solver step late is >= 100x further off (at most 1e7 steps)."""
+    return 1e-9 * max(1.0, scenario.simulation.end_time)
 
-    The solver writes a row per completed step. When it halves a step to converge, extra
-    rows fall between output samples; they are dropped. If it then grows the step again off
-    the grid (seen at coarse output steps and large steer), some samples have no row of
-    their own: then every history is interpolated linearly between the solver's steps onto
-    the grid, and the second return value is True (recorded as ``info["resampled"]``).
+
+def grid_rows(scenario: Scenario, times) -> np.ndarray | None:
+    """Row indices at the output samples 0, h, 2h, ... up to the last row's time.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    times : numpy.ndarray
+        The solver's row times [s], increasing.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        One row per sample (the first within :func:`_time_tolerance` of it), or None if
+        some sample has no row of its own.
     """
     h = scenario.simulation.output_step
-    times = np.asarray(histories["time"], dtype=float)
-    tolerance = 1e-9 * max(1.0, scenario.simulation.end_time)
-    count = min(int(np.floor(times[-1] / h + 1e-9)) + 1, scenario.simulation.sample_count)
+    times = np.asarray(times, dtype=float)
+    if times.size == 0:
+        return np.arange(0)
+    tolerance = _time_tolerance(scenario)
+    count = min(int(np.floor((times[-1] + tolerance) / h)) + 1, scenario.simulation.sample_count)
     k = np.rint(times / h)
     exact = np.flatnonzero((np.abs(times - k * h) <= tolerance) & (k < count))
     _, first = np.unique(k[exact], return_index=True)
     rows = exact[first]
-    if np.array_equal(k[rows], np.arange(count)):
+    return rows if np.array_equal(k[rows], np.arange(count)) else None
+
+
+def on_output_grid(scenario: Scenario, histories: dict,
+                   every_solver_step: bool = False) -> tuple[dict, bool]:
+    """The histories at the output samples 0, h, 2h, ... up to the last solver time.
+
+    Rows at the samples (:func:`grid_rows`) are taken as they are; rows between samples
+    (every solver step, halved steps) are dropped. If the solver regrew halved steps off
+    the grid, some samples have no row of their own: then, if the rows are every solver
+    step (``every_solver_step``), every history is interpolated linearly between the
+    solver's steps onto the grid, and the second return value is True (recorded as
+    ``info["resampled"]``).
+
+    Raises
+    ------
+    ValueError
+        If samples have no row and the rows are not every solver step (the sensors wrote
+        every output step): interpolating across output steps would not be the solver's
+        answer.
+    """
+    h = scenario.simulation.output_step
+    times = np.asarray(histories["time"], dtype=float)
+    rows = grid_rows(scenario, times)
+    if rows is not None:
         return {name: values[rows] for name, values in histories.items()}, False
+    if not every_solver_step:
+        raise ValueError(f"{scenario.name}: the sensor rows miss output samples; they can be "
+                         "interpolated only from rows every solver step (solve(model, "
+                         "every_solver_step=True))")
+    tolerance = _time_tolerance(scenario)
+    count = min(int(np.floor((times[-1] + tolerance) / h)) + 1, scenario.simulation.sample_count)
     keep = np.concatenate([[True], np.diff(times) > tolerance])  # strictly increasing times
     grid = np.arange(count) * h
     resampled = {"time": grid}
@@ -86,15 +168,17 @@ def on_output_grid(scenario: Scenario, histories: dict) -> tuple[dict, bool]:
     return resampled, True
 
 
-def columns_from_histories(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
-    """Output columns (SI inside, degrees at the edge) from the raw sensor histories.
+def columns_from_histories(scenario: Scenario, histories: dict[str, np.ndarray],
+                           every_solver_step: bool = False) -> dict:
+    """Output columns (SI inside, degrees at the edge) from the raw sensor histories
+    (``every_solver_step`` as for :func:`on_output_grid`).
 
     The histories may stop short of the end time (a solver failure): the columns then hold
     the output samples computed so far. Slip angles and lateral forces are recomputed from
     each block's sampled velocity with the same functions the loads use, so they are the
     forces applied at that state.
     """
-    return _columns(scenario, on_output_grid(scenario, histories)[0])
+    return _columns(scenario, on_output_grid(scenario, histories, every_solver_step)[0])
 
 
 def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:

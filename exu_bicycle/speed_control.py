@@ -9,23 +9,60 @@ which settles at u = sqrt(F_drive / c_d) (33.65 m/s for 60 kN and 53 N s²/m²).
 ``constant``: feedback linearisation of the body-frame equation
 m (du/dt - r v) = F_x - F_yf sin δ (F_yf the front tyre's lateral force, δ the steer):
 
-.. math:: F_x = m\\,\\left(k_u\\,(u_0 - u) - r\\,v\\right) + F_{yf}\\sin\\delta
+.. math:: F_x^{demand} = m\\,\\left(k_u\\,(u_0 - u) - r\\,v\\right) + F_{yf}\\sin\\delta
 
 cancels the centripetal term and the steered tyre's longitudinal pull, leaving
 du/dt = k_u (u_0 - u): u stays at u_0 to the solver's tolerance, and k_u only pulls back
 numerical drift. This is what the linear theory assumes (constant forward speed).
+
+The force applied is the demand bounded by what the tyres can transmit,
+
+.. math:: F_x = \\min(\\max(F_x^{demand}, -\\mu m g), \\mu m g)
+
+(:func:`traction_limit`). The tyres are the car's only contact with the road: whatever
+drives or brakes it goes through them, and a tyre transmits at most μ times its load
+(Coulomb friction: the same μ F_z that is the Magic Formula's peak, :mod:`.tyres`), μ m g
+for the whole car (no load transfer here). The model applies F_x to the body directly, not through the tyres, so nothing else
+keeps it physical: unbounded, a spun car - u falling as it slides sideways - got whatever
+force held u (tens of kN) and was pushed on to thousands of m/s. The bound uses the
+longitudinal force alone; with the lateral force the tyres carry at the same time (the
+friction circle) they could transmit less, so it is an upper bound, not a combined-slip
+model. On the study's cars at 5° the demand stays below it (tested), so the bound changes
+nothing there. ``drive`` is the study's prescribed force and is not bounded.
 """
 from __future__ import annotations
 
+import numpy as np
+
 from .mathops import NUMPY
-from .parameters import Speed
+from .parameters import GRAVITY, Scenario, Speed, tidy
 
 SPEED_GAIN = 20.0
 """k_u [1/s] of the constant-speed controller: a 0.05 s time constant for drift."""
 
 
+def traction_limit(scenario: Scenario) -> float:
+    """μ m g [N]: the largest longitudinal force the tyres can transmit.
+
+    μ is ``tyres.friction_coefficient``, m the body mass (the axle loads carry the body
+    only, as in :func:`exu_bicycle.tyres.axle_load`), g = :data:`~exu_bicycle.parameters.GRAVITY`.
+    """
+    return scenario.tyres.friction_coefficient * scenario.vehicle.mass * GRAVITY
+
+
+def speed_demand(speed: Speed, mass: float, forward_speed, lateral_speed, yaw_rate,
+                 front_pull=0.0):
+    """The constant-speed controller's unbounded force m (k_u (u_0 - u) - r v) + F_yf sin δ [N].
+
+    Parameters as :func:`longitudinal_force`; works on floats, numpy arrays and Exudyn
+    symbolic values alike (arithmetic only).
+    """
+    return (mass * (SPEED_GAIN * (speed.initial - forward_speed) - yaw_rate * lateral_speed)
+            + front_pull)
+
+
 def longitudinal_force(speed: Speed, mass: float, forward_speed, lateral_speed, yaw_rate,
-                       front_pull=0.0, ops=NUMPY):
+                       front_pull=0.0, ops=NUMPY, *, force_limit: float):
     """Body-fixed longitudinal force F_x [N] of the speed controller.
 
     Parameters
@@ -42,10 +79,45 @@ def longitudinal_force(speed: Speed, mass: float, forward_speed, lateral_speed, 
         ``constant`` only).
     ops : namespace, optional
         Math functions (:mod:`exu_bicycle.mathops`).
+    force_limit : float
+        μ m g [N] (:func:`traction_limit`): ``constant`` applies the demand clipped to
+        ±force_limit; ``drive`` ignores it.
     """
     if speed.mode == "drive":
         return speed.drive_force - speed.drag_coefficient * forward_speed * ops.abs(forward_speed)
     if speed.mode == "constant":
-        return (mass * (SPEED_GAIN * (speed.initial - forward_speed) - yaw_rate * lateral_speed)
-                + front_pull)
+        demand = speed_demand(speed, mass, forward_speed, lateral_speed, yaw_rate, front_pull)
+        return ops.minimum(ops.maximum(demand, -force_limit), force_limit)
     raise ValueError(f"unknown speed mode {speed.mode!r}")
+
+
+def force_limit_record(scenario: Scenario, columns: dict) -> dict:
+    """When the constant-speed controller's demand first exceeded μ m g (``info`` fields).
+
+    The demand is :func:`speed_demand` at each output sample, from the sampled u, v, r and
+    the front tyre force and steer columns - the state the force was computed from.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    columns : dict of str -> numpy.ndarray
+        Result columns (:data:`exu_bicycle.result.COLUMNS`).
+
+    Returns
+    -------
+    dict
+        ``speed_force_limit_N`` (μ m g [N]; None in ``drive`` mode, which is not bounded),
+        ``speed_force_limited`` (bool: some sample's demand exceeded it) and
+        ``speed_force_limit_time_s`` (the first such sample's time [s], to 12 digits; None
+        if none).
+    """
+    if scenario.speed.mode != "constant":
+        return {"speed_force_limit_N": None, "speed_force_limited": False,
+                "speed_force_limit_time_s": None}
+    limit = traction_limit(scenario)
+    pull = columns["lateral_force_front_N"] * np.sin(np.radians(columns["steer_deg"]))
+    demand = speed_demand(scenario.speed, scenario.vehicle.mass, columns["forward_speed_m_s"],
+                          columns["lateral_speed_m_s"], np.radians(columns["yaw_rate_deg_s"]), pull)
+    beyond = np.flatnonzero(np.abs(demand) > limit)
+    return {"speed_force_limit_N": tidy(limit), "speed_force_limited": bool(beyond.size),
+            "speed_force_limit_time_s": tidy(float(columns["time_s"][beyond[0]])) if beyond.size else None}

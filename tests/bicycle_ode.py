@@ -24,6 +24,10 @@ linear F = -C alpha; the study's printed function F = -(M 15 sin(10 alpha) - 0.9
 atan(10 alpha))) with M the static axle mass; the Magic Formula F = -D sin(C atan(B alpha -
 E (B alpha - atan(B alpha)))) with D = mu m g (b or a)/l and B = C_alpha/(C D) (m is the
 body mass: the axle loads do not include the tyre blocks).
+The longitudinal force F_x is the drive law F - c_d u |u|, or at constant speed the force
+that makes du/dt = k (u0 - u) in the first equation,
+F_x = M (k (u0 - u) - r v - c r^2) + F_yf sin(delta), clipped to +-mu m g: the tyres cannot
+transmit more (from the issue's text; k = 20 1/s as the README states).
 Only the scenario's numbers are read from the package. The benchmark uses the same
 function as "a user's own scipy ODE" (RK45, one call, no break points).
 """
@@ -39,6 +43,7 @@ def steer(t, start, duration, angle):
 
 
 G = 9.81  # m/s^2
+SPEED_GAIN = 20.0  # 1/s: the constant-speed mode's du/dt = k (u0 - u) (README, "Speed control")
 
 
 def axle_force(scenario, front, alpha):
@@ -87,6 +92,7 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
     m_t = veh.tyre_block_mass
     big_m, c = m + 2.0 * m_t, m_t * (a - b) / (m + 2.0 * m_t)  # for the constant-speed force
     drive = spd.mode == "drive"
+    traction = scenario.tyres.friction_coefficient * m * G  # mu m g, m the body mass
 
     def rhs(t, s):
         _, _, psi, u, v, r = s
@@ -98,8 +104,9 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
         fyr = axle_force(scenario, False, atan2(v - b * r, abs(u)))
         if drive:
             fx = spd.drive_force - spd.drag_coefficient * u * abs(u)
-        else:  # hold u: whatever force makes du/dt = 0
-            fx = -big_m * r * v - big_m * c * r * r + fyf * sd
+        else:  # hold u: the force that makes du/dt = k (u0 - u), within what friction allows
+            fx = big_m * (SPEED_GAIN * (spd.initial - u) - r * v - c * r * r) + fyf * sd
+            fx = min(max(fx, -traction), traction)
         u_dot, v_dot, r_dot = body_accelerations(m, iz, a, b, m_t, u, v, r, fx - fyf * sd,
                                                  fyf * cd + fyr, a * fyf * cd - b * fyr)
         return [u * cos(psi) - v * sin(psi), u * sin(psi) + v * cos(psi), r, u_dot, v_dot, r_dot]

@@ -108,7 +108,9 @@ def test_small_steer_constant_speed_matches_closed_form(speed, a):
 
 
 def test_constant_speed_is_held_at_large_steer():
-    scenario = exu_bicycle.load_scenario(SCENARIOS / "critical.toml", {"speed.mode": "constant"})
+    # the under car: holding u through the critical car's 4 g turn takes 1.32 mu m g, more
+    # than the tyres can transmit, and the bounded controller lets it slow (test_speed_bound)
+    scenario = exu_bicycle.load_scenario(SCENARIOS / "under.toml", {"speed.mode": "constant"})
     result = exu_bicycle.simulate(scenario)
     assert np.abs(result["forward_speed_m_s"] - 33.3).max() < 1e-3
 

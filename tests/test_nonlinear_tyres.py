@@ -132,9 +132,11 @@ def test_solver_failure_keeps_the_history_so_far(failing_solver, capfd):
 def test_halved_solver_steps_do_not_add_output_rows():
     # a coarse step at 45 deg of steer: the solver halves steps to converge and writes rows
     # between the output samples; the Result keeps exactly the output grid
+    # (a 0.5 s solver step, max_solver_step; the default 0.01 s needs no halving here. It no
+    # longer spins: that was the unbounded speed controller pumping it, test_speed_bound)
     scenario = exu_bicycle.Scenario(name="coarse").updated({
         "steer.angle_deg": 45.0, "speed.mode": "constant", "simulation.output_step": 0.5,
-        "simulation.end_time": 20.0})
+        "simulation.max_solver_step": 0.5, "simulation.end_time": 20.0})
     result = exu_bicycle.simulate(scenario)
     np.testing.assert_allclose(result.time, np.arange(41) * 0.5)
-    assert result.info["spun_out"] is True
+    assert result.info["solver_steps"] > 40  # halved steps
