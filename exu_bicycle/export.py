@@ -46,7 +46,6 @@ ANALYSIS = "Last_Run"
 ADAMS_NAMES: dict[str, tuple[str, str]] = {
     "time_s": ("time", "Q"),
     "steer_deg": ("steer_angle", "Q"),
-    "steering_wheel_deg": ("steering_wheel_angle", "Q"),
     "yaw_rate_deg_s": ("yaw_rate", "Q"),
     "speed_m_s": ("cm_speed", "Q"),
     "forward_speed_m_s": ("cm_velocity_body", "X"),
@@ -60,6 +59,7 @@ ADAMS_NAMES: dict[str, tuple[str, str]] = {
     "slip_angle_rear_deg": ("slip_angle", "REAR"),
     "lateral_force_front_N": ("LAT_F_LEAD_TYRE", "Q"),
     "lateral_force_rear_N": ("LAT_F_REAR_TYRE", "Q"),
+    "steering_wheel_deg": ("steering_wheel_angle", "Q"),
 }
 _UNIT_SUFFIX = re.compile(r"_(s|deg|deg_s|m_s|m_s2|m|N|percent|1_s)$")
 

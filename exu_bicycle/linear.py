@@ -331,7 +331,6 @@ def _linear_columns(scenario: Scenario, v: float, time: np.ndarray, response: di
     return {
         "time_s": time.copy(),
         "steer_deg": np.degrees(steer),
-        "steering_wheel_deg": np.degrees(steer) * scenario.vehicle.steering_ratio,
         "yaw_rate_deg_s": np.degrees(r),
         "speed_m_s": np.full_like(time, v),
         "forward_speed_m_s": np.full_like(time, v),
@@ -345,6 +344,7 @@ def _linear_columns(scenario: Scenario, v: float, time: np.ndarray, response: di
         "slip_angle_rear_deg": np.degrees(alpha_rear),
         "lateral_force_front_N": -stiffness_front * alpha_front,
         "lateral_force_rear_N": -stiffness_rear * alpha_rear,
+        "steering_wheel_deg": np.degrees(steer) * scenario.vehicle.steering_ratio,
     }
 
 

@@ -36,7 +36,6 @@ class SolverFailure(RuntimeError):
 COLUMNS: dict[str, tuple[str, str]] = {
     "time_s": ("s", "time"),
     "steer_deg": ("deg", "road-wheel steer angle, + turns left"),
-    "steering_wheel_deg": ("deg", "steering-wheel angle = steer_deg * vehicle.steering_ratio"),
     "yaw_rate_deg_s": ("deg/s", "yaw rate r, + counter-clockwise seen from above"),
     "speed_m_s": ("m/s", "CoG speed, magnitude of the velocity"),
     "forward_speed_m_s": ("m/s", "CoG velocity along the body x axis, u"),
@@ -50,6 +49,7 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "slip_angle_rear_deg": ("deg", "rear tyre slip angle alpha_r"),
     "lateral_force_front_N": ("N", "front axle lateral force in the tyre frame, + left"),
     "lateral_force_rear_N": ("N", "rear axle lateral force in the tyre frame, + left"),
+    "steering_wheel_deg": ("deg", "steering-wheel angle = steer_deg * vehicle.steering_ratio"),
 }
 
 

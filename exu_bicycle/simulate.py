@@ -193,7 +193,6 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
     return {
         "time_s": time,
         "steer_deg": np.degrees(steer),
-        "steering_wheel_deg": np.degrees(steer) * vehicle.steering_ratio,
         "yaw_rate_deg_s": np.degrees(histories["body_angular_velocity"][:, 2]),
         "speed_m_s": np.hypot(u, v),
         "forward_speed_m_s": u,
@@ -207,4 +206,5 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
         "slip_angle_rear_deg": np.degrees(alpha_rear),
         "lateral_force_front_N": lateral_force(scenario.tyres, "front", alpha_front, vehicle=vehicle),
         "lateral_force_rear_N": lateral_force(scenario.tyres, "rear", alpha_rear, vehicle=vehicle),
+        "steering_wheel_deg": np.degrees(steer) * vehicle.steering_ratio,
     }
