@@ -382,7 +382,10 @@ class Simulation(_Table):
         return int(round(self.end_time / self.output_step)) + 1
 
 
-_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_.-]{0,63}$")
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}")
+"""A scenario name (matched whole): it names the output files, so ASCII letters, digits and
+``_ . -`` only (no path separator, space or newline), not starting with ``.`` or ``-`` (a
+hidden file, a command-line option), at most 64 characters."""
 
 
 @dataclass(frozen=True)
@@ -402,9 +405,12 @@ class Scenario:
     TOP_KEYS: ClassVar[tuple[str, ...]] = ("name", "description")
 
     def __post_init__(self) -> None:
-        if not isinstance(self.name, str) or not _NAME.match(self.name):
-            raise ScenarioError("expected a name of letters, digits, '_', '-', '.', "
-                                "starting with a letter (it names the output files)",
+        if not isinstance(self.name, str):
+            raise ScenarioError("expected a string (in TOML and --set, quote a number: "
+                                "name = \"2025\")", key="name", value=self.name)
+        if not _NAME.fullmatch(self.name):
+            raise ScenarioError("expected a name of at most 64 letters, digits, '_', '-', '.', "
+                                "starting with a letter or digit (it names the output files)",
                                 key="name", value=self.name)
         if not isinstance(self.description, str) or "\n" in self.description:
             raise ScenarioError("expected a one-line string", key="description",

@@ -16,6 +16,9 @@ except ModuleNotFoundError:  # Python 3.10
 
 from .parameters import Scenario, ScenarioError
 
+MAX_SCENARIO_BYTES = 1024 * 1024
+"""Largest scenario file read (1 MiB); a larger one, or an endless one, is refused."""
+
 
 def load_scenario(path: str | pathlib.Path,
                   overrides: Mapping[str, Any] | Iterable[str] | None = None) -> Scenario:
@@ -24,7 +27,8 @@ def load_scenario(path: str | pathlib.Path,
     Parameters
     ----------
     path : str or pathlib.Path
-        TOML scenario file. ``name`` defaults to the file's stem.
+        TOML scenario file, UTF-8 (a byte-order mark is allowed), at most
+        :data:`MAX_SCENARIO_BYTES`. ``name`` defaults to the file's stem.
     overrides : mapping or iterable of str, optional
         Dotted file keys and values, ``{"steer.angle_deg": 0.5}``, or strings
         ``"steer.angle_deg=0.5"`` as given to ``--set``.
@@ -36,17 +40,25 @@ def load_scenario(path: str | pathlib.Path,
     Raises
     ------
     ScenarioError
-        Missing or unreadable file, broken TOML, unknown key or bad value; the message
+        Missing, unreadable or too large file, broken TOML, unknown key or bad value; the message
         names the file, the key and the value.
     """
     path = pathlib.Path(path)
     source = str(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        with open(path, "rb") as stream:  # bounded: /dev/zero or a FIFO must not read forever
+            raw = stream.read(MAX_SCENARIO_BYTES + 1)
     except FileNotFoundError:
         raise ScenarioError("no such scenario file", source=source) from None
-    except (OSError, UnicodeDecodeError) as error:
+    except OSError as error:
         raise ScenarioError(f"cannot read the scenario file ({error})", source=source) from None
+    if len(raw) > MAX_SCENARIO_BYTES:
+        raise ScenarioError("larger than 1 MiB: not a scenario file (a scenario is a few hundred "
+                            "bytes of TOML)", source=source)
+    try:
+        text = raw.decode("utf-8-sig")  # a byte-order mark (Windows editors) is dropped
+    except UnicodeDecodeError as error:
+        raise ScenarioError(f"cannot read the scenario file (not UTF-8: {error})", source=source) from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:

@@ -1,5 +1,6 @@
 """Scenario files and overrides: defaults, the study's files, and every kind of bad input."""
 import math
+import pathlib
 import string
 
 import pytest
@@ -144,3 +145,46 @@ def test_arbitrary_text_never_escapes_as_another_error(tmp_path, text):
         load_scenario(path)
     except ScenarioError:
         pass
+
+
+# --- what a file may look like: BOM, size, names ------------------------------------------------
+
+def test_utf8_bom_is_accepted(tmp_path):
+    # Windows editors save UTF-8 with a byte-order mark
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf[vehicle]\ncog_to_front_axle = 1.1\n")
+    assert load_scenario(path).vehicle.cog_to_front_axle == 1.1
+    path.write_bytes("\ufeffname = \"bom\"\ndescription = \"é\"\n".encode("utf-8"))
+    assert (load_scenario(path).name, load_scenario(path).description) == ("bom", "é")
+
+
+@pytest.mark.parametrize("stem", ["2025_test", "7", "0.5deg-run"])
+def test_names_may_start_with_a_digit(tmp_path, stem):
+    path = tmp_path / f"{stem}.toml"
+    path.write_text("[steer]\nangle_deg = 1.0\n")
+    assert load_scenario(path).name == stem
+    assert Scenario(name=stem).name == stem
+
+
+@pytest.mark.parametrize("name", ["../etc", "a/b", "a\\b", ".hidden", "-rf", "a b", "", "x" * 65, "é"])
+def test_names_that_would_misname_files_are_refused(name):
+    with pytest.raises(ScenarioError, match="starting with a letter or digit") as caught:
+        Scenario(name=name)
+    assert "\n" not in str(caught.value)
+
+
+def test_files_over_1_mib_are_refused(tmp_path):
+    path = tmp_path / "big.toml"
+    path.write_bytes(b"# padding\n" * (2 * 1024 * 1024 // 10))
+    with pytest.raises(ScenarioError, match="larger than 1 MiB") as caught:
+        load_scenario(path)
+    assert str(path) in str(caught.value) and "\n" not in str(caught.value)
+    just = tmp_path / "just.toml"  # a comment-padded file of exactly 1 MiB still loads
+    just.write_bytes(b'name = "just"\n' + b"#" * (1024 * 1024 - 15) + b"\n")
+    assert just.stat().st_size == 1024 * 1024 and load_scenario(just).name == "just"
+
+
+@pytest.mark.skipif(not pathlib.Path("/dev/zero").exists(), reason="no /dev/zero (Windows)")
+def test_endless_file_is_refused_after_1_mib():
+    with pytest.raises(ScenarioError, match="larger than 1 MiB"):
+        load_scenario("/dev/zero")
