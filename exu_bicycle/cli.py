@@ -13,8 +13,9 @@ Commands (one function each, registered in :data:`COMMANDS`):
   a parameter study, one CSV row per grid point.
 
 Exit codes: 0 success (a spin is a result); 1 a solver failure (the history computed so far
-is written, and the message says so); 2 bad input (file, key or value), with a one-line
-message and nothing written for that run.
+is written, and the message says so); 2 bad input (file, key or value) or an output file
+that cannot be written, with a one-line message and nothing written for that run; 130
+interrupted (Ctrl-C); 141 the reader of the output went away (a closed pipe).
 """
 from __future__ import annotations
 
@@ -26,11 +27,13 @@ import sys
 from dataclasses import dataclass
 from typing import Callable
 
+from .export import OutputError
 from .parameters import ScenarioError
 from .result import SolverFailure
 from .scenario import load_scenario
 
 EXIT_OK, EXIT_FAILURE, EXIT_INPUT = 0, 1, 2
+EXIT_INTERRUPTED, EXIT_BROKEN_PIPE = 130, 141  # 128 + SIGINT, 128 + SIGPIPE (shell convention)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -84,11 +87,14 @@ def check_output_directory(out: pathlib.Path) -> None:
 def summary_line(result) -> str:
     """One line of headline numbers for a multibody Result."""
     s = result.summary()
-    steady = (f"steady yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s" if s["settled"] else
-              f"yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s over the last 0.5 s (NOT SETTLED)")
-    peak = (f"peak {s['peak_yaw_rate_deg_s']:.3f} deg/s {s['peak_response_time_s']:.2f} s after t0"
-            if not math.isnan(s["peak_response_time_s"]) else "no peak")
-    return (f"{result.scenario.name}: {steady}, {peak}, final speed {s['final_speed_m_s']:.3f} m/s, "
+    if s["spun_out"]:  # no steady state: no steady yaw rate, and the largest one is the spin's
+        steady = "no steady yaw rate or peak (spun out)"
+    else:
+        steady = (f"steady yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s" if s["settled"] else
+                  f"yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s over the last 0.5 s (NOT SETTLED)")
+        steady += (f", peak {s['peak_yaw_rate_deg_s']:.3f} deg/s {s['peak_response_time_s']:.2f} s "
+                   "after t0" if not math.isnan(s["peak_response_time_s"]) else ", no peak")
+    return (f"{result.scenario.name}: {steady}, final speed {s['final_speed_m_s']:.3f} m/s, "
             f"{_spin_words(result.info)}, solve {1e3 * s['solve_time_s']:.0f} ms")
 
 
@@ -100,25 +106,33 @@ def _spin_words(info) -> str:
     return f"SPUN OUT at {info['spin_time_s']:.2f} s (|sideslip| > {info['spin_sideslip_deg']:g} deg)"
 
 
+def _result_paths(out: pathlib.Path, scenario) -> tuple[pathlib.Path, pathlib.Path]:
+    """``DIR/<name>.csv`` and ``DIR/<name>.tab``; raises OutputError, before anything runs, if
+    something other than a file is in the way of either."""
+    from .export import check_target
+    return (check_target(out / f"{scenario.name}.csv"), check_target(out / f"{scenario.name}.tab"))
+
+
 def _run(args) -> int:
+    from .export import write_result_files
     from .simulate import simulate
     status = EXIT_OK
-    for scenario in load_all(args):
+    scenarios = load_all(args)
+    targets = [_result_paths(args.out, scenario) for scenario in scenarios]
+    for scenario, (csv_target, tab_target) in zip(scenarios, targets):
         try:
             result = simulate(scenario)
         except SolverFailure as failure:
             written = ""
             if failure.result is not None:  # keep what was computed
                 partial = failure.result
-                files = (partial.to_csv(args.out / f"{scenario.name}.csv"),
-                         partial.to_adams(args.out / f"{scenario.name}.tab"))
+                files = write_result_files(partial, csv_target, tab_target)
                 written = (f"; partial results to t = {partial.time[-1]:g} s written to "
                            f"{files[0]}, {files[1]}")
             print(f"exu-bicycle: error: {failure}{written}", file=sys.stderr, flush=True)
             status = EXIT_FAILURE
             continue
-        csv_path = result.to_csv(args.out / f"{scenario.name}.csv")
-        tab_path = result.to_adams(args.out / f"{scenario.name}.tab")
+        csv_path, tab_path = write_result_files(result, csv_target, tab_target)  # both or neither
         print(f"{summary_line(result)} -> {csv_path}, {tab_path}", flush=True)
     return status
 
@@ -142,19 +156,45 @@ def _linear(args) -> int:
     return EXIT_OK
 
 
+def _metric_cell(value) -> str:
+    """A metric in the printed table: "-" where it does not exist (NaN; the notes say why)."""
+    return f"{'-':>11s}" if value is None or math.isnan(value) else f"{value:11.4g}"
+
+
 def print_comparison(comparison) -> None:
-    """The metrics of one comparison side by side."""
-    from .linear import damping_class
+    """The metrics of one comparison side by side; a "-" is a metric that does not exist, and
+    a note under the table says why."""
+    from .compare import spin_note
+    from .linear import characteristic_speed, damping_class
     zeta = comparison.damping_ratio
-    print(f"{comparison.scenario.name}: zeta = {zeta if zeta is None else round(zeta, 3)} "
-          f"({damping_class(zeta)})")
+    if zeta is None:
+        kind, limit = characteristic_speed(comparison.scenario)
+        past = (f" {limit:.1f} m/s" if kind == "critical_speed" else "")
+        print(f"{comparison.scenario.name}: unstable (past the critical speed{past}): the linear "
+              f"car at {comparison.scenario.speed.initial:g} m/s has no damping ratio")
+    else:
+        print(f"{comparison.scenario.name}: zeta = {round(zeta, 3)} ({damping_class(zeta)})")
     print(f"  {'metric':38s} {'multibody':>11s} {'theory':>11s}  unit")
     for name, mb, th, unit in comparison.metric_rows():
-        print(f"  {name:38s} {mb:11.4g} {th:11.4g}  {unit}")
-    for kind, metrics in (("multibody", comparison.multibody_metrics),
-                          ("theory", comparison.theory_metrics)):
+        print(f"  {name:38s} {_metric_cell(mb)} {_metric_cell(th)}  {unit}")
+    mb_metrics, th_metrics = comparison.multibody_metrics, comparison.theory_metrics
+    spin = spin_note(mb_metrics, comparison.multibody)
+    if spin:
+        print(f"  note: the {spin.replace('spun out', 'SPUN OUT', 1)} (-)")
+    if not comparison.theory.info.get("stable", True):
+        print("  note: the theory is past its critical speed: its response grows without bound, "
+              "no steady state, no metrics (-)")
+    for kind, metrics in (("multibody", mb_metrics), ("theory", th_metrics)):
+        if math.isnan(metrics.steady_yaw_rate_deg_s):
+            continue  # explained above
         if not metrics.settled:
             print(f"  note: the {kind} yaw rate has not settled by the end of the run")
+        if math.isnan(metrics.peak_response_time_s):
+            print(f"  note: no {kind} peak (-): the yaw rate does not come back down from its "
+                  "largest value, overshoot 0")
+        if math.isnan(metrics.response_time_s) or math.isnan(metrics.lateral_acceleration_response_time_s):
+            print(f"  note: a {kind} response time is - : that response never reaches 90 % of "
+                  "its steady value")
 
 
 def _compare(args) -> int:
@@ -354,9 +394,37 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_FAILURE
     except KeyboardInterrupt:
         print("exu-bicycle: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except SystemError as error:  # Exudyn hands a Ctrl-C inside its solver back as SystemError
+        if not _caused_by(error, KeyboardInterrupt):
+            raise
+        print("exu-bicycle: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     except BrokenPipeError:  # the reader of our output went away (| head)
-        return 141
-    except OSError as error:  # e.g. the disk filled up while writing
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
+    except OutputError as error:  # an output file that cannot be written: named, one line
         print(f"exu-bicycle: error: {error}", file=sys.stderr)
+        return EXIT_INPUT
+    except OSError as error:  # anything else of the system (e.g. no processes for the workers)
+        where = f"{error.filename}: " if error.filename else ""
+        print(f"exu-bicycle: error: {where}{error.strerror or error}", file=sys.stderr)
         return EXIT_FAILURE
+
+
+def _caused_by(error: BaseException | None, kind: type) -> bool:
+    """True if ``error`` or an exception in its chain (cause or context) is a ``kind``."""
+    while error is not None:
+        if isinstance(error, kind):
+            return True
+        error = error.__cause__ or error.__context__
+    return False
+
+
+def _silence_stdout() -> None:
+    """Point stdout at the null device: the interpreter's final flush into the closed pipe
+    would otherwise print "Exception ignored ... BrokenPipeError" and exit 120."""
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass

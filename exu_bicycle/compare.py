@@ -57,8 +57,28 @@ def write_derivation(scenario: Scenario, out: pathlib.Path) -> pathlib.Path:
                                        f"steer {scenario.to_mapping()['steer']['angle_deg']:g} deg"])
 
 
+def yes_no(flag: bool) -> str:
+    """A flag in text meant for a reader: "yes" or "no"."""
+    return "yes" if flag else "no"
+
+
+def spin_note(metrics: StepMetrics, result: Result) -> str | None:
+    """"multibody car spun out at 5.02 s (|sideslip| > 30 deg): ..." for a run that spun, else None."""
+    if not metrics.spun_out:
+        return None
+    threshold = result.info.get("spin_sideslip_deg")
+    limit = f" (|sideslip| > {threshold:g} deg)" if threshold is not None else ""
+    return (f"multibody car spun out at {metrics.spin_time_s:g} s{limit}: no steady state, so its steady "
+            "yaw rate, gain, response times, overshoot and peak are empty")
+
+
 def write_comparison(comparison: Comparison, out: pathlib.Path) -> list[pathlib.Path]:
-    """``<name>_compare.csv`` (time, both yaw rates, difference) and ``<name>_metrics.csv``."""
+    """``<name>_compare.csv`` (time, both yaw rates, difference) and ``<name>_metrics.csv``.
+
+    The metrics file has one row per :attr:`StepMetrics.UNITS` entry, then ``spun_out``
+    (True/False, as in the sweep CSV; empty for the theory, which has no spin criterion) and
+    ``spin_time_s`` (empty if none); an empty metric does not exist (no peak; no steady state
+    after a spin or past the critical speed), and the comment lines say which."""
     name = comparison.scenario.name
     mb, th = comparison.multibody["yaw_rate_deg_s"], comparison.theory["yaw_rate_deg_s"]
     rows = zip(comparison.multibody.time, mb, th, mb - th)
@@ -68,11 +88,19 @@ def write_comparison(comparison: Comparison, out: pathlib.Path) -> list[pathlib.
     compare_csv = write_table(out / f"{name}_compare.csv",
                               ["time_s", "yaw_rate_multibody_deg_s", "yaw_rate_theory_deg_s",
                                "yaw_rate_difference_deg_s"], rows, comments)
-    settled = (f"settled: multibody {comparison.multibody_metrics.settled}, "
-               f"theory {comparison.theory_metrics.settled}")
+    mb_metrics = comparison.multibody_metrics
+    settled = (f"settled: multibody {yes_no(mb_metrics.settled)}, "
+               f"theory {yes_no(comparison.theory_metrics.settled)}")
+    notes = [note for note in (spin_note(mb_metrics, comparison.multibody),) if note]
+    if not comparison.theory.info.get("stable", True):
+        notes.append("the linear theory is past its critical speed (unstable): no steady state, "
+                     "its metrics are empty")
+    spin_rows = [("spun_out", mb_metrics.spun_out, None, "-"),
+                 ("spin_time_s", mb_metrics.spin_time_s, None, "s")]
     metrics_csv = write_table(out / f"{name}_metrics.csv", ["metric", "multibody", "theory", "unit"],
-                              comparison.metric_rows(),
-                              comments + ["times from t0 = steer at 50 % (ISO 7401); " + settled])
+                              comparison.metric_rows() + spin_rows,
+                              comments + ["times from t0 = steer at 50 % (ISO 7401); " + settled]
+                              + notes)
     return [compare_csv, metrics_csv]
 
 
@@ -93,5 +121,5 @@ def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str,
     for c in comparisons:
         zeta = c.damping_ratio
         figures[f"{c.scenario.name}_overlay"] = plotting.overlay_figure(
-            c.multibody, c.theory, float("nan") if zeta is None else zeta, damping_class(zeta))
+            c.multibody, c.theory, zeta, damping_class(zeta))
     return {name: plotting.save(figure, out / f"{name}.png") for name, figure in figures.items()}

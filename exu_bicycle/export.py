@@ -1,7 +1,9 @@
 """Result files: CSV and the ADAMS PostProcessor "Export > Spreadsheet" text layout.
 
 Both are written to a temporary file beside the target and renamed into place, so a
-failed write never leaves half a file.
+failed write never leaves half a file; :func:`write_texts` does it for several files
+together (a run's CSV and ``.tab``: both or neither). A file that cannot be written raises
+:class:`OutputError`, one line naming it.
 
 CSV layout::
 
@@ -29,11 +31,13 @@ from __future__ import annotations
 
 import csv
 import datetime
+import errno
 import io
 import json
 import os
 import pathlib
 import re
+import shutil
 from typing import Any
 
 import numpy as np
@@ -72,16 +76,104 @@ def _adams_result(column: str) -> tuple[str, str]:
     return ADAMS_NAMES.get(column, (_UNIT_SUFFIX.sub("", column), "Q"))
 
 
-def write_text(path: pathlib.Path, text: str) -> pathlib.Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        temporary.write_text(text, encoding="utf-8", newline="")
-        os.replace(temporary, path)
-    except BaseException:
-        temporary.unlink(missing_ok=True)
-        raise
+class OutputError(OSError):
+    """An output file that cannot be written (a directory in the way, no permission, a full
+    disk): ``str()`` is one line naming the file."""
+
+    def __str__(self) -> str:
+        return f"cannot write {self.filename}: {self.strerror}"
+
+
+def _output_error(error: OSError, path: pathlib.Path) -> OutputError:
+    return OutputError(error.errno, error.strerror or str(error), str(path))
+
+
+def check_target(path: pathlib.Path) -> pathlib.Path:
+    """Raise :class:`OutputError` if something other than a regular file (a directory, a
+    device) is in the place of an output file; return the path."""
+    path = pathlib.Path(path)
+    if path.exists() and not path.is_file():
+        if path.is_dir():
+            raise OutputError(errno.EISDIR, "Is a directory", str(path))
+        raise OutputError(errno.EEXIST, "not a regular file", str(path))
     return path
+
+
+def write_text(path: pathlib.Path, text: str) -> pathlib.Path:
+    """Write one text file atomically (see :func:`write_texts`)."""
+    return write_texts({path: text})[0]
+
+
+def write_texts(texts: dict[pathlib.Path, str]) -> list[pathlib.Path]:
+    """Write several text files (UTF-8) so that all of them are replaced or none is.
+
+    Each is written to a temporary file beside its target; only when every temporary is
+    complete are they renamed into place, each old file kept aside (a hard link, else a copy)
+    until all renames succeeded. If anything fails, the new files are removed, the old ones
+    put back and the temporaries deleted.
+
+    Raises
+    ------
+    OutputError
+        A target cannot be written (checked first: an existing target that is not a regular
+        file, e.g. a directory), naming it.
+    """
+    paths = [pathlib.Path(p) for p in texts]
+    for path in paths:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise _output_error(error, path.parent) from None
+        check_target(path)
+    temporaries = {path: path.with_name(f".{path.name}.{os.getpid()}.tmp") for path in paths}
+    kept: dict[pathlib.Path, pathlib.Path] = {}
+    placed: list[pathlib.Path] = []
+    current = paths[0] if paths else None
+    try:
+        for (path, temporary), text in zip(temporaries.items(), texts.values()):
+            current = path
+            temporary.write_text(text, encoding="utf-8", newline="")
+        for path, temporary in temporaries.items():
+            current = path
+            if path.exists():
+                kept[path] = _keep_aside(path)
+            os.replace(temporary, path)
+            placed.append(path)
+    except BaseException as error:
+        for path in placed:  # back to the old state: each new file out, its old one back in
+            if path in kept:
+                _quietly(os.replace, kept.pop(path), path)
+            else:
+                _quietly(path.unlink, missing_ok=True)
+        for old in kept.values():  # not replaced: the old file is still in place
+            _quietly(old.unlink, missing_ok=True)
+        for temporary in temporaries.values():
+            _quietly(temporary.unlink, missing_ok=True)
+        if isinstance(error, OSError) and not isinstance(error, OutputError):
+            raise _output_error(error, current) from None
+        raise
+    for old in kept.values():
+        _quietly(old.unlink, missing_ok=True)
+    return paths
+
+
+def _keep_aside(path: pathlib.Path) -> pathlib.Path:
+    """A second name for an existing file (hard link; a copy where links are not allowed)."""
+    old = path.with_name(f".{path.name}.{os.getpid()}.old")
+    old.unlink(missing_ok=True)
+    try:
+        os.link(path, old)
+    except OSError:
+        shutil.copy2(path, old)
+    return old
+
+
+def _quietly(action, *args, **kwargs) -> None:
+    """Best-effort clean-up: an error here must not hide the one being reported."""
+    try:
+        action(*args, **kwargs)
+    except OSError:
+        pass
 
 
 def _metadata(result: Result) -> dict[str, Any]:
@@ -97,7 +189,21 @@ def _metadata(result: Result) -> dict[str, Any]:
 
 def write_csv(result: Result, path: str | pathlib.Path) -> pathlib.Path:
     """Write a Result as CSV: ``# key: value`` metadata lines, header, one row per sample."""
-    return write_columns(path, result.columns, "exu_bicycle result", _metadata(result))
+    return write_text(pathlib.Path(path), csv_text(result))
+
+
+def csv_text(result: Result) -> str:
+    """The text of :func:`write_csv`."""
+    return columns_text(result.columns, "exu_bicycle result", _metadata(result))
+
+
+def write_result_files(result: Result, csv_path: str | pathlib.Path,
+                       adams_path: str | pathlib.Path) -> tuple[pathlib.Path, pathlib.Path]:
+    """A run's CSV and ADAMS-style file, written together: both or neither
+    (:func:`write_texts`)."""
+    csv_path, adams_path = pathlib.Path(csv_path), pathlib.Path(adams_path)
+    write_texts({csv_path: csv_text(result), adams_path: adams_text(result)})
+    return csv_path, adams_path
 
 
 def write_columns(path: str | pathlib.Path, columns: dict[str, Any], title: str,
@@ -105,6 +211,11 @@ def write_columns(path: str | pathlib.Path, columns: dict[str, Any], title: str,
     """Write equal-length numeric columns as CSV: ``# title``, ``# key: JSON`` metadata lines,
     a header of column names (units in the names), one row per sample in shortest exact form.
     """
+    return write_text(pathlib.Path(path), columns_text(columns, title, metadata))
+
+
+def columns_text(columns: dict[str, Any], title: str, metadata: dict[str, Any]) -> str:
+    """The text of :func:`write_columns`."""
     buffer = io.StringIO()
     buffer.write(f"# {title}\n")
     for key, value in metadata.items():
@@ -113,7 +224,7 @@ def write_columns(path: str | pathlib.Path, columns: dict[str, Any], title: str,
     writer.writerow(list(columns))
     table = np.column_stack([np.asarray(v, dtype=float) for v in columns.values()])
     writer.writerows([[repr(float(x)) for x in row] for row in table])
-    return write_text(pathlib.Path(path), buffer.getvalue())
+    return buffer.getvalue()
 
 
 def read_csv(path: str | pathlib.Path) -> Result:
@@ -140,6 +251,11 @@ def read_csv(path: str | pathlib.Path) -> Result:
 
 def write_adams(result: Result, path: str | pathlib.Path) -> pathlib.Path:
     """Write a Result in the Adams PostProcessor spreadsheet layout (module docstring)."""
+    return write_text(pathlib.Path(path), adams_text(result))
+
+
+def adams_text(result: Result) -> str:
+    """The text of :func:`write_adams`."""
     from . import __version__
     model = adams_model_name(result.scenario.name)
     prefix = f".{model}.{ANALYSIS}"
@@ -161,7 +277,7 @@ def write_adams(result: Result, path: str | pathlib.Path) -> pathlib.Path:
     table = np.column_stack([np.asarray(result.columns[n], dtype=float) for n in names])
     table = table + 0.0  # no "-0.000000e+00"
     lines += ["\t".join(f"{x:.6e}" for x in row) for row in table]
-    return write_text(pathlib.Path(path), "\n".join(lines) + "\n")
+    return "\n".join(lines) + "\n"
 
 
 _NUMBER_START = re.compile(r"^\s*[-+]?(\d|\.\d|inf|nan)", re.IGNORECASE)

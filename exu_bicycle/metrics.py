@@ -7,6 +7,10 @@ step; :func:`step_metrics` takes it from the scenario, not from the sampled stee
 does not depend on the output grid.
 
 All times in the returned metrics are measured from t0.
+
+A metric that does not exist is NaN (empty in the CSV files, "—" in the report): the peak of
+a response that never comes back down from its largest value, and every steady-state metric
+of a run that spun out (:mod:`exu_bicycle.spin`) or of a theory past its critical speed.
 """
 from __future__ import annotations
 
@@ -21,6 +25,20 @@ STEADY_WINDOW_S = 0.5
 SETTLED_TOLERANCE = 0.01
 """A run has settled if its value moves by less than this fraction of the steady value
 across the steady window (1 %)."""
+
+PEAK_FALLBACK_TOLERANCE = 1e-4
+"""A sampled (solved) response has a peak only if it falls back from its largest value by
+more than this fraction of it: 10 x the solver's Newton relative tolerance (1e-5,
+``exu_bicycle.model.NEWTON_RELATIVE_TOLERANCE``). Measured: overdamped cars at constant
+speed, whose exact response has no maximum, "fall back" by up to 1.0e-5 of their largest
+value from the solver's jitter alone (15 runs, ζ 1.03-2.34, tests/test_metrics.py). So a real
+overshoot below 0.01 % reads as no peak: for the study's car at 0.05 deg that is ζ above
+0.974 (at 22 and 33.3 m/s); the study's "critical" car, ζ = 0.988, overshoots its r_inf by
+1.3e-6 in the theory."""
+
+EXACT_PEAK_TOLERANCE = 1e-13
+"""The same for exact data (the closed-form theory, which carries its exact r_inf): its
+rounding, measured up to 4e-16 of r_inf on long overdamped runs, x 250."""
 
 
 def steady_value(time, values, window: float = STEADY_WINDOW_S) -> float:
@@ -95,21 +113,27 @@ class StepMetrics:
     settled : bool
         False if the yaw rate still moves by more than :data:`SETTLED_TOLERANCE` of its
         steady value in that window: the steady values and everything scaled by them
-        (response time, overshoot, gain) are then provisional.
+        (response time, overshoot, gain) are then provisional. False after a spin.
     peak_yaw_rate_deg_s : float
-        Largest-magnitude yaw rate after t0 [deg/s] (the final value if it never peaks).
+        The peak yaw rate [deg/s]: the largest-magnitude yaw rate after t0 if the response
+        comes back down from it (by more than :data:`PEAK_FALLBACK_TOLERANCE` of it, or
+        :data:`EXACT_PEAK_TOLERANCE` for exact data) and it exceeds r_ss; else NaN (no peak).
     overshoot_percent : float
-        (r_peak - r_ss) / r_ss x 100 for a response that peaks (comes back down from its
-        largest value); 0 for one that does not.
+        (r_peak - r_ss) / r_ss x 100 for a response that peaks; 0 for one that does not.
     response_time_s : float
         t0 -> first time the yaw rate reaches 90 % of r_ss [s].
     peak_response_time_s : float
-        t0 -> time of the peak [s]; NaN if the response does not overshoot (its largest
-        value is then its final one, not a peak).
+        t0 -> time of the peak [s]; NaN when there is no peak. The peak's three metrics go
+        together: a peak time and value exactly when the overshoot is above 0.
     yaw_gain_1_s : float
         Steady yaw gain r_ss / δ [1/s] (both in rad).
     lateral_acceleration_response_time_s : float
         t0 -> first time a_y reaches 90 % of its steady value [s].
+    spun_out : bool
+        The run spun out (``Result.info``): it has no steady state, and every metric above
+        (steady yaw rate, gain, response times, overshoot, peak) is NaN.
+    spin_time_s : float
+        Time of the spin [s] (absolute, like the run's time axis); NaN if none.
     """
 
     reference_time_s: float
@@ -121,6 +145,8 @@ class StepMetrics:
     peak_response_time_s: float
     yaw_gain_1_s: float
     lateral_acceleration_response_time_s: float
+    spun_out: bool = False
+    spin_time_s: float = math.nan
 
     UNITS = {"steady_yaw_rate_deg_s": "deg/s", "peak_yaw_rate_deg_s": "deg/s",
              "overshoot_percent": "%", "response_time_s": "s", "peak_response_time_s": "s",
@@ -130,6 +156,17 @@ class StepMetrics:
     def table(self) -> dict[str, float]:
         """The reported metrics by name (see :attr:`UNITS`)."""
         return {name: getattr(self, name) for name in self.UNITS}
+
+    @classmethod
+    def without_steady_state(cls, reference_time: float, spin_time: float | None = None) -> StepMetrics:
+        """The metrics of a run with no steady state: all NaN, not settled; spun out at
+        ``spin_time`` [s] if given (else a theory past its critical speed)."""
+        nan = math.nan
+        return cls(reference_time_s=reference_time, steady_yaw_rate_deg_s=nan, settled=False,
+                   peak_yaw_rate_deg_s=nan, overshoot_percent=nan, response_time_s=nan,
+                   peak_response_time_s=nan, yaw_gain_1_s=nan,
+                   lateral_acceleration_response_time_s=nan, spun_out=spin_time is not None,
+                   spin_time_s=nan if spin_time is None else float(spin_time))
 
 
 def response_metrics(time, yaw_rate_deg_s, lateral_acceleration, reference_time: float,
@@ -151,22 +188,34 @@ def response_metrics(time, yaw_rate_deg_s, lateral_acceleration, reference_time:
         Final steer angle δ [rad].
     steady_yaw_rate, steady_lateral_acceleration : float, optional
         The exact steady values [deg/s, m/s^2] where they are known (the closed-form
-        theory); default: the end-of-run mean (:func:`steady_value`).
+        theory); default: the end-of-run mean (:func:`steady_value`). Exact values also mark
+        the histories as exact data, for which a peak is told from rounding rather than from
+        the solver's noise.
+
+    Notes
+    -----
+    A peak is the largest-magnitude sample r_peak after t0 (refined by :func:`peak_value`)
+    if the response falls back from it, |r_peak| - |r_end| > ε |r_peak|, and it exceeds the
+    steady value, (r_peak - r_ss)/r_ss > ε' (0 for sampled data, ε for exact data); ε is
+    :data:`PEAK_FALLBACK_TOLERANCE` for sampled data (the solver's noise) and
+    :data:`EXACT_PEAK_TOLERANCE` for exact data (rounding). Otherwise the largest value is
+    the still-rising end, or noise, and there is no peak.
     """
     exact = steady_yaw_rate is not None
     steady = steady_yaw_rate if exact else steady_value(time, yaw_rate_deg_s)
     peak_time, peak = peak_value(time, yaw_rate_deg_s, after=reference_time)
-    # a peak is a maximum the response comes back down from, not a still-rising end
+    # a peak is a maximum the response comes back down from, not a still-rising end or noise
     final = float(np.asarray(yaw_rate_deg_s)[-1])
-    overshoots = (steady != 0.0 and abs(peak) - abs(final) > 1e-9 * abs(peak)
-                  and (peak - steady) / steady > 0.0)
+    noise = EXACT_PEAK_TOLERANCE if exact else PEAK_FALLBACK_TOLERANCE
+    overshoots = (steady != 0.0 and abs(peak) - abs(final) > noise * abs(peak)
+                  and (peak - steady) / steady > (noise if exact else 0.0))
     steady_ay = (steady_lateral_acceleration if steady_lateral_acceleration is not None
                  else steady_value(time, lateral_acceleration))
     return StepMetrics(
         reference_time_s=reference_time,
         steady_yaw_rate_deg_s=steady,
         settled=exact or has_settled(time, yaw_rate_deg_s),
-        peak_yaw_rate_deg_s=peak,
+        peak_yaw_rate_deg_s=peak if overshoots else math.nan,
         overshoot_percent=100.0 * (peak - steady) / steady if overshoots else 0.0,
         response_time_s=crossing_time(time, yaw_rate_deg_s, 0.9 * steady, reference_time) - reference_time,
         peak_response_time_s=peak_time - reference_time if overshoots else math.nan,
@@ -178,8 +227,20 @@ def response_metrics(time, yaw_rate_deg_s, lateral_acceleration, reference_time:
 
 def step_metrics(result) -> StepMetrics:
     """Step-steer metrics of a Result (multibody or theory), t0 from its scenario; the exact
-    steady state where the Result carries one (the theory's ``info``)."""
+    steady state where the Result carries one (the theory's ``info``).
+
+    A run that spun out (``info["spun_out"]``) has no steady state: its steady yaw rate,
+    gain, response times, overshoot and peak are NaN, ``settled`` is False, and the metrics
+    carry the spin time. A peak before the spin is not reported either: its overshoot has no
+    steady value to be measured against, and the largest yaw rate of a spun run is usually
+    the spin's own. The same NaN metrics (without a spin) for a theory past its critical
+    speed (``info["stable"]`` False), whose response grows without bound.
+    """
     steer = result.scenario.steer
+    if result.info.get("spun_out"):
+        return StepMetrics.without_steady_state(steer.reference_time, result.info["spin_time_s"])
+    if result.info.get("stable") is False:
+        return StepMetrics.without_steady_state(steer.reference_time)
     return response_metrics(result.time, result["yaw_rate_deg_s"],
                             result["lateral_acceleration_m_s2"], steer.reference_time, steer.angle,
                             result.info.get("steady_yaw_rate_deg_s"),

@@ -30,14 +30,24 @@ def new_figure(height_in: float = 3.4, **subplots):
 
 
 def save(figure, path: str | pathlib.Path) -> pathlib.Path:
-    """Save as PNG (written beside and renamed, so no half file) and close the figure."""
+    """Save as PNG (written beside and renamed, so no half file) and close the figure.
+
+    Raises :class:`exu_bicycle.export.OutputError` (one line naming the file) if it cannot be
+    written."""
+    from .export import OutputError, check_target
     path = pathlib.Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     temporary = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    with plt.rc_context(STYLE):
-        figure.savefig(temporary)
-    plt.close(figure)
-    temporary.replace(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        check_target(path)
+        with plt.rc_context(STYLE):
+            figure.savefig(temporary)
+        temporary.replace(path)
+    except OSError as error:
+        temporary.unlink(missing_ok=True)
+        raise OutputError(error.errno, error.strerror or str(error), str(path)) from None
+    finally:
+        plt.close(figure)
     return path
 
 
@@ -76,18 +86,41 @@ def yaw_rate_figure(results, title: str, zetas=None):
     return figure
 
 
-def overlay_figure(multibody, theory, zeta: float, damping: str):
-    """Multibody and theory yaw rate of one car, and their difference (Figs. 5-7)."""
+def damping_text(zeta: float | None, damping: str) -> str:
+    """"ζ = 0.649 (underdamped)", or "unstable (past the critical speed)" when the linear car
+    has no ζ (None or NaN: k <= 0)."""
+    if zeta is None or not math.isfinite(zeta):
+        return "unstable (past the critical speed)"
+    return f"ζ = {zeta:.3f} ({damping})"
+
+
+def overlay_figure(multibody, theory, zeta: float | None, damping: str):
+    """Multibody and theory yaw rate of one car, and their difference (Figs. 5-7).
+
+    ``zeta`` is the theory's damping ratio (None past the critical speed) and ``damping`` its
+    class. A multibody run that spun out has its spin time marked by a vertical line (in the
+    legend and the title): its yaw rate after it is that of a car sliding sideways.
+    """
     figure, (top, bottom) = new_figure(4.2, nrows=2, sharex=True,
                                        gridspec_kw={"height_ratios": [3, 1]})
     top.plot(multibody.time, multibody["yaw_rate_deg_s"],
              label=f"multibody (Exudyn), {multibody.scenario.speed.mode} speed")
+    stable = theory.info.get("stable", True)
     top.plot(theory.time, theory["yaw_rate_deg_s"], linestyle="--",
-             label=f"linear theory, V = {theory.info.get('speed_m_s', 0.0):.4g} m/s")
+             label=f"linear theory, V = {theory.info.get('speed_m_s', 0.0):.4g} m/s"
+                   + ("" if stable else ", unstable: grows without bound"))
     top.set_ylabel("yaw rate r [°/s]")
     name = multibody.scenario.name
-    top.set_title(f"{name}: a = {multibody.scenario.vehicle.cog_to_front_axle:.2f} m, "
-                  f"ζ = {zeta:.3f} ({damping}), steer {math.degrees(multibody.scenario.steer.angle):.3g}°")
+    title = (f"{name}: a = {multibody.scenario.vehicle.cog_to_front_axle:.2f} m, "
+             f"{damping_text(zeta, damping)}, steer {math.degrees(multibody.scenario.steer.angle):.3g}°")
+    spin_time = multibody.info.get("spin_time_s") if multibody.info.get("spun_out") else None
+    if spin_time is not None:
+        spin = f"multibody spun out at {spin_time:g} s"
+        for ax in (top, bottom):
+            ax.axvline(spin_time, color="C3", linestyle=":", linewidth=1.2,
+                       label=spin if ax is top else None)
+        title += f"\n{spin} (|sideslip| > {multibody.info.get('spin_sideslip_deg', 30):g}°)"
+    top.set_title(title)
     top.legend(loc="best")
     bottom.plot(multibody.time, multibody["yaw_rate_deg_s"] - theory["yaw_rate_deg_s"], color="0.3")
     bottom.set_xlabel("time [s]")
@@ -139,6 +172,10 @@ def _draw_tyre_curves(columns, scenario, axle_load):
     return figure
 
 
+SPUN_MARK_HEIGHT = 0.03
+"""Height of the spun-out crosses in a sweep panel, as a fraction of the axes (not data, so
+they do not scale the axis)."""
+
 _REGIONS = {"underdamped": "#d6e6f5", "overdamped": "#fbe3c8", "unstable": "#dddddd"}
 
 
@@ -168,7 +205,8 @@ def _shade_regions(axes, x, rows) -> None:
 def sweep_figure(rows, key: str, marks: dict[str, float] | None = None):
     """ζ, steady yaw gain, overshoot and response time against one varied key.
 
-    Theory as lines, multibody as points (crosses where the car spun); the background is
+    Theory as lines, multibody as points; where the multibody car spun out it has no
+    metrics, and a cross at the foot of the panel marks the point instead. The background is
     blue where the theory is underdamped, orange where overdamped, grey where unstable, with
     ζ = 1 dashed. ``marks`` labels particular values of the key (e.g. the study's cars).
     """
@@ -192,9 +230,10 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None):
         if multibody:
             values = column(multibody)
             ax.plot(x[~spun], values[~spun], "o", color="C1", markersize=3, label="multibody", zorder=4)
-            if spun.any():
-                ax.plot(x[spun], values[spun], "x", color="C3", markersize=4,
-                        label="multibody, spun out", zorder=4)
+            if spun.any():  # no steady state, no metrics: a cross at the foot of the panel
+                ax.plot(x[spun], np.full(spun.sum(), SPUN_MARK_HEIGHT), "x", color="C3", markersize=4,
+                        label="multibody, spun out", zorder=4, clip_on=False,
+                        transform=ax.get_xaxis_transform())
         ax.set_ylabel(label)
         if theory == "zeta" and np.nanmax(np.append(column("zeta"), 0.0)) > 3.0:
             ax.set_ylim(0.0, 3.0)  # ζ -> infinity as k -> 0 at the stability limit

@@ -13,7 +13,8 @@ import math
 import pathlib
 from dataclasses import dataclass
 
-from .compare import Comparison, compare, write_comparison, write_derivation, write_figures
+from .compare import (Comparison, compare, write_comparison, write_derivation, write_figures,
+                      yes_no)
 from .linear import (characteristic_speed, damping_class, derivation, stability_derivatives,
                      understeer_gradient)
 from .parameters import Scenario, ScenarioError
@@ -141,7 +142,9 @@ def _figures_section(comparisons: list[Comparison]) -> list[str]:
 def _metrics_section(comparisons: list[Comparison]) -> list[str]:
     lines = ["## Step-steer metrics (ISO 7401; times from t0 = steer at 50 %)", "",
              "Theory's steady values are the exact r∞ and a_y∞; the multibody's the mean of the "
-             "last 0.5 s of the run.", ""]
+             "last 0.5 s of the run. — : does not exist (a peak the response never comes back "
+             "down from, overshoot 0; every metric of a run with no steady state: spun out, or "
+             "theory past its critical speed).", ""]
     for c in comparisons:
         lines += [f"**{c.scenario.name}**", "", "| metric | multibody | theory | unit |",
                   "|---|---|---|---|"]
@@ -150,12 +153,15 @@ def _metrics_section(comparisons: list[Comparison]) -> list[str]:
                   for name, mb, th, unit in c.metric_rows()]
         if not stable:
             lines.append("\n*The linear car is past its critical speed: theory has no metrics.*")
-        if not c.multibody_metrics.settled:
+        if c.multibody_metrics.spun_out:
+            threshold = c.multibody.info.get("spin_sideslip_deg", 30.0)
+            lines.append(f"\n*The multibody car spun out at {c.multibody_metrics.spin_time_s:g} s "
+                         f"(|sideslip| > {threshold:g}°): it has no steady state, so its steady yaw "
+                         "rate, gain, response times, overshoot and peak are empty.*")
+        elif not c.multibody_metrics.settled:
             lines.append(f"\n*The multibody yaw rate has not settled by the end of the "
                          f"{c.scenario.simulation.end_time:g} s run: its steady values are "
                          "provisional.*")
-        if c.multibody.info.get("spun_out"):
-            lines.append(f"\n*The multibody car spun out at {c.multibody.info['spin_time_s']:g} s.*")
         lines.append("")
     return lines
 
@@ -382,7 +388,7 @@ def _sweep_lines(section: SweepSection) -> list[str]:
         lines.append(f"| {name} | {row[section.key]:g} | {_number(row['zeta'], 3)} | "
                      f"{_number(row['theory_yaw_gain_1_s'], 4)} | {_number(row['yaw_gain_1_s'], 4)} | "
                      f"{_number(row['theory_overshoot_percent'], 3)} / {_number(row['overshoot_percent'], 3)} | "
-                     f"{row['spun_out']} |")
+                     f"{'—' if row['spun_out'] is None else yes_no(row['spun_out'])} |")
     return lines + [""]
 
 

@@ -99,3 +99,111 @@ def test_existing_results_survive_a_bad_run(tmp_path):
 def test_no_command_is_a_usage_error():
     p = run()
     assert p.returncode == 2 and "usage" in p.stderr
+
+
+# --- a spun run's summary -------------------------------------------------------------------------
+
+def test_spun_run_summary_has_no_steady_numbers(tmp_path):
+    p = run("run", SCENARIOS / "tyre_mf.toml", "--out", tmp_path)
+    assert p.returncode == 0, p.stderr
+    (line,) = p.stdout.strip().splitlines()
+    assert line.startswith("tyre_mf: no steady yaw rate or peak (spun out), final speed ")
+    assert "SPUN OUT at 5.02 s (|sideslip| > 30 deg)" in line
+    assert "steady yaw rate 3" not in line and "nan" not in line and "peak 3" not in line
+
+
+# --- outputs that cannot be written, input that cannot be read -----------------------------------
+
+def _one_line_error(p, code, *named):
+    assert p.returncode == code, (p.returncode, p.stdout, p.stderr)
+    assert "Traceback" not in p.stderr
+    message = p.stderr.strip().splitlines()
+    assert len(message) == 1, p.stderr
+    for word in named:
+        assert word in message[0], message[0]
+    return message[0]
+
+
+def test_run_with_an_output_in_the_way_writes_neither_file(tmp_path):
+    (tmp_path / "critical.tab").mkdir()
+    p = run("run", SCENARIOS / "critical.toml", "--out", tmp_path, *SHORT)
+    _one_line_error(p, 2, f"cannot write {tmp_path / 'critical.tab'}: Is a directory")
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["critical.tab"]
+    assert not any((tmp_path / "critical.tab").iterdir())
+
+
+def test_run_that_cannot_write_leaves_the_old_pair(tmp_path, monkeypatch, capsys):
+    # the disk fills up between the CSV and the .tab: the old pair stays, one line, exit 2
+    import os
+    import exu_bicycle.export as export
+    from exu_bicycle.cli import main
+    args = ["run", str(SCENARIOS / "critical.toml"), "--out", str(tmp_path), *SHORT]
+    assert main(args) == 0
+    before = {x.name: x.read_bytes() for x in tmp_path.iterdir()}
+    real_replace = os.replace
+
+    def full_at_the_tab(source, target):
+        if str(target).endswith(".tab"):
+            raise OSError(28, "No space left on device")
+        return real_replace(source, target)
+    monkeypatch.setattr(export.os, "replace", full_at_the_tab)
+    capsys.readouterr()
+    assert main(args) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err == (f"exu-bicycle: error: cannot write {tmp_path / 'critical.tab'}: "
+                                 "No space left on device\n")
+    assert {x.name: x.read_bytes() for x in tmp_path.iterdir()} == before
+
+
+@pytest.mark.skipif(not pathlib.Path("/dev/zero").exists(), reason="no /dev/zero (Windows)")
+def test_endless_scenario_file_exits_2(tmp_path):
+    p = run("run", "/dev/zero", "--out", tmp_path / "out")
+    _one_line_error(p, 2, "/dev/zero", "larger than 1 MiB")
+    assert not (tmp_path / "out").exists()
+
+
+def test_large_scenario_file_exits_2(tmp_path):
+    big = tmp_path / "big.toml"
+    big.write_bytes(b"#" * (2 * 1024 * 1024) + b"\n")
+    p = run("run", big, "--out", tmp_path / "out")
+    _one_line_error(p, 2, str(big), "larger than 1 MiB")
+
+
+def test_bom_file_and_digit_name_run(tmp_path):
+    scenario = tmp_path / "2025_test.toml"
+    scenario.write_bytes("\ufeff[steer]\nangle_deg = 1.0\n".encode("utf-8"))
+    p = run("run", scenario, "--out", tmp_path / "out", *SHORT)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.startswith("2025_test: ")
+    assert sorted(x.name for x in (tmp_path / "out").iterdir()) == ["2025_test.csv", "2025_test.tab"]
+
+
+# --- exit codes (README table): 0, 1, 2 above and in test_tyre_cli; 130; 141 --------------------
+
+def test_closed_pipe_exits_141_quietly(tmp_path):
+    # the reader of the output goes away (| head -1): no traceback, no "Exception ignored"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "exu_bicycle", "linear", *(SCENARIOS / f"{n}.toml" for n in
+                                                         ("critical", "under", "over")),
+         "--out", str(tmp_path)], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    process.stdout.close()  # nobody reads: the first write gets EPIPE
+    err = process.stderr.read().decode()
+    assert process.wait(timeout=120) == 141, err
+    assert err == ""
+
+
+def test_ctrl_c_during_a_run_exits_130(tmp_path):
+    import signal
+    import time
+    # a long run (700 s of simulated time, ~3 s of solving) interrupted once it is solving
+    process = subprocess.Popen(
+        [sys.executable, "-m", "exu_bicycle", "run", str(SCENARIOS / "critical.toml"), "--set",
+         "simulation.end_time=700", "--out", str(tmp_path)], cwd=ROOT, stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE, text=True)
+    time.sleep(1.5)  # Python, numpy and Exudyn imported, the solver running
+    assert process.poll() is None, process.communicate()
+    process.send_signal(signal.SIGINT)
+    out, err = process.communicate(timeout=60)
+    assert process.returncode == 130, (out, err)
+    assert err.strip() == "exu-bicycle: interrupted" and out == ""
+    assert list(tmp_path.iterdir()) == []

@@ -45,7 +45,7 @@ def test_compare_command_writes_metrics_and_figures(tmp_path):
     p = run("compare", *STUDY_FILES, "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     metrics = rows(tmp_path / "under_metrics.csv")
-    assert [r["metric"] for r in metrics] == list(StepMetrics.UNITS)
+    assert [r["metric"] for r in metrics] == [*StepMetrics.UNITS, "spun_out", "spin_time_s"]
     assert list(metrics[0]) == ["metric", "multibody", "theory", "unit"]
     by_name = {r["metric"]: r for r in metrics}
     # the theory's overshoot against the exact 2x2 solution (matrix exponential): 0.01 points
@@ -171,3 +171,118 @@ def test_study_figures_have_one_line_per_car_and_units(comparisons):
     # report-quality: drawn at A4 text width
     assert speed.get_size_inches()[0] == pytest.approx(plotting.A4_WIDTH_IN)
     assert matplotlib.get_backend().lower() == "agg"
+
+
+# --- a spun car and an unstable one: empty metrics that say why, no nan anywhere ------------------
+
+@pytest.fixture(scope="module")
+def spun():
+    """tyre_mf.toml: the Magic Formula car's rear breaks away, spun out at 5.02 s."""
+    comparison = compare(exu_bicycle.load_scenario(SCENARIOS / "tyre_mf.toml"))
+    assert comparison.multibody.info["spin_time_s"] == 5.02
+    return comparison
+
+
+def test_overlay_figure_marks_the_spin(spun):
+    figure = plotting.overlay_figure(spun.multibody, spun.theory, spun.damping_ratio, "underdamped")
+    top = figure.axes[0]
+    marks = [line for line in top.get_lines() if list(line.get_xdata()) == [5.02, 5.02]]
+    assert len(marks) == 1
+    labels = [t.get_text() for t in top.get_legend().get_texts()]
+    assert "multibody spun out at 5.02 s" in labels
+    assert "spun out at 5.02 s" in top.get_title()
+    matplotlib.pyplot.close(figure)
+
+
+def test_compare_of_a_spun_car_says_when_it_spun(tmp_path):
+    p = run("compare", SCENARIOS / "tyre_mf.toml", "--out", tmp_path)
+    assert p.returncode == 0, p.stderr
+    with open(tmp_path / "tyre_mf_metrics.csv") as stream:
+        comments = [line for line in stream if line.startswith("#")]
+    assert any("multibody car spun out at 5.02 s" in line for line in comments), comments
+    by_name = {r["metric"]: r for r in rows(tmp_path / "tyre_mf_metrics.csv")}
+    assert by_name["spun_out"]["multibody"] == "True" and by_name["spin_time_s"]["multibody"] == "5.02"
+    assert by_name["spin_time_s"]["unit"] == "s"
+    for name in StepMetrics.UNITS:  # no steady state after a spin: every metric is empty
+        assert by_name[name]["multibody"] == "", name
+    assert float(by_name["steady_yaw_rate_deg_s"]["theory"]) == pytest.approx(26.42, abs=0.01)
+    assert "SPUN OUT at 5.02 s" in p.stdout and "no steady state" in p.stdout
+    assert "nan" not in p.stdout
+
+
+def _forbidden(text):
+    """Python's spellings of missing values and booleans, as whole words."""
+    import re
+    return re.findall(r"\b(nan|NaN|None|True|False|inf)\b", text)
+
+
+def test_no_nan_none_or_python_booleans_in_texts(tmp_path, monkeypatch, capsys):
+    # an unstable car (over.toml at 60 m/s, past its 41.4 m/s critical speed, spins) and a spun
+    # one (tyre_mf.toml) through compare and report: every text a reader sees
+    import matplotlib.text
+    from exu_bicycle.cli import main
+    texts = []
+    real_save = plotting.save
+
+    def save(figure, path):
+        texts.extend((path.name, t.get_text()) for t in figure.findobj(matplotlib.text.Text))
+        return real_save(figure, path)
+    monkeypatch.setattr(plotting, "save", save)
+    cars = [str(SCENARIOS / "over.toml"), str(SCENARIOS / "tyre_mf.toml")]
+    fast = ["--set", "speed.initial=60", "--set", "speed.mode=constant"]
+    assert main(["compare", cars[0], *fast, "--out", str(tmp_path / "c")]) == 0
+    assert main(["report", *cars, "--set", "speed.mode=constant", "--out", str(tmp_path / "r")]) == 0
+    assert main(["report", cars[0], *fast, "--out", str(tmp_path / "u")]) == 0
+    out, err = capsys.readouterr()
+    assert "unstable (past the critical speed" in out
+    assert not _forbidden(out + err), out + err
+    bad = [(name, text) for name, text in texts if _forbidden(text)]
+    assert not bad, bad
+    assert any("unstable (past the critical speed" in text for _, text in texts)
+    for report in (tmp_path / "r" / "report.md", tmp_path / "u" / "report.md"):
+        assert not _forbidden(report.read_text()), _forbidden(report.read_text())
+    for metrics in (tmp_path / "c").glob("*_metrics.csv"):
+        comments = "".join(line for line in metrics.read_text().splitlines(True) if line.startswith("#"))
+        assert not _forbidden(comments), comments
+
+
+def test_report_tables_of_a_spun_car(tmp_path):
+    from exu_bicycle.report import render
+    text = render([compare(exu_bicycle.load_scenario(SCENARIOS / "tyre_mf.toml"))], [])
+    table = text[text.index("**tyre_mf**"):]
+    assert "| steady_yaw_rate_deg_s | — | 26.42 | deg/s |" in table
+    assert "| yaw_gain_1_s | — |" in table and "| overshoot_percent | — |" in table
+    assert "spun out at 5.02 s" in table and "4247" not in table
+
+
+def test_sweep_table_and_plot_of_spun_points():
+    import pathlib
+    from exu_bicycle.report import SweepSection, _sweep_lines
+    base = exu_bicycle.load_scenario(SCENARIOS / "over.toml", {"speed.mode": "constant"})
+    rows = exu_bicycle.sweep(base, {"steer.angle_deg": [0.5, 2.0, 5.0]})
+    assert [r["spun_out"] for r in rows] == [False, False, True]
+    section = SweepSection(rows, "steer.angle_deg", {"small": 0.5, "large": 5.0},
+                           pathlib.Path("s.png"), pathlib.Path("s.csv"), base)
+    lines = "\n".join(_sweep_lines(section))
+    assert "| small | 0.5 |" in lines and lines.count("| no |") == 1 and lines.count("| yes |") == 1
+    assert not _forbidden(lines), lines
+    figure = plotting.sweep_figure(rows, "steer.angle_deg")
+    for ax in figure.axes[1:]:  # the multibody panels: gain, overshoot, response time
+        spun = [line for line in ax.get_lines() if line.get_label() == "multibody, spun out"]
+        assert len(spun) == 1 and list(spun[0].get_xdata()) == [5.0]
+        # a cross at the foot of the panel, in axes coordinates: it does not scale the axis
+        assert list(spun[0].get_ydata()) == [plotting.SPUN_MARK_HEIGHT]
+        assert spun[0].get_transform() != ax.transData
+        calm = [line for line in ax.get_lines() if line.get_label() == "multibody"][0]
+        values = np.asarray(calm.get_ydata(), dtype=float)
+        low, high = ax.get_ylim()
+        assert high < 10 * max(np.nanmax(np.abs(values)), 1.0)
+    matplotlib.pyplot.close(figure)
+
+
+def test_compare_with_a_figure_in_the_way_is_one_line(tmp_path):
+    (tmp_path / "under_overlay.png").mkdir()
+    p = run("compare", SCENARIOS / "under.toml", "--out", tmp_path, "--set", "simulation.end_time=2.5")
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert p.stderr.strip().splitlines() == [
+        f"exu-bicycle: error: cannot write {tmp_path / 'under_overlay.png'}: Is a directory"]
