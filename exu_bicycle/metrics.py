@@ -158,14 +158,15 @@ class StepMetrics:
         return {name: getattr(self, name) for name in self.UNITS}
 
     @classmethod
-    def without_steady_state(cls, reference_time: float, spin_time: float | None = None) -> StepMetrics:
-        """The metrics of a run with no steady state: all NaN, not settled; spun out at
-        ``spin_time`` [s] if given (else a theory past its critical speed)."""
+    def without_steady_state(cls, reference_time: float, spun_out: bool = False,
+                             spin_time: float | None = None) -> StepMetrics:
+        """The metrics of a run with no steady state: all NaN, not settled; ``spun_out`` at
+        ``spin_time`` [s] (or a theory past its critical speed: not spun)."""
         nan = math.nan
         return cls(reference_time_s=reference_time, steady_yaw_rate_deg_s=nan, settled=False,
                    peak_yaw_rate_deg_s=nan, overshoot_percent=nan, response_time_s=nan,
                    peak_response_time_s=nan, yaw_gain_1_s=nan,
-                   lateral_acceleration_response_time_s=nan, spun_out=spin_time is not None,
+                   lateral_acceleration_response_time_s=nan, spun_out=spun_out,
                    spin_time_s=nan if spin_time is None else float(spin_time))
 
 
@@ -238,7 +239,7 @@ def step_metrics(result) -> StepMetrics:
     """
     steer = result.scenario.steer
     if result.info.get("spun_out"):
-        return StepMetrics.without_steady_state(steer.reference_time, result.info["spin_time_s"])
+        return StepMetrics.without_steady_state(steer.reference_time, True, result.info.get("spin_time_s"))
     if result.info.get("stable") is False:
         return StepMetrics.without_steady_state(steer.reference_time)
     return response_metrics(result.time, result["yaw_rate_deg_s"],

@@ -180,6 +180,15 @@ def test_bom_file_and_digit_name_run(tmp_path):
 
 # --- exit codes (README table): 0, 1, 2 above and in test_tyre_cli; 130; 141 --------------------
 
+def test_readme_exit_code_table_lists_every_code():
+    import exu_bicycle.cli as cli
+    readme = (ROOT / "README.md").read_text()
+    codes = {value for name, value in vars(cli).items() if name.startswith("EXIT_")}
+    assert {0, 1, 2, 130, 141} <= codes
+    for code in codes | {143}:  # 143: SIGTERM (a sweep stopped by a batch system)
+        assert f"| **{code}** |" in readme, code
+
+
 def test_closed_pipe_exits_141_quietly(tmp_path):
     # the reader of the output goes away (| head -1): no traceback, no "Exception ignored"
     process = subprocess.Popen(

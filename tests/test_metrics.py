@@ -236,6 +236,15 @@ def test_spun_run_has_no_steady_metrics(path, overrides, spin_time):
     assert summary["spun_out"] is True and math.isnan(summary["steady_yaw_rate_deg_s"])
 
 
+def test_theory_past_its_critical_speed_has_no_metrics():
+    # over.toml at 60 m/s (critical speed 41.4 m/s): r grows without bound, no steady state
+    theory = simulate_linear(_small_step(SCENARIOS / "over.toml", **{"speed.initial": 60.0}))
+    assert theory.info["stable"] is False
+    m = step_metrics(theory)
+    assert all(math.isnan(value) for value in m.table().values()), m
+    assert m.settled is False and m.spun_out is False
+
+
 def test_unspun_run_says_so():
     result = exu_bicycle.simulate(exu_bicycle.load_scenario(SCENARIOS / "critical.toml"))
     m = step_metrics(result)
