@@ -219,7 +219,8 @@ def test_threshold_is_tied_to_the_solver_tolerance():
 
 @pytest.mark.parametrize("path, overrides, spin_time", [
     (SCENARIOS / "tyre_mf.toml", {}, 5.02),
-    (SCENARIOS / "over.toml", {"speed.mode": "constant"}, None),
+    # below its 41.4 m/s critical speed, so the theory is stable; the 5 deg step spins it
+    (SCENARIOS / "over.toml", {"speed.mode": "constant", "speed.initial": 38.0}, None),
 ])
 def test_spun_run_has_no_steady_metrics(path, overrides, spin_time):
     result = exu_bicycle.simulate(exu_bicycle.load_scenario(path, overrides))

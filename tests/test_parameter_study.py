@@ -62,7 +62,8 @@ def test_rows_hold_theory_and_multibody(serial):
     assert under["characteristic_speed_m_s"] > 0 and under["critical_speed_m_s"] is None
     assert over["stable"] is False and over["zeta"] is None and over["critical_speed_m_s"] < 33.3
     assert over["spun_out"] is True and under["spun_out"] is False
-    assert over["theory_yaw_gain_1_s"] is None and over["steady_yaw_rate_deg_s"] is not None
+    # a spun point has no steady state: its steady metrics are empty (the hardening issue)
+    assert over["theory_yaw_gain_1_s"] is None and over["steady_yaw_rate_deg_s"] is None
     for row in serial:
         assert set(header(VARY)) <= set(row)
 

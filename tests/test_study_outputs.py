@@ -258,7 +258,8 @@ def test_report_tables_of_a_spun_car(tmp_path):
 def test_sweep_table_and_plot_of_spun_points():
     import pathlib
     from exu_bicycle.report import SweepSection, _sweep_lines
-    base = exu_bicycle.load_scenario(SCENARIOS / "over.toml", {"speed.mode": "constant"})
+    base = exu_bicycle.load_scenario(SCENARIOS / "over.toml", {"speed.mode": "constant",
+                                                               "speed.initial": 38.0})
     rows = exu_bicycle.sweep(base, {"steer.angle_deg": [0.5, 2.0, 5.0]})
     assert [r["spun_out"] for r in rows] == [False, False, True]
     section = SweepSection(rows, "steer.angle_deg", {"small": 0.5, "large": 5.0},
