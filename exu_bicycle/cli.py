@@ -85,18 +85,12 @@ def check_output_directory(out: pathlib.Path) -> None:
 
 
 def summary_line(result) -> str:
-    """One line of headline numbers for a multibody Result."""
+    """One line of headline numbers for a multibody Result (the manoeuvre's own words)."""
     s = result.summary()
-    if s["spun_out"]:  # no steady state: no steady yaw rate, and the largest one is the spin's
-        steady = "no steady yaw rate or peak (spun out)"
-    else:
-        steady = (f"steady yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s" if s["settled"] else
-                  f"yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s over the last 0.5 s (NOT SETTLED)")
-        steady += (f", peak {s['peak_yaw_rate_deg_s']:.3f} deg/s {s['peak_response_time_s']:.2f} s "
-                   "after t0" if not math.isnan(s["peak_response_time_s"]) else ", no peak")
-    return (f"{result.scenario.name}: {steady}, final speed {s['final_speed_m_s']:.3f} m/s, "
-            f"{_spin_words(result.info)}{_force_limit_words(result.info)}, "
-            f"solve {1e3 * s['solve_time_s']:.0f} ms")
+    headline = result.scenario.steer.summary_text(s)
+    return (f"{result.scenario.name}: {headline}, final speed "
+            f"{s['final_speed_m_s']:.3f} m/s, {_spin_words(result.info)}"
+            f"{_force_limit_words(result.info)}, solve {1e3 * s['solve_time_s']:.0f} ms")
 
 
 def _force_limit_words(info) -> str:
@@ -193,8 +187,10 @@ def _linear(args) -> int:
 
 
 def _metric_cell(value) -> str:
-    """A metric in the printed table: "-" where it does not exist (NaN; the notes say why)."""
-    return f"{'-':>11s}" if value is None or math.isnan(value) else f"{value:11.4g}"
+    """A metric in the printed table: "-" where it does not exist (NaN; the notes say why),
+    yes/no for a flag."""
+    from .manoeuvres.base import format_metric
+    return f"{format_metric(value):>11s}"
 
 
 def print_comparison(comparison) -> None:
@@ -203,34 +199,26 @@ def print_comparison(comparison) -> None:
     from .compare import spin_note
     from .linear import characteristic_speed, damping_class
     zeta = comparison.damping_ratio
+    scenario = comparison.scenario
     if zeta is None:
-        kind, limit = characteristic_speed(comparison.scenario)
+        kind, limit = characteristic_speed(scenario)
         past = (f" {limit:.1f} m/s" if kind == "critical_speed" else "")
-        print(f"{comparison.scenario.name}: unstable (past the critical speed{past}): the linear "
-              f"car at {comparison.scenario.speed.initial:g} m/s has no damping ratio")
+        print(f"{scenario.name}: {scenario.steer.describe()}; unstable (past the critical "
+              f"speed{past}): the linear car at {scenario.speed.initial:g} m/s has no damping ratio")
     else:
-        print(f"{comparison.scenario.name}: zeta = {round(zeta, 3)} ({damping_class(zeta)})")
+        print(f"{scenario.name}: {scenario.steer.describe()}; zeta = {round(zeta, 3)} "
+              f"({damping_class(zeta)})")
     print(f"  {'metric':38s} {'multibody':>11s} {'theory':>11s}  unit")
     for name, mb, th, unit in comparison.metric_rows():
         print(f"  {name:38s} {_metric_cell(mb)} {_metric_cell(th)}  {unit}")
-    mb_metrics, th_metrics = comparison.multibody_metrics, comparison.theory_metrics
-    spin = spin_note(mb_metrics, comparison.multibody)
+    spin = spin_note(comparison.multibody)
     if spin:
         print(f"  note: the {spin.replace('spun out', 'SPUN OUT', 1)} (-)")
     if not comparison.theory.info.get("stable", True):
         print("  note: the theory is past its critical speed: its response grows without bound, "
               "no steady state, no metrics (-)")
-    for kind, metrics in (("multibody", mb_metrics), ("theory", th_metrics)):
-        if math.isnan(metrics.steady_yaw_rate_deg_s):
-            continue  # explained above
-        if not metrics.settled:
-            print(f"  note: the {kind} yaw rate has not settled by the end of the run")
-        if math.isnan(metrics.peak_response_time_s):
-            print(f"  note: no {kind} peak (-): the yaw rate does not come back down from its "
-                  "largest value, overshoot 0")
-        if math.isnan(metrics.response_time_s) or math.isnan(metrics.lateral_acceleration_response_time_s):
-            print(f"  note: a {kind} response time is - : that response never reaches 90 % of "
-                  "its steady value")
+    for note in comparison.notes():
+        print(f"  note: {note}")
 
 
 def _compare(args) -> int:

@@ -7,12 +7,12 @@ differences do.
 """
 from __future__ import annotations
 
+import math
 import pathlib
 from dataclasses import dataclass
 
 from .export import write_table
-from .linear import derivation, simulate_linear, yaw_equation
-from .metrics import StepMetrics, step_metrics
+from .linear import derivation, yaw_equation
 from .parameters import Scenario
 from .result import Result
 from .simulate import simulate
@@ -20,13 +20,14 @@ from .simulate import simulate
 
 @dataclass(frozen=True)
 class Comparison:
-    """Multibody and theory runs of one scenario and their step metrics."""
+    """Multibody and theory runs of one scenario and their manoeuvre's metrics (dicts keyed
+    as ``scenario.steer.METRICS``)."""
 
     scenario: Scenario
     multibody: Result
     theory: Result
-    multibody_metrics: StepMetrics
-    theory_metrics: StepMetrics
+    multibody_metrics: dict
+    theory_metrics: dict
 
     @property
     def damping_ratio(self) -> float | None:
@@ -36,15 +37,23 @@ class Comparison:
 
     def metric_rows(self) -> list[tuple[str, float, float, str]]:
         """(metric, multibody, theory, unit) rows of the metrics table."""
-        mb, th = self.multibody_metrics.table(), self.theory_metrics.table()
-        return [(name, mb[name], th[name], unit) for name, unit in StepMetrics.UNITS.items()]
+        mb, th = self.multibody_metrics, self.theory_metrics
+        return [(name, mb.get(name), th.get(name), unit)
+                for name, unit in self.scenario.steer.METRICS.items()]
+
+    def notes(self) -> list[str]:
+        """The manoeuvre's explanations of empty metrics, multibody then theory."""
+        steer = self.scenario.steer
+        return (steer.notes(self.multibody_metrics, "multibody")
+                + steer.notes(self.theory_metrics, "theory"))
 
 
 def compare(scenario: Scenario) -> Comparison:
-    """Run the multibody model and the linear theory of a scenario."""
+    """Run the multibody model and the linear theory of a scenario's manoeuvre."""
     multibody = simulate(scenario)
-    theory = simulate_linear(scenario)
-    return Comparison(scenario, multibody, theory, step_metrics(multibody), step_metrics(theory))
+    theory = scenario.steer.theory(scenario)
+    steer = scenario.steer
+    return Comparison(scenario, multibody, theory, steer.metrics(multibody), steer.metrics(theory))
 
 
 def write_derivation(scenario: Scenario, out: pathlib.Path) -> pathlib.Path:
@@ -53,8 +62,9 @@ def write_derivation(scenario: Scenario, out: pathlib.Path) -> pathlib.Path:
             for row in derivation(scenario)]
     return write_table(out / f"{scenario.name}_derivation.csv", ["quantity", "symbol", "value", "unit"],
                        rows, comments=[f"linear bicycle derivation table of {scenario.name}, "
-                                       f"V = {scenario.speed.initial:g} m/s, "
-                                       f"steer {scenario.to_mapping()['steer']['angle_deg']:g} deg"])
+                                       f"V = {scenario.speed.initial:g} m/s, delta = the held "
+                                       f"steer {math.degrees(scenario.steer.final_angle):g} deg "
+                                       f"({scenario.steer.describe()})"])
 
 
 def yes_no(flag: bool) -> str:
@@ -62,45 +72,44 @@ def yes_no(flag: bool) -> str:
     return "yes" if flag else "no"
 
 
-def spin_note(metrics: StepMetrics, result: Result) -> str | None:
+def spin_note(result: Result) -> str | None:
     """"multibody car spun out at 5.02 s (|sideslip| > 30 deg): ..." for a run that spun, else None."""
-    if not metrics.spun_out:
+    if not result.info.get("spun_out"):
         return None
     threshold = result.info.get("spin_sideslip_deg")
     limit = f" (|sideslip| > {threshold:g} deg)" if threshold is not None else ""
-    return (f"multibody car spun out at {metrics.spin_time_s:g} s{limit}: no steady state, so its steady "
-            "yaw rate, gain, response times, overshoot and peak are empty")
+    return (f"multibody car spun out at {result.info['spin_time_s']:g} s{limit}: no steady state "
+            "after it, so metrics that need one (or a later peak) are empty")
 
 
 def write_comparison(comparison: Comparison, out: pathlib.Path) -> list[pathlib.Path]:
     """``<name>_compare.csv`` (time, both yaw rates, difference) and ``<name>_metrics.csv``.
 
-    The metrics file has one row per :attr:`StepMetrics.UNITS` entry, then ``spun_out``
+    The metrics file has one row per metric of the manoeuvre (``steer.METRICS``), then ``spun_out``
     (True/False, as in the sweep CSV; empty for the theory, which has no spin criterion) and
     ``spin_time_s`` (empty if none); an empty metric does not exist (no peak; no steady state
     after a spin or past the critical speed), and the comment lines say which."""
     name = comparison.scenario.name
     mb, th = comparison.multibody["yaw_rate_deg_s"], comparison.theory["yaw_rate_deg_s"]
     rows = zip(comparison.multibody.time, mb, th, mb - th)
-    comments = [f"{name}: multibody ({comparison.scenario.speed.mode} speed) vs linear theory "
-                f"(V = {comparison.scenario.speed.initial:g} m/s, ideal step at "
-                f"{comparison.scenario.steer.reference_time:g} s)"]
+    scenario = comparison.scenario
+    comments = [f"{name}: {scenario.steer.describe()}; multibody ({scenario.speed.mode} speed) vs "
+                f"linear theory (V = {scenario.speed.initial:g} m/s; "
+                f"{comparison.theory.info.get('model', '')})"]
     compare_csv = write_table(out / f"{name}_compare.csv",
                               ["time_s", "yaw_rate_multibody_deg_s", "yaw_rate_theory_deg_s",
                                "yaw_rate_difference_deg_s"], rows, comments)
-    mb_metrics = comparison.multibody_metrics
-    settled = (f"settled: multibody {yes_no(mb_metrics.settled)}, "
-               f"theory {yes_no(comparison.theory_metrics.settled)}")
-    notes = [note for note in (spin_note(mb_metrics, comparison.multibody),) if note]
+    info = comparison.multibody.info
+    notes = [note for note in (spin_note(comparison.multibody),) if note]
     if not comparison.theory.info.get("stable", True):
         notes.append("the linear theory is past its critical speed (unstable): no steady state, "
                      "its metrics are empty")
-    spin_rows = [("spun_out", mb_metrics.spun_out, None, "-"),
-                 ("spin_time_s", mb_metrics.spin_time_s, None, "s")]
+    spin_rows = [("spun_out", bool(info.get("spun_out")), None, "-"),
+                 ("spin_time_s", info.get("spin_time_s"), None, "s")]
     metrics_csv = write_table(out / f"{name}_metrics.csv", ["metric", "multibody", "theory", "unit"],
                               comparison.metric_rows() + spin_rows,
-                              comments + ["times from t0 = steer at 50 % (ISO 7401); " + settled]
-                              + notes)
+                              comments + [scenario.steer.reference_text()] + notes
+                              + comparison.notes())
     return [compare_csv, metrics_csv]
 
 
@@ -116,7 +125,7 @@ def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str,
         "fig3_yaw_rate_multibody": plotting.yaw_rate_figure(
             multibody, "Yaw rate, multibody model (Exudyn)", zetas),
         "fig4_yaw_rate_theory": plotting.yaw_rate_figure(
-            [c.theory for c in comparisons], "Yaw rate, linear theory (closed form)", zetas),
+            [c.theory for c in comparisons], "Yaw rate, linear theory", zetas),
     }
     for c in comparisons:
         zeta = c.damping_ratio

@@ -391,7 +391,7 @@ def derivation(scenario: Scenario, speed: float | None = None) -> list[Derivatio
     v = scenario.speed.initial if speed is None else speed
     d = stability_derivatives(scenario, v)
     eq = yaw_equation(scenario, v)
-    delta = scenario.steer.angle
+    delta = scenario.steer.final_angle  # the held angle (0 for inputs that return)
     rows = [
         Derivation("lateral force / sideslip", "Y_beta", d.Y_beta, "N/rad"),
         Derivation("lateral force / yaw rate", "Y_r", d.Y_r, "N s/rad"),

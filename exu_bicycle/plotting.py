@@ -68,7 +68,8 @@ def speed_figure(results, zetas=None):
     axes.axvline(steer.reference_time, color="0.5", linestyle=":", linewidth=1.0)
     axes.set_xlabel("time [s]")
     axes.set_ylabel("speed |V| [m/s]")
-    axes.set_title(f"Speed of the CoG, multibody model (t0 = {steer.reference_time:g} s, dotted)")
+    axes.set_title(f"Speed of the CoG, multibody model (reference instant {steer.reference_time:g} s, "
+                   "dotted)")
     axes.legend(loc="best")
     return figure
 
@@ -112,7 +113,7 @@ def overlay_figure(multibody, theory, zeta: float | None, damping: str):
     top.set_ylabel("yaw rate r [°/s]")
     name = multibody.scenario.name
     title = (f"{name}: a = {multibody.scenario.vehicle.cog_to_front_axle:.2f} m, "
-             f"{damping_text(zeta, damping)}, steer {math.degrees(multibody.scenario.steer.angle):.3g}°")
+             f"{damping_text(zeta, damping)},\n{multibody.scenario.steer.describe()}")
     spin_time = multibody.info.get("spin_time_s") if multibody.info.get("spun_out") else None
     if spin_time is not None:
         spin = f"multibody spun out at {spin_time:g} s"

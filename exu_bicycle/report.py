@@ -87,7 +87,7 @@ def _angle(value: float) -> str:
 # --- sections -----------------------------------------------------------------------------------
 
 def _cars_section(comparisons: list[Comparison]) -> list[str]:
-    angles = sorted({math.degrees(c.scenario.steer.angle) for c in comparisons})
+    angles = sorted({math.degrees(c.scenario.steer.final_angle) for c in comparisons})
     lines = ["## The cars and the linear theory", "",
              "| car | a [m] | F/R | V [m/s] | ζ (study) | ζ | class | ω_n [rad/s] | r∞ [°/s] | "
              "K [°/g] | characteristic / critical speed [m/s] |",
@@ -108,7 +108,7 @@ def _cars_section(comparisons: list[Comparison]) -> list[str]:
     unstable = [c.scenario.name for c in comparisons if printed_nr_stiffness(c.scenario) <= 0.0]
     printed = (f"with the printed minus, k ≤ 0 — an unstable car — for {', '.join(unstable)}"
                if unstable else "the printed minus gives other ζ values")
-    lines += ["", f"r∞ at the scenario's steer angle ({', '.join(map(_angle, angles))}); — where "
+    lines += ["", f"r∞ at the scenario's held steer angle ({', '.join(map(_angle, angles))}); — where "
               "the car is past its critical speed. The derivation tables are in "
               "`<car>_derivation.csv` (SI units). Corrections to the study's printed formulas: "
               f"N_r = +(a²Cf + b²Cr)/V ({printed}; the plus reproduces the study's ζ column), c "
@@ -130,8 +130,8 @@ def _figures_section(comparisons: list[Comparison]) -> list[str]:
              "*Fig. 3 — yaw rate, multibody model (ζ in the legend: linear theory at the "
              "initial speed).*", "",
              "![theory](fig4_yaw_rate_theory.png)", "",
-             f"*Fig. 4 — yaw rate, linear theory at {theory_speeds}, ideal step at the midpoint "
-             "of the steer ramp.*", ""]
+             f"*Fig. 4 — yaw rate, linear theory at {theory_speeds} ("
+             + "; ".join(sorted({c.theory.info.get("model", "") for c in comparisons})) + ").*", ""]
     for number, c in enumerate(comparisons, start=5):
         lines += [f"![{c.scenario.name}]({c.scenario.name}_overlay.png)", "",
                   f"*Fig. {number} — {c.scenario.name}: multibody and theory, and multibody − theory.*",
@@ -140,28 +140,26 @@ def _figures_section(comparisons: list[Comparison]) -> list[str]:
 
 
 def _metrics_section(comparisons: list[Comparison]) -> list[str]:
-    lines = ["## Step-steer metrics (ISO 7401; times from t0 = steer at 50 %)", "",
-             "Theory's steady values are the exact r∞ and a_y∞; the multibody's the mean of the "
-             "last 0.5 s of the run. — : does not exist (a peak the response never comes back "
-             "down from, overshoot 0; every metric of a run with no steady state: spun out, or "
-             "theory past its critical speed).", ""]
+    lines = ["## Metrics of each manoeuvre", "",
+             "Each car's metrics are its manoeuvre's (the step: ISO 7401, with the theory's exact "
+             "r∞ and a_y∞ as its steady values and the multibody's the mean of the last 0.5 s). "
+             "— : does not exist (a peak the response never comes back down from, overshoot 0; "
+             "a metric that needs the car after a spin; theory past its critical speed).", ""]
     for c in comparisons:
-        lines += [f"**{c.scenario.name}**", "", "| metric | multibody | theory | unit |",
-                  "|---|---|---|---|"]
+        lines += [f"**{c.scenario.name}** — {c.scenario.steer.describe()}; "
+                  f"{c.scenario.steer.reference_text()}", "",
+                  "| metric | multibody | theory | unit |", "|---|---|---|---|"]
         stable = c.theory.info["stable"]
         lines += [f"| {name} | {_number(mb, 4)} | {_number(th if stable else None, 4)} | {unit} |"
                   for name, mb, th, unit in c.metric_rows()]
         if not stable:
             lines.append("\n*The linear car is past its critical speed: theory has no metrics.*")
-        if c.multibody_metrics.spun_out:
+        if c.multibody.info.get("spun_out"):
             threshold = c.multibody.info.get("spin_sideslip_deg", 30.0)
-            lines.append(f"\n*The multibody car spun out at {c.multibody_metrics.spin_time_s:g} s "
-                         f"(|sideslip| > {threshold:g}°): it has no steady state, so its steady yaw "
-                         "rate, gain, response times, overshoot and peak are empty.*")
-        elif not c.multibody_metrics.settled:
-            lines.append(f"\n*The multibody yaw rate has not settled by the end of the "
-                         f"{c.scenario.simulation.end_time:g} s run: its steady values are "
-                         "provisional.*")
+            lines.append(f"\n*The multibody car spun out at {c.multibody.info['spin_time_s']:g} s "
+                         f"(|sideslip| > {threshold:g}°): metrics that need the car after that (a "
+                         "steady state, a later peak) are empty.*")
+        lines += [f"\n*Note: {note}.*" for note in c.notes()]
         lines.append("")
     return lines
 
@@ -306,6 +304,10 @@ def render(comparisons: list[Comparison], reconciliations: list[Reconciliation])
     lines += _cars_section(comparisons) + _figures_section(comparisons) + _metrics_section(comparisons)
     study = {c.scenario.name: study_numbers(c.scenario) for c in comparisons}
     lines += _reconciliation_section(reconciliations, {n: v for n, v in study.items() if v})
+    held = [c.scenario.name for c in comparisons if not c.scenario.steer.RECONCILE]
+    if held and reconciliations:
+        lines += [f"*Not reconciled: {', '.join(held)} — their inputs return to straight ahead, "
+                  "so there is no steady state to reconcile; compare their metrics above.*", ""]
     return "\n".join(lines) + "\n"
 
 
@@ -370,7 +372,7 @@ def _sweep_lines(section: SweepSection) -> list[str]:
     lines = [f"## {title}", "", f"![sweep]({section.figure.name})", "",
              f"*{len(rows)} runs of `{section.key}` from {rows[0][section.key]:g} to "
              f"{rows[-1][section.key]:g} on the `{base.name}` car: steer "
-             f"{math.degrees(base.steer.angle):g}°, {base.speed.mode} speed from "
+             f"{base.steer.describe()}, {base.speed.mode} speed from "
              f"{base.speed.initial:g} m/s, {base.tyres.model} tyres (table: `{section.table.name}`); "
              f"marked: {', '.join(section.marks) or 'none'}. Theory as lines, multibody as points, "
              "crosses where the car spun.*", ""]
@@ -398,7 +400,7 @@ def write_report(scenarios: list[Scenario], out: pathlib.Path,
     the files it refers to."""
     from .export import write_text
     comparisons, paths = write_outputs(scenarios, out)
-    text = render(comparisons, [reconcile(s) for s in scenarios])
+    text = render(comparisons, [reconcile(s) for s in scenarios if s.steer.RECONCILE])
     if sweep is not None:
         section = run_sweep_section(sweep, out)
         paths += [section.table, section.figure]

@@ -84,14 +84,12 @@ class Result:
         return self.columns["time_s"]
 
     def summary(self) -> dict[str, Any]:
-        """Headline numbers: the step metrics (:mod:`exu_bicycle.metrics`: steady and peak
-        yaw rate [deg/s], whether it settled, peak time from t0 [s]; NaN where they do not
-        exist: no peak, or a spin), whether and when it spun out (``spun_out``,
+        """Headline numbers: the manoeuvre's metrics (``scenario.steer.metrics``; NaN where
+        they do not exist: no peak, or a spin), whether and when it spun out (``spun_out``,
         ``spin_time_s`` [s] or NaN), final speed [m/s] and solve time [s]."""
-        from .metrics import step_metrics
-        metrics = step_metrics(self)
-        return {**metrics.table(), "settled": metrics.settled, "spun_out": metrics.spun_out,
-                "spin_time_s": metrics.spin_time_s,
+        spin = self.info.get("spin_time_s")
+        return {**self.scenario.steer.metrics(self), "spun_out": bool(self.info.get("spun_out")),
+                "spin_time_s": float("nan") if spin is None else float(spin),
                 "final_speed_m_s": float(self["speed_m_s"][-1]),
                 "solve_time_s": float(self.info.get("solve_time_s", float("nan")))}
 

@@ -57,7 +57,9 @@ class Manoeuvre(_Table):
     SWEEP_PANELS: ClassVar[tuple[str, ...]] = ()
     """Up to three metrics drawn against a swept key (theory as lines, multibody as points)."""
     HEADLINE: ClassVar[str] = ""
-    """The metric the one-line summaries and the sweep's difference column use."""
+    """The metric the sweep's ``difference_percent`` column compares (multibody vs theory)."""
+    RECONCILE: ClassVar[bool] = False
+    """Whether the report's reconciliation of steady states applies (a held input)."""
 
     # --- the input -----------------------------------------------------------------------------
 
@@ -128,6 +130,24 @@ class Manoeuvre(_Table):
         """
         raise NotImplementedError
 
+    def reference_text(self) -> str:
+        """Where the metrics' times start, for file comments and the report."""
+        return f"times from the start of the input ({self.start:g} s)"
+
+    def summary_text(self, metrics: dict[str, Any]) -> str:
+        """The run's headline numbers in words (the ``run`` line): the first two metrics."""
+        names = list(self.METRICS)[:2]
+        return ", ".join(f"{name} {format_metric(metrics.get(name))} {self.METRICS[name]}"
+                         for name in names)
+
+    def notes(self, metrics: dict[str, Any], kind: str) -> list[str]:
+        """Lines explaining empty metrics of a ``kind`` ("multibody"/"theory") run."""
+        empty = [name for name in self.METRICS if _missing(metrics.get(name))]
+        if not empty:
+            return []
+        return [f"{kind}: {', '.join(empty)} empty: the run does not have them (window past a "
+                "spin or the end of the run, or no such peak)"]
+
     def theory(self, scenario):
         """The linear theory's Result for this input (default: the exact response of the
         linear bicycle to the sampled, linearly interpolated δ(t))."""
@@ -139,6 +159,19 @@ class Manoeuvre(_Table):
     def file_values(self) -> dict[str, Any]:
         """The table as file keys and file-unit values, ``shape`` first."""
         return {"shape": self.SHAPE, **super().file_values()}
+
+
+def _missing(value) -> bool:
+    return value is None or (isinstance(value, float) and math.isnan(value))
+
+
+def format_metric(value, digits: int = 4) -> str:
+    """A metric for a reader: ``-`` where it does not exist, yes/no for a flag."""
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if _missing(value):
+        return "-"
+    return f"{value:.{digits}g}"
 
 
 def degrees(value: float) -> str:

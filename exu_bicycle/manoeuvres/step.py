@@ -12,6 +12,7 @@ ideal step at t0 (:func:`exu_bicycle.linear.simulate_linear`).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -90,10 +91,41 @@ class Step(Manoeuvre):
                 f"before simulation.end_time = {end_time:g} s", key="steer.start",
                 value=tidy(self.start))
 
+    RECONCILE: ClassVar[bool] = True
+    """The report's reconciliation (steady states, steer size, speed, ramp) applies."""
+
+    def reference_text(self) -> str:
+        return "times from t0 = steer at 50 % (ISO 7401)"
+
     def metrics(self, result) -> dict[str, Any]:
         from ..metrics import step_metrics
         measured = step_metrics(result)
         return {**measured.table(), "settled": measured.settled}
+
+    def summary_text(self, metrics: dict[str, Any]) -> str:
+        steady = metrics["steady_yaw_rate_deg_s"]
+        if math.isnan(steady):  # spun out (or an unstable theory): no steady state
+            return "no steady yaw rate or peak" + (" (spun out)" if metrics.get("spun_out") else "")
+        text = (f"steady yaw rate {steady:.3f} deg/s" if metrics["settled"] else
+                f"yaw rate {steady:.3f} deg/s over the last 0.5 s (NOT SETTLED)")
+        peak_time = metrics["peak_response_time_s"]
+        return text + (f", peak {metrics['peak_yaw_rate_deg_s']:.3f} deg/s {peak_time:.2f} s after t0"
+                       if not math.isnan(peak_time) else ", no peak")
+
+    def notes(self, metrics: dict[str, Any], kind: str) -> list[str]:
+        if math.isnan(metrics["steady_yaw_rate_deg_s"]):
+            return []  # a spin or an unstable theory: said by the caller
+        lines = []
+        if not metrics["settled"]:
+            lines.append(f"the {kind} yaw rate has not settled by the end of the run")
+        if math.isnan(metrics["peak_response_time_s"]):
+            lines.append(f"no {kind} peak (-): the yaw rate does not come back down from its "
+                         "largest value, overshoot 0")
+        if math.isnan(metrics["response_time_s"]) or math.isnan(
+                metrics["lateral_acceleration_response_time_s"]):
+            lines.append(f"a {kind} response time is - : that response never reaches 90 % of its "
+                         "steady value")
+        return lines
 
     def theory(self, scenario):
         from ..linear import simulate_linear
