@@ -221,20 +221,38 @@ def _sweep_arguments(command: argparse.ArgumentParser) -> None:
                          help="a key to vary: evenly spaced START:STOP:COUNT or a list; repeat "
                               "for a grid")
     command.add_argument("--workers", type=int, default=None, metavar="N",
-                         help="local worker processes (default: all cores; 1 = this process)")
+                         help="local worker processes (default: all cores; 1 = this process); "
+                              "only with --executor local")
     command.add_argument("--executor", default="local", choices=("local", "mpi", "dask"),
                          help="where the points run (default: local)")
     command.add_argument("--scheduler", default=None, metavar="ADDRESS",
                          help="Dask scheduler address, e.g. tcp://127.0.0.1:8786")
     command.add_argument("--timeout", type=float, default=600.0, metavar="SECONDS",
                          help="give up if one task takes longer (mpi, dask; default 600)")
+    command.add_argument("--name", default=None, metavar="NAME",
+                         help="name the results DIR/NAME_sweep.csv (default: the scenario's "
+                              "name), e.g. to keep two grids of one scenario in one DIR")
     command.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (``kill``, ``timeout``, Slurm's ``scancel``), raised in the main thread so that
+    it is handled like Ctrl-C: finished work kept, workers stopped; exit 143 (128 + 15)."""
+
+
+EXIT_TERMINATED = 143
+
+
+def _raise_terminated(signum, frame):
+    raise Terminated()
 
 
 def _sweep(args) -> int:
     import time
+    import warnings
     from .executors import open_engine
-    from .parameter_study import SweepFile, header, identity, parse_vary, prepare, run_sweep
+    from .parameter_study import (SweepFile, SweepWarning, header, identity, parse_vary, prepare,
+                                  read_sweep, run_sweep)
     (scenario,) = load_all(args, make_out=False)
     variations: dict = {}
     for text in args.vary:
@@ -244,33 +262,65 @@ def _sweep(args) -> int:
         variations[key] = values
     if args.workers is not None and args.workers < 1:
         raise ScenarioError("expected a worker count >= 1", key="--workers", value=args.workers)
+    if args.workers is not None and args.executor != "local":
+        raise ScenarioError("only for --executor local; with mpi the workers are the ranks but "
+                            "rank 0 (mpiexec -n K+1), with dask the cluster's", key="--workers",
+                            value=args.workers)
     if not args.timeout > 0:
         raise ScenarioError("expected a positive number of seconds", key="--timeout", value=args.timeout)
+    name = scenario.name
+    if args.name is not None:
+        try:
+            name = scenario.renamed(args.name).name  # the rule of scenario names (file names)
+        except ScenarioError as error:
+            raise ScenarioError(error.reason, key="--name", value=args.name) from None
     points = prepare(scenario, variations)  # every point validated before anything starts
     check_output_directory(args.out)
-    path = args.out / f"{scenario.name}_sweep.csv"
+    path = args.out / f"{name}_sweep.csv"
     keys = list(variations)
-    already = SweepFile(path, header(keys), identity(scenario, keys)).done  # refuses another sweep's file
-    if len(variations.get("speed.initial", ())) > 1 and scenario.speed.mode == "drive":
-        print("exu-bicycle: warning: speed.initial is varied in drive mode: the multibody car "
-              "settles at sqrt(drive_force/drag_coefficient) before the steer whatever its "
-              "initial speed, the theory runs at speed.initial; add --set speed.mode=constant "
-              "to compare like with like", file=sys.stderr)
-    skipped = sum(point["hash"] in already for point in points)
-    progress = not args.quiet and sys.stderr.isatty()
-    started = time.perf_counter()
-    with open_engine(args.executor, args.workers, args.scheduler) as engine:
+    shown: set[str] = set()
+
+    def show(message, *_, **__):  # a row that does not parse: one line, once (read twice)
+        if str(message) not in shown:
+            shown.add(str(message))
+            print(f"exu-bicycle: warning: {message}", file=sys.stderr)
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", SweepWarning)
+        warnings.showwarning = show
+        already = SweepFile(path, header(keys), identity(scenario, keys, points)).done  # refuses another sweep's file
+        if len(variations.get("speed.initial", ())) > 1 and scenario.speed.mode == "drive":
+            print("exu-bicycle: warning: speed.initial is varied in drive mode: the multibody car "
+                  "settles at sqrt(drive_force/drag_coefficient) before the steer whatever its "
+                  "initial speed, the theory runs at speed.initial; add --set speed.mode=constant "
+                  "to compare like with like", file=sys.stderr)
+        skipped = sum(point["hash"] in already for point in points)
+        progress = not args.quiet and sys.stderr.isatty()
+        started = time.perf_counter()
         try:
-            rows = run_sweep(scenario, variations, executor=engine.executor, path=path,
-                             progress=progress, workers=engine.workers,
-                             timeout=None if args.executor == "local" else args.timeout)
-        except TimeoutError as error:
-            print(f"exu-bicycle: error: {error}; the finished points are in {path}", file=sys.stderr)
-            return EXIT_FAILURE
+            with open_engine(args.executor, args.workers, args.scheduler) as engine:
+                try:
+                    rows = run_sweep(scenario, variations, executor=engine.executor, path=path,
+                                     progress=progress, workers=engine.workers,
+                                     timeout=None if args.executor == "local" else args.timeout)
+                except TimeoutError as error:
+                    print(f"exu-bicycle: error: {error}; the finished points are in {path}", file=sys.stderr)
+                    return EXIT_FAILURE
+        except KeyboardInterrupt as interrupt:  # Ctrl-C or SIGTERM; open_engine stopped the workers
+            warnings.simplefilter("ignore", SweepWarning)
+            hashes = {point["hash"] for point in points}
+            try:
+                kept = sum(row["status"] == "ok" and row["input_hash"] in hashes
+                           for row in read_sweep(path))
+            except (OSError, ScenarioError):  # stopped before the file had its header
+                kept = 0
+            terminated = isinstance(interrupt, Terminated)
+            print(f"exu-bicycle: {'terminated (SIGTERM)' if terminated else 'interrupted'}; {kept} "
+                  f"finished points kept in {path} (the same command resumes)", file=sys.stderr)
+            return EXIT_TERMINATED if terminated else 130
     elapsed = time.perf_counter() - started
     failed = [row for row in rows if row["status"] != "ok"]
     try:
-        figures = _sweep_figures(rows, keys, args.out / scenario.name)
+        figures = _sweep_figures(rows, keys, args.out / name)
     except Exception as error:  # a figure must not turn a finished sweep into a failure
         print(f"exu-bicycle: warning: no sweep figure ({type(error).__name__}: {error})", file=sys.stderr)
         figures = []
@@ -344,8 +394,15 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``exu-bicycle`` console script."""
     args = _parser().parse_args(argv)
+    import signal
+    import threading
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _raise_terminated) if main_thread else None
     try:
         return COMMANDS[args.command].run(args)
+    except Terminated:
+        print("exu-bicycle: terminated (SIGTERM)", file=sys.stderr)
+        return EXIT_TERMINATED
     except ScenarioError as error:
         print(f"exu-bicycle: error: {error}", file=sys.stderr)
         return EXIT_INPUT
@@ -360,3 +417,6 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as error:  # e.g. the disk filled up while writing
         print(f"exu-bicycle: error: {error}", file=sys.stderr)
         return EXIT_FAILURE
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)

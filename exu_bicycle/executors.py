@@ -5,6 +5,9 @@ module only opens and closes them and says how many workers they have.
 
 - ``local``: ``ProcessPoolExecutor`` with ``workers`` processes (default: all cores), each
   warmed once (Exudyn imported, one model built). ``workers = 1`` runs in this process.
+  The workers never outlive the sweep: when the sweep ends with an exception (Ctrl-C,
+  the command's SIGTERM, an error) they are terminated, and each one polls its parent
+  every :data:`PARENT_POLL_S` and exits when the parent is gone (killed with SIGKILL, say).
 - ``mpi``: ``mpi4py.futures.MPIPoolExecutor``. Launch as
   ``mpiexec -n K+1 python -m mpi4py.futures -m exu_bicycle sweep ... --executor mpi``:
   rank 0 runs the sweep, the other K ranks are the workers. Extra: ``pip install
@@ -17,8 +20,12 @@ module only opens and closes them and says how many workers they have.
 from __future__ import annotations
 
 import contextlib
+import multiprocessing
 import os
+import signal
 import sys
+import threading
+import time
 from dataclasses import dataclass
 from typing import Any, Iterator
 
@@ -28,6 +35,10 @@ PROBE_TIMEOUT_S = 60.0
 """How long a Dask cluster gets to run the probe task before the sweep gives up."""
 CONNECT_TIMEOUT_S = 10.0
 """How long the Dask scheduler gets to answer."""
+PARENT_POLL_S = 1.0
+"""How often a local worker checks that the sweep process is still there."""
+STOP_TIMEOUT_S = 10.0
+"""How long terminated local workers get to exit before they are killed."""
 
 
 @dataclass
@@ -37,6 +48,53 @@ class Engine:
     executor: Any
     workers: int
     description: str
+
+
+def _parent_alive(parent_pid: int) -> bool:
+    """True while the process that started this worker runs. POSIX: an orphan is adopted by
+    another process, so the parent id changes; Windows keeps the id, so the parent's process
+    handle (``multiprocessing.parent_process``) is asked."""
+    if os.getppid() != parent_pid:
+        return False
+    parent = multiprocessing.parent_process()
+    return os.name != "nt" or parent is None or parent.is_alive()
+
+
+def _exit_with_parent(parent_pid: int) -> None:
+    while _parent_alive(parent_pid):
+        time.sleep(PARENT_POLL_S)
+    os._exit(1)  # the sweep is gone: nobody takes this worker's rows
+
+
+def _local_worker(parent_pid: int) -> None:
+    """Initializer of a local worker: the default SIGTERM action (a forked worker would
+    otherwise inherit the command's handler and survive ``terminate()``), Ctrl-C ignored (a
+    terminal sends it to every process of the job; the sweep process handles it and stops
+    the workers), a watchdog that exits when the parent is gone, then the warm-up."""
+    from .parameter_study import _warm
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_exit_with_parent, args=(parent_pid,), daemon=True,
+                     name="exu_bicycle parent watchdog").start()
+    _warm()
+
+
+def _stop_workers(pool) -> None:
+    """Cancel what has not started and terminate the worker processes (running tasks are
+    abandoned); wait for them to exit, killing any that do not within STOP_TIMEOUT_S.
+    ``shutdown(cancel_futures=True)`` alone lets running tasks finish."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        with contextlib.suppress(ProcessLookupError, ValueError, AttributeError):
+            process.terminate()
+    deadline = time.monotonic() + STOP_TIMEOUT_S
+    for process in processes:
+        with contextlib.suppress(ValueError, AttributeError):
+            process.join(max(0.0, deadline - time.monotonic()))
+            if process.is_alive():
+                process.kill()
+                process.join(1.0)
 
 
 def _probe() -> str:
@@ -62,9 +120,14 @@ def open_engine(kind: str = "local", workers: int | None = None,
             yield Engine(None, 1, "serial, in this process")
             return
         from concurrent.futures import ProcessPoolExecutor
-        from .parameter_study import _warm
-        with ProcessPoolExecutor(max_workers=count, initializer=_warm) as pool:
+        pool = ProcessPoolExecutor(max_workers=count, initializer=_local_worker,
+                                   initargs=(os.getpid(),))
+        try:
             yield Engine(pool, count, f"local: {count} worker processes")
+        except BaseException:
+            _stop_workers(pool)
+            raise
+        pool.shutdown(wait=True)
         return
     if kind == "mpi":
         try:

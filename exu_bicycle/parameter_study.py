@@ -4,7 +4,10 @@ Each point of the grid is one scenario (the base with the point's overrides, val
 before anything runs). For each point the multibody model and the linear theory run and
 one row of numbers comes back (:data:`COLUMNS`). Rows are appended to a CSV as chunks of
 points finish, so an interrupted sweep keeps every finished point, and a rerun with the
-same inputs skips them: a point is identified by a hash of its complete scenario.
+same inputs skips them: a point is identified by a hash of its complete scenario, a sweep
+(:func:`identity`) by its base scenario, varied keys and grid values. While a run appends
+to a file it holds an operating-system lock on it (:meth:`SweepFile.locked`), which the
+OS releases when that process ends, however it ends.
 
 The seam is a ``concurrent.futures.Executor``: ``None`` runs in this process, a
 ``ProcessPoolExecutor`` on the cores of one machine, ``mpi4py.futures.MPIPoolExecutor``
@@ -26,6 +29,9 @@ import json
 import math
 import os
 import pathlib
+import re
+import tempfile
+import warnings
 from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
@@ -220,19 +226,21 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
             row["steady_difference_percent"] = 100.0 * (m.steady_yaw_rate_deg_s - theory_steady) / theory_steady
         row["status"] = row["status"] or "ok"
     except Exception as error:  # a failing point is recorded, the sweep goes on
-        if _interrupted(error):
-            raise KeyboardInterrupt from error
+        interrupt = _interrupted(error)
+        if interrupt is not None:  # the same kind (Ctrl-C, or the command's SIGTERM)
+            raise type(interrupt)() from error
         row.update(status="failed", error=f"{type(error).__name__}: {error}".replace("\n", " "))
     return row
 
 
-def _interrupted(error: BaseException) -> bool:
-    """True if Ctrl-C caused this error (Exudyn hands it back as a SystemError)."""
+def _interrupted(error: BaseException) -> KeyboardInterrupt | None:
+    """The KeyboardInterrupt (Ctrl-C, or a subclass such as the command's SIGTERM) that
+    caused this error, if one did (Exudyn hands it back as a SystemError), else None."""
     while error is not None:
         if isinstance(error, KeyboardInterrupt):
-            return True
+            return error
         error = error.__cause__ or error.__context__
-    return False
+    return None
 
 
 def _missing_as_none(row: dict) -> dict:
@@ -259,18 +267,142 @@ def header(keys: Iterable[str]) -> list[str]:
     return ["point", *keys, *COLUMNS]
 
 
-def identity(base: Scenario, keys: Sequence[str]) -> dict[str, Any]:
-    """What makes two runs the same sweep: the base scenario and the varied keys, in order."""
-    return {"base": input_hash(base.to_mapping()), "keys": list(keys)}
+def identity(base: Scenario, keys: Sequence[str], points: Sequence[Mapping[str, Any]],
+             report: str | None = None) -> dict[str, Any]:
+    """What makes two runs the same sweep, as the file's first line records it.
+
+    ``base``: hash of the base scenario; ``keys``: the varied keys, in order; ``points``:
+    the grid's size; ``grid``: a hash of the points' hashes (:func:`prepare`) in grid
+    order, so it covers every value of every varied key (``0.7:1.5:200`` and ``0.7:1.5:50``
+    are two sweeps). ``report``: present only for the sweep of a report
+    (:func:`exu_bicycle.report.run_sweep_section`), naming its definition; the report owns
+    that file and replaces it when its sweep changes (:class:`SweepFile`).
+    """
+    grid_hash = hashlib.sha256("".join(p["hash"] for p in points).encode()).hexdigest()[:16]
+    sweep = {"base": input_hash(base.to_mapping()), "keys": list(keys), "points": len(points),
+             "grid": grid_hash}
+    if report is not None:
+        sweep["report"] = report
+    return sweep
+
+
+class SweepWarning(UserWarning):
+    """A row of a sweep file that does not parse: it is dropped (the message names the file
+    and the line), and a point it held is run again on resume."""
+
+
+_MARKER = "# sweep: "
+_TEXT_COLUMNS = {"status", "error", "input_hash"}
+_BOOLEAN_COLUMNS = {"stable", "settled", "spun_out"}
+_NUMBER_COLUMNS = set(COLUMNS) - _TEXT_COLUMNS - _BOOLEAN_COLUMNS
+_REQUIRED_COLUMNS = ("point", "status", "input_hash")
+_HASH = re.compile(r"[0-9a-f]{16}")
+_WHOLE = re.compile(r"[0-9]+")
+
+
+def _cell(name: str, text: str):
+    """One CSV field as :func:`read_sweep` returns it; ValueError if it cannot be that column's."""
+    if name == "point":
+        if not _WHOLE.fullmatch(text):
+            raise ValueError(f"point = {text!r} is not a whole number")
+        return int(text)
+    if name == "status":
+        if text not in ("ok", "failed"):
+            raise ValueError(f"status = {text!r} is neither ok nor failed")
+        return text
+    if name == "input_hash":
+        if not _HASH.fullmatch(text):
+            raise ValueError(f"input_hash = {text!r} is not 16 hex digits")
+        return text
+    if text == "":
+        return None
+    if name == "error":
+        return text
+    if name in _BOOLEAN_COLUMNS:
+        if text not in ("True", "False"):
+            raise ValueError(f"{name} = {text!r} is neither True nor False")
+        return text == "True"
+    try:
+        return float(text)
+    except ValueError:
+        if name in _NUMBER_COLUMNS:
+            raise ValueError(f"{name} = {text!r} is not a number") from None
+        return text  # a varied key with text values, e.g. speed.mode
+
+
+def _head(lines: list[str]) -> tuple[Any, list[str] | None, int]:
+    """(the ``# sweep:`` identity or None, the header or None, index of the first data line)."""
+    sweep = None
+    if lines and lines[0].startswith(_MARKER):
+        try:
+            sweep = json.loads(lines[0][len(_MARKER):])
+        except ValueError:
+            pass
+    for index, line in enumerate(lines):
+        if not line.startswith("#"):
+            return sweep, next(csv.reader([line]), []), index + 1
+    return sweep, None, len(lines)
+
+
+def _data_rows(path, lines: list[str], start: int, columns: list[str],
+               unfinished: bool) -> list[dict[str, Any]]:
+    """The rows of ``lines[start:]`` that parse; each one that does not is dropped with a
+    :class:`SweepWarning` naming the file and its line (1-based, as an editor counts)."""
+    rows = []
+
+    def drop(number, why):
+        warnings.warn(f"{path} line {number}: dropped a row that does not parse ({why}); "
+                      "a point it held runs again on resume", SweepWarning, stacklevel=4)
+    for number, line in enumerate(lines[start:], start=start + 1):
+        if line.startswith("#"):
+            continue
+        try:
+            fields = next(csv.reader([line]), [])
+            if len(fields) != len(columns):
+                raise ValueError(f"{len(fields)} fields, the header has {len(columns)}")
+            rows.append({name: _cell(name, text) for name, text in zip(columns, fields)})
+        except (ValueError, csv.Error) as error:
+            drop(number, error)
+    if unfinished:
+        drop(len(lines) + 1, "the last row has no end of line: its run stopped while writing it")
+    return rows
+
+
+def _lines(data: bytes) -> tuple[list[str], bool]:
+    """A file's lines (split at "\\n" only) and whether an unfinished last line was cut off."""
+    pieces = data.decode("utf-8", errors="replace").split("\n")
+    return pieces[:-1], pieces[-1] != ""
+
+
+def lock_path(path: str | pathlib.Path) -> pathlib.Path:
+    """Where the OS lock of a sweep file is taken: a file in the temporary directory named
+    by a hash of the sweep file's real absolute path, so nothing is written beside the
+    results and every spelling of one path (relative, through a symbolic link) is one lock."""
+    real = os.path.normcase(os.path.realpath(path))
+    digest = hashlib.sha256(real.encode("utf-8", errors="surrogateescape")).hexdigest()[:20]
+    return pathlib.Path(tempfile.gettempdir()) / f"exu_bicycle-sweep-{digest}.lock"
+
+
+def _earlier_format(sweep: Any) -> bool:
+    """A ``# sweep:`` line of the format before grids were recorded ({"base", "keys"} only)."""
+    return isinstance(sweep, dict) and set(sweep) == {"base", "keys"}
 
 
 class SweepFile:
-    """The ``<name>_sweep.csv`` of a sweep: read once for resuming, then appended to.
+    """The ``<name>_sweep.csv`` of a sweep: read for resuming, then appended to.
 
-    The first line, ``# sweep: {...}``, names the base scenario (a hash) and the varied
-    keys; a file of another sweep is refused (nothing is overwritten or mixed). Points with
-    ``status = ok`` are done; a failed point is run again on resume and its newest row
-    counts (:func:`read_sweep`).
+    The first line, ``# sweep: {...}``, is the sweep's :func:`identity` (base scenario,
+    varied keys, grid values). A file of another sweep is refused with a
+    :class:`ScenarioError` (nothing is overwritten or mixed; the message says how to keep
+    both) — except with ``replace``, the report's own file (:func:`exu_bicycle.report.run_sweep_section`):
+    a file written by a report's sweep, or in the format before grids were recorded (when a
+    report's file and a sweep's could not be told apart), is then replaced. A file of
+    ``exu-bicycle sweep`` is never replaced. Points with ``status = ok`` are done; a failed
+    point is run again on resume and its newest row counts (:func:`read_sweep`). A row that
+    does not parse is dropped with a :class:`SweepWarning` naming the file and line.
+
+    Creating the object only reads the file; :meth:`locked` takes the lock and then
+    repairs (a half-written last row cut off) or replaces it.
 
     Parameters
     ----------
@@ -279,36 +411,75 @@ class SweepFile:
         The header.
     sweep : dict
         :func:`identity` of the sweep.
+    replace : bool
+        Replace a report's file of another sweep instead of refusing it.
     """
 
-    def __init__(self, path: pathlib.Path, columns: list[str], sweep: dict[str, Any]):
-        self.path, self.columns, self.sweep = pathlib.Path(path), columns, sweep
+    def __init__(self, path: pathlib.Path, columns: list[str], sweep: dict[str, Any],
+                 replace: bool = False):
+        self.path, self.columns, self.sweep, self.replace = pathlib.Path(path), columns, sweep, replace
         self.done: set[str] = set()
-        if self.path.exists():
-            self._read_existing()
+        self._load(repair=False)
 
     def _refuse(self, why: str):
-        raise ScenarioError(f"{why}; choose another --out or remove the file", key="sweep file",
-                            value=str(self.path))
+        raise ScenarioError(why, key="sweep file", value=str(self.path))
 
-    def _read_existing(self) -> None:
-        text = self.path.read_text(encoding="utf-8")
-        if text and not text.endswith("\n"):  # interrupted mid-row: drop the partial row
-            text = text[: text.rfind("\n") + 1]
-            self.path.write_text(text, encoding="utf-8")
-        lines = text.splitlines()
-        if not lines:
+    def _differences(self, found: dict, columns: list[str] | None) -> list[str]:
+        """How the file's sweep differs from this one (empty: the same sweep)."""
+        ours, differences = self.sweep, []
+        if found.get("base") != ours["base"]:
+            differences.append("another base scenario")
+        if found.get("keys") != ours["keys"]:
+            differences.append(f"varied keys {', '.join(map(str, found.get('keys') or []))}")
+        elif _earlier_format(found):
+            differences.append("written before sweep files recorded their grid values")
+        elif (found.get("grid"), found.get("points")) != (ours["grid"], ours["points"]):
+            differences.append(f"other values of {', '.join(ours['keys'])}: the file's grid has "
+                               f"{found.get('points')} points, this one {ours['points']}")
+        if ("report" in found) != ("report" in ours):
+            differences.append("written by a report's sweep" if "report" in found
+                               else "written by exu-bicycle sweep, which a report never replaces")
+        elif found.get("report") != ours.get("report"):
+            differences.append(f"the report sweep {found.get('report')}")
+        if not differences and columns is not None and columns != self.columns:
+            differences.append("other columns")
+        return differences
+
+    def _load(self, repair: bool) -> None:
+        """Read the file: refuse or (``replace``) replace another sweep's; collect the done
+        points. ``repair`` (only under the lock): cut a half-written last row, replace."""
+        self.done = set()
+        try:
+            data = self.path.read_bytes()
+        except FileNotFoundError:
             return
-        marker = "# sweep: "
-        if not lines[0].startswith(marker) or json.loads(lines[0][len(marker):]) != self.sweep:
-            self._refuse("belongs to another sweep (another base scenario or other varied keys)")
-        data = [line for line in lines if not line.startswith("#")]
-        if not data or next(csv.reader([data[0]])) != self.columns:
-            self._refuse("has other columns")
-        position, status = self.columns.index("input_hash"), self.columns.index("status")
-        for row in csv.reader(data[1:]):
-            if len(row) == len(self.columns) and row[status] == "ok":
-                self.done.add(row[position])
+        if not data:
+            return
+        lines, unfinished = _lines(data)
+        if not lines and f"{_MARKER}{json.dumps(self.sweep)}\n".encode().startswith(data):
+            if repair:  # stopped while writing this sweep's first line: as new
+                os.truncate(self.path, 0)
+            return
+        found, columns, start = _head(lines)
+        if not isinstance(found, dict):
+            self._refuse("is not a sweep file (its first line is not '# sweep: {...}'); use "
+                         "another --out or --name")
+        differences = self._differences(found, columns)
+        if differences:
+            if not (self.replace and ("report" in found or _earlier_format(found))):
+                self._refuse(f"belongs to another sweep ({'; '.join(differences)}); "
+                             "use another --out or --name to keep both")
+            if repair:
+                os.truncate(self.path, 0)  # the report's own file, of an older report sweep
+            return
+        if columns is None:  # stopped while writing the header: as new
+            if repair:
+                os.truncate(self.path, 0)
+            return
+        if repair and unfinished:  # interrupted mid-row: the next append must start a line
+            os.truncate(self.path, data.rfind(b"\n") + 1)
+        rows = _data_rows(self.path, lines, start, columns, unfinished)
+        self.done = {row["input_hash"] for row in rows if row["status"] == "ok"}
 
     def append(self, rows: Iterable[Mapping[str, Any]]) -> None:
         """Append rows (one write, flushed), writing the header first if the file is new."""
@@ -316,7 +487,7 @@ class SweepFile:
         writer = csv.writer(buffer, lineterminator="\n")
         if not self.path.exists() or self.path.stat().st_size == 0:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            buffer.write(f"# sweep: {json.dumps(self.sweep)}\n")
+            buffer.write(f"{_MARKER}{json.dumps(self.sweep)}\n")
             writer.writerow(self.columns)
         for row in rows:
             writer.writerow([cell_text(row.get(name)) for name in self.columns])
@@ -329,45 +500,53 @@ class SweepFile:
 
     @contextlib.contextmanager
     def locked(self):
-        """Hold an exclusive lock beside the file: two runs never append to one sweep."""
-        import fcntl
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        with open(self.path.with_name(self.path.name + ".lock"), "w") as lock:
-            try:
-                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except OSError:
-                self._refuse("is being written by another run")
-            try:
-                yield self
-            finally:
-                fcntl.flock(lock, fcntl.LOCK_UN)
+        """Hold the sweep's lock while appending: two runs never append to one file.
 
-
-_TEXT_COLUMNS = {"status", "error", "input_hash"}
-_BOOLEAN_COLUMNS = {"stable", "settled", "spun_out"}
+        An exclusive operating-system lock (``filelock``: ``flock`` on POSIX, ``msvcrt``
+        locking on Windows) on :func:`lock_path`, taken without waiting: a file another
+        run holds is refused. The OS releases the lock when its holder ends, however it
+        ends (Ctrl-C, SIGTERM, SIGKILL, a crash), so a lock never outlives the run: forked
+        worker processes do not keep it (filelock 4 drops it in a forked child, and the
+        workers exit when their parent is gone, :mod:`exu_bicycle.executors`). The lock
+        guards runs on one machine (the temporary directory is per machine). Under the lock the
+        file is read again (another run may have appended meanwhile), a half-written last
+        row is cut off and a report's outdated file replaced.
+        """
+        import filelock
+        lock = filelock.FileLock(lock_path(self.path), timeout=0)
+        try:
+            lock.acquire()
+        except filelock.Timeout:
+            self._refuse("is being written by another run, which holds its lock; wait for "
+                         "it to end, or use another --out or --name")
+        try:
+            self._load(repair=True)
+            yield self
+        finally:
+            lock.release()
 
 
 def read_sweep(path: str | pathlib.Path) -> list[dict[str, Any]]:
     """Rows of a sweep CSV in grid order, the newest row of each point: numbers as floats
     (``point`` as int), ``stable``/``settled``/``spun_out`` as bool, empty fields as None,
-    ``status``/``error``/``input_hash`` and non-numeric varied values as text."""
-    def value(name, text):
-        if text == "":
-            return None
-        if name in _TEXT_COLUMNS:
-            return text
-        if name in _BOOLEAN_COLUMNS:
-            return text == "True"
-        try:
-            return float(text)
-        except ValueError:
-            return text
-    with open(path, encoding="utf-8", newline="") as stream:
-        rows = [{k: value(k, v) for k, v in row.items()}
-                for row in csv.DictReader(line for line in stream if not line.startswith("#"))]
+    ``status``/``error``/``input_hash`` and non-numeric varied values as text.
+
+    A row that does not parse (another number of fields, a value its column cannot hold, a
+    last line without its end of line) is dropped with a :class:`SweepWarning` naming the
+    file and the line.
+
+    Raises
+    ------
+    ScenarioError
+        The file has no header with ``point``, ``status`` and ``input_hash``.
+    """
+    lines, unfinished = _lines(pathlib.Path(path).read_bytes())
+    _, columns, start = _head(lines)
+    if columns is None or not set(_REQUIRED_COLUMNS) <= set(columns):
+        raise ScenarioError(f"not a sweep file: no header with {', '.join(_REQUIRED_COLUMNS)}",
+                            key="sweep file", value=str(path))
     newest = {}
-    for row in rows:
-        row["point"] = int(row["point"])
+    for row in _data_rows(path, lines, start, columns, unfinished):
         newest[row["input_hash"]] = row
     return sorted(newest.values(), key=lambda row: row["point"])
 
@@ -378,15 +557,25 @@ def _chunks(items: list, size: int) -> list[list]:
     return [items[i:i + size] for i in range(0, len(items), size)]
 
 
-def run_sweep(base: Scenario, variations: Mapping[str, Sequence], executor=None,
+def as_scenario(scenario: Scenario | str | os.PathLike) -> Scenario:
+    """A Scenario as it is, a path (str or path-like) read with :func:`exu_bicycle.load_scenario`."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    if isinstance(scenario, (str, os.PathLike)):
+        from .scenario import load_scenario
+        return load_scenario(scenario)
+    raise TypeError(f"expected a Scenario or a scenario file path, not {type(scenario).__name__}")
+
+
+def run_sweep(base: Scenario | str | os.PathLike, variations: Mapping[str, Sequence], executor=None,
               path: str | pathlib.Path | None = None, progress: bool = False,
               chunk_size: int | None = None, workers: int = 1,
-              timeout: float | None = None) -> list[dict[str, Any]]:
+              timeout: float | None = None, report: str | None = None) -> list[dict[str, Any]]:
     """Run a sweep and return every row of the grid, in grid order.
 
     Parameters
     ----------
-    base : Scenario
+    base : Scenario, or a scenario file path (as for :func:`exu_bicycle.load_scenario`)
     variations : mapping of dotted key -> sequence of values
         File keys and units, as for ``--set``.
     executor : concurrent.futures.Executor, optional
@@ -403,21 +592,35 @@ def run_sweep(base: Scenario, variations: Mapping[str, Sequence], executor=None,
     timeout : float, optional
         Give up (TimeoutError) when no task has finished for this many seconds: guards
         against a cluster whose workers cannot run the task or have stopped.
+    report : str, optional
+        The name of the report sweep that owns ``path``: a file of an earlier report sweep
+        there is replaced rather than refused (:class:`SweepFile`, ``replace``).
+
+    Raises
+    ------
+    ScenarioError
+        A point is not a valid scenario; ``path`` holds another sweep or another run is
+        writing it (nothing is run or written).
 
     A worker process that dies (``BrokenProcessPool``) fails the points it still had; they
-    are recorded as failed and run again on resume.
+    are recorded as failed and run again on resume. An interrupt (KeyboardInterrupt)
+    cancels the tasks not started and propagates; finished chunks are in the file.
     """
+    base = as_scenario(base)
     points = prepare(base, variations)
     keys = list(variations)
-    store = (SweepFile(pathlib.Path(path), header(keys), identity(base, keys))
+    store = (SweepFile(pathlib.Path(path), header(keys), identity(base, keys, points, report),
+                       replace=report is not None)
              if path is not None else None)
     with store.locked() if store is not None else contextlib.nullcontext():
         rows = _run(points, base.to_mapping(), store, executor, progress, chunk_size, workers,
                     timeout)
         if store is not None and len(rows) < len(points):
             fresh = {row["input_hash"] for row in rows}
-            rows += [row for row in read_sweep(store.path)
-                     if row["input_hash"] not in fresh and row["input_hash"] in store.done]
+            with warnings.catch_warnings():  # the rows that do not parse were named on reading
+                warnings.simplefilter("ignore", SweepWarning)
+                rows += [row for row in read_sweep(store.path)
+                         if row["input_hash"] not in fresh and row["input_hash"] in store.done]
     index = {p["hash"]: p["point"] for p in points}
     rows = [{**row, "point": index[row["input_hash"]]} for row in rows if row["input_hash"] in index]
     return sorted(rows, key=lambda row: row["point"])
@@ -470,15 +673,17 @@ def _failed_row(point, message: str) -> dict[str, Any]:
     return row
 
 
-def sweep(scenario: Scenario, variations: Mapping[str, Sequence], executor=None,
-          **options) -> list[dict[str, Any]]:
+def sweep(scenario: Scenario | str | os.PathLike, variations: Mapping[str, Sequence],
+          executor=None, **options) -> list[dict[str, Any]]:
     """Run a parameter study: ``exu_bicycle.sweep(scenario, {key: values}, executor=None)``.
 
-    Returns the table as a list of dicts, one per grid point in grid order (keys:
-    ``point``, the varied keys, :data:`COLUMNS`). Options as :func:`run_sweep`.
+    ``scenario`` is a Scenario or a scenario file path (anything
+    :func:`exu_bicycle.load_scenario` reads). Returns the table as a list of dicts, one per
+    grid point in grid order (keys: ``point``, the varied keys, :data:`COLUMNS`). Options
+    as :func:`run_sweep`.
 
     >>> import exu_bicycle                                              # doctest: +SKIP
-    >>> rows = exu_bicycle.sweep(exu_bicycle.Scenario(),
+    >>> rows = exu_bicycle.sweep("scenarios/baseline.toml",
     ...                          {"vehicle.cog_to_front_axle": [0.9, 1.15, 1.27]})
     """
     return run_sweep(scenario, variations, executor=executor, **options)

@@ -339,16 +339,23 @@ def load_report_sweep(definition: pathlib.Path) -> tuple[Scenario, dict, dict[st
 
 def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int | None = None) -> SweepSection:
     """Run a report sweep definition (:func:`load_report_sweep`) on the local cores and draw
-    its curves with the marks."""
+    its curves with the marks.
+
+    The table, ``out/<definition stem>_sweep.csv``, is the report's own: a rerun of the same
+    sweep resumes it, and after an edit of the definition or of its scenario (another sweep)
+    the report replaces its earlier table instead of refusing it. A file of
+    ``exu-bicycle sweep`` at that path is never replaced (ScenarioError: use another --out).
+    """
     from . import plotting
     from .executors import open_engine
     from .parameter_study import run_sweep
     base, variations, marks = load_report_sweep(definition)
     key = next(iter(variations))
-    stem = pathlib.Path(definition).stem  # cog.toml -> cog_sweep.csv: not a user's own sweep file
+    stem = pathlib.Path(definition).stem  # cog.toml -> cog_sweep.csv
     table = out / f"{stem}_sweep.csv"
     with open_engine("local", workers) as engine:
-        rows = run_sweep(base, variations, executor=engine.executor, path=table, workers=engine.workers)
+        rows = run_sweep(base, variations, executor=engine.executor, path=table, workers=engine.workers,
+                         report=stem)
     figure = plotting.save(plotting.sweep_figure(rows, key, marks), out / f"{stem}_sweep.png")
     return SweepSection(rows, key, marks, figure, table, base)
 

@@ -1,10 +1,13 @@
 """Parameter studies: grid, validation, resume, failures, and local/MPI/Dask == serial."""
 import csv
+import json
 import os
+import pathlib
 import shutil
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 
 import pytest
@@ -102,9 +105,13 @@ def test_a_truncated_last_row_is_dropped_and_recomputed(base, tmp_path):
     text = path.read_text()
     path.write_text(text[: len(text) - 20])  # killed while writing the last row
     keys = ["vehicle.cog_to_front_axle"]
-    assert len(SweepFile(path, header(keys), identity(base, keys)).done) == 1
-    rows = run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]}, path=path)
+    points = prepare(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]})
+    with pytest.warns(parameter_study.SweepWarning, match=r"s\.csv line 4: .*no end of line"):
+        assert len(SweepFile(path, header(keys), identity(base, keys, points)).done) == 1
+    with pytest.warns(parameter_study.SweepWarning, match="line 4: .*no end of line"):
+        rows = run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]}, path=path)
     assert len(read_sweep(path)) == 2 and len(rows) == 2
+    assert path.read_text().startswith(text[:text.index("\n", text.index("\n") + 1)])
 
 
 def test_another_sweeps_file_is_refused_not_overwritten(base, tmp_path):
@@ -116,6 +123,146 @@ def test_another_sweeps_file_is_refused_not_overwritten(base, tmp_path):
     with pytest.raises(ScenarioError, match="another sweep"):  # same key, other base car
         run_sweep(base.updated({"steer.angle_deg": 0.5}), {"vehicle.cog_to_front_axle": [0.9]}, path=path)
     assert path.read_text() == before
+
+
+def test_another_grid_of_the_same_key_is_refused_not_mixed(base, tmp_path):
+    path = tmp_path / "s.csv"
+    run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0, 1.1]}, path=path)
+    before = path.read_text()
+    for other in ([0.9, 1.0], [0.9, 1.0, 1.2], [1.1, 1.0, 0.9]):  # fewer, one other value, order
+        with pytest.raises(ScenarioError, match="other values of vehicle.cog_to_front_axle.*"
+                                                "use another --out or --name to keep both"):
+            run_sweep(base, {"vehicle.cog_to_front_axle": other}, path=path)
+    assert path.read_text() == before
+
+
+def test_another_grid_is_refused_by_the_command_and_name_keeps_both(tmp_path):
+    p = _cli("sweep", *CLI_ARGS, "--workers", "1", "--out", tmp_path)
+    assert p.returncode == 0, p.stderr
+    path = tmp_path / "baseline_sweep.csv"
+    before = path.read_text()
+    coarse = [CLI_ARGS[0], "--vary", "vehicle.cog_to_front_axle=0.9:1.4:3", *CLI_ARGS[3:]]
+    p = _cli("sweep", *coarse, "--workers", "1", "--out", tmp_path)
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
+    assert "another sweep" in p.stderr and "use another --out or --name to keep both" in p.stderr
+    assert "remove" not in p.stderr and path.read_text() == before
+    p = _cli("sweep", *coarse, "--workers", "1", "--name", "coarse", "--out", tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "coarse_sweep.png").exists()
+    fine, coarse_rows = _rows(path), _rows(tmp_path / "coarse_sweep.csv")
+    assert [float(r["vehicle.cog_to_front_axle"]) for r in fine] == [0.9, 1.0, 1.1, 1.2, 1.3, 1.4]
+    assert [float(r["vehicle.cog_to_front_axle"]) for r in coarse_rows] == [0.9, 1.15, 1.4]
+    p = _cli("sweep", *coarse, "--name", "../coarse", "--out", tmp_path)
+    assert p.returncode == 2 and "--name = '../coarse'" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_a_row_that_does_not_parse_is_dropped_with_a_warning_and_its_point_runs_again(
+        base, tmp_path, monkeypatch):
+    path = tmp_path / "baseline_sweep.csv"
+    vary = {"vehicle.cog_to_front_axle": [0.9, 1.0, 1.1]}
+    good = run_sweep(base, vary, path=path, chunk_size=1)
+    lines = path.read_text().splitlines(keepends=True)  # marker, header, points 0, 1, 2
+    lines[3] = lines[3].replace(",ok,", ",OK?,")  # point 1's row damaged
+    lines.insert(3, "garbage,row\n")  # as `sed -i '3a garbage,row'`: now line 4
+    path.write_text("".join(lines))
+    with pytest.warns(parameter_study.SweepWarning) as caught:
+        rows = read_sweep(path)
+    messages = sorted(str(w.message) for w in caught)
+    assert len(messages) == 2
+    assert messages[0].startswith(f"{path} line 4: dropped a row that does not parse (2 fields")
+    assert messages[1].startswith(f"{path} line 5: dropped a row that does not parse (status = 'OK?'")
+    assert rows == [good[0], good[2]]
+    original, seen = parameter_study.evaluate_chunk, []
+    monkeypatch.setattr(parameter_study, "evaluate_chunk",
+                        lambda b, points: seen.extend(p["point"] for p in points) or original(b, points))
+    with pytest.warns(parameter_study.SweepWarning) as caught:
+        assert run_sweep(base, vary, path=path) == good
+    assert sorted({str(w.message) for w in caught}) == messages
+    assert seen == [1]  # only the point whose row was dropped
+
+
+def test_a_row_that_does_not_parse_is_one_warning_line_in_the_command(tmp_path, serial_csv):
+    p = _cli("sweep", *CLI_ARGS, "--workers", "1", "--out", tmp_path)
+    assert p.returncode == 0, p.stderr
+    path = tmp_path / "baseline_sweep.csv"
+    lines = path.read_text().splitlines(keepends=True)
+    lines.insert(3, "garbage,row\n")
+    path.write_text("".join(lines))
+    p = _cli("sweep", *CLI_ARGS, "--workers", "1", "--out", tmp_path)
+    assert p.returncode == 0 and "Traceback" not in p.stderr, p.stderr
+    assert p.stderr.splitlines() == [
+        f"exu-bicycle: warning: {path} line 4: dropped a row that does not parse (2 fields, the "
+        f"header has {len(header(['vehicle.cog_to_front_axle']))}); a point it held runs again on resume"]
+    assert "(6 already in the file), 0 run" in p.stdout
+    assert path.read_text() == "".join(lines)  # the file is left as it was
+
+
+def test_the_report_sweep_replaces_its_own_table_after_a_scenario_edit(tmp_path):
+    from exu_bicycle.report import load_report_sweep, run_sweep_section
+    car = tmp_path / "car.toml"
+    shutil.copy(SCENARIOS / "baseline.toml", car)
+    definition = tmp_path / "cog.toml"
+    definition.write_text('scenario = "car.toml"\n[set]\n"simulation.end_time" = 3.0\n'
+                          '[vary]\n"vehicle.cog_to_front_axle" = [0.9, 1.0, 1.1]\n')
+    out = tmp_path / "out"
+    first = run_sweep_section(definition, out, workers=1)
+    assert [r["status"] for r in first.rows] == ["ok"] * 3
+    assert run_sweep_section(definition, out, workers=1).rows == first.rows  # resumed
+    car.write_text(car.read_text().replace("angle_deg = 5.0", "angle_deg = 2.0"))
+    edited = run_sweep_section(definition, out, workers=1)  # used to be refused: another sweep
+    assert edited.table == out / "cog_sweep.csv"
+    fresh = run_sweep(*load_report_sweep(definition)[:2])  # the edited car, no file
+    assert edited.rows == fresh and read_sweep(edited.table) == fresh  # only the new sweep's rows
+    assert fresh != first.rows
+    assert run_sweep_section(definition, out, workers=1).rows == fresh  # and it resumes again
+    assert sorted(os.listdir(out)) == ["cog_sweep.csv", "cog_sweep.png"]
+
+
+def test_the_report_never_replaces_a_sweep_commands_file(base, tmp_path):
+    from exu_bicycle.report import run_sweep_section
+    out = tmp_path / "out"
+    users = out / "cog_sweep.csv"  # e.g. exu-bicycle sweep ... --name cog --out out
+    run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=users)
+    before = users.read_text()
+    with pytest.raises(ScenarioError, match="exu-bicycle sweep, which a report never replaces"):
+        run_sweep_section(SCENARIOS / "sweeps" / "cog.toml", out, workers=1)
+    assert users.read_text() == before
+
+
+def test_a_report_table_of_the_earlier_format_is_replaced(tmp_path):
+    from exu_bicycle.report import run_sweep_section
+    definition = tmp_path / "cog.toml"
+    definition.write_text(f'scenario = "{(SCENARIOS / "baseline.toml").as_posix()}"\n[set]\n'
+                          '"simulation.end_time" = 3.0\n[vary]\n"vehicle.cog_to_front_axle" = [0.9, 1.0]\n')
+    out = tmp_path / "out"
+    section = run_sweep_section(definition, out, workers=1)
+    text = section.table.read_text().splitlines(keepends=True)
+    sweep = json.loads(text[0][len("# sweep: "):])
+    text[0] = "# sweep: " + json.dumps({"base": sweep["base"], "keys": sweep["keys"]}) + "\n"
+    section.table.write_text("".join(text[:3]))  # the earlier format, one row
+    assert run_sweep_section(definition, out, workers=1).rows == section.rows
+    assert section.table.read_text().startswith("# sweep: " + json.dumps(sweep))
+    assert sweep["report"] == "cog" and sweep["points"] == 2 and len(sweep["grid"]) == 16
+
+
+def test_the_lock_is_the_operating_systems_and_ends_with_its_holder(base, tmp_path):
+    path = tmp_path / "s.csv"
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import sys, time\nfrom exu_bicycle.parameter_study import SweepFile\n"
+         "with SweepFile(sys.argv[1], [], {}).locked():\n    print('locked', flush=True)\n"
+         "    time.sleep(600)\n", str(path)], cwd=ROOT, stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline() == "locked\n"
+        with pytest.raises(ScenarioError, match="being written by another run"):
+            run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=path)
+    finally:
+        holder.kill()
+        holder.wait(timeout=60)
+    assert len(run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=path)) == 1  # released
+    assert os.listdir(tmp_path) == ["s.csv"]  # nothing beside the results
+    assert parameter_study.lock_path(path).parent == pathlib.Path(tempfile.gettempdir())
+    assert parameter_study.lock_path(tmp_path / "." / "s.csv") == parameter_study.lock_path(path)
 
 
 def test_hashes_that_look_like_numbers_stay_text(base, tmp_path):
@@ -185,6 +332,12 @@ def test_local_processes_give_the_serial_rows(base, serial):
 
 def test_api_sweep_and_definition_file(base, serial):
     assert exu_bicycle.sweep(base, VARY) == serial
+    file = SCENARIOS / "baseline.toml"
+    expected = exu_bicycle.sweep(exu_bicycle.load_scenario(file), {"vehicle.cog_to_front_axle": [1.0]})
+    for path in (str(file), file):  # a path wherever load_scenario takes one
+        assert exu_bicycle.sweep(path, {"vehicle.cog_to_front_axle": [1.0]}) == expected
+    with pytest.raises(TypeError, match="Scenario or a scenario file path"):
+        exu_bicycle.sweep({"vehicle": {}}, VARY)
     scenario, variations, marks = load_sweep(SCENARIOS / "sweeps" / "cog.toml")
     assert scenario.name == "baseline" and marks == {"under": 0.89, "critical": 1.15, "over": 1.27}
     values = variations["vehicle.cog_to_front_axle"]
@@ -293,6 +446,15 @@ def test_dask_scheduler_and_worker_processes_on_loopback(tmp_path, serial_csv):
                 process.wait(timeout=20)
             except subprocess.TimeoutExpired:
                 process.kill()
+
+
+@pytest.mark.parametrize("engine", [("--executor", "mpi"), ("--executor", "dask", "--scheduler",
+                                                                "tcp://127.0.0.1:8786")])
+def test_workers_with_mpi_or_dask_is_an_error_not_ignored(tmp_path, engine):
+    p = _cli("sweep", *CLI_ARGS, *engine, "--workers", "3", "--out", tmp_path / "out")
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert p.stderr.splitlines() == [p.stderr.strip()] and "--workers = 3: only for --executor local" in p.stderr
+    assert not (tmp_path / "out").exists()
 
 
 def test_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
