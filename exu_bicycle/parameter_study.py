@@ -513,7 +513,9 @@ class SweepFile:
         row is cut off and a report's outdated file replaced.
         """
         import filelock
-        lock = filelock.FileLock(lock_path(self.path), timeout=0)
+        # mode 0o666: in a temporary directory shared by users, whoever may write the
+        # results may also take their lock
+        lock = filelock.FileLock(lock_path(self.path), timeout=0, mode=0o666)
         try:
             lock.acquire()
         except filelock.Timeout:
