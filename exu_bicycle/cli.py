@@ -315,7 +315,7 @@ def _sweep(args) -> int:
     import time
     import warnings
     from .executors import open_engine
-    from .parameter_study import (SweepFile, SweepWarning, header, identity, parse_vary, prepare,
+    from .parameter_study import (SweepFile, SweepWarning, header, identity, shapes_of, parse_vary, prepare,
                                   read_sweep, run_sweep)
     (scenario,) = load_all(args, make_out=False)
     variations: dict = {}
@@ -351,7 +351,8 @@ def _sweep(args) -> int:
     with warnings.catch_warnings():
         warnings.simplefilter("always", SweepWarning)
         warnings.showwarning = show
-        already = SweepFile(path, header(keys), identity(scenario, keys, points)).done  # refuses another sweep's file
+        already = SweepFile(path, header(keys, shapes_of(points)),
+                            identity(scenario, keys, points)).done  # refuses another sweep's file
         if len(variations.get("speed.initial", ())) > 1 and scenario.speed.mode == "drive":
             print("exu-bicycle: warning: speed.initial is varied in drive mode: the multibody car "
                   "settles at sqrt(drive_force/drag_coefficient) before the steer whatever its "
@@ -384,7 +385,7 @@ def _sweep(args) -> int:
     elapsed = time.perf_counter() - started
     failed = [row for row in rows if row["status"] != "ok"]
     try:
-        figures = _sweep_figures(rows, keys, args.out / name)
+        figures = _sweep_figures(rows, keys, args.out / name, scenario.steer)
     except Exception as error:  # a figure must not turn a finished sweep into a failure
         print(f"exu-bicycle: warning: no sweep figure ({type(error).__name__}: {error})", file=sys.stderr)
         figures = []
@@ -397,13 +398,16 @@ def _sweep(args) -> int:
     return EXIT_FAILURE if rows and len(failed) == len(rows) else EXIT_OK
 
 
-def _sweep_figures(rows, keys, stem) -> list:
-    """Curves over the one key that varies, or the map over two; none for more."""
+def _sweep_figures(rows, keys, stem, steer) -> list:
+    """Curves of the manoeuvre's panel metrics over the one key that varies, or the map over
+    two; none for more."""
     from . import plotting
     varying = [k for k in keys if len({str(r[k]) for r in rows}) > 1]
     numeric = all(isinstance(r[k], (int, float)) for r in rows for k in varying)
     if len(varying) == 1:
-        return [plotting.save(plotting.sweep_figure(rows, varying[0]), f"{stem}_sweep.png")]
+        panels = {name: steer.METRICS[name] for name in steer.SWEEP_PANELS}
+        return [plotting.save(plotting.sweep_figure(rows, varying[0], metrics=panels),
+                              f"{stem}_sweep.png")]
     if len(varying) == 2 and numeric:
         return [plotting.save(plotting.sweep_map_figure(rows, *varying), f"{stem}_sweep_map.png")]
     return []

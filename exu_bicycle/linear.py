@@ -455,6 +455,11 @@ def derivation(scenario: Scenario, speed: float | None = None) -> list[Derivatio
     return rows
 
 
+def derivation_values(scenario: Scenario, speed: float | None = None) -> dict[str, float | None]:
+    """The derivation table as {symbol: value} (SI; None where a symbol does not apply)."""
+    return {row.symbol: row.value for row in derivation(scenario, speed)}
+
+
 def branch_yaw_rate(rows: list[Derivation], tau) -> np.ndarray:
     """Yaw rate [rad/s] at τ = t - t0 from the derivation table's branch constants.
 

@@ -2,7 +2,8 @@
 
 Each point of the grid is one scenario (the base with the point's overrides, validated
 before anything runs). For each point the multibody model and the linear theory run and
-one row of numbers comes back (:data:`COLUMNS`). Rows are appended to a CSV as chunks of
+one row of numbers comes back (:func:`columns`: the point's manoeuvre's metrics, multibody and
+theory). Rows are appended to a CSV as chunks of
 points finish, so an interrupted sweep keeps every finished point, and a rerun with the
 same inputs skips them: a point is identified by a hash of its complete scenario, a sweep
 (:func:`identity`) by its base scenario, varied keys and grid values. While a run appends
@@ -43,21 +44,33 @@ from .scenario import merge_overrides, parse_override, scenario_from_mapping
 MAX_POINTS = 1_000_000
 """Largest grid a sweep accepts (a typo in COUNT should not fill the memory)."""
 
-THEORY_COLUMNS = ["zeta", "omega_n", "r_inf_deg_s", "understeer_gradient_deg_g",
-                  "characteristic_speed_m_s", "critical_speed_m_s", "stable",
-                  "theory_yaw_gain_1_s", "theory_overshoot_percent", "theory_response_time_s"]
-MULTIBODY_COLUMNS = ["steady_yaw_rate_deg_s", "peak_yaw_rate_deg_s", "overshoot_percent",
-                     "response_time_s", "yaw_gain_1_s", "final_speed_m_s", "settled", "spun_out",
-                     "spin_time_s"]
-COLUMNS = [*THEORY_COLUMNS, *MULTIBODY_COLUMNS, "steady_difference_percent", "status", "error",
-           "input_hash"]
-"""Row columns after ``point`` and the varied keys. Units are in the names (ω_n in rad/s,
-ζ and booleans unitless). Theory: the derivation table's values, ``theory_yaw_gain_1_s`` the
-analytic steady gain r∞/δ, overshoot and response time from the closed-form run; all empty
-past the critical speed (``stable`` false). Multibody: the step metrics of
-:mod:`exu_bicycle.metrics` (steady = mean of the last 0.5 s, ``settled`` says if it had).
-``steady_difference_percent`` = 100 (multibody - theory) / theory of the steady yaw rates,
-both taken the same way from their runs."""
+CAR_COLUMNS = ["zeta", "omega_n", "understeer_gradient_deg_g", "characteristic_speed_m_s",
+               "critical_speed_m_s", "stable", "steady_yaw_gain_1_s", "r_inf_deg_s"]
+"""The linear theory's numbers of the car at the point (the derivation table): ζ, ω_n
+[rad/s], K [deg/g], characteristic or critical speed [m/s], stable, the steady yaw gain r/δ
+[1/s] and r∞ at the manoeuvre's held angle [deg/s] (empty for inputs that return to 0); all
+but K and the speeds empty past the critical speed (``stable`` false)."""
+RUN_COLUMNS = ["final_speed_m_s", "spun_out", "spin_time_s", "speed_force_limited"]
+TAIL_COLUMNS = ["difference_percent", "status", "error", "input_hash"]
+
+
+def columns(shapes: Iterable[type]) -> list[str]:
+    """Row columns after ``point`` and the varied keys, for the manoeuvre classes of a sweep.
+
+    :data:`CAR_COLUMNS`; each manoeuvre metric (``METRICS``, then its ``SWEEP_FLAGS``) of the
+    multibody run under its own name, then the theory's as ``theory_<name>`` (empty past the
+    critical speed); :data:`RUN_COLUMNS`; ``difference_percent`` = 100 (multibody - theory) /
+    theory of the manoeuvre's ``HEADLINE`` metric (step: the steady yaw rate), ``status``,
+    ``error``, ``input_hash``. Units are in the names."""
+    measured, theory = [], []
+    for cls in shapes:
+        for name in [*cls.METRICS, *cls.SWEEP_FLAGS]:
+            if name not in measured:
+                measured.append(name)
+        for name in cls.METRICS:
+            if f"theory_{name}" not in theory:
+                theory.append(f"theory_{name}")
+    return [*CAR_COLUMNS, *measured, *theory, *RUN_COLUMNS, *TAIL_COLUMNS]
 
 
 # --- the grid -----------------------------------------------------------------------------------
@@ -119,7 +132,8 @@ def input_hash(mapping: Mapping[str, Any]) -> str:
 
 
 def prepare(base: Scenario, variations: Mapping[str, Sequence]) -> list[dict[str, Any]]:
-    """Every point validated before any run: a list of {"point", "overrides", "hash"}.
+    """Every point validated before any run: a list of {"point", "overrides", "hash",
+    "shape"} (``shape``: the point's manoeuvre class).
 
     Raises
     ------
@@ -137,8 +151,13 @@ def prepare(base: Scenario, variations: Mapping[str, Sequence]) -> list[dict[str
             raise ScenarioError(f"{error.reason} (sweep point {index})", key=error.key,
                                 value=error.value) from None
         points.append({"point": index, "overrides": overrides,
-                       "hash": input_hash(scenario.to_mapping())})
+                       "hash": input_hash(scenario.to_mapping()), "shape": type(scenario.steer)})
     return points
+
+
+def shapes_of(points: Sequence[Mapping[str, Any]]) -> list[type]:
+    """The manoeuvre classes of a grid's points, in first-seen order."""
+    return list(dict.fromkeys(point["shape"] for point in points))
 
 
 def load_sweep(path: str | pathlib.Path) -> tuple[Scenario, dict[str, list], dict[str, float]]:
@@ -181,33 +200,41 @@ def load_sweep(path: str | pathlib.Path) -> tuple[Scenario, dict[str, list], dic
 
 # --- one point ----------------------------------------------------------------------------------
 
-def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
-    """Multibody and theory of one point -> one row (without ``point``; see :data:`COLUMNS`).
+def car_row(scenario: Scenario) -> dict[str, Any]:
+    """The :data:`CAR_COLUMNS` of a scenario, from the linear theory's derivation table."""
+    from .linear import characteristic_speed, derivation_values, yaw_equation
+    table = derivation_values(scenario)
+    kind, limit = characteristic_speed(scenario)
+    stable = yaw_equation(scenario).stable
+    row = {name: None for name in CAR_COLUMNS}
+    row.update(zeta=table["zeta"], omega_n=table["omega_n"], stable=stable,
+               understeer_gradient_deg_g=table["understeer_gradient_deg_g"])
+    row[f"{kind}_m_s" if kind != "neutral_steer" else "characteristic_speed_m_s"] = (
+        limit if math.isfinite(limit) else None)
+    if stable:
+        held = scenario.steer.final_angle
+        row.update(steady_yaw_gain_1_s=table["yaw_gain"],
+                   r_inf_deg_s=math.degrees(table["yaw_gain"] * held) if held else None)
+    return row
 
-    Never raises for a failing point: the row then has ``status = "failed"`` and the error.
+
+def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """Multibody and theory of one point -> one row (without ``point``; see :func:`columns`).
+
+    The point's manoeuvre gives the metrics, of the multibody run and of its theory. Never
+    raises for a failing point: the row then has ``status = "failed"`` and the error.
     """
-    from .linear import characteristic_speed, derivation, simulate_linear, yaw_equation
-    from .metrics import step_metrics
     from .result import SolverFailure
     from .simulate import simulate
     scenario = scenario_from_mapping(merge_overrides(base_mapping, overrides))
+    steer = scenario.steer
     row: dict[str, Any] = dict(overrides)
-    row.update({name: None for name in COLUMNS})
+    row.update({name: None for name in columns([type(steer)])})
     row["input_hash"] = input_hash(scenario.to_mapping())
     try:
-        table = {r.symbol: r.value for r in derivation(scenario)}
-        kind, limit = characteristic_speed(scenario)
-        stable = yaw_equation(scenario).stable
-        row.update(zeta=table["zeta"], omega_n=table["omega_n"], stable=stable,
-                   understeer_gradient_deg_g=table["understeer_gradient_deg_g"])
-        row[f"{kind}_m_s" if kind != "neutral_steer" else "characteristic_speed_m_s"] = (
-            limit if math.isfinite(limit) else None)
-        theory = step_metrics(simulate_linear(scenario)) if stable else None
-        if theory is not None:  # past the critical speed the theory has no steady state
-            row.update(r_inf_deg_s=math.degrees(table["r_inf"]),
-                       theory_yaw_gain_1_s=table["yaw_gain"],
-                       theory_overshoot_percent=theory.overshoot_percent,
-                       theory_response_time_s=theory.response_time_s)
+        row.update(car_row(scenario))
+        theory = steer.metrics(steer.theory(scenario)) if row["stable"] else {}
+        row.update({f"theory_{name}": theory.get(name) for name in steer.METRICS})
         try:
             result = simulate(scenario)
         except SolverFailure as failure:
@@ -215,15 +242,14 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
             if failure.result is None:
                 return row
             result = failure.result
-        m = step_metrics(result)
-        row.update(steady_yaw_rate_deg_s=m.steady_yaw_rate_deg_s,
-                   peak_yaw_rate_deg_s=m.peak_yaw_rate_deg_s, overshoot_percent=m.overshoot_percent,
-                   response_time_s=m.response_time_s, yaw_gain_1_s=m.yaw_gain_1_s,
-                   final_speed_m_s=float(result["speed_m_s"][-1]), settled=m.settled,
-                   spun_out=bool(result.info["spun_out"]), spin_time_s=result.info["spin_time_s"])
-        if theory is not None and theory.steady_yaw_rate_deg_s:
-            theory_steady = theory.steady_yaw_rate_deg_s
-            row["steady_difference_percent"] = 100.0 * (m.steady_yaw_rate_deg_s - theory_steady) / theory_steady
+        measured = steer.metrics(result)
+        row.update({name: measured.get(name) for name in [*steer.METRICS, *steer.SWEEP_FLAGS]})
+        row.update(final_speed_m_s=float(result["speed_m_s"][-1]),
+                   spun_out=bool(result.info["spun_out"]), spin_time_s=result.info["spin_time_s"],
+                   speed_force_limited=bool(result.info.get("speed_force_limited", False)))
+        mine, theirs = measured.get(steer.HEADLINE), theory.get(steer.HEADLINE)
+        if _number(mine) and _number(theirs):
+            row["difference_percent"] = 100.0 * (mine - theirs) / theirs
         row["status"] = row["status"] or "ok"
     except Exception as error:  # a failing point is recorded, the sweep goes on
         interrupt = _interrupted(error)
@@ -231,6 +257,12 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
             raise type(interrupt)() from error
         row.update(status="failed", error=f"{type(error).__name__}: {error}".replace("\n", " "))
     return row
+
+
+def _number(value) -> bool:
+    """A finite, non-zero number (not a flag): fit to divide by."""
+    return (isinstance(value, (int, float)) and not isinstance(value, bool)
+            and math.isfinite(value) and value != 0.0)
 
 
 def _interrupted(error: BaseException) -> KeyboardInterrupt | None:
@@ -262,9 +294,13 @@ def _warm() -> None:
 
 # --- the results file ---------------------------------------------------------------------------
 
-def header(keys: Iterable[str]) -> list[str]:
-    """CSV header of a sweep over ``keys``."""
-    return ["point", *keys, *COLUMNS]
+def header(keys: Iterable[str], shapes: Iterable[type] | None = None) -> list[str]:
+    """CSV header of a sweep over ``keys`` of points with the manoeuvre classes ``shapes``
+    (default: the step)."""
+    if shapes is None:
+        from .manoeuvres import Step
+        shapes = [Step]
+    return ["point", *keys, *columns(shapes)]
 
 
 def identity(base: Scenario, keys: Sequence[str], points: Sequence[Mapping[str, Any]],
@@ -292,9 +328,6 @@ class SweepWarning(UserWarning):
 
 
 _MARKER = "# sweep: "
-_TEXT_COLUMNS = {"status", "error", "input_hash"}
-_BOOLEAN_COLUMNS = {"stable", "settled", "spun_out"}
-_NUMBER_COLUMNS = set(COLUMNS) - _TEXT_COLUMNS - _BOOLEAN_COLUMNS
 _REQUIRED_COLUMNS = ("point", "status", "input_hash")
 _HASH = re.compile(r"[0-9a-f]{16}")
 _WHOLE = re.compile(r"[0-9]+")
@@ -318,14 +351,12 @@ def _cell(name: str, text: str):
         return None
     if name == "error":
         return text
-    if name in _BOOLEAN_COLUMNS:
-        if text not in ("True", "False"):
-            raise ValueError(f"{name} = {text!r} is neither True nor False")
+    if text in ("True", "False"):  # the flags (stable, settled, spun_out, passes_...)
         return text == "True"
     try:
         return float(text)
     except ValueError:
-        if name in _NUMBER_COLUMNS:
+        if "." not in name:  # every column but a varied table.key holds a number or a flag
             raise ValueError(f"{name} = {text!r} is not a number") from None
         return text  # a varied key with text values, e.g. speed.mode
 
@@ -611,7 +642,8 @@ def run_sweep(base: Scenario | str | os.PathLike, variations: Mapping[str, Seque
     base = as_scenario(base)
     points = prepare(base, variations)
     keys = list(variations)
-    store = (SweepFile(pathlib.Path(path), header(keys), identity(base, keys, points, report),
+    store = (SweepFile(pathlib.Path(path), header(keys, shapes_of(points)),
+                       identity(base, keys, points, report),
                        replace=report is not None)
              if path is not None else None)
     with store.locked() if store is not None else contextlib.nullcontext():
@@ -670,7 +702,8 @@ def _run(points, base_mapping, store, executor, progress, chunk_size, workers, t
 
 
 def _failed_row(point, message: str) -> dict[str, Any]:
-    row = {"point": point["point"], **point["overrides"], **{name: None for name in COLUMNS}}
+    row = {"point": point["point"], **point["overrides"],
+           **{name: None for name in columns([point["shape"]])}}
     row.update(status="failed", error=message, input_hash=point["hash"])
     return row
 
@@ -681,7 +714,7 @@ def sweep(scenario: Scenario | str | os.PathLike, variations: Mapping[str, Seque
 
     ``scenario`` is a Scenario or a scenario file path (anything
     :func:`exu_bicycle.load_scenario` reads). Returns the table as a list of dicts, one per
-    grid point in grid order (keys: ``point``, the varied keys, :data:`COLUMNS`). Options
+    grid point in grid order (keys: ``point``, the varied keys, :func:`columns`). Options
     as :func:`run_sweep`.
 
     >>> import exu_bicycle                                              # doctest: +SKIP

@@ -203,8 +203,31 @@ def _shade_regions(axes, x, rows) -> None:
             axes.axvline(crossing, color="0.3", linestyle="--", linewidth=0.8, zorder=1)
 
 
-def sweep_figure(rows, key: str, marks: dict[str, float] | None = None):
-    """ζ, steady yaw gain, overshoot and response time against one varied key.
+LABELS = {"yaw_gain_1_s": "steady yaw gain r/δ [1/s]", "overshoot_percent": "overshoot [%]",
+          "response_time_s": "yaw-rate response time [s]"}
+"""Axis labels of metrics whose names do not say it all (others: the name and its unit)."""
+
+
+def metric_label(name: str, unit: str) -> str:
+    """An axis label for a metric: :data:`LABELS`, else its name in words with its unit."""
+    if name in LABELS:
+        return LABELS[name]
+    words = name
+    for suffix in ("_deg_s_per_deg", "_m_s2_per_deg", "_deg_s", "_m_s2", "_deg_g", "_deg", "_m_s",
+                   "_1_s", "_s", "_m", "_percent"):
+        if words.endswith(suffix):
+            words = words[: -len(suffix)]
+            break
+    return f"{words.replace('_', ' ')} [{unit}]"
+
+
+def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
+                 metrics: dict[str, str] | None = None):
+    """ζ and up to three manoeuvre metrics against one varied key.
+
+    ``metrics``: {name: unit} of the panels (a manoeuvre's ``SWEEP_PANELS`` with their units;
+    default the step's steady yaw gain, overshoot and response time); the theory's values are
+    the rows' ``theory_<name>``.
 
     Theory as lines, multibody as points; where the multibody car spun out it has no
     metrics, and a cross at the foot of the panel marks the point instead. The background is
@@ -221,9 +244,12 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None):
     def column(name):
         return np.array([np.nan if r[name] is None else r[name] for r in rows], dtype=float)
     figure, axes = new_figure(5.2, nrows=2, ncols=2, sharex=True)
-    panels = [("ζ [-]", "zeta", None), ("steady yaw gain r/δ [1/s]", "theory_yaw_gain_1_s", "yaw_gain_1_s"),
-              ("overshoot [%]", "theory_overshoot_percent", "overshoot_percent"),
-              ("yaw-rate response time [s]", "theory_response_time_s", "response_time_s")]
+    if metrics is None:
+        metrics = {"yaw_gain_1_s": "1/s", "overshoot_percent": "%", "response_time_s": "s"}
+    panels = [("ζ [-]", "zeta", None)] + [(metric_label(name, unit), f"theory_{name}", name)
+                                         for name, unit in list(metrics.items())[:3]]
+    for ax in list(axes.flat)[len(panels):]:
+        ax.set_visible(False)
     spun = np.array([bool(r["spun_out"]) for r in rows])
     for ax, (label, theory, multibody) in zip(axes.flat, panels):
         _shade_regions(ax, x, rows)

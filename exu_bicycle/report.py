@@ -364,7 +364,9 @@ def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int 
     with open_engine("local", workers) as engine:
         rows = run_sweep(base, variations, executor=engine.executor, path=table, workers=engine.workers,
                          report=stem)
-    figure = plotting.save(plotting.sweep_figure(rows, key, marks), out / f"{stem}_sweep.png")
+    panels = {name: base.steer.METRICS[name] for name in base.steer.SWEEP_PANELS}
+    figure = plotting.save(plotting.sweep_figure(rows, key, marks, metrics=panels),
+                           out / f"{stem}_sweep.png")
     return SweepSection(rows, key, marks, figure, table, base)
 
 
@@ -390,13 +392,16 @@ def _sweep_lines(section: SweepSection) -> list[str]:
         lines.append(f"- From {min(unstable):g} the linear car is past its critical speed (unstable).")
     if spun:
         lines.append(f"- The multibody car spins from {min(spun):g}.")
-    lines += ["", f"| mark | {section.key} | ζ | theory gain [1/s] | multibody gain [1/s] | "
-              "overshoot theory / multibody [%] | spun out |", "|---|---|---|---|---|---|---|"]
+    steer = base.steer
+    shown = list(steer.SWEEP_PANELS[:2])
+    lines += ["", f"| mark | {section.key} | ζ | "
+              + " | ".join(f"{name} theory / multibody [{steer.METRICS[name]}]" for name in shown)
+              + " | spun out |", "|---|---|---|" + "---|" * len(shown) + "---|"]
     for name, value in section.marks.items():
         row = min(rows, key=lambda r: abs(r[section.key] - value))
-        lines.append(f"| {name} | {row[section.key]:g} | {_number(row['zeta'], 3)} | "
-                     f"{_number(row['theory_yaw_gain_1_s'], 4)} | {_number(row['yaw_gain_1_s'], 4)} | "
-                     f"{_number(row['theory_overshoot_percent'], 3)} / {_number(row['overshoot_percent'], 3)} | "
+        cells = " | ".join(f"{_number(row.get('theory_' + metric), 4)} / {_number(row.get(metric), 4)}"
+                           for metric in shown)
+        lines.append(f"| {name} | {row[section.key]:g} | {_number(row['zeta'], 3)} | {cells} | "
                      f"{'—' if row['spun_out'] is None else yes_no(row['spun_out'])} |")
     return lines + [""]
 

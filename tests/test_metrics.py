@@ -259,5 +259,5 @@ def test_spun_point_of_a_sweep_has_empty_metrics():
     assert not calm["spun_out"] and calm["steady_yaw_rate_deg_s"] is not None
     assert spun["spun_out"] and spun["spin_time_s"] == 5.02 and spun["settled"] is False
     for name in ("steady_yaw_rate_deg_s", "peak_yaw_rate_deg_s", "overshoot_percent",
-                 "response_time_s", "yaw_gain_1_s", "steady_difference_percent"):
+                 "response_time_s", "yaw_gain_1_s", "difference_percent"):
         assert spun[name] is None, name

@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 import exu_bicycle
 from exu_bicycle import Scenario, ScenarioError, load_scenario
+from exu_bicycle.manoeuvres import SHAPES
 from exu_bicycle.parameters import DEG, keys_table
 from exu_bicycle.scenario import parse_override
 
@@ -29,10 +30,19 @@ def test_defaults_are_the_documented_ones():
     assert s.steer.angle == pytest.approx(5.0 * DEG)
     assert (s.simulation.end_time, s.simulation.output_step) == (7.0, 0.01)
     assert s.simulation.sample_count == 701
-    # the Key table and the dataclass defaults say the same
+    # the Key table and the dataclass defaults say the same, for every manoeuvre too
     for table, key in keys_table():
-        value = Scenario().to_mapping()[table][key.name]
-        assert value == pytest.approx(key.default) if key.choices is None else value == key.default
+        if table != "steer":
+            value = Scenario().to_mapping()[table][key.name]
+            assert value == pytest.approx(key.default) if key.choices is None else value == key.default
+    for shape, cls in SHAPES.items():
+        if shape == "table":  # its one key is a file, which has no default to check
+            continue
+        values = cls().file_values()
+        assert values["shape"] == shape
+        for key in cls.KEYS:
+            assert values[key.name] == (pytest.approx(key.default) if key.choices is None
+                                        else key.default), (shape, key.name)
 
 
 @pytest.mark.parametrize("stem", sorted(STUDY))

@@ -54,6 +54,8 @@ class Manoeuvre(_Table):
     """What the input is, for titles and docs, with the standard that defines it."""
     METRICS: ClassVar[dict[str, str]] = {}
     """The manoeuvre's metrics and their units, in the order of the metrics CSV."""
+    SWEEP_FLAGS: ClassVar[tuple[str, ...]] = ()
+    """Flags of :meth:`metrics` that sweep rows carry besides :attr:`METRICS` (multibody only)."""
     SWEEP_PANELS: ClassVar[tuple[str, ...]] = ()
     """Up to three metrics drawn against a swept key (theory as lines, multibody as points)."""
     HEADLINE: ClassVar[str] = ""

@@ -65,6 +65,7 @@ class Step(Manoeuvre):
     SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("yaw_gain_1_s", "overshoot_percent",
                                                "response_time_s")
     HEADLINE: ClassVar[str] = "steady_yaw_rate_deg_s"
+    SWEEP_FLAGS: ClassVar[tuple[str, ...]] = ("settled",)
 
     def steer_angle(self, t, ops=NUMPY):
         return adams_step(t, self.start, 0.0, self.start + self.duration, self.angle, ops)
