@@ -246,6 +246,42 @@ def _report(args) -> int:
     return EXIT_OK
 
 
+def _sine_with_dwell(args) -> int:
+    from .executors import open_engine
+    from .fmvss126 import run_procedure, write_procedure
+    if not args.speed_kmh > 0.0:
+        raise ScenarioError("expected a positive speed", key="--speed-kmh", value=args.speed_kmh)
+    if args.workers is not None and args.workers < 1:
+        raise ScenarioError("expected a worker count >= 1", key="--workers", value=args.workers)
+    (scenario,) = load_all(args)
+    with open_engine("local", args.workers) as engine:
+        procedure = run_procedure(scenario, args.out, engine.executor, engine.workers,
+                                  args.speed_kmh, progress=not args.quiet and sys.stderr.isatty())
+    paths = write_procedure(procedure, args.out)
+    runs = procedure.runs
+    worst = {name: max((r[name] for r in runs if r[name] is not None), default=float("nan"))
+             for name in ("yaw_rate_ratio_1_00_s", "yaw_rate_ratio_1_75_s")}
+    required = [r["lateral_displacement_1_07_s_m"] for r in runs
+                if r["passes_lateral_displacement"] is not None]
+    displacement = (f"smallest lateral displacement from 5A {min(required):.2f} m" if required
+                    else "no run at 5A or more")
+    print(f"{scenario.name}: FMVSS 126 sine with dwell at {args.speed_kmh:g} km/h, A = "
+          f"{procedure.reference_sw_deg:.1f} deg steering wheel ({procedure.reference_road_deg:.3f} "
+          f"deg road wheel); {len(runs)} runs up to {max(r['amplitude_steering_wheel_deg'] for r in runs):.0f} deg; "
+          f"largest yaw-rate ratios {worst['yaw_rate_ratio_1_00_s']:.3f} (1.00 s) and "
+          f"{worst['yaw_rate_ratio_1_75_s']:.3f} (1.75 s), {displacement}; the passive car "
+          f"{'PASSES' if procedure.passes else 'FAILS'} -> " + ", ".join(map(str, paths)), flush=True)
+    return EXIT_OK
+
+
+def _sine_with_dwell_arguments(command: argparse.ArgumentParser) -> None:
+    command.add_argument("--speed-kmh", type=float, default=80.0, metavar="KMH",
+                         help="test speed (default: the standard's 80 km/h), held constant")
+    command.add_argument("--workers", type=int, default=None, metavar="N",
+                         help="local worker processes for the series (default: all cores)")
+    command.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
 def _tyre_curve(args) -> int:
     from .export import write_columns
     from .plotting import tyre_curve_figure, save
@@ -433,6 +469,13 @@ COMMANDS: dict[str, Command] = {
         "Run multibody and theory for each scenario, the reconciliation runs (constant vs "
         "drive speed, 0.05/0.5/5 deg, steer ramp) and write every CSV, ADAMS-style file and "
         "figure with DIR/report.md.", arguments=_report_arguments),
+    "sine-with-dwell": Command(
+        _sine_with_dwell, "the FMVSS 126 procedure: slowly increasing steer, then the sine-with-dwell series",
+        "Find A from a slowly increasing steer (13.5 deg/s at the steering wheel, 0.3 g), run "
+        "the sine-with-dwell series from 1.5A in 0.5A steps both ways (through the sweep "
+        "engine), score it against the standard's limits; writes "
+        "DIR/<name>_sine_with_dwell.csv and DIR/<name>_sine_with_dwell.png.", many=False,
+        arguments=_sine_with_dwell_arguments),
     "tyre-curve": Command(
         _tyre_curve, "plot and tabulate lateral force vs slip angle of the tyre models",
         "Lateral force vs slip angle over the study's +-12 deg, front and rear axle, for the "

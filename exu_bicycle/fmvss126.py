@@ -63,14 +63,14 @@ def amplitude_series(reference_sw_deg: float) -> list[float]:
             if not amplitudes or amplitudes[-1] < MAX_SW_DEG:
                 amplitudes.append(MAX_SW_DEG)
             return amplitudes
-        amplitudes.append(round(amplitude, 9))
+        amplitudes.append(amplitude)
         multiple += STEP_MULTIPLE
     if amplitudes[-1] < MIN_LAST_SW_DEG:
         amplitudes.append(MIN_LAST_SW_DEG)
     return amplitudes
 
 
-def test_scenarios(scenario: Scenario, speed_kmh: float = SPEED_KMH) -> tuple[Scenario, Scenario]:
+def procedure_scenarios(scenario: Scenario, speed_kmh: float = SPEED_KMH) -> tuple[Scenario, Scenario]:
     """(slowly increasing steer, sine-with-dwell base) for a car: its vehicle and tyres, the
     standard's inputs, constant speed."""
     from .linear import understeer_gradient
@@ -124,7 +124,7 @@ def run_procedure(scenario: Scenario, out: pathlib.Path, executor=None, workers:
     """Run the slowly increasing steer, then the series, through the sweep engine."""
     from .parameter_study import run_sweep
     from .simulate import simulate
-    ramp, dwell = test_scenarios(scenario, speed_kmh)
+    ramp, dwell = procedure_scenarios(scenario, speed_kmh)
     reference = ramp.steer.metrics(simulate(ramp))["steer_at_0_3g_deg"]
     if not math.isfinite(reference) or reference <= 0.0:
         raise ScenarioError("the slowly increasing steer did not reach 0.375 g before the end of "
@@ -138,9 +138,12 @@ def run_procedure(scenario: Scenario, out: pathlib.Path, executor=None, workers:
                             f"{max(series) / ratio:.1f} deg at the road wheels, beyond the "
                             "model's 45 deg; raise vehicle.steering_ratio",
                             key="vehicle.steering_ratio", value=ratio)
-    road = [sign * round(a / ratio, 9) for a in series for sign in (1.0, -1.0)]
+    road = [sign * a / ratio for a in series for sign in (1.0, -1.0)]
+    # the procedure owns its sweep file: resumed while the series is the same, replaced when
+    # the car (and so A and the series) changed; a user's own sweep file there is refused
     rows = run_sweep(dwell, {"steer.angle_deg": road}, executor=executor, workers=workers,
-                     path=out / f"{scenario.name}_sine_with_dwell_sweep.csv", progress=progress)
+                     path=out / f"{scenario.name}_sine_with_dwell_sweep.csv", progress=progress,
+                     report="fmvss126")
     runs = [_run_row(row, reference_sw, ratio) for row in rows]
     return Procedure(scenario, reference, reference_sw, runs)
 
