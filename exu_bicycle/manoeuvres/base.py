@@ -139,7 +139,8 @@ class Manoeuvre(_Table):
     def summary_text(self, metrics: dict[str, Any]) -> str:
         """The run's headline numbers in words (the ``run`` line): the first two metrics."""
         names = list(self.METRICS)[:2]
-        return ", ".join(f"{name} {format_metric(metrics.get(name))} {self.METRICS[name]}"
+        return ", ".join(f"{name} {format_metric(metrics.get(name))}"
+                         + ("" if self.METRICS[name] == "-" else f" {self.METRICS[name]}")
                          for name in names)
 
     def notes(self, metrics: dict[str, Any], kind: str) -> list[str]:
