@@ -131,4 +131,6 @@ def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str,
         zeta = c.damping_ratio
         figures[f"{c.scenario.name}_overlay"] = plotting.overlay_figure(
             c.multibody, c.theory, zeta, damping_class(zeta))
+        for name in c.scenario.steer.FIGURES:  # the manoeuvre's own
+            figures[f"{c.scenario.name}_{name}"] = c.scenario.steer.figure(name, c.multibody, c.theory)
     return {name: plotting.save(figure, out / f"{name}.png") for name, figure in figures.items()}

@@ -136,6 +136,10 @@ def _figures_section(comparisons: list[Comparison]) -> list[str]:
         lines += [f"![{c.scenario.name}]({c.scenario.name}_overlay.png)", "",
                   f"*Fig. {number} — {c.scenario.name}: multibody and theory, and multibody − theory.*",
                   ""]
+        lines += [line for name in c.scenario.steer.FIGURES
+                  for line in (f"![{c.scenario.name} {name}]({c.scenario.name}_{name}.png)", "",
+                               f"*{c.scenario.name}: the {c.scenario.steer.SHAPE.replace('_', ' ')}'s "
+                               f"{name} figure.*", "")]
     return lines
 
 

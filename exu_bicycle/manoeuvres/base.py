@@ -60,6 +60,8 @@ class Manoeuvre(_Table):
     """Up to three metrics drawn against a swept key (theory as lines, multibody as points)."""
     HEADLINE: ClassVar[str] = ""
     """The metric the sweep's ``difference_percent`` column compares (multibody vs theory)."""
+    FIGURES: ClassVar[tuple[str, ...]] = ()
+    """The manoeuvre's own figures (``compare`` and ``report`` write ``<name>_<figure>.png``)."""
     RECONCILE: ClassVar[bool] = False
     """Whether the report's reconciliation of steady states applies (a held input)."""
 
@@ -150,6 +152,10 @@ class Manoeuvre(_Table):
             return []
         return [f"{kind}: {', '.join(empty)} empty: the run does not have them (window past a "
                 "spin or the end of the run, or no such peak)"]
+
+    def figure(self, name: str, multibody, theory):
+        """The manoeuvre's figure ``name`` (one of :attr:`FIGURES`) of a comparison."""
+        raise KeyError(f"{self.SHAPE} has no figure {name!r}")
 
     def theory(self, scenario):
         """The linear theory's Result for this input (default: the exact response of the

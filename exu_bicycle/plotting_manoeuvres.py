@@ -1,0 +1,122 @@
+"""The manoeuvres' own figures: what a handling engineer reads off each test.
+
+- the ramp (slowly increasing steer): the understeer δ − l/R against a_y with the fitted
+  understeer gradient and the theory's K, and δ against a_y with the regression that gives
+  the angle at 0.3 g;
+- the sine with dwell: steer and yaw rate against time with the standard's instants (BOS,
+  COS, COS + 1.00 s, COS + 1.75 s) and ψ̇_peak, and the lateral displacement with its 1.07 s
+  instant.
+
+Each function takes the multibody and theory Results of one scenario and returns a Figure;
+the numbers are the manoeuvre's own metrics (no physics here).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .plotting import new_figure
+
+
+def _understeer(result):
+    """(a_y [m/s^2], δ [deg], δ − l r/u [deg]) of a Result from the ramp's start on."""
+    keep = result.time >= result.scenario.steer.start
+    ay = result["lateral_acceleration_m_s2"][keep]
+    delta = result["steer_deg"][keep]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        kinematic = np.degrees(result.scenario.vehicle.wheelbase * np.radians(result["yaw_rate_deg_s"][keep])
+                               / result["forward_speed_m_s"][keep])
+    return ay, delta, delta - kinematic
+
+
+def ramp_figure(multibody, theory):
+    """Handling diagram of a slowly increasing steer: understeer and steer against a_y."""
+    from .linear import understeer_gradient
+    from .manoeuvres.ramp import GRADIENT_FIT_M_S2, REFERENCE_FIT_G
+    from .schema import GRAVITY
+    steer = multibody.scenario.steer
+    sign = 1.0 if steer.angle >= 0 else -1.0
+    figure, (left, right) = new_figure(3.4, ncols=2)
+    metrics = {"multibody": steer.metrics(multibody), "theory": steer.metrics(theory)}
+    for result, kind, style in ((multibody, "multibody", "-"), (theory, "theory", "--")):
+        ay, delta, understeer = _understeer(result)
+        left.plot(sign * ay, sign * understeer, style, label=f"{kind}: "
+                  f"{metrics[kind]['understeer_gradient_deg_g']:.3g} °/g fitted"
+                  if math.isfinite(metrics[kind]["understeer_gradient_deg_g"]) else kind)
+        right.plot(sign * ay / GRAVITY, sign * delta, style, label=kind)
+    k = math.degrees(understeer_gradient(multibody.scenario))
+    span = np.array(GRADIENT_FIT_M_S2)
+    left.axvspan(*span, color="0.92", zorder=0, label="fit range")
+    left.plot(span, k * span / GRAVITY + _intercept(multibody, k), ":", color="k",
+              label=f"linear theory K = {k:.3g} °/g (slope)")
+    left.set_xlabel("lateral acceleration |a_y| [m/s²]")
+    left.set_ylabel("understeer δ − l/R [deg]")
+    left.set_title("understeer gradient (ISO 4138)")
+    left.legend(loc="best", fontsize=7)
+    right.axvspan(*REFERENCE_FIT_G, color="0.92", zorder=0, label="regression range")
+    at = metrics["multibody"]["steer_at_0_3g_deg"]
+    if math.isfinite(at):
+        right.plot([0.3], [abs(at)], "o", color="k", label=f"{abs(at):.3g}° at 0.3 g")
+    right.set_xlabel("lateral acceleration |a_y| [g]")
+    right.set_ylabel("road-wheel steer |δ| [deg]")
+    right.set_title("steer at 0.3 g (FMVSS 126 A)")
+    right.legend(loc="best", fontsize=7)
+    figure.suptitle(f"{multibody.scenario.name}: {steer.describe()}")
+    return figure
+
+
+def _intercept(result, k_deg_g: float) -> float:
+    """Offset [deg] of the line of slope K through the multibody data at the fit range's middle."""
+    from .manoeuvres.ramp import GRADIENT_FIT_M_S2
+    from .schema import GRAVITY
+    ay, _, understeer = _understeer(result)
+    sign = 1.0 if result.scenario.steer.angle >= 0 else -1.0
+    middle = 0.5 * sum(GRADIENT_FIT_M_S2)
+    order = np.argsort(sign * ay)
+    value = np.interp(middle, (sign * ay)[order], (sign * understeer)[order])
+    return float(value - k_deg_g * middle / GRAVITY)
+
+
+def sine_with_dwell_run_figure(multibody, theory):
+    """One sine-with-dwell run: steer and yaw rate with the standard's instants, and the
+    lateral displacement from the initial path with the 1.07 s instant."""
+    steer = multibody.scenario.steer
+    metrics = steer.metrics(multibody)
+    figure, (top, bottom) = new_figure(4.6, nrows=2, sharex=True)
+    top.plot(multibody.time, multibody["yaw_rate_deg_s"], label="yaw rate, multibody")
+    top.plot(theory.time, theory["yaw_rate_deg_s"], "--", label="yaw rate, linear theory")
+    twin = top.twinx()
+    twin.plot(multibody.time, multibody["steer_deg"], color="0.5", linewidth=0.9, label="steer")
+    twin.set_ylabel("road-wheel steer δ [deg]")
+    instants = {"BOS": steer.start, "COS": steer.completion_time,
+                "COS + 1.00 s": steer.completion_time + 1.00, "COS + 1.75 s": steer.completion_time + 1.75}
+    for label, instant in instants.items():
+        for ax in (top, bottom):
+            ax.axvline(instant, color="0.6", linestyle=":", linewidth=0.8)
+        top.annotate(label, (instant, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -9),
+                     textcoords="offset points", fontsize=6)
+    peak = metrics["peak_yaw_rate_after_reversal_deg_s"]
+    if math.isfinite(peak):
+        top.axhline(peak, color="C3", linewidth=0.8, linestyle="--",
+                    label=f"ψ̇_peak {peak:.2f} °/s; ratios {metrics['yaw_rate_ratio_1_00_s']:.3f}, "
+                          f"{metrics['yaw_rate_ratio_1_75_s']:.3f}")
+    top.set_ylabel("yaw rate r [°/s]")
+    handles, labels = top.get_legend_handles_labels()
+    steer_handles, steer_labels = twin.get_legend_handles_labels()
+    top.legend(handles + steer_handles, labels + steer_labels, loc="lower right", fontsize=7)
+    heading = math.radians(float(np.interp(steer.start, multibody.time, multibody["heading_deg"])))
+    x0 = float(np.interp(steer.start, multibody.time, multibody["x_m"]))
+    y0 = float(np.interp(steer.start, multibody.time, multibody["y_m"]))
+    sign = 1.0 if steer.angle >= 0 else -1.0
+    lateral = sign * (-(multibody["x_m"] - x0) * math.sin(heading) + (multibody["y_m"] - y0) * math.cos(heading))
+    bottom.plot(multibody.time, lateral, color="C2", label="from the path")
+    bottom.axvline(steer.start + 1.07, color="C2", linestyle="--", linewidth=0.8)
+    bottom.axhline(1.83, color="C2", linestyle=":", linewidth=0.8, label="1.83 m (from 5A)")
+    bottom.plot([steer.start + 1.07], [metrics["lateral_displacement_1_07_s_m"]], "o", color="C2",
+                label=f"{metrics['lateral_displacement_1_07_s_m']:.2f} m at BOS + 1.07 s")
+    bottom.set_ylabel("lateral displacement [m]")
+    bottom.set_xlabel("time [s]")
+    bottom.legend(loc="best", fontsize=7)
+    top.set_title(f"{multibody.scenario.name}: {steer.describe()}")
+    return figure
