@@ -60,8 +60,10 @@ class Manoeuvre(_Table):
     """Up to three metrics drawn against a swept key (theory as lines, multibody as points)."""
     HEADLINE: ClassVar[str] = ""
     """The metric the sweep's ``difference_percent`` column compares (multibody vs theory)."""
-    FIGURES: ClassVar[tuple[str, ...]] = ()
-    """The manoeuvre's own figures (``compare`` and ``report`` write ``<name>_<figure>.png``)."""
+    FIGURES: ClassVar[dict[str, str]] = {}
+    """The manoeuvre's own figures: name -> the function of :mod:`exu_bicycle.plotting_manoeuvres`
+    that draws it from (multibody, theory); ``compare`` and ``report`` write
+    ``<scenario>_<name>.png``."""
     RECONCILE: ClassVar[bool] = False
     """Whether the report's reconciliation of steady states applies (a held input)."""
 
@@ -155,7 +157,8 @@ class Manoeuvre(_Table):
 
     def figure(self, name: str, multibody, theory):
         """The manoeuvre's figure ``name`` (one of :attr:`FIGURES`) of a comparison."""
-        raise KeyError(f"{self.SHAPE} has no figure {name!r}")
+        from .. import plotting_manoeuvres
+        return getattr(plotting_manoeuvres, self.FIGURES[name])(multibody, theory)
 
     def theory(self, scenario):
         """The linear theory's Result for this input (default: the exact response of the

@@ -73,13 +73,7 @@ class Ramp(Manoeuvre):
     SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("understeer_gradient_deg_g", "steer_at_0_3g_deg",
                                                "max_lateral_acceleration_m_s2")
     HEADLINE: ClassVar[str] = "understeer_gradient_deg_g"
-    FIGURES: ClassVar[tuple[str, ...]] = ("handling",)
-
-    def figure(self, name: str, multibody, theory):
-        if name != "handling":
-            return super().figure(name, multibody, theory)
-        from ..plotting_manoeuvres import ramp_figure
-        return ramp_figure(multibody, theory)
+    FIGURES: ClassVar[dict[str, str]] = {"handling": "ramp_figure"}
 
     @property
     def ramp_end(self) -> float:

@@ -84,13 +84,7 @@ class SineWithDwell(Manoeuvre):
     SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("yaw_rate_ratio_1_00_s", "yaw_rate_ratio_1_75_s",
                                                "lateral_displacement_1_07_s_m")
     HEADLINE: ClassVar[str] = "yaw_rate_ratio_1_00_s"
-    FIGURES: ClassVar[tuple[str, ...]] = ("instants",)
-
-    def figure(self, name: str, multibody, theory):
-        if name != "instants":
-            return super().figure(name, multibody, theory)
-        from ..plotting_manoeuvres import sine_with_dwell_run_figure
-        return sine_with_dwell_run_figure(multibody, theory)
+    FIGURES: ClassVar[dict[str, str]] = {"instants": "sine_with_dwell_run_figure"}
 
     @property
     def completion_time(self) -> float:
