@@ -253,3 +253,25 @@ def test_one_formula_three_namespaces(shape, tmp_path):
     vectorised = scenario.steer.steer_angle(t, NUMPY)
     scalar = np.array([float(scenario.steer.steer_angle(x, MATH)) for x in t])
     np.testing.assert_allclose(vectorised, scalar, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("shape, name", [("ramp", "handling"), ("sine_with_dwell", "instants")])
+def test_the_manoeuvres_own_figures(shape, name, tmp_path):
+    """compare writes the manoeuvre's figure; every axis says its unit, the metrics it shows
+    are the manoeuvre's."""
+    from exu_bicycle.cli import main
+    assert main(["compare", str(SCENARIOS / f"{shape}.toml"), "--out", str(tmp_path)]) == 0
+    assert (tmp_path / f"{shape}_{name}.png").exists()
+    scenario = _shipped(shape)
+    multibody = exu_bicycle.simulate(scenario)
+    figure = scenario.steer.figure(name, multibody, scenario.steer.theory(scenario))
+    for ax in figure.axes:
+        for label in (ax.get_xlabel(), ax.get_ylabel()):
+            assert label == "" or ("[" in label and "]" in label), label
+    texts = " ".join(t.get_text() for ax in figure.axes for t in ax.get_legend().get_texts()
+                     if ax.get_legend() is not None)
+    metrics = scenario.steer.metrics(multibody)
+    if shape == "ramp":
+        assert f"{metrics['understeer_gradient_deg_g']:.3g} °/g" in texts
+    else:
+        assert f"{metrics['lateral_displacement_1_07_s_m']:.2f} m" in texts
