@@ -268,8 +268,8 @@ def test_the_manoeuvres_own_figures(shape, name, tmp_path):
     for ax in figure.axes:
         for label in (ax.get_xlabel(), ax.get_ylabel()):
             assert label == "" or ("[" in label and "]" in label), label
-    texts = " ".join(t.get_text() for ax in figure.axes for t in ax.get_legend().get_texts()
-                     if ax.get_legend() is not None)
+    texts = " ".join(t.get_text() for ax in figure.axes if ax.get_legend() is not None
+                     for t in ax.get_legend().get_texts())
     metrics = scenario.steer.metrics(multibody)
     if shape == "ramp":
         assert f"{metrics['understeer_gradient_deg_g']:.3g} °/g" in texts
