@@ -27,7 +27,7 @@ body mass: the axle loads do not include the tyre blocks).
 The longitudinal force F_x is the drive law F - c_d u |u|, or at constant speed the force
 that makes du/dt = k (u0 - u) in the first equation,
 F_x = M (k (u0 - u) - r v - c r^2) + F_yf sin(delta), clipped to +-mu m g: the tyres cannot
-transmit more (from the issue's text; k = 20 1/s as the README states).
+transmit more (k = 20 1/s as docs/scenarios.md states).
 Only the scenario's numbers are read from the package. The benchmark uses the same
 function as "a user's own scipy ODE" (RK45, one call, no break points).
 """
@@ -55,7 +55,7 @@ def steer_input(scenario):
 
 
 G = 9.81  # m/s^2
-SPEED_GAIN = 20.0  # 1/s: the constant-speed mode's du/dt = k (u0 - u) (README, "Speed control")
+SPEED_GAIN = 20.0  # 1/s: the constant-speed mode's du/dt = k (u0 - u) (docs/scenarios.md, "Speed control")
 
 
 def axle_force(scenario, front, alpha):

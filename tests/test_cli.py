@@ -178,11 +178,11 @@ def test_bom_file_and_digit_name_run(tmp_path):
     assert sorted(x.name for x in (tmp_path / "out").iterdir()) == ["2025_test.csv", "2025_test.tab"]
 
 
-# --- exit codes (README table): 0, 1, 2 above and in test_tyre_cli; 130; 141 --------------------
+# --- exit codes (the table in docs/cli.md): 0, 1, 2 above and in test_tyre_cli; 130; 141 --------------------
 
-def test_readme_exit_code_table_lists_every_code():
+def test_exit_code_table_lists_every_code():
     import exu_bicycle.cli as cli
-    readme = (ROOT / "README.md").read_text()
+    readme = (ROOT / "docs" / "cli.md").read_text(encoding="utf-8")
     codes = {value for name, value in vars(cli).items() if name.startswith("EXIT_")}
     assert {0, 1, 2, 130, 141} <= codes
     for code in codes | {143}:  # 143: SIGTERM (a sweep stopped by a batch system)
