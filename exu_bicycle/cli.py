@@ -85,18 +85,12 @@ def check_output_directory(out: pathlib.Path) -> None:
 
 
 def summary_line(result) -> str:
-    """One line of headline numbers for a multibody Result."""
+    """One line of headline numbers for a multibody Result (the manoeuvre's own words)."""
     s = result.summary()
-    if s["spun_out"]:  # no steady state: no steady yaw rate, and the largest one is the spin's
-        steady = "no steady yaw rate or peak (spun out)"
-    else:
-        steady = (f"steady yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s" if s["settled"] else
-                  f"yaw rate {s['steady_yaw_rate_deg_s']:.3f} deg/s over the last 0.5 s (NOT SETTLED)")
-        steady += (f", peak {s['peak_yaw_rate_deg_s']:.3f} deg/s {s['peak_response_time_s']:.2f} s "
-                   "after t0" if not math.isnan(s["peak_response_time_s"]) else ", no peak")
-    return (f"{result.scenario.name}: {steady}, final speed {s['final_speed_m_s']:.3f} m/s, "
-            f"{_spin_words(result.info)}{_force_limit_words(result.info)}, "
-            f"solve {1e3 * s['solve_time_s']:.0f} ms")
+    headline = result.scenario.steer.summary_text(s)
+    return (f"{result.scenario.name}: {headline}, final speed "
+            f"{s['final_speed_m_s']:.3f} m/s, {_spin_words(result.info)}"
+            f"{_force_limit_words(result.info)}, solve {1e3 * s['solve_time_s']:.0f} ms")
 
 
 def _force_limit_words(info) -> str:
@@ -193,8 +187,10 @@ def _linear(args) -> int:
 
 
 def _metric_cell(value) -> str:
-    """A metric in the printed table: "-" where it does not exist (NaN; the notes say why)."""
-    return f"{'-':>11s}" if value is None or math.isnan(value) else f"{value:11.4g}"
+    """A metric in the printed table: "-" where it does not exist (NaN; the notes say why),
+    yes/no for a flag."""
+    from .manoeuvres.base import format_metric
+    return f"{format_metric(value):>11s}"
 
 
 def print_comparison(comparison) -> None:
@@ -203,34 +199,26 @@ def print_comparison(comparison) -> None:
     from .compare import spin_note
     from .linear import characteristic_speed, damping_class
     zeta = comparison.damping_ratio
+    scenario = comparison.scenario
     if zeta is None:
-        kind, limit = characteristic_speed(comparison.scenario)
+        kind, limit = characteristic_speed(scenario)
         past = (f" {limit:.1f} m/s" if kind == "critical_speed" else "")
-        print(f"{comparison.scenario.name}: unstable (past the critical speed{past}): the linear "
-              f"car at {comparison.scenario.speed.initial:g} m/s has no damping ratio")
+        print(f"{scenario.name}: {scenario.steer.describe()}; unstable (past the critical "
+              f"speed{past}): the linear car at {scenario.speed.initial:g} m/s has no damping ratio")
     else:
-        print(f"{comparison.scenario.name}: zeta = {round(zeta, 3)} ({damping_class(zeta)})")
+        print(f"{scenario.name}: {scenario.steer.describe()}; zeta = {round(zeta, 3)} "
+              f"({damping_class(zeta)})")
     print(f"  {'metric':38s} {'multibody':>11s} {'theory':>11s}  unit")
     for name, mb, th, unit in comparison.metric_rows():
         print(f"  {name:38s} {_metric_cell(mb)} {_metric_cell(th)}  {unit}")
-    mb_metrics, th_metrics = comparison.multibody_metrics, comparison.theory_metrics
-    spin = spin_note(mb_metrics, comparison.multibody)
+    spin = spin_note(comparison.multibody)
     if spin:
         print(f"  note: the {spin.replace('spun out', 'SPUN OUT', 1)} (-)")
     if not comparison.theory.info.get("stable", True):
         print("  note: the theory is past its critical speed: its response grows without bound, "
               "no steady state, no metrics (-)")
-    for kind, metrics in (("multibody", mb_metrics), ("theory", th_metrics)):
-        if math.isnan(metrics.steady_yaw_rate_deg_s):
-            continue  # explained above
-        if not metrics.settled:
-            print(f"  note: the {kind} yaw rate has not settled by the end of the run")
-        if math.isnan(metrics.peak_response_time_s):
-            print(f"  note: no {kind} peak (-): the yaw rate does not come back down from its "
-                  "largest value, overshoot 0")
-        if math.isnan(metrics.response_time_s) or math.isnan(metrics.lateral_acceleration_response_time_s):
-            print(f"  note: a {kind} response time is - : that response never reaches 90 % of "
-                  "its steady value")
+    for note in comparison.notes():
+        print(f"  note: {note}")
 
 
 def _compare(args) -> int:
@@ -256,6 +244,42 @@ def _report(args) -> int:
     report, paths = write_report(scenarios, args.out, args.sweep)
     print(f"{len(paths)} files and {report} written to {args.out}/")
     return EXIT_OK
+
+
+def _sine_with_dwell(args) -> int:
+    from .executors import open_engine
+    from .fmvss126 import run_procedure, write_procedure
+    if not args.speed_kmh > 0.0:
+        raise ScenarioError("expected a positive speed", key="--speed-kmh", value=args.speed_kmh)
+    if args.workers is not None and args.workers < 1:
+        raise ScenarioError("expected a worker count >= 1", key="--workers", value=args.workers)
+    (scenario,) = load_all(args)
+    with open_engine("local", args.workers) as engine:
+        procedure = run_procedure(scenario, args.out, engine.executor, engine.workers,
+                                  args.speed_kmh, progress=not args.quiet and sys.stderr.isatty())
+    paths = write_procedure(procedure, args.out)
+    runs = procedure.runs
+    worst = {name: max((r[name] for r in runs if r[name] is not None), default=float("nan"))
+             for name in ("yaw_rate_ratio_1_00_s", "yaw_rate_ratio_1_75_s")}
+    required = [r["lateral_displacement_1_07_s_m"] for r in runs
+                if r["passes_lateral_displacement"] is not None]
+    displacement = (f"smallest lateral displacement from 5A {min(required):.2f} m" if required
+                    else "no run at 5A or more")
+    print(f"{scenario.name}: FMVSS 126 sine with dwell at {args.speed_kmh:g} km/h, A = "
+          f"{procedure.reference_sw_deg:.1f} deg steering wheel ({procedure.reference_road_deg:.3f} "
+          f"deg road wheel); {len(runs)} runs up to {max(r['amplitude_steering_wheel_deg'] for r in runs):.0f} deg; "
+          f"largest yaw-rate ratios {worst['yaw_rate_ratio_1_00_s']:.3f} (1.00 s) and "
+          f"{worst['yaw_rate_ratio_1_75_s']:.3f} (1.75 s), {displacement}; the passive car "
+          f"{'PASSES' if procedure.passes else 'FAILS'} -> " + ", ".join(map(str, paths)), flush=True)
+    return EXIT_OK
+
+
+def _sine_with_dwell_arguments(command: argparse.ArgumentParser) -> None:
+    command.add_argument("--speed-kmh", type=float, default=80.0, metavar="KMH",
+                         help="test speed (default: the standard's 80 km/h), held constant")
+    command.add_argument("--workers", type=int, default=None, metavar="N",
+                         help="local worker processes for the series (default: all cores)")
+    command.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def _tyre_curve(args) -> int:
@@ -327,7 +351,7 @@ def _sweep(args) -> int:
     import time
     import warnings
     from .executors import open_engine
-    from .parameter_study import (SweepFile, SweepWarning, header, identity, parse_vary, prepare,
+    from .parameter_study import (SweepFile, SweepWarning, header, identity, shapes_of, parse_vary, prepare,
                                   read_sweep, run_sweep)
     (scenario,) = load_all(args, make_out=False)
     variations: dict = {}
@@ -363,7 +387,8 @@ def _sweep(args) -> int:
     with warnings.catch_warnings():
         warnings.simplefilter("always", SweepWarning)
         warnings.showwarning = show
-        already = SweepFile(path, header(keys), identity(scenario, keys, points)).done  # refuses another sweep's file
+        already = SweepFile(path, header(keys, shapes_of(points)),
+                            identity(scenario, keys, points)).done  # refuses another sweep's file
         if len(variations.get("speed.initial", ())) > 1 and scenario.speed.mode == "drive":
             print("exu-bicycle: warning: speed.initial is varied in drive mode: the multibody car "
                   "settles at sqrt(drive_force/drag_coefficient) before the steer whatever its "
@@ -396,7 +421,7 @@ def _sweep(args) -> int:
     elapsed = time.perf_counter() - started
     failed = [row for row in rows if row["status"] != "ok"]
     try:
-        figures = _sweep_figures(rows, keys, args.out / name)
+        figures = _sweep_figures(rows, keys, args.out / name, scenario.steer)
     except Exception as error:  # a figure must not turn a finished sweep into a failure
         print(f"exu-bicycle: warning: no sweep figure ({type(error).__name__}: {error})", file=sys.stderr)
         figures = []
@@ -409,13 +434,16 @@ def _sweep(args) -> int:
     return EXIT_FAILURE if rows and len(failed) == len(rows) else EXIT_OK
 
 
-def _sweep_figures(rows, keys, stem) -> list:
-    """Curves over the one key that varies, or the map over two; none for more."""
+def _sweep_figures(rows, keys, stem, steer) -> list:
+    """Curves of the manoeuvre's panel metrics over the one key that varies, or the map over
+    two; none for more."""
     from . import plotting
     varying = [k for k in keys if len({str(r[k]) for r in rows}) > 1]
     numeric = all(isinstance(r[k], (int, float)) for r in rows for k in varying)
     if len(varying) == 1:
-        return [plotting.save(plotting.sweep_figure(rows, varying[0]), f"{stem}_sweep.png")]
+        panels = {name: steer.METRICS[name] for name in steer.SWEEP_PANELS}
+        return [plotting.save(plotting.sweep_figure(rows, varying[0], metrics=panels),
+                              f"{stem}_sweep.png")]
     if len(varying) == 2 and numeric:
         return [plotting.save(plotting.sweep_map_figure(rows, *varying), f"{stem}_sweep_map.png")]
     return []
@@ -441,6 +469,13 @@ COMMANDS: dict[str, Command] = {
         "Run multibody and theory for each scenario, the reconciliation runs (constant vs "
         "drive speed, 0.05/0.5/5 deg, steer ramp) and write every CSV, ADAMS-style file and "
         "figure with DIR/report.md.", arguments=_report_arguments),
+    "sine-with-dwell": Command(
+        _sine_with_dwell, "the FMVSS 126 procedure: slowly increasing steer, then the sine-with-dwell series",
+        "Find A from a slowly increasing steer (13.5 deg/s at the steering wheel, 0.3 g), run "
+        "the sine-with-dwell series from 1.5A in 0.5A steps both ways (through the sweep "
+        "engine), score it against the standard's limits; writes "
+        "DIR/<name>_sine_with_dwell.csv and DIR/<name>_sine_with_dwell.png.", many=False,
+        arguments=_sine_with_dwell_arguments),
     "tyre-curve": Command(
         _tyre_curve, "plot and tabulate lateral force vs slip angle of the tyre models",
         "Lateral force vs slip angle over the study's +-12 deg, front and rear axle, for the "

@@ -68,7 +68,8 @@ def speed_figure(results, zetas=None):
     axes.axvline(steer.reference_time, color="0.5", linestyle=":", linewidth=1.0)
     axes.set_xlabel("time [s]")
     axes.set_ylabel("speed |V| [m/s]")
-    axes.set_title(f"Speed of the CoG, multibody model (t0 = {steer.reference_time:g} s, dotted)")
+    axes.set_title(f"Speed of the CoG, multibody model (reference instant {steer.reference_time:g} s, "
+                   "dotted)")
     axes.legend(loc="best")
     return figure
 
@@ -112,7 +113,7 @@ def overlay_figure(multibody, theory, zeta: float | None, damping: str):
     top.set_ylabel("yaw rate r [°/s]")
     name = multibody.scenario.name
     title = (f"{name}: a = {multibody.scenario.vehicle.cog_to_front_axle:.2f} m, "
-             f"{damping_text(zeta, damping)}, steer {math.degrees(multibody.scenario.steer.angle):.3g}°")
+             f"{damping_text(zeta, damping)},\n{multibody.scenario.steer.describe()}")
     spin_time = multibody.info.get("spin_time_s") if multibody.info.get("spun_out") else None
     if spin_time is not None:
         spin = f"multibody spun out at {spin_time:g} s"
@@ -202,8 +203,31 @@ def _shade_regions(axes, x, rows) -> None:
             axes.axvline(crossing, color="0.3", linestyle="--", linewidth=0.8, zorder=1)
 
 
-def sweep_figure(rows, key: str, marks: dict[str, float] | None = None):
-    """ζ, steady yaw gain, overshoot and response time against one varied key.
+LABELS = {"yaw_gain_1_s": "steady yaw gain r/δ [1/s]", "overshoot_percent": "overshoot [%]",
+          "response_time_s": "yaw-rate response time [s]"}
+"""Axis labels of metrics whose names do not say it all (others: the name and its unit)."""
+
+
+def metric_label(name: str, unit: str) -> str:
+    """An axis label for a metric: :data:`LABELS`, else its name in words with its unit."""
+    if name in LABELS:
+        return LABELS[name]
+    words = name
+    for suffix in ("_deg_s_per_deg", "_m_s2_per_deg", "_deg_s", "_m_s2", "_deg_g", "_deg", "_m_s",
+                   "_1_s", "_s", "_m", "_percent"):
+        if words.endswith(suffix):
+            words = words[: -len(suffix)]
+            break
+    return f"{words.replace('_', ' ')} [{unit}]"
+
+
+def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
+                 metrics: dict[str, str] | None = None):
+    """ζ and up to three manoeuvre metrics against one varied key.
+
+    ``metrics``: {name: unit} of the panels (a manoeuvre's ``SWEEP_PANELS`` with their units;
+    default the step's steady yaw gain, overshoot and response time); the theory's values are
+    the rows' ``theory_<name>``.
 
     Theory as lines, multibody as points; where the multibody car spun out it has no
     metrics, and a cross at the foot of the panel marks the point instead. The background is
@@ -220,9 +244,12 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None):
     def column(name):
         return np.array([np.nan if r[name] is None else r[name] for r in rows], dtype=float)
     figure, axes = new_figure(5.2, nrows=2, ncols=2, sharex=True)
-    panels = [("ζ [-]", "zeta", None), ("steady yaw gain r/δ [1/s]", "theory_yaw_gain_1_s", "yaw_gain_1_s"),
-              ("overshoot [%]", "theory_overshoot_percent", "overshoot_percent"),
-              ("yaw-rate response time [s]", "theory_response_time_s", "response_time_s")]
+    if metrics is None:
+        metrics = {"yaw_gain_1_s": "1/s", "overshoot_percent": "%", "response_time_s": "s"}
+    panels = [("ζ [-]", "zeta", None)] + [(metric_label(name, unit), f"theory_{name}", name)
+                                         for name, unit in list(metrics.items())[:3]]
+    for ax in list(axes.flat)[len(panels):]:
+        ax.set_visible(False)
     spun = np.array([bool(r["spun_out"]) for r in rows])
     for ax, (label, theory, multibody) in zip(axes.flat, panels):
         _shade_regions(ax, x, rows)

@@ -8,7 +8,6 @@ from .parameters import Scenario
 from .result import Result, SolverFailure
 from .speed_control import force_limit_record
 from .spin import spin_record
-from .steer import steer_angle
 from .tyres import lateral_force, slip_angle
 
 
@@ -184,6 +183,7 @@ def columns_from_histories(scenario: Scenario, histories: dict[str, np.ndarray],
 def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
     time = np.arange(len(histories["time"])) * scenario.simulation.output_step
     vehicle = scenario.vehicle
+    steer = scenario.steer.steer_angle(time)
     heading = np.unwrap(histories["body_rotation"][:, -1])  # planar body: yaw only
     u, v = histories["body_velocity_local"][:, 0], histories["body_velocity_local"][:, 1]
     ax, ay = histories["body_acceleration"][:, 0], histories["body_acceleration"][:, 1]
@@ -192,7 +192,7 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
     alpha_rear = slip_angle(rear[:, 0], rear[:, 1])
     return {
         "time_s": time,
-        "steer_deg": np.degrees(steer_angle(scenario.steer, time)),
+        "steer_deg": np.degrees(steer),
         "yaw_rate_deg_s": np.degrees(histories["body_angular_velocity"][:, 2]),
         "speed_m_s": np.hypot(u, v),
         "forward_speed_m_s": u,
@@ -206,4 +206,5 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
         "slip_angle_rear_deg": np.degrees(alpha_rear),
         "lateral_force_front_N": lateral_force(scenario.tyres, "front", alpha_front, vehicle=vehicle),
         "lateral_force_rear_N": lateral_force(scenario.tyres, "rear", alpha_rear, vehicle=vehicle),
+        "steering_wheel_deg": np.degrees(steer) * vehicle.steering_ratio,
     }

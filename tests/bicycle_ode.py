@@ -27,7 +27,7 @@ body mass: the axle loads do not include the tyre blocks).
 The longitudinal force F_x is the drive law F - c_d u |u|, or at constant speed the force
 that makes du/dt = k (u0 - u) in the first equation,
 F_x = M (k (u0 - u) - r v - c r^2) + F_yf sin(delta), clipped to +-mu m g: the tyres cannot
-transmit more (from the issue's text; k = 20 1/s as the README states).
+transmit more (k = 20 1/s as docs/scenarios.md states).
 Only the scenario's numbers are read from the package. The benchmark uses the same
 function as "a user's own scipy ODE" (RK45, one call, no break points).
 """
@@ -38,12 +38,24 @@ from scipy.integrate import solve_ivp
 
 
 def steer(t, start, duration, angle):
+    """The study's ADAMS STEP cubic, written here from its definition (the step tests' input)."""
     lam = min(max((t - start) / duration, 0.0), 1.0)
     return angle * lam * lam * (3.0 - 2.0 * lam)
 
 
+def steer_input(scenario):
+    """delta(t) [rad] and its break points: the step's cubic as written above; any other
+    manoeuvre drives the ODE with the same input the model gets (its own steer function,
+    evaluated with scalar math) - the equations of motion stay this file's own."""
+    from exu_bicycle.mathops import MATH
+    st = scenario.steer
+    if st.shape == "step":
+        return (lambda t: steer(t, st.start, st.duration, st.angle)), [st.start, st.start + st.duration]
+    return (lambda t: float(st.steer_angle(t, MATH))), list(st.breakpoints())
+
+
 G = 9.81  # m/s^2
-SPEED_GAIN = 20.0  # 1/s: the constant-speed mode's du/dt = k (u0 - u) (README, "Speed control")
+SPEED_GAIN = 20.0  # 1/s: the constant-speed mode's du/dt = k (u0 - u) (docs/scenarios.md, "Speed control")
 
 
 def axle_force(scenario, front, alpha):
@@ -94,9 +106,11 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
     drive = spd.mode == "drive"
     traction = scenario.tyres.friction_coefficient * m * G  # mu m g, m the body mass
 
+    delta, corners = steer_input(scenario)
+
     def rhs(t, s):
         _, _, psi, u, v, r = s
-        d = steer(t, st.start, st.duration, st.angle)
+        d = delta(t)
         cd, sd = cos(d), sin(d)
         vx_f = u * cd + (v + a * r) * sd
         vy_f = -u * sd + (v + a * r) * cd
@@ -112,8 +126,8 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
         return [u * cos(psi) - v * sin(psi), u * sin(psi) + v * cos(psi), r, u_dot, v_dot, r_dot]
 
     grid = np.arange(sim.sample_count) * sim.output_step
-    breaks = [0.0, st.start, st.start + st.duration, sim.end_time] if break_points else [
-        0.0, sim.end_time]
+    inside_run = sorted({c for c in corners if 0.0 < c < sim.end_time})
+    breaks = [0.0, *inside_run, sim.end_time] if break_points else [0.0, sim.end_time]
     state = [0.0, 0.0, 0.0, spd.initial, 0.0, 0.0]
     out = np.empty((6, grid.size))
     for t0, t1 in zip(breaks[:-1], breaks[1:]):
