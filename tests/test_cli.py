@@ -209,7 +209,17 @@ def test_ctrl_c_during_a_run_exits_130(tmp_path):
         [sys.executable, "-m", "exu_bicycle", "run", str(SCENARIOS / "critical.toml"), "--set",
          "simulation.end_time=700", "--out", str(tmp_path)], cwd=ROOT, stdout=subprocess.PIPE,
         stderr=subprocess.PIPE, text=True)
-    time.sleep(1.5)  # Python, numpy and Exudyn imported, the solver running
+    # interrupt once Exudyn's compiled module is loaded (the imports are done; a fresh clone
+    # compiles its bytecode first, so a fixed sleep is not enough) and the solver has started
+    maps = pathlib.Path(f"/proc/{process.pid}/maps")
+    if not maps.exists():
+        process.kill()
+        pytest.skip("needs /proc to see when the solver runs")
+    deadline = time.monotonic() + 60
+    while "exudyn" not in maps.read_text(errors="replace"):
+        assert process.poll() is None and time.monotonic() < deadline, process.communicate()
+        time.sleep(0.05)
+    time.sleep(0.5)
     assert process.poll() is None, process.communicate()
     process.send_signal(signal.SIGINT)
     out, err = process.communicate(timeout=60)
