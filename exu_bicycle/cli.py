@@ -169,11 +169,11 @@ def drive_speed_note(result) -> str | None:
 
 def _linear(args) -> int:
     from .compare import write_derivation
-    from .linear import derivation, simulate_linear
+    from .linear import derivation
     for scenario in load_all(args):
-        result = simulate_linear(scenario)
+        result = scenario.steer.theory(scenario)
         print(f"{scenario.name}: linear bicycle at V = {scenario.speed.initial:g} m/s, "
-              f"steer {scenario.to_mapping()['steer']['angle_deg']:g} deg")
+              f"{scenario.steer.describe()} ({result.info['model']})")
         for row in derivation(scenario):
             value = "-" if row.value is None else f"{row.value:.6g}"
             print(f"  {row.symbol:20s} {value:>14s} {row.unit:12s} {row.quantity}"

@@ -82,12 +82,14 @@ def test_a_new_manoeuvre_is_checked_and_simulated_like_the_others(doublet, tmp_p
     assert math.degrees(np.abs(np.radians(result["steer_deg"])).max()) == pytest.approx(1.0)
 
 
-def test_a_new_manoeuvre_runs_through_run_compare_report_and_sweep(doublet, tmp_path):
+def test_a_new_manoeuvre_runs_through_run_linear_compare_report_and_sweep(doublet, tmp_path):
     path = tmp_path / "doublet.toml"
     path.write_text(SCENARIO)
     out = tmp_path / "out"
     assert main(["run", str(path), "--out", str(out)]) == 0
     assert (out / "doublet.csv").exists() and (out / "doublet.tab").exists()
+    assert main(["linear", str(path), "--out", str(out)]) == 0
+    assert (out / "doublet_linear.csv").exists()
     assert main(["compare", str(path), "--out", str(out)]) == 0
     metrics = {row["metric"]: row for row in _rows(out / "doublet_metrics.csv")}
     mb = float(metrics["largest_yaw_rate_deg_s"]["multibody"])
@@ -103,3 +105,13 @@ def test_a_new_manoeuvre_runs_through_run_compare_report_and_sweep(doublet, tmp_
         float(rows[1]["largest_yaw_rate_deg_s"]), rel=0.01)
     assert main(["report", str(path), "--out", str(out / "report")]) == 0
     assert "largest_yaw_rate_deg_s" in (out / "report" / "report.md").read_text()
+
+
+@pytest.mark.parametrize("shape", ["ramp", "sine", "pulse", "swept_sine", "sine_with_dwell", "table"])
+def test_linear_writes_the_theory_of_every_shipped_manoeuvre(shape, tmp_path):
+    from conftest import SCENARIOS
+    assert main(["linear", str(SCENARIOS / f"{shape}.toml"), "--out", str(tmp_path)]) == 0
+    theory = exu_bicycle.read_csv(tmp_path / f"{shape}_linear.csv")
+    scenario = exu_bicycle.load_scenario(SCENARIOS / f"{shape}.toml")
+    np.testing.assert_allclose(theory["steer_deg"], np.degrees(scenario.steer.steer_angle(theory.time)),
+                               atol=1e-12)
