@@ -7,8 +7,8 @@ Scenario file -> validated :class:`Scenario` -> Exudyn model -> :class:`Result` 
 >>> result = exu_bicycle.simulate(scenario)                           # doctest: +SKIP
 >>> result.to_csv("output/critical.csv")                              # doctest: +SKIP
 """
-__version__ = "0.1.0"
-
+from ._version import __version__
+from .errors import InputError
 from .export import read_adams, read_csv
 from .parameters import Manoeuvre, Scenario, ScenarioError, Simulation, Speed, Steer, Tyres, Vehicle
 from .result import COLUMNS, Result
@@ -16,7 +16,7 @@ from .scenario import load_scenario
 from .simulate import simulate
 from .parameter_study import read_sweep, sweep
 
-__all__ = ["COLUMNS", "Manoeuvre", "Result", "Scenario", "ScenarioError", "Simulation", "Speed", "Steer",
+__all__ = ["COLUMNS", "InputError", "Manoeuvre", "Result", "Scenario", "ScenarioError", "Simulation", "Speed", "Steer",
            "Tyres", "Vehicle", "load_scenario", "read_adams", "read_csv", "read_sweep", "simulate",
            "sweep",
            "__version__"]

@@ -27,8 +27,7 @@ import sys
 from dataclasses import dataclass
 from typing import Callable
 
-from .export import OutputError
-from .parameters import ScenarioError
+from .errors import InputError, OptionError, ScenarioError, SweepDefinitionError, cause_of
 from .result import SolverFailure
 from .scenario import load_scenario
 
@@ -78,10 +77,10 @@ def check_output_directory(out: pathlib.Path) -> None:
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
-        raise ScenarioError(f"cannot be made a directory ({error.strerror})", key="--out",
+        raise OptionError(f"cannot be made a directory ({error.strerror})", key="--out",
                             value=str(out)) from None
     if not os.access(out, os.W_OK | os.X_OK):
-        raise ScenarioError("is not writable", key="--out", value=str(out))
+        raise OptionError("is not writable", key="--out", value=str(out))
 
 
 def summary_line(result) -> str:
@@ -250,9 +249,9 @@ def _sine_with_dwell(args) -> int:
     from .executors import open_engine
     from .fmvss126 import run_procedure, write_procedure
     if not args.speed_kmh > 0.0:
-        raise ScenarioError("expected a positive speed", key="--speed-kmh", value=args.speed_kmh)
+        raise OptionError("expected a positive speed", key="--speed-kmh", value=args.speed_kmh)
     if args.workers is not None and args.workers < 1:
-        raise ScenarioError("expected a worker count >= 1", key="--workers", value=args.workers)
+        raise OptionError("expected a worker count >= 1", key="--workers", value=args.workers)
     (scenario,) = load_all(args)
     with open_engine("local", args.workers) as engine:
         procedure = run_procedure(scenario, args.out, engine.executor, engine.workers,
@@ -358,22 +357,22 @@ def _sweep(args) -> int:
     for text in args.vary:
         key, values = parse_vary(text)
         if key in variations:
-            raise ScenarioError("varied twice", key="--vary", value=text)
+            raise SweepDefinitionError("varied twice", key="--vary", value=text)
         variations[key] = values
     if args.workers is not None and args.workers < 1:
-        raise ScenarioError("expected a worker count >= 1", key="--workers", value=args.workers)
+        raise OptionError("expected a worker count >= 1", key="--workers", value=args.workers)
     if args.workers is not None and args.executor != "local":
-        raise ScenarioError("only for --executor local; with mpi the workers are the ranks but "
+        raise OptionError("only for --executor local; with mpi the workers are the ranks but "
                             "rank 0 (mpiexec -n K+1), with dask the cluster's", key="--workers",
                             value=args.workers)
     if not args.timeout > 0:
-        raise ScenarioError("expected a positive number of seconds", key="--timeout", value=args.timeout)
+        raise OptionError("expected a positive number of seconds", key="--timeout", value=args.timeout)
     name = scenario.name
     if args.name is not None:
         try:
             name = scenario.renamed(args.name).name  # the rule of scenario names (file names)
         except ScenarioError as error:
-            raise ScenarioError(error.reason, key="--name", value=args.name) from None
+            raise OptionError(error.reason, key="--name", value=args.name) from None
     points = prepare(scenario, variations)  # every point validated before anything starts
     check_output_directory(args.out)
     path = args.out / f"{name}_sweep.csv"
@@ -412,7 +411,7 @@ def _sweep(args) -> int:
             try:
                 kept = sum(row["status"] == "ok" and row["input_hash"] in hashes
                            for row in read_sweep(path))
-            except (OSError, ScenarioError):  # stopped before the file had its header
+            except (OSError, InputError):  # stopped before the file had its header
                 kept = 0
             terminated = isinstance(interrupt, Terminated)
             print(f"exu-bicycle: {'terminated (SIGTERM)' if terminated else 'interrupted'}; {kept} "
@@ -514,7 +513,7 @@ def main(argv: list[str] | None = None) -> int:
     except Terminated:
         print("exu-bicycle: terminated (SIGTERM)", file=sys.stderr)
         return EXIT_TERMINATED
-    except ScenarioError as error:
+    except InputError as error:  # a scenario, an option, an output that cannot be written, ...
         print(f"exu-bicycle: error: {error}", file=sys.stderr)
         return EXIT_INPUT
     except SolverFailure as failure:  # compare, report: a run the solver could not finish
@@ -524,19 +523,16 @@ def main(argv: list[str] | None = None) -> int:
         print("exu-bicycle: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except SystemError as error:  # Exudyn hands a signal inside its solver back as SystemError
-        if _caused_by(error, Terminated):
+        if cause_of(error, Terminated):
             print("exu-bicycle: terminated (SIGTERM)", file=sys.stderr)
             return EXIT_TERMINATED
-        if not _caused_by(error, KeyboardInterrupt):
+        if not cause_of(error, KeyboardInterrupt):
             raise
         print("exu-bicycle: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except BrokenPipeError:  # the reader of our output went away (| head)
         _silence_stdout()
         return EXIT_BROKEN_PIPE
-    except OutputError as error:  # an output file that cannot be written: named, one line
-        print(f"exu-bicycle: error: {error}", file=sys.stderr)
-        return EXIT_INPUT
     except OSError as error:  # anything else of the system (e.g. no processes for the workers)
         where = f"{error.filename}: " if error.filename else ""
         print(f"exu-bicycle: error: {where}{error.strerror or error}", file=sys.stderr)
@@ -544,15 +540,6 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
-
-
-def _caused_by(error: BaseException | None, kind: type) -> bool:
-    """True if ``error`` or an exception in its chain (cause or context) is a ``kind``."""
-    while error is not None:
-        if isinstance(error, kind):
-            return True
-        error = error.__cause__ or error.__context__
-    return False
 
 
 def _silence_stdout() -> None:

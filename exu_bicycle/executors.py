@@ -29,7 +29,8 @@ import time
 from dataclasses import dataclass
 from typing import Any, Iterator
 
-from .parameters import ScenarioError
+from ._version import __version__
+from .errors import MissingExtraError, OptionError
 
 PROBE_TIMEOUT_S = 60.0
 """How long a Dask cluster gets to run the probe task before the sweep gives up."""
@@ -99,8 +100,7 @@ def _stop_workers(pool) -> None:
 
 def _probe() -> str:
     """A task that only imports the package: proves a worker can run sweep tasks."""
-    import exu_bicycle
-    return exu_bicycle.__version__
+    return __version__
 
 
 @contextlib.contextmanager
@@ -110,9 +110,12 @@ def open_engine(kind: str = "local", workers: int | None = None,
 
     Raises
     ------
-    ScenarioError
-        Unknown kind, missing extra, or a Dask scheduler that cannot be reached or whose
-        workers cannot import exu_bicycle (within :data:`PROBE_TIMEOUT_S`).
+    MissingExtraError
+        mpi4py or dask distributed is not installed.
+    OptionError
+        Unknown kind, MPI not launched through ``mpi4py.futures``, no ``--scheduler``, or a Dask
+        scheduler that cannot be reached or whose workers cannot import exu_bicycle (within
+        :data:`PROBE_TIMEOUT_S`).
     """
     if kind == "local":
         count = workers or os.cpu_count() or 1
@@ -134,12 +137,12 @@ def open_engine(kind: str = "local", workers: int | None = None,
             from mpi4py import MPI
             from mpi4py.futures import MPIPoolExecutor
         except ImportError:
-            raise ScenarioError("needs mpi4py: pip install 'exu_bicycle[mpi]'",
+            raise MissingExtraError("needs mpi4py: pip install 'exu_bicycle[mpi]'",
                                 key="--executor", value=kind) from None
         if "mpi4py.run" not in sys.modules or MPI.COMM_WORLD.Get_size() < 2:
             # plain `mpiexec ... -m exu_bicycle` runs the whole sweep on every rank; without
             # mpiexec, MPIPoolExecutor tries to spawn workers and may hang
-            raise ScenarioError("launch as: mpiexec -n K+1 python -m mpi4py.futures -m exu_bicycle "
+            raise OptionError("launch as: mpiexec -n K+1 python -m mpi4py.futures -m exu_bicycle "
                                 "sweep ... --executor mpi (rank 0 runs the sweep, K ranks work)",
                                 key="--executor", value=kind)
         with MPIPoolExecutor() as pool:
@@ -148,26 +151,26 @@ def open_engine(kind: str = "local", workers: int | None = None,
         return
     if kind == "dask":
         if not scheduler:
-            raise ScenarioError("needs --scheduler tcp://HOST:PORT", key="--executor", value=kind)
+            raise OptionError("needs --scheduler tcp://HOST:PORT", key="--executor", value=kind)
         try:
             from distributed import Client
         except ImportError:
-            raise ScenarioError("needs dask distributed: pip install 'exu_bicycle[dask]'",
+            raise MissingExtraError("needs dask distributed: pip install 'exu_bicycle[dask]'",
                                 key="--executor", value=kind) from None
         try:
             client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
         except (OSError, TimeoutError) as error:
-            raise ScenarioError(f"cannot reach the Dask scheduler ({error})", key="--scheduler",
+            raise OptionError(f"cannot reach the Dask scheduler ({error})", key="--scheduler",
                                 value=scheduler) from None
         with client:
             try:
                 client.submit(_probe, pure=False).result(timeout=PROBE_TIMEOUT_S)
             except Exception as error:  # includes the hang of workers that cannot import us
-                raise ScenarioError(f"the Dask workers did not run a probe task within "
+                raise OptionError(f"the Dask workers did not run a probe task within "
                                     f"{PROBE_TIMEOUT_S:g} s ({type(error).__name__}); is "
                                     "exu_bicycle installed where they run?", key="--scheduler",
                                     value=scheduler) from None
             count = len(client.scheduler_info()["workers"])
             yield Engine(client.get_executor(), count, f"dask: {count} workers at {scheduler}")
         return
-    raise ScenarioError('expected "local", "mpi" or "dask"', key="--executor", value=kind)
+    raise OptionError('expected "local", "mpi" or "dask"', key="--executor", value=kind)

@@ -42,6 +42,8 @@ from typing import Any
 
 import numpy as np
 
+from ._version import __version__
+from .errors import OutputError
 from .result import COLUMNS, Result
 
 ANALYSIS = "Last_Run"
@@ -77,26 +79,14 @@ def _adams_result(column: str) -> tuple[str, str]:
     return ADAMS_NAMES.get(column, (_UNIT_SUFFIX.sub("", column), "Q"))
 
 
-class OutputError(OSError):
-    """An output file that cannot be written (a directory in the way, no permission, a full
-    disk): ``str()`` is one line naming the file."""
-
-    def __str__(self) -> str:
-        return f"cannot write {self.filename}: {self.strerror}"
-
-
-def _output_error(error: OSError, path: pathlib.Path) -> OutputError:
-    return OutputError(error.errno, error.strerror or str(error), str(path))
-
-
 def check_target(path: pathlib.Path) -> pathlib.Path:
     """Raise :class:`OutputError` if something other than a regular file (a directory, a
     device) is in the place of an output file; return the path."""
     path = pathlib.Path(path)
     if path.exists() and not path.is_file():
         if path.is_dir():
-            raise OutputError(errno.EISDIR, "Is a directory", str(path))
-        raise OutputError(errno.EEXIST, "not a regular file", str(path))
+            raise OutputError(path, "Is a directory", errno.EISDIR)
+        raise OutputError(path, "not a regular file", errno.EEXIST)
     return path
 
 
@@ -124,7 +114,7 @@ def write_texts(texts: dict[pathlib.Path, str]) -> list[pathlib.Path]:
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
         except OSError as error:
-            raise _output_error(error, path.parent) from None
+            raise OutputError.from_os_error(error, path.parent) from None
         check_target(path)
     temporaries = {path: path.with_name(f".{path.name}.{os.getpid()}.tmp") for path in paths}
     kept: dict[pathlib.Path, pathlib.Path] = {}
@@ -150,8 +140,8 @@ def write_texts(texts: dict[pathlib.Path, str]) -> list[pathlib.Path]:
             _quietly(old.unlink, missing_ok=True)
         for temporary in temporaries.values():
             _quietly(temporary.unlink, missing_ok=True)
-        if isinstance(error, OSError) and not isinstance(error, OutputError):
-            raise _output_error(error, current) from None
+        if isinstance(error, OSError):
+            raise OutputError.from_os_error(error, current) from None
         raise
     for old in kept.values():
         _quietly(old.unlink, missing_ok=True)
@@ -178,7 +168,6 @@ def _quietly(action, *args, **kwargs) -> None:
 
 
 def _metadata(result: Result) -> dict[str, Any]:
-    from . import __version__
     meta = {"scenario_name": result.scenario.name,
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "exu_bicycle_version": __version__}
@@ -257,7 +246,6 @@ def write_adams(result: Result, path: str | pathlib.Path) -> pathlib.Path:
 
 def adams_text(result: Result) -> str:
     """The text of :func:`write_adams`."""
-    from . import __version__
     model = adams_model_name(result.scenario.name)
     prefix = f".{model}.{ANALYSIS}"
     names = list(result.columns)

@@ -29,7 +29,8 @@ import pathlib
 from dataclasses import dataclass
 
 from .manoeuvres.sine_with_dwell import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
-from .parameters import GRAVITY, Scenario, ScenarioError
+from .errors import OptionError, ScenarioError
+from .parameters import GRAVITY, Scenario
 
 SIS_RATE_SW_DEG_S = 13.5
 """Steering-wheel rate of the slowly increasing steer [deg/s] (S7.6)."""
@@ -79,7 +80,7 @@ def procedure_scenarios(scenario: Scenario, speed_kmh: float = SPEED_KMH) -> tup
     # road-wheel angle for 0.6 g in the linear theory, l/R + K a_y, to size the ramp
     per_g = vehicle.wheelbase * GRAVITY / speed ** 2 + understeer_gradient(scenario)
     if per_g <= 0.0:
-        raise ScenarioError(f"the car is past its critical speed at {speed_kmh:g} km/h: no "
+        raise OptionError(f"the car is past its critical speed at {speed_kmh:g} km/h: no "
                             "slowly increasing steer reaches 0.3 g", key="--speed-kmh",
                             value=speed_kmh)
     rate = SIS_RATE_SW_DEG_S / vehicle.steering_ratio

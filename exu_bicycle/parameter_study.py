@@ -38,7 +38,8 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 
 from .export import cell_text
-from .parameters import Scenario, ScenarioError
+from .errors import ScenarioError, SweepDefinitionError, SweepFileError, cause_of
+from .parameters import Scenario
 from .scenario import merge_overrides, parse_override, scenario_from_mapping
 
 MAX_POINTS = 1_000_000
@@ -88,7 +89,7 @@ def parse_vary(text: str) -> tuple[str, list]:
     key, sep, spec = text.partition("=")
     key = key.strip()
     if not sep or not key or not spec.strip():
-        raise ScenarioError("expected --vary table.key=START:STOP:COUNT or table.key=v1,v2,...",
+        raise SweepDefinitionError("expected --vary table.key=START:STOP:COUNT or table.key=v1,v2,...",
                             key="--vary", value=text)
     if ":" in spec:
         parts = spec.split(":")
@@ -97,17 +98,17 @@ def parse_vary(text: str) -> tuple[str, list]:
             if len(parts) != 3 or count < 1 or not (math.isfinite(start) and math.isfinite(stop)):
                 raise ValueError
         except (ValueError, IndexError):
-            raise ScenarioError("expected START:STOP:COUNT with finite numbers and COUNT >= 1",
+            raise SweepDefinitionError("expected START:STOP:COUNT with finite numbers and COUNT >= 1",
                                 key="--vary", value=text) from None
         if count == 1 and start != stop:
-            raise ScenarioError("COUNT = 1 with START != STOP; give one value or COUNT >= 2",
+            raise SweepDefinitionError("COUNT = 1 with START != STOP; give one value or COUNT >= 2",
                                 key="--vary", value=text)
         if count > MAX_POINTS:
-            raise ScenarioError(f"COUNT above {MAX_POINTS}", key="--vary", value=text)
+            raise SweepDefinitionError(f"COUNT above {MAX_POINTS}", key="--vary", value=text)
         return key, [float(f"{v:.12g}") for v in np.linspace(start, stop, count)]
     values = [parse_override(f"{key}={item}")[1] for item in spec.split(",")]
     if len({json.dumps(v) for v in values}) < len(values):
-        raise ScenarioError("a value is given twice", key="--vary", value=text)
+        raise SweepDefinitionError("a value is given twice", key="--vary", value=text)
     return key, values
 
 
@@ -121,7 +122,7 @@ def grid(variations: Mapping[str, Sequence]) -> list[dict[str, Any]]:
     keys = list(variations)
     size = math.prod(len(v) for v in variations.values())
     if size > MAX_POINTS:
-        raise ScenarioError(f"the grid has {size} points, more than {MAX_POINTS}", key="--vary",
+        raise SweepDefinitionError(f"the grid has {size} points, more than {MAX_POINTS}", key="--vary",
                             value=" x ".join(str(len(v)) for v in variations.values()))
     return [dict(zip(keys, map(_plain, values))) for values in itertools.product(*variations.values())]
 
@@ -141,7 +142,7 @@ def prepare(base: Scenario, variations: Mapping[str, Sequence]) -> list[dict[str
         For the first point whose overrides are not a valid scenario, naming the point.
     """
     if not variations:
-        raise ScenarioError("nothing to vary; give at least one --vary table.key=...")
+        raise SweepDefinitionError("nothing to vary; give at least one --vary table.key=...")
     points = []
     base_mapping = base.to_mapping()
     for index, overrides in enumerate(grid(variations)):
@@ -172,12 +173,12 @@ def load_sweep(path: str | pathlib.Path) -> tuple[Scenario, dict[str, list], dic
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
-        raise ScenarioError("no such sweep file", source=str(path)) from None
+        raise SweepDefinitionError("no such sweep file", source=str(path)) from None
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
-        raise ScenarioError(f"cannot read the sweep file ({error})", source=str(path)) from None
+        raise SweepDefinitionError(f"cannot read the sweep file ({error})", source=str(path)) from None
     unknown = set(data) - {"scenario", "vary", "set", "marks"}
     if unknown or "scenario" not in data or not isinstance(data.get("vary"), dict):
-        raise ScenarioError("expected scenario = FILE, [vary] and optional [set], [marks]",
+        raise SweepDefinitionError("expected scenario = FILE, [vary] and optional [set], [marks]",
                             key=", ".join(sorted(unknown)) or "vary", value=None, source=str(path))
     base = load_scenario(path.parent / data["scenario"], data.get("set", {}))
     variations = {}
@@ -188,12 +189,12 @@ def load_sweep(path: str | pathlib.Path) -> tuple[Scenario, dict[str, list], dic
             spec = ",".join(json.dumps(v) for v in spec)
         try:
             variations.update([parse_vary(f"{key}={spec}")])
-        except ScenarioError as error:
+        except SweepDefinitionError as error:
             raise error.with_source(str(path)) from None
     marks = data.get("marks", {})
     for name, value in marks.items():
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ScenarioError("expected a number (a value of the varied key)", key=f"marks.{name}",
+            raise SweepDefinitionError("expected a number (a value of the varied key)", key=f"marks.{name}",
                                 value=value, source=str(path))
     return base, variations, {str(k): float(v) for k, v in marks.items()}
 
@@ -252,7 +253,7 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
             row["difference_percent"] = 100.0 * (mine - theirs) / theirs
         row["status"] = row["status"] or "ok"
     except Exception as error:  # a failing point is recorded, the sweep goes on
-        interrupt = _interrupted(error)
+        interrupt = cause_of(error, KeyboardInterrupt)
         if interrupt is not None:  # the same kind (Ctrl-C, or the command's SIGTERM)
             raise type(interrupt)() from error
         row.update(status="failed", error=f"{type(error).__name__}: {error}".replace("\n", " "))
@@ -263,16 +264,6 @@ def _number(value) -> bool:
     """A finite, non-zero number (not a flag): fit to divide by."""
     return (isinstance(value, (int, float)) and not isinstance(value, bool)
             and math.isfinite(value) and value != 0.0)
-
-
-def _interrupted(error: BaseException) -> KeyboardInterrupt | None:
-    """The KeyboardInterrupt (Ctrl-C, or a subclass such as the command's SIGTERM) that
-    caused this error, if one did (Exudyn hands it back as a SystemError), else None."""
-    while error is not None:
-        if isinstance(error, KeyboardInterrupt):
-            return error
-        error = error.__cause__ or error.__context__
-    return None
 
 
 def _missing_as_none(row: dict) -> dict:
@@ -424,7 +415,7 @@ class SweepFile:
 
     The first line, ``# sweep: {...}``, is the sweep's :func:`identity` (base scenario,
     varied keys, grid values). A file of another sweep is refused with a
-    :class:`ScenarioError` (nothing is overwritten or mixed; the message says how to keep
+    :class:`~exu_bicycle.errors.SweepFileError` (nothing is overwritten or mixed; the message says how to keep
     both) — except with ``replace``, the report's own file (:func:`exu_bicycle.report.run_sweep_section`):
     a file written by a report's sweep, or in the format before grids were recorded (when a
     report's file and a sweep's could not be told apart), is then replaced. A file of
@@ -453,7 +444,7 @@ class SweepFile:
         self._load(repair=False)
 
     def _refuse(self, why: str):
-        raise ScenarioError(why, key="sweep file", value=str(self.path))
+        raise SweepFileError(why, key="sweep file", value=str(self.path))
 
     def _differences(self, found: dict, columns: list[str] | None) -> list[str]:
         """How the file's sweep differs from this one (empty: the same sweep)."""
@@ -576,7 +567,7 @@ def read_sweep(path: str | pathlib.Path) -> list[dict[str, Any]]:
     lines, unfinished = _lines(pathlib.Path(path).read_bytes())
     _, columns, start = _head(lines)
     if columns is None or not set(_REQUIRED_COLUMNS) <= set(columns):
-        raise ScenarioError(f"not a sweep file: no header with {', '.join(_REQUIRED_COLUMNS)}",
+        raise SweepFileError(f"not a sweep file: no header with {', '.join(_REQUIRED_COLUMNS)}",
                             key="sweep file", value=str(path))
     newest = {}
     for row in _data_rows(path, lines, start, columns, unfinished):

@@ -32,9 +32,10 @@ def new_figure(height_in: float = 3.4, **subplots):
 def save(figure, path: str | pathlib.Path) -> pathlib.Path:
     """Save as PNG (written beside and renamed, so no half file) and close the figure.
 
-    Raises :class:`exu_bicycle.export.OutputError` (one line naming the file) if it cannot be
+    Raises :class:`exu_bicycle.errors.OutputError` (one line naming the file) if it cannot be
     written."""
-    from .export import OutputError, check_target
+    from .errors import OutputError
+    from .export import check_target
     path = pathlib.Path(path)
     temporary = path.with_name(f".{path.stem}.tmp{path.suffix}")
     try:
@@ -45,7 +46,7 @@ def save(figure, path: str | pathlib.Path) -> pathlib.Path:
         temporary.replace(path)
     except OSError as error:
         temporary.unlink(missing_ok=True)
-        raise OutputError(error.errno, error.strerror or str(error), str(path)) from None
+        raise OutputError.from_os_error(error, path) from None
     finally:
         plt.close(figure)
     return path

@@ -12,35 +12,14 @@ import math
 from dataclasses import dataclass
 from typing import Any, ClassVar, Mapping
 
+from .errors import ScenarioError
+
 DEG = math.pi / 180.0
 """One degree in radians."""
 
 GRAVITY = 9.81
 """Gravitational acceleration g [m/s^2] (standard gravity 9.80665, rounded as in vehicle-dynamics
 texts). Axle loads (:func:`exu_bicycle.tyres.axle_load`) and every "in g" figure use it."""
-
-
-class ScenarioError(ValueError):
-    """A scenario value, key or file that cannot be used.
-
-    The message is one line that names the file (when known), the key and the value,
-    and says what is allowed.
-    """
-
-    def __init__(self, message: str, *, key: str | None = None, value: Any = None,
-                 source: str | None = None):
-        self.key, self.value, self.source, self.reason = key, value, source, message
-        super().__init__(self._text())
-
-    def _text(self) -> str:
-        where = f"{self.source}: " if self.source else ""
-        if self.key is None:
-            return where + self.reason
-        return f"{where}{self.key} = {self.value!r}: {self.reason}"
-
-    def with_source(self, source: str) -> ScenarioError:
-        """The same error, naming the file it came from."""
-        return ScenarioError(self.reason, key=self.key, value=self.value, source=source)
 
 
 @dataclass(frozen=True)

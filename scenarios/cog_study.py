@@ -50,5 +50,5 @@ def main():
 if __name__ == "__main__":
     try:
         main()
-    except exu_bicycle.ScenarioError as error:  # e.g. --out holds another sweep's cog_study.csv
+    except exu_bicycle.InputError as error:  # e.g. --out holds another sweep's cog_study.csv
         sys.exit(f"cog_study: error: {error}")

@@ -75,7 +75,7 @@ def test_failed_write_leaves_no_file(result, tmp_path, monkeypatch):
     def broken(*args, **kwargs):
         raise OSError("disk full")
     monkeypatch.setattr(export.os, "replace", broken)
-    with pytest.raises(OSError):
+    with pytest.raises(export.OutputError, match="x.csv: disk full"):
         result.to_csv(tmp_path / "x.csv")
     assert list(tmp_path.iterdir()) == []
 

@@ -14,6 +14,7 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle import ScenarioError, parameter_study
+from exu_bicycle.errors import SweepDefinitionError, SweepFileError
 from exu_bicycle.executors import open_engine
 from exu_bicycle.parameter_study import (SweepFile, grid, header, identity, load_sweep, parse_vary,
                                          prepare, read_sweep, run_sweep)
@@ -43,7 +44,7 @@ def test_vary_syntax_and_grid():
     assert points == [{"a.x": 1, "b.y": "p"}, {"a.x": 1, "b.y": "q"}, {"a.x": 1, "b.y": "r"},
                       {"a.x": 2, "b.y": "p"}, {"a.x": 2, "b.y": "q"}, {"a.x": 2, "b.y": "r"}]
     for bad in ("vehicle.mass", "vehicle.mass=1:2", "vehicle.mass=1:2:0", "vehicle.mass=a:b:3", "=1,2"):
-        with pytest.raises(ScenarioError, match="--vary"):
+        with pytest.raises(SweepDefinitionError, match="--vary"):
             parse_vary(bad)
 
 
@@ -119,9 +120,9 @@ def test_another_sweeps_file_is_refused_not_overwritten(base, tmp_path):
     path = tmp_path / "s.csv"
     run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=path)
     before = path.read_text()
-    with pytest.raises(ScenarioError, match="another sweep"):
+    with pytest.raises(SweepFileError, match="another sweep"):
         run_sweep(base, {"speed.initial": [30.0]}, path=path)  # other key
-    with pytest.raises(ScenarioError, match="another sweep"):  # same key, other base car
+    with pytest.raises(SweepFileError, match="another sweep"):  # same key, other base car
         run_sweep(base.updated({"steer.angle_deg": 0.5}), {"vehicle.cog_to_front_axle": [0.9]}, path=path)
     assert path.read_text() == before
 
@@ -131,7 +132,7 @@ def test_another_grid_of_the_same_key_is_refused_not_mixed(base, tmp_path):
     run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0, 1.1]}, path=path)
     before = path.read_text()
     for other in ([0.9, 1.0], [0.9, 1.0, 1.2], [1.1, 1.0, 0.9]):  # fewer, one other value, order
-        with pytest.raises(ScenarioError, match="other values of vehicle.cog_to_front_axle.*"
+        with pytest.raises(SweepFileError, match="other values of vehicle.cog_to_front_axle.*"
                                                 "use another --out or --name to keep both"):
             run_sweep(base, {"vehicle.cog_to_front_axle": other}, path=path)
     assert path.read_text() == before
@@ -226,7 +227,7 @@ def test_the_report_never_replaces_a_sweep_commands_file(base, tmp_path):
     users = out / "cog_sweep.csv"  # e.g. exu-bicycle sweep ... --name cog --out out
     run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=users)
     before = users.read_text()
-    with pytest.raises(ScenarioError, match="exu-bicycle sweep, which a report never replaces"):
+    with pytest.raises(SweepFileError, match="exu-bicycle sweep, which a report never replaces"):
         run_sweep_section(SCENARIOS / "sweeps" / "cog.toml", out, workers=1)
     assert users.read_text() == before
 
@@ -255,7 +256,7 @@ def test_the_lock_is_the_operating_systems_and_ends_with_its_holder(base, tmp_pa
          "    time.sleep(600)\n", str(path)], cwd=ROOT, stdout=subprocess.PIPE, text=True)
     try:
         assert holder.stdout.readline() == "locked\n"
-        with pytest.raises(ScenarioError, match="being written by another run"):
+        with pytest.raises(SweepFileError, match="being written by another run"):
             run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=path)
     finally:
         holder.kill()
