@@ -21,17 +21,17 @@ import time
 import numpy as np
 
 import exu_bicycle
-from exu_bicycle.executors import open_engine
+from exu_bicycle.sweeps.executors import open_engine
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def breakdown(scenario, repeat=21):
     """Median time [ms] of the parts of one point."""
-    from exu_bicycle.linear import derivation, simulate_linear
-    from exu_bicycle.metrics import step_metrics
+    from exu_bicycle.theory.bicycle import derivation, simulate_linear
+    from exu_bicycle.analysis.metrics import step_metrics
     from exu_bicycle.model import build_model, solve
-    from exu_bicycle.parameter_study import evaluate
+    from exu_bicycle.sweeps.store import evaluate
     from exu_bicycle.simulate import simulate
     parts = {
         "build": lambda: build_model(scenario),

@@ -16,7 +16,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
 import exu_bicycle  # noqa: E402
-from exu_bicycle.tyres import lateral_force  # noqa: E402
+from exu_bicycle.physics.tyres import lateral_force  # noqa: E402
 
 from bicycle_ode import solve_reference  # noqa: E402
 

@@ -9,12 +9,12 @@ Scenario file -> validated :class:`Scenario` -> Exudyn model -> :class:`Result` 
 """
 from ._version import __version__
 from .errors import InputError
-from .export import read_adams, read_csv
+from .export.tables import read_adams, read_csv
 from .parameters import Manoeuvre, Scenario, ScenarioError, Simulation, Speed, Steer, Tyres, Vehicle
 from .result import COLUMNS, Result
 from .scenario import load_scenario
 from .simulate import simulate
-from .parameter_study import read_sweep, sweep
+from .sweeps.store import read_sweep, sweep
 
 __all__ = ["COLUMNS", "InputError", "Manoeuvre", "Result", "Scenario", "ScenarioError", "Simulation", "Speed", "Steer",
            "Tyres", "Vehicle", "load_scenario", "read_adams", "read_csv", "read_sweep", "simulate",

@@ -109,12 +109,12 @@ def _spin_words(info) -> str:
 def _result_paths(out: pathlib.Path, scenario) -> tuple[pathlib.Path, pathlib.Path]:
     """``DIR/<name>.csv`` and ``DIR/<name>.tab``; raises OutputError, before anything runs, if
     something other than a file is in the way of either."""
-    from .export import check_target
+    from .export.tables import check_target
     return (check_target(out / f"{scenario.name}.csv"), check_target(out / f"{scenario.name}.tab"))
 
 
 def _run(args) -> int:
-    from .export import write_result_files
+    from .export.tables import write_result_files
     from .simulate import simulate
     status = EXIT_OK
     scenarios = load_all(args)
@@ -167,8 +167,8 @@ def drive_speed_note(result) -> str | None:
 
 
 def _linear(args) -> int:
-    from .compare import write_derivation
-    from .linear import derivation, simulate_linear
+    from .study.compare import write_derivation
+    from .theory.bicycle import derivation, simulate_linear
     for scenario in load_all(args):
         result = simulate_linear(scenario)
         print(f"{scenario.name}: linear bicycle at V = {scenario.speed.initial:g} m/s, "
@@ -195,8 +195,8 @@ def _metric_cell(value) -> str:
 def print_comparison(comparison) -> None:
     """The metrics of one comparison side by side; a "-" is a metric that does not exist, and
     a note under the table says why."""
-    from .compare import spin_note
-    from .linear import characteristic_speed, damping_class
+    from .study.compare import spin_note
+    from .theory.bicycle import characteristic_speed, damping_class
     zeta = comparison.damping_ratio
     scenario = comparison.scenario
     if zeta is None:
@@ -221,7 +221,7 @@ def print_comparison(comparison) -> None:
 
 
 def _compare(args) -> int:
-    from .compare import compare, write_comparison, write_figures
+    from .study.compare import compare, write_comparison, write_figures
     comparisons = []
     for scenario in load_all(args):
         comparison = compare(scenario)
@@ -235,7 +235,7 @@ def _compare(args) -> int:
 
 
 def _report(args) -> int:
-    from .report import load_report_sweep, write_report
+    from .study.report import load_report_sweep, write_report
     scenarios = load_all(args, make_out=False)
     if args.sweep is not None:
         load_report_sweep(args.sweep)  # validate it before anything runs
@@ -246,8 +246,8 @@ def _report(args) -> int:
 
 
 def _sine_with_dwell(args) -> int:
-    from .executors import open_engine
-    from .fmvss126 import run_procedure, write_procedure
+    from .sweeps.executors import open_engine
+    from .study.fmvss126 import run_procedure, write_procedure
     if not args.speed_kmh > 0.0:
         raise OptionError("expected a positive speed", key="--speed-kmh", value=args.speed_kmh)
     if args.workers is not None and args.workers < 1:
@@ -282,9 +282,9 @@ def _sine_with_dwell_arguments(command: argparse.ArgumentParser) -> None:
 
 
 def _tyre_curve(args) -> int:
-    from .export import write_columns
+    from .export.tables import write_columns
     from .plotting import tyre_curve_figure, save
-    from .tyres import TYRE_CURVE_RANGE_DEG, tyre_curve_table
+    from .physics.tyres import TYRE_CURVE_RANGE_DEG, tyre_curve_table
     scenario = load_all(args)[0]
     columns = tyre_curve_table(scenario)
     stem = args.out / f"{scenario.name}_tyre_curve"
@@ -349,8 +349,8 @@ def _raise_terminated(signum, frame):
 def _sweep(args) -> int:
     import time
     import warnings
-    from .executors import open_engine
-    from .parameter_study import (SweepFile, SweepWarning, header, identity, shapes_of, parse_vary, prepare,
+    from .sweeps.executors import open_engine
+    from .sweeps.store import (SweepFile, SweepWarning, header, identity, shapes_of, parse_vary, prepare,
                                   read_sweep, run_sweep)
     (scenario,) = load_all(args, make_out=False)
     variations: dict = {}

@@ -55,8 +55,8 @@ from exudyn.rigidBodyUtilities import RigidBodyInertia
 from .mathops import MATH, interp_clamped_sum
 from .parameters import Scenario
 from .result import SolverFailure
-from .speed_control import longitudinal_force, traction_limit
-from .tyres import axle_velocity, lateral_force, slip_angle
+from .physics.speed_control import longitudinal_force, traction_limit
+from .physics.tyres import axle_velocity, lateral_force, slip_angle
 
 _symbolic = exu.symbolic
 SYMBOLIC = SimpleNamespace(sin=_symbolic.sin, cos=_symbolic.cos, atan=_symbolic.atan,

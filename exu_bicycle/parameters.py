@@ -78,7 +78,7 @@ class Vehicle(_Table):
 
 @dataclass(frozen=True)
 class Tyres(_Table):
-    """Tyre lateral-force model (formulas in :mod:`exu_bicycle.tyres`).
+    """Tyre lateral-force model (formulas in :mod:`exu_bicycle.physics.tyres`).
 
     Attributes
     ----------
@@ -180,7 +180,7 @@ class Simulation(_Table):
         evaluated in C++) or ``"python"`` (plain-Python callbacks, the slow fallback).
     spin_sideslip : float
         Spin-out threshold on the body sideslip angle |beta| [rad]
-        (:mod:`exu_bicycle.spin`).
+        (:mod:`exu_bicycle.physics.spin`).
     """
 
     end_time: float = 7.0

@@ -95,10 +95,10 @@ class Result:
 
     def to_csv(self, path: str | pathlib.Path) -> pathlib.Path:
         """Write the columns as CSV (``#`` metadata lines, a header, one row per sample)."""
-        from .export import write_csv
+        from .export.tables import write_csv
         return write_csv(self, path)
 
     def to_adams(self, path: str | pathlib.Path) -> pathlib.Path:
         """Write an ADAMS PostProcessor-style spreadsheet (tab-separated ``%.6e``)."""
-        from .export import write_adams
+        from .export.tables import write_adams
         return write_adams(self, path)

@@ -19,7 +19,7 @@ DEG = math.pi / 180.0
 
 GRAVITY = 9.81
 """Gravitational acceleration g [m/s^2] (standard gravity 9.80665, rounded as in vehicle-dynamics
-texts). Axle loads (:func:`exu_bicycle.tyres.axle_load`) and every "in g" figure use it."""
+texts). Axle loads (:func:`exu_bicycle.physics.tyres.axle_load`) and every "in g" figure use it."""
 
 
 @dataclass(frozen=True)

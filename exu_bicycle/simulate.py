@@ -6,9 +6,9 @@ import numpy as np
 from .model import build_model, solve
 from .parameters import Scenario
 from .result import Result, SolverFailure
-from .speed_control import force_limit_record
-from .spin import spin_record
-from .tyres import lateral_force, slip_angle
+from .physics.speed_control import force_limit_record
+from .physics.spin import spin_record
+from .physics.tyres import lateral_force, slip_angle
 
 
 def simulate(scenario: Scenario) -> Result:
@@ -23,10 +23,10 @@ def simulate(scenario: Scenario) -> Result:
     Result
         Columns of :data:`exu_bicycle.result.COLUMNS` at every output step, with solver info
         (solver and output step, build and solve time, Newton iterations), the spin-out
-        record (``spun_out``, ``spin_time_s``, ``spin_sideslip_deg``; :mod:`exu_bicycle.spin`)
+        record (``spun_out``, ``spin_time_s``, ``spin_sideslip_deg``; :mod:`exu_bicycle.physics.spin`)
         and the speed controller's force-limit record (``speed_force_limited``,
         ``speed_force_limit_time_s``, ``speed_force_limit_N``;
-        :func:`exu_bicycle.speed_control.force_limit_record`) in ``info``. A spin is a
+        :func:`exu_bicycle.physics.speed_control.force_limit_record`) in ``info``. A spin is a
         result, not an error: the run continues to the end time.
 
     Notes

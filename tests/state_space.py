@@ -1,11 +1,11 @@
 """The linear bicycle as the exact 2x2 state-space solution (scipy's matrix exponential),
-an independent route to the closed forms of exu_bicycle.linear (only the stability
+an independent route to the closed forms of exu_bicycle.theory.bicycle (only the stability
 derivatives are taken from the package; they are checked against hand-written formulas in
 test_linear_theory.py)."""
 import numpy as np
 from scipy.linalg import expm
 
-from exu_bicycle.linear import stability_derivatives
+from exu_bicycle.theory.bicycle import stability_derivatives
 
 
 def state_matrices(scenario):

@@ -45,7 +45,7 @@ def test_the_output_directory_is_an_option_not_a_scenario(tmp_path):
 
 
 def test_a_missing_extra_is_named_as_such(monkeypatch):
-    from exu_bicycle.executors import open_engine
+    from exu_bicycle.sweeps.executors import open_engine
     monkeypatch.setitem(sys.modules, "mpi4py", None)  # import mpi4py now raises ImportError
     with pytest.raises(MissingExtraError, match=r"exu_bicycle\[mpi\]") as caught:
         with open_engine("mpi"):
@@ -54,7 +54,7 @@ def test_a_missing_extra_is_named_as_such(monkeypatch):
 
 
 def test_sweep_definitions_and_sweep_files_are_not_scenarios(tmp_path):
-    from exu_bicycle.parameter_study import load_sweep, parse_vary, read_sweep
+    from exu_bicycle.sweeps.store import load_sweep, parse_vary, read_sweep
     with pytest.raises(SweepDefinitionError, match="no such sweep file"):
         load_sweep(tmp_path / "missing.toml")
     with pytest.raises(SweepDefinitionError, match="--vary"):

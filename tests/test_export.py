@@ -6,7 +6,7 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle import read_adams, read_csv
-from exu_bicycle.export import ADAMS_NAMES
+from exu_bicycle.export.tables import ADAMS_NAMES
 
 from conftest import SCENARIOS
 
@@ -70,7 +70,7 @@ def test_adams_layout(result, tmp_path):
 
 
 def test_failed_write_leaves_no_file(result, tmp_path, monkeypatch):
-    import exu_bicycle.export as export
+    import exu_bicycle.export.tables as export
 
     def broken(*args, **kwargs):
         raise OSError("disk full")
@@ -82,7 +82,7 @@ def test_failed_write_leaves_no_file(result, tmp_path, monkeypatch):
 
 def test_result_files_are_written_together_or_not_at_all(result, tmp_path, monkeypatch):
     import os
-    import exu_bicycle.export as export
+    import exu_bicycle.export.tables as export
     csv_path, tab_path = tmp_path / "under.csv", tmp_path / "under.tab"
     real_replace = os.replace
 
@@ -112,7 +112,7 @@ def test_result_files_are_written_together_or_not_at_all(result, tmp_path, monke
 
 
 def test_a_directory_in_the_way_is_named(result, tmp_path):
-    import exu_bicycle.export as export
+    import exu_bicycle.export.tables as export
     (tmp_path / "under.tab").mkdir()
     with pytest.raises(export.OutputError, match="under.tab: Is a directory"):
         export.write_result_files(result, tmp_path / "under.csv", tmp_path / "under.tab")

@@ -7,8 +7,8 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle.cli import main
-from exu_bicycle.fmvss126 import COLUMNS, amplitude_series, procedure_scenarios
-from exu_bicycle.forced import forced_response
+from exu_bicycle.study.fmvss126 import COLUMNS, amplitude_series, procedure_scenarios
+from exu_bicycle.theory.forced import forced_response
 
 from conftest import SCENARIOS
 

@@ -6,7 +6,7 @@ import pytest
 from scipy.optimize import brentq
 
 import exu_bicycle
-from exu_bicycle.linear import (GRAVITY, branch_yaw_rate, characteristic_speed, derivation,
+from exu_bicycle.theory.bicycle import (GRAVITY, branch_yaw_rate, characteristic_speed, derivation,
                                 simulate_linear, step_response, steady_yaw_gain,
                                 understeer_gradient, yaw_equation)
 

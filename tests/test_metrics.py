@@ -7,8 +7,8 @@ import pytest
 from scipy.optimize import brentq
 
 import exu_bicycle
-from exu_bicycle.linear import simulate_linear
-from exu_bicycle.metrics import (PEAK_FALLBACK_TOLERANCE, crossing_time, has_settled, peak_value,
+from exu_bicycle.theory.bicycle import simulate_linear
+from exu_bicycle.analysis.metrics import (PEAK_FALLBACK_TOLERANCE, crossing_time, has_settled, peak_value,
                                  response_metrics, step_metrics)
 
 from conftest import SCENARIOS
@@ -180,7 +180,7 @@ def test_theory_peaks_where_the_exact_response_does_even_overdamped():
     scenario = exu_bicycle.load_scenario(SCENARIOS / "baseline.toml", {
         "vehicle.cog_to_front_axle": 1.0, "speed.initial": 20.0, "speed.mode": "constant",
         "vehicle.yaw_inertia": 300.0, "steer.angle_deg": 0.05})
-    from exu_bicycle.linear import yaw_equation
+    from exu_bicycle.theory.bicycle import yaw_equation
     assert yaw_equation(scenario).damping_ratio > 1.1
     peak_time, overshoot = _exact_peak(scenario)
     m = step_metrics(simulate_linear(scenario))

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import exu_bicycle
-from exu_bicycle.linear import yaw_equation, yaw_rate_step_response
+from exu_bicycle.theory.bicycle import yaw_equation, yaw_rate_step_response
 
 from bicycle_ode import body_accelerations, solve_reference
 from conftest import SCENARIOS

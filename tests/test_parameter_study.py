@@ -13,10 +13,11 @@ import time
 import pytest
 
 import exu_bicycle
-from exu_bicycle import ScenarioError, parameter_study
+from exu_bicycle import ScenarioError
+from exu_bicycle.sweeps import store as parameter_study
 from exu_bicycle.errors import SweepDefinitionError, SweepFileError
-from exu_bicycle.executors import open_engine
-from exu_bicycle.parameter_study import (SweepFile, grid, header, identity, load_sweep, parse_vary,
+from exu_bicycle.sweeps.executors import open_engine
+from exu_bicycle.sweeps.store import (SweepFile, grid, header, identity, load_sweep, parse_vary,
                                          prepare, read_sweep, run_sweep)
 
 from conftest import ROOT, SCENARIOS
@@ -201,7 +202,7 @@ def test_a_row_that_does_not_parse_is_one_warning_line_in_the_command(tmp_path, 
 
 
 def test_the_report_sweep_replaces_its_own_table_after_a_scenario_edit(tmp_path):
-    from exu_bicycle.report import load_report_sweep, run_sweep_section
+    from exu_bicycle.study.report import load_report_sweep, run_sweep_section
     car = tmp_path / "car.toml"
     shutil.copy(SCENARIOS / "baseline.toml", car)
     definition = tmp_path / "cog.toml"
@@ -222,7 +223,7 @@ def test_the_report_sweep_replaces_its_own_table_after_a_scenario_edit(tmp_path)
 
 
 def test_the_report_never_replaces_a_sweep_commands_file(base, tmp_path):
-    from exu_bicycle.report import run_sweep_section
+    from exu_bicycle.study.report import run_sweep_section
     out = tmp_path / "out"
     users = out / "cog_sweep.csv"  # e.g. exu-bicycle sweep ... --name cog --out out
     run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=users)
@@ -233,7 +234,7 @@ def test_the_report_never_replaces_a_sweep_commands_file(base, tmp_path):
 
 
 def test_a_report_table_of_the_earlier_format_is_replaced(tmp_path):
-    from exu_bicycle.report import run_sweep_section
+    from exu_bicycle.study.report import run_sweep_section
     definition = tmp_path / "cog.toml"
     definition.write_text(f'scenario = "{(SCENARIOS / "baseline.toml").as_posix()}"\n[set]\n'
                           '"simulation.end_time" = 3.0\n[vary]\n"vehicle.cog_to_front_axle" = [0.9, 1.0]\n')
@@ -251,7 +252,7 @@ def test_a_report_table_of_the_earlier_format_is_replaced(tmp_path):
 def test_the_lock_is_the_operating_systems_and_ends_with_its_holder(base, tmp_path):
     path = tmp_path / "s.csv"
     holder = subprocess.Popen(
-        [sys.executable, "-c", "import sys, time\nfrom exu_bicycle.parameter_study import SweepFile\n"
+        [sys.executable, "-c", "import sys, time\nfrom exu_bicycle.sweeps.store import SweepFile\n"
          "with SweepFile(sys.argv[1], [], {}).locked():\n    print('locked', flush=True)\n"
          "    time.sleep(600)\n", str(path)], cwd=ROOT, stdout=subprocess.PIPE, text=True)
     try:
@@ -483,12 +484,12 @@ def test_sweep_figure_holds_theory_lines_and_multibody_points(serial):
 
 
 def test_the_cog_study_script_runs(tmp_path):
-    p = subprocess.run([sys.executable, str(SCENARIOS / "cog_study.py"), "--out", str(tmp_path),
+    p = subprocess.run([sys.executable, str(ROOT / "examples" / "cog_study.py"), "--out", str(tmp_path),
                         "--steer", "0.5", "--constant-speed"], capture_output=True, text=True,
                        timeout=240)
     assert p.returncode == 0, p.stderr
     assert "critical" in p.stdout and len(read_sweep(tmp_path / "cog_study.csv")) == 81
     assert (tmp_path / "cog_study.png").exists()
-    again = subprocess.run([sys.executable, str(SCENARIOS / "cog_study.py"), "--out", str(tmp_path)],
+    again = subprocess.run([sys.executable, str(ROOT / "examples" / "cog_study.py"), "--out", str(tmp_path)],
                            capture_output=True, text=True, timeout=240)
     assert again.returncode == 1 and "another sweep" in again.stderr and "Traceback" not in again.stderr

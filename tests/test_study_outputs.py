@@ -9,8 +9,8 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle import plotting
-from exu_bicycle.compare import compare
-from exu_bicycle.metrics import StepMetrics
+from exu_bicycle.study.compare import compare
+from exu_bicycle.analysis.metrics import StepMetrics
 
 from conftest import ROOT, SCENARIOS
 
@@ -87,7 +87,7 @@ def test_report_command_writes_the_study(tmp_path):
         assert f"]({name})" in report and (tmp_path / name).exists()
     assert "## Reconciliation" in report
     # the reconciliation table holds this run's numbers: theory = steady gain x steer
-    from exu_bicycle.linear import steady_yaw_gain
+    from exu_bicycle.theory.bicycle import steady_yaw_gain
     import math
     for name in ("critical", "under", "over"):
         scenario = exu_bicycle.load_scenario(SCENARIOS / f"{name}.toml")
@@ -247,7 +247,7 @@ def test_no_nan_none_or_python_booleans_in_texts(tmp_path, monkeypatch, capsys):
 
 
 def test_report_tables_of_a_spun_car(tmp_path):
-    from exu_bicycle.report import render
+    from exu_bicycle.study.report import render
     text = render([compare(exu_bicycle.load_scenario(SCENARIOS / "tyre_mf.toml"))], [])
     table = text[text.index("**tyre_mf**"):]
     assert "| steady_yaw_rate_deg_s | — | 26.42 | deg/s |" in table
@@ -257,7 +257,7 @@ def test_report_tables_of_a_spun_car(tmp_path):
 
 def test_sweep_table_and_plot_of_spun_points():
     import pathlib
-    from exu_bicycle.report import SweepSection, _sweep_lines
+    from exu_bicycle.study.report import SweepSection, _sweep_lines
     base = exu_bicycle.load_scenario(SCENARIOS / "over.toml", {"speed.mode": "constant",
                                                                "speed.initial": 38.0})
     rows = exu_bicycle.sweep(base, {"steer.angle_deg": [0.5, 2.0, 5.0]})

@@ -12,7 +12,8 @@ import filelock
 import psutil
 import pytest
 
-from exu_bicycle import parameter_study, read_sweep
+from exu_bicycle import read_sweep
+from exu_bicycle.sweeps import store as parameter_study
 
 from conftest import ROOT, SCENARIOS
 

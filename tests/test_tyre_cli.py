@@ -58,7 +58,7 @@ def test_tyre_curve_bad_input_exits_2_and_writes_nothing(tmp_path):
 @pytest.mark.parametrize("stem", ["tyre", "tyre_mf"])
 def test_tyre_curve_figure_shows_the_scenario_model_bold(stem):
     from exu_bicycle.plotting import tyre_curve_figure
-    from exu_bicycle.tyres import tyre_curve_table
+    from exu_bicycle.physics.tyres import tyre_curve_table
     scenario = load_scenario(SCENARIOS / f"{stem}.toml")
     figure = tyre_curve_figure(tyre_curve_table(scenario), scenario)
     axes = figure.axes

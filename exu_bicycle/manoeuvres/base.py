@@ -11,7 +11,7 @@ A manoeuvre is the ``[steer]`` table of a scenario. Its class says
 - its reference instant (:attr:`Manoeuvre.reference_time`, where the metrics' times start),
 - its metrics (:meth:`Manoeuvre.metrics`, with units in :attr:`Manoeuvre.METRICS`),
 - its linear theory (:meth:`Manoeuvre.theory`; by default the exact response of the linear
-  bicycle to the sampled input, :func:`exu_bicycle.forced.forced_response`).
+  bicycle to the sampled input, :func:`exu_bicycle.theory.forced.forced_response`).
 
 Every command (``run``, ``compare``, ``report``, ``sweep``) asks the scenario's manoeuvre
 and never which one it is; :mod:`exu_bicycle.manoeuvres` keeps the registry of shapes.
@@ -153,7 +153,7 @@ class Manoeuvre(_Table):
     def theory(self, scenario):
         """The linear theory's Result for this input (default: the exact response of the
         linear bicycle to the sampled, linearly interpolated δ(t))."""
-        from ..forced import forced_response
+        from ..theory.forced import forced_response
         return forced_response(scenario)
 
     # --- file values ---------------------------------------------------------------------------

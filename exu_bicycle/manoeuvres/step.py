@@ -7,8 +7,8 @@
 (MSC Adams/Solver function reference, STEP): its slope is continuous, zero at both ends.
 Reference instant t0 (ISO 7401): the steer at 50 % of its final value, ``start +
 duration/2`` (the cubic is symmetric about its midpoint). Metrics: the ISO 7401 step set
-(:mod:`exu_bicycle.metrics`). Theory: the closed-form response of the linear bicycle to an
-ideal step at t0 (:func:`exu_bicycle.linear.simulate_linear`).
+(:mod:`exu_bicycle.analysis.metrics`). Theory: the closed-form response of the linear bicycle to an
+ideal step at t0 (:func:`exu_bicycle.theory.bicycle.simulate_linear`).
 """
 from __future__ import annotations
 
@@ -99,7 +99,7 @@ class Step(Manoeuvre):
         return "times from t0 = steer at 50 % (ISO 7401)"
 
     def metrics(self, result) -> dict[str, Any]:
-        from ..metrics import step_metrics
+        from ..analysis.metrics import step_metrics
         measured = step_metrics(result)
         return {**measured.table(), "settled": measured.settled}
 
@@ -129,5 +129,5 @@ class Step(Manoeuvre):
         return lines
 
     def theory(self, scenario):
-        from ..linear import simulate_linear
+        from ..theory.bicycle import simulate_linear
         return simulate_linear(scenario)

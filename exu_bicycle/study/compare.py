@@ -2,7 +2,7 @@
 
 The theory runs at the scenario's ``speed.initial`` (the study's 33.3 m/s); in drive mode
 the multibody car settles at sqrt(F/c_d) before the steer and slows in the turn — the
-reconciliation in :mod:`exu_bicycle.report` quantifies what that and the other
+reconciliation in :mod:`exu_bicycle.study.report` quantifies what that and the other
 differences do.
 """
 from __future__ import annotations
@@ -11,11 +11,11 @@ import math
 import pathlib
 from dataclasses import dataclass
 
-from .export import write_table
-from .linear import derivation, yaw_equation
-from .parameters import Scenario
-from .result import Result
-from .simulate import simulate
+from ..export.tables import write_table
+from ..theory.bicycle import derivation, yaw_equation
+from ..parameters import Scenario
+from ..result import Result
+from ..simulate import simulate
 
 
 @dataclass(frozen=True)
@@ -116,8 +116,8 @@ def write_comparison(comparison: Comparison, out: pathlib.Path) -> list[pathlib.
 def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str, pathlib.Path]:
     """The study's figures as PNG: Fig. 2 speed, Fig. 3 multibody and Fig. 4 theory yaw rates
     of all runs, and one overlay per scenario (Figs. 5-7). Keyed by figure name."""
-    from . import plotting
-    from .linear import damping_class
+    from .. import plotting
+    from ..theory.bicycle import damping_class
     zetas = {c.scenario.name: c.damping_ratio for c in comparisons}
     multibody = [c.multibody for c in comparisons]
     figures = {

@@ -19,8 +19,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from .mathops import NUMPY
-from .parameters import GRAVITY, Tyres, Vehicle
+from ..mathops import NUMPY
+from ..parameters import GRAVITY, Tyres, Vehicle
 
 
 def axle_velocity(forward_speed, lateral_speed, yaw_rate, axle_position, steer, ops=NUMPY):

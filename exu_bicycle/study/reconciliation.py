@@ -22,11 +22,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .linear import (characteristic_speed, derivation, steady_yaw_gain, yaw_equation,
+from ..theory.bicycle import (characteristic_speed, derivation, steady_yaw_gain, yaw_equation,
                      yaw_rate_step_response)
-from .metrics import has_settled, steady_value
-from .parameters import GRAVITY, Scenario
-from .simulate import simulate
+from ..analysis.metrics import has_settled, steady_value
+from ..parameters import GRAVITY, Scenario
+from ..simulate import simulate
 
 SMALL_STEER_DEG = (0.05, 0.5)
 RAMPS_S = (0.01, 0.2)

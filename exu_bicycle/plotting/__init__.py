@@ -34,8 +34,8 @@ def save(figure, path: str | pathlib.Path) -> pathlib.Path:
 
     Raises :class:`exu_bicycle.errors.OutputError` (one line naming the file) if it cannot be
     written."""
-    from .errors import OutputError
-    from .export import check_target
+    from ..errors import OutputError
+    from ..export.tables import check_target
     path = pathlib.Path(path)
     temporary = path.with_name(f".{path.stem}.tmp{path.suffix}")
     try:
@@ -136,7 +136,7 @@ def tyre_curve_figure(columns, scenario):
     Parameters
     ----------
     columns : dict
-        :func:`exu_bicycle.tyres.tyre_curve_table`: ``slip_angle_deg`` and
+        :func:`exu_bicycle.physics.tyres.tyre_curve_table`: ``slip_angle_deg`` and
         ``<model>_front_N`` / ``<model>_rear_N`` for each model.
     scenario : Scenario
         Its tyre model is drawn bold, the other models faint behind it.
@@ -145,7 +145,7 @@ def tyre_curve_figure(columns, scenario):
     -------
     matplotlib.figure.Figure
     """
-    from .tyres import axle_load
+    from ..physics.tyres import axle_load
     with plt.rc_context(STYLE):
         return _draw_tyre_curves(columns, scenario, axle_load)
 
@@ -329,7 +329,7 @@ def sweep_map_figure(rows, key_x: str, key_y: str):
 
 
 def _unit_of(key: str) -> str:
-    from .parameters import Scenario
+    from ..parameters import Scenario
     table, _, name = key.partition(".")
     cls = Scenario.tables().get(table)
     for k in getattr(cls, "KEYS", ()):

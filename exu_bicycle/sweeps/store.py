@@ -13,7 +13,7 @@ OS releases when that process ends, however it ends.
 The seam is a ``concurrent.futures.Executor``: ``None`` runs in this process, a
 ``ProcessPoolExecutor`` on the cores of one machine, ``mpi4py.futures.MPIPoolExecutor``
 over MPI ranks and ``distributed.Client.get_executor()`` on a Dask cluster
-(:mod:`exu_bicycle.executors` builds them). The task, :func:`evaluate_chunk`, is a
+(:mod:`exu_bicycle.sweeps.executors` builds them). The task, :func:`evaluate_chunk`, is a
 top-level function that takes only plain data and builds its own models, so it pickles
 and runs anywhere the package is installed.
 """
@@ -37,10 +37,10 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from .export import cell_text
-from .errors import ScenarioError, SweepDefinitionError, SweepFileError, cause_of
-from .parameters import Scenario
-from .scenario import merge_overrides, parse_override, scenario_from_mapping
+from ..export.tables import cell_text
+from ..errors import ScenarioError, SweepDefinitionError, SweepFileError, cause_of
+from ..parameters import Scenario
+from ..scenario import merge_overrides, parse_override, scenario_from_mapping
 
 MAX_POINTS = 1_000_000
 """Largest grid a sweep accepts (a typo in COUNT should not fill the memory)."""
@@ -168,7 +168,7 @@ def load_sweep(path: str | pathlib.Path) -> tuple[Scenario, dict[str, list], dic
     list of values or ``{start, stop, count}``), optional ``[set]`` (overrides of the base)
     and ``[marks]`` (labelled values of the first varied key, drawn on the curves).
     """
-    from .scenario import load_scenario, tomllib
+    from ..scenario import load_scenario, tomllib
     path = pathlib.Path(path)
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
@@ -203,7 +203,7 @@ def load_sweep(path: str | pathlib.Path) -> tuple[Scenario, dict[str, list], dic
 
 def car_row(scenario: Scenario) -> dict[str, Any]:
     """The :data:`CAR_COLUMNS` of a scenario, from the linear theory's derivation table."""
-    from .linear import characteristic_speed, derivation_values, yaw_equation
+    from ..theory.bicycle import characteristic_speed, derivation_values, yaw_equation
     table = derivation_values(scenario)
     kind, limit = characteristic_speed(scenario)
     stable = yaw_equation(scenario).stable
@@ -225,8 +225,8 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
     The point's manoeuvre gives the metrics, of the multibody run and of its theory. Never
     raises for a failing point: the row then has ``status = "failed"`` and the error.
     """
-    from .result import SolverFailure
-    from .simulate import simulate
+    from ..result import SolverFailure
+    from ..simulate import simulate
     scenario = scenario_from_mapping(merge_overrides(base_mapping, overrides))
     steer = scenario.steer
     row: dict[str, Any] = dict(overrides)
@@ -279,7 +279,7 @@ def evaluate_chunk(base_mapping: Mapping[str, Any], points: Sequence[Mapping]) -
 
 def _warm() -> None:
     """Worker initializer: import Exudyn and build one model, so the first task is not slow."""
-    from .model import build_model
+    from ..model import build_model
     build_model(Scenario())
 
 
@@ -289,7 +289,7 @@ def header(keys: Iterable[str], shapes: Iterable[type] | None = None) -> list[st
     """CSV header of a sweep over ``keys`` of points with the manoeuvre classes ``shapes``
     (default: the step)."""
     if shapes is None:
-        from .manoeuvres import Step
+        from ..manoeuvres import Step
         shapes = [Step]
     return ["point", *keys, *columns(shapes)]
 
@@ -302,7 +302,7 @@ def identity(base: Scenario, keys: Sequence[str], points: Sequence[Mapping[str, 
     the grid's size; ``grid``: a hash of the points' hashes (:func:`prepare`) in grid
     order, so it covers every value of every varied key (``0.7:1.5:200`` and ``0.7:1.5:50``
     are two sweeps). ``report``: present only for the sweep of a report
-    (:func:`exu_bicycle.report.run_sweep_section`), naming its definition; the report owns
+    (:func:`exu_bicycle.study.report.run_sweep_section`), naming its definition; the report owns
     that file and replaces it when its sweep changes (:class:`SweepFile`).
     """
     grid_hash = hashlib.sha256("".join(p["hash"] for p in points).encode()).hexdigest()[:16]
@@ -416,7 +416,7 @@ class SweepFile:
     The first line, ``# sweep: {...}``, is the sweep's :func:`identity` (base scenario,
     varied keys, grid values). A file of another sweep is refused with a
     :class:`~exu_bicycle.errors.SweepFileError` (nothing is overwritten or mixed; the message says how to keep
-    both) — except with ``replace``, the report's own file (:func:`exu_bicycle.report.run_sweep_section`):
+    both) — except with ``replace``, the report's own file (:func:`exu_bicycle.study.report.run_sweep_section`):
     a file written by a report's sweep, or in the format before grids were recorded (when a
     report's file and a sweep's could not be told apart), is then replaced. A file of
     ``exu-bicycle sweep`` is never replaced. Points with ``status = ok`` are done; a failed
@@ -529,7 +529,7 @@ class SweepFile:
         run holds is refused. The OS releases the lock when its holder ends, however it
         ends (Ctrl-C, SIGTERM, SIGKILL, a crash), so a lock never outlives the run: forked
         worker processes do not keep it (filelock 4 drops it in a forked child, and the
-        workers exit when their parent is gone, :mod:`exu_bicycle.executors`). The lock
+        workers exit when their parent is gone, :mod:`exu_bicycle.sweeps.executors`). The lock
         guards runs on one machine (the temporary directory is per machine). Under the lock the
         file is read again (another run may have appended meanwhile), a half-written last
         row is cut off and a report's outdated file replaced.
@@ -586,7 +586,7 @@ def as_scenario(scenario: Scenario | str | os.PathLike) -> Scenario:
     if isinstance(scenario, Scenario):
         return scenario
     if isinstance(scenario, (str, os.PathLike)):
-        from .scenario import load_scenario
+        from ..scenario import load_scenario
         return load_scenario(scenario)
     raise TypeError(f"expected a Scenario or a scenario file path, not {type(scenario).__name__}")
 

@@ -30,9 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .parameters import GRAVITY, Scenario
-from .result import Result
-from .tyres import axle_load, slope_at_zero
+from ..parameters import GRAVITY, Scenario
+from ..result import Result
+from ..physics.tyres import axle_load, slope_at_zero
 
 
 

@@ -2,7 +2,7 @@
 
 :func:`write_report` writes every per-car file (multibody CSV and ADAMS-style, theory CSV,
 derivation table, comparison and metrics), the study's figures, the reconciliation
-(:mod:`exu_bicycle.reconciliation`), an optional parameter sweep, and ``report.md`` that
+(:mod:`exu_bicycle.study.reconciliation`), an optional parameter sweep, and ``report.md`` that
 puts them together. Every number and every comparative statement in the text is computed
 from this run's results; only the study's own printed numbers (:data:`STUDY_PRINTED`) are
 typed in, and they are labelled as the study's.
@@ -15,11 +15,11 @@ from dataclasses import dataclass
 
 from .compare import (Comparison, compare, write_comparison, write_derivation, write_figures,
                       yes_no)
-from .linear import (characteristic_speed, damping_class, derivation, stability_derivatives,
+from ..theory.bicycle import (characteristic_speed, damping_class, derivation, stability_derivatives,
                      understeer_gradient)
-from ._version import __version__
-from .errors import ScenarioError, SweepDefinitionError
-from .parameters import Scenario
+from .._version import __version__
+from ..errors import ScenarioError, SweepDefinitionError
+from ..parameters import Scenario
 from .reconciliation import RAMPS_S, SETTLE_END_TIME_S, SMALL_STEER_DEG, Reconciliation, reconcile
 
 #: The study's printed numbers (reference/steering-response-report.txt): its ζ column and
@@ -57,7 +57,7 @@ def write_outputs(scenarios: list[Scenario], out: pathlib.Path) -> tuple[list[Co
 
 def printed_nr_stiffness(scenario: Scenario) -> float:
     """k [N m] with the study's printed sign N_r = -(a²Cf + b²Cr)/V (an erratum): the yaw
-    stiffness of :func:`exu_bicycle.linear.yaw_equation` with N_r negated."""
+    stiffness of :func:`exu_bicycle.theory.bicycle.yaw_equation` with N_r negated."""
     d = stability_derivatives(scenario)
     mv = scenario.vehicle.mass * scenario.speed.initial
     return d.N_beta + (d.Y_beta * -d.N_r - d.N_beta * d.Y_r) / mv
@@ -327,10 +327,10 @@ class SweepSection:
 
 
 def load_report_sweep(definition: pathlib.Path) -> tuple[Scenario, dict, dict[str, float]]:
-    """A sweep definition (:func:`exu_bicycle.parameter_study.load_sweep`) fit for the
+    """A sweep definition (:func:`exu_bicycle.sweeps.store.load_sweep`) fit for the
     report: one varied key, marks inside its range (SweepDefinitionError), every point valid
     (ScenarioError)."""
-    from .parameter_study import load_sweep, prepare
+    from ..sweeps.store import load_sweep, prepare
     base, variations, marks = load_sweep(definition)
     if len(variations) != 1:
         raise SweepDefinitionError("a report sweep varies exactly one key", key="vary",
@@ -356,9 +356,9 @@ def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int 
     the report replaces its earlier table instead of refusing it. A file of
     ``exu-bicycle sweep`` at that path is never replaced (SweepFileError: use another --out).
     """
-    from . import plotting
-    from .executors import open_engine
-    from .parameter_study import run_sweep
+    from .. import plotting
+    from ..sweeps.executors import open_engine
+    from ..sweeps.store import run_sweep
     base, variations, marks = load_report_sweep(definition)
     key = next(iter(variations))
     stem = pathlib.Path(definition).stem  # cog.toml -> cog_sweep.csv
@@ -412,7 +412,7 @@ def write_report(scenarios: list[Scenario], out: pathlib.Path,
                  sweep: pathlib.Path | None = None) -> tuple[pathlib.Path, list]:
     """Run the study (and a sweep definition, if given) and write ``out/report.md`` with all
     the files it refers to."""
-    from .export import write_text
+    from ..export.tables import write_text
     comparisons, paths = write_outputs(scenarios, out)
     text = render(comparisons, [reconcile(s) for s in scenarios if s.steer.RECONCILE])
     if sweep is not None:

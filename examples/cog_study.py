@@ -2,7 +2,7 @@
 response change from underdamped through critical to overdamped and, at this speed, past
 the stability limit.
 
-    python scenarios/cog_study.py [--out output] [--steer 5.0] [--constant-speed]
+    python examples/cog_study.py [--out output] [--steer 5.0] [--constant-speed]
 
 Runs the study's baseline car through ``exu_bicycle.sweep`` on all local cores, prints the
 table at the study's three CoG positions and writes output/cog_study.csv and .png.
@@ -13,9 +13,9 @@ import pathlib
 
 import exu_bicycle
 from exu_bicycle import plotting
-from exu_bicycle.executors import open_engine
+from exu_bicycle.sweeps.executors import open_engine
 
-HERE = pathlib.Path(__file__).resolve().parent
+SCENARIOS = pathlib.Path(__file__).resolve().parents[1] / "scenarios"
 STUDY_CARS = {"under": 0.89, "critical": 1.15, "over": 1.27}  # a [m], the study's files
 
 
@@ -28,7 +28,7 @@ def main():
     overrides = {"steer.angle_deg": args.steer, "name": "cog_study"}
     if args.constant_speed:
         overrides["speed.mode"] = "constant"
-    car = exu_bicycle.load_scenario(HERE / "baseline.toml", overrides)
+    car = exu_bicycle.load_scenario(SCENARIOS / "baseline.toml", overrides)
     positions = [round(0.70 + 0.01 * i, 2) for i in range(81)]  # 0.70 ... 1.50 m
     with open_engine("local") as engine:
         rows = exu_bicycle.sweep(car, {"vehicle.cog_to_front_axle": positions},

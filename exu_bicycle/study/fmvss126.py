@@ -28,9 +28,9 @@ import math
 import pathlib
 from dataclasses import dataclass
 
-from .manoeuvres.sine_with_dwell import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
-from .errors import OptionError, ScenarioError
-from .parameters import GRAVITY, Scenario
+from ..manoeuvres.sine_with_dwell import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
+from ..errors import OptionError, ScenarioError
+from ..parameters import GRAVITY, Scenario
 
 SIS_RATE_SW_DEG_S = 13.5
 """Steering-wheel rate of the slowly increasing steer [deg/s] (S7.6)."""
@@ -74,7 +74,7 @@ def amplitude_series(reference_sw_deg: float) -> list[float]:
 def procedure_scenarios(scenario: Scenario, speed_kmh: float = SPEED_KMH) -> tuple[Scenario, Scenario]:
     """(slowly increasing steer, sine-with-dwell base) for a car: its vehicle and tyres, the
     standard's inputs, constant speed."""
-    from .linear import understeer_gradient
+    from ..theory.bicycle import understeer_gradient
     speed = speed_kmh / 3.6
     vehicle = scenario.vehicle
     # road-wheel angle for 0.6 g in the linear theory, l/R + K a_y, to size the ramp
@@ -123,8 +123,8 @@ COLUMNS = ["amplitude_steering_wheel_deg", "amplitude_road_wheel_deg", "multiple
 def run_procedure(scenario: Scenario, out: pathlib.Path, executor=None, workers: int = 1,
                   speed_kmh: float = SPEED_KMH, progress: bool = False) -> Procedure:
     """Run the slowly increasing steer, then the series, through the sweep engine."""
-    from .parameter_study import run_sweep
-    from .simulate import simulate
+    from ..sweeps.store import run_sweep
+    from ..simulate import simulate
     ramp, dwell = procedure_scenarios(scenario, speed_kmh)
     reference = ramp.steer.metrics(simulate(ramp))["steer_at_0_3g_deg"]
     if not math.isfinite(reference) or reference <= 0.0:
@@ -168,8 +168,8 @@ def _run_row(row: dict, reference_sw: float, ratio: float) -> dict:
 
 def write_procedure(procedure: Procedure, out: pathlib.Path) -> list[pathlib.Path]:
     """``<name>_sine_with_dwell.csv`` (one row per run) and ``<name>_sine_with_dwell.png``."""
-    from . import plotting_fmvss126
-    from .export import write_table
+    from ..plotting import fmvss126 as plotting_fmvss126
+    from ..export.tables import write_table
     name = procedure.scenario.name
     comments = [f"FMVSS 126 sine with dwell of {name}: A = {procedure.reference_sw_deg:.1f} deg "
                 f"steering wheel ({procedure.reference_road_deg:.3f} deg road wheel, steering ratio "

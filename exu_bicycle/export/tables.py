@@ -42,9 +42,9 @@ from typing import Any
 
 import numpy as np
 
-from ._version import __version__
-from .errors import OutputError
-from .result import COLUMNS, Result
+from .._version import __version__
+from ..errors import OutputError
+from ..result import COLUMNS, Result
 
 ANALYSIS = "Last_Run"
 
@@ -219,7 +219,7 @@ def columns_text(columns: dict[str, Any], title: str, metadata: dict[str, Any]) 
 
 def read_csv(path: str | pathlib.Path) -> Result:
     """Read a CSV written by :func:`write_csv` back into a Result."""
-    from .scenario import scenario_from_mapping
+    from ..scenario import scenario_from_mapping
     meta: dict[str, Any] = {}
     rows = []
     with open(path, encoding="utf-8", newline="") as stream:

@@ -34,8 +34,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .mathops import NUMPY
-from .parameters import GRAVITY, Scenario, Speed, tidy
+from ..mathops import NUMPY
+from ..parameters import GRAVITY, Scenario, Speed, tidy
 
 SPEED_GAIN = 20.0
 """k_u [1/s] of the constant-speed controller: a 0.05 s time constant for drift."""
@@ -45,7 +45,7 @@ def traction_limit(scenario: Scenario) -> float:
     """μ m g [N]: the largest longitudinal force the tyres can transmit.
 
     μ is ``tyres.friction_coefficient``, m the body mass (the axle loads carry the body
-    only, as in :func:`exu_bicycle.tyres.axle_load`), g = :data:`~exu_bicycle.parameters.GRAVITY`.
+    only, as in :func:`exu_bicycle.physics.tyres.axle_load`), g = :data:`~exu_bicycle.parameters.GRAVITY`.
     """
     return scenario.tyres.friction_coefficient * scenario.vehicle.mass * GRAVITY
 

@@ -1,7 +1,7 @@
 """The linear bicycle's response to any steer input δ(t), solved exactly for the sampled,
 linearly interpolated input (``scipy.signal.lsim``).
 
-State x = (β, r), input δ, at constant forward speed V (the model of :mod:`exu_bicycle.linear`,
+State x = (β, r), input δ, at constant forward speed V (the model of :mod:`exu_bicycle.theory.bicycle`,
 Milliken & Milliken 1995, ch. 5):
 
 .. math:: \\dot x = A x + b δ, \\qquad
@@ -36,13 +36,13 @@ def theory_grid(scenario) -> tuple[np.ndarray, int]:
 def forced_response(scenario, speed: float | None = None):
     """The linear theory's :class:`~exu_bicycle.result.Result` for the scenario's steer input.
 
-    Same columns as :func:`exu_bicycle.linear.simulate_linear`; ``info["model"]`` says how it
+    Same columns as :func:`exu_bicycle.theory.bicycle.simulate_linear`; ``info["model"]`` says how it
     was computed. Past the critical speed the response diverges: ``info["stable"]`` is False
     and the samples after it leaves the float range are NaN.
     """
     from scipy.signal import StateSpace, lsim
 
-    from .linear import finish_linear, state_space
+    from .bicycle import finish_linear, state_space
 
     v = scenario.speed.initial if speed is None else speed
     A, B, C, D = state_space(scenario, v)

@@ -10,7 +10,7 @@ All times in the returned metrics are measured from t0.
 
 A metric that does not exist is NaN (empty in the CSV files, "—" in the report): the peak of
 a response that never comes back down from its largest value, and every steady-state metric
-of a run that spun out (:mod:`exu_bicycle.spin`) or of a theory past its critical speed.
+of a run that spun out (:mod:`exu_bicycle.physics.spin`) or of a theory past its critical speed.
 """
 from __future__ import annotations
 

@@ -1,0 +1,10 @@
+"""The car's physics as pure functions: no state, no printing, no files.
+
+Each formula is written once against a math namespace (:mod:`exu_bicycle.mathops`), so the
+same code runs vectorised in numpy (results, plots, theory), as plain-Python Exudyn user
+functions and as Exudyn symbolic (C++) functions (:mod:`exu_bicycle.model`).
+
+- :mod:`.tyres`: tyre kinematics, slip angle and the lateral-force models;
+- :mod:`.speed_control`: the longitudinal force of the drive and constant-speed modes;
+- :mod:`.spin`: when a run counts as spun out.
+"""
