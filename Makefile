@@ -27,8 +27,8 @@ test: $(VENV)/.installed
 
 ## bench: solve-time and sweep-throughput benchmarks (figures for the README)
 bench: $(VENV)/.installed
-	$(BIN)/python benchmarks/bench_solve.py --repeat 15
-	$(BIN)/python benchmarks/bench_sweep.py --points 1000
+	$(BIN)/python -m benchmarks.bench_solve --repeat 15
+	$(BIN)/python -m benchmarks.bench_sweep --points 1000
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache .hypothesis

@@ -7,12 +7,12 @@ For each scenario, in one process, median of ``--repeat`` runs each:
   (``exu_bicycle.simulate``);
 - the same model with plain-Python user functions (solve only);
 - scipy ``solve_ivp`` (RK45, rtol 1e-6, atol 1e-8, one call with ``t_eval`` on the output
-  grid) of the same six-state planar equations (``tests/bicycle_ode.py``);
+  grid) of the same six-state planar equations (``tests/references/bicycle_ode.py``);
 
 with each one's max yaw-rate error against a tight reference (DOP853, rtol = atol = 1e-10,
 break points at the steer ramp) and the ratio Exudyn (build + solve) / RK45.
 
-    python benchmarks/bench_solve.py [--repeat 9] [SCENARIO.toml ...]
+    python -m benchmarks.bench_solve [--repeat 9] [SCENARIO.toml ...]
 """
 from __future__ import annotations
 
@@ -20,19 +20,16 @@ import argparse
 import pathlib
 import platform
 import statistics
-import sys
 import time
 
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
+import exu_bicycle
+from exu_bicycle import model as exudyn_model
+from exu_bicycle.simulate import columns_from_histories
 
-import exu_bicycle  # noqa: E402
-from exu_bicycle import model as exudyn_model  # noqa: E402
-from exu_bicycle.simulate import columns_from_histories  # noqa: E402
-
-from bicycle_ode import solve_reference  # noqa: E402
+from tests.references.bicycle_ode import solve_reference
 
 
 def timed(function, repeat):

@@ -6,7 +6,7 @@ a warmed ``ProcessPoolExecutor`` with every core, and prints runs per second for
 the parallel efficiency (parallel rate / (workers x serial rate)). Also prints where the
 time of one point goes.
 
-    python benchmarks/bench_sweep.py [--points 1000] [--workers N]
+    python -m benchmarks.bench_sweep [--points 1000] [--workers N]
 """
 from __future__ import annotations
 

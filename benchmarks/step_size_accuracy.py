@@ -3,26 +3,23 @@ is checked"): the max yaw-rate error [deg/s] on the output grid (output_step 0.0
 the study's three cars at solver steps h = 0.01, 0.005, 0.002 s (``max_solver_step``), and
 the observed order log(e1 / e2) / log(h1 / h2) between neighbouring steps.
 
-The reference is ``tests/bicycle_ode.py`` (DOP853, rtol = atol = 1e-10, the steer ramp as
+The reference is ``tests/references/bicycle_ode.py`` (DOP853, rtol = atol = 1e-10, the steer ramp as
 its own segment).
 
-    python benchmarks/step_size_accuracy.py [--steps 0.01 0.005 0.002] [SCENARIO.toml ...]
+    python -m benchmarks.step_size_accuracy [--steps 0.01 0.005 0.002] [SCENARIO.toml ...]
 """
 from __future__ import annotations
 
 import argparse
 import math
 import pathlib
-import sys
 
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
+import exu_bicycle
 
-import exu_bicycle  # noqa: E402
-
-from bicycle_ode import solve_reference  # noqa: E402
+from tests.references.bicycle_ode import solve_reference
 
 STEPS_S = (0.01, 0.005, 0.002)
 STUDY = ("critical", "under", "over")

@@ -2,23 +2,20 @@
 checked"): ODE agreement per tyre law and step, the Magic Formula's small-steer limit, the
 saturation level against mu g, spin times, and which axle passes its peak first.
 
-    python benchmarks/tyre_measurements.py
+    python -m benchmarks.tyre_measurements
 """
 from __future__ import annotations
 
 import pathlib
-import sys
 
 import numpy as np
 from scipy.optimize import minimize_scalar
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
+import exu_bicycle
+from exu_bicycle.physics.tyres import lateral_force
 
-import exu_bicycle  # noqa: E402
-from exu_bicycle.physics.tyres import lateral_force  # noqa: E402
-
-from bicycle_ode import solve_reference  # noqa: E402
+from tests.references.bicycle_ode import solve_reference
 
 SCENARIOS = ROOT / "scenarios"
 

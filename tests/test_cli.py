@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from conftest import BAD_SCENARIOS, CLI_CASES, ROOT, SCENARIOS
+from tests.conftest import BAD_SCENARIOS, CLI_CASES, ROOT, SCENARIOS
 
 SHORT = ["--set", "simulation.end_time=2.5"]  # steer at 2.0 s; keeps the CLI tests quick
 

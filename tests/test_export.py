@@ -8,7 +8,7 @@ import exu_bicycle
 from exu_bicycle import read_adams, read_csv
 from exu_bicycle.export.tables import ADAMS_NAMES
 
-from conftest import SCENARIOS
+from tests.conftest import SCENARIOS
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,7 @@ from exu_bicycle.cli import main
 from exu_bicycle.study.fmvss126 import COLUMNS, amplitude_series, procedure_scenarios
 from exu_bicycle.theory.forced import forced_response
 
-from conftest import SCENARIOS
+from tests.conftest import SCENARIOS
 
 
 def test_amplitude_series_follows_s7_9_4():

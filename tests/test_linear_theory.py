@@ -10,8 +10,8 @@ from exu_bicycle.theory.bicycle import (GRAVITY, branch_yaw_rate, characteristic
                                 simulate_linear, step_response, steady_yaw_gain,
                                 understeer_gradient, yaw_equation)
 
-from conftest import SCENARIOS
-from state_space import exact_state
+from tests.conftest import SCENARIOS
+from tests.references.state_space import exact_state
 
 V = 33.3
 

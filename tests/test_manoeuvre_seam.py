@@ -15,7 +15,7 @@ from exu_bicycle.manoeuvres.signals import extremum
 from exu_bicycle.mathops import NUMPY
 from exu_bicycle.schema import DEG, Key
 
-from bicycle_ode import solve_reference
+from tests.references.bicycle_ode import solve_reference
 
 
 @dataclass(frozen=True)

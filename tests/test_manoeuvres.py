@@ -1,6 +1,6 @@
 """The manoeuvre suite against independent references.
 
-- every shape's multibody yaw rate against the independent ODE (tests/bicycle_ode.py) driven
+- every shape's multibody yaw rate against the independent ODE (tests/references/bicycle_ode.py) driven
   by the same delta(t);
 - at 0.05 deg and constant speed, multibody against the linear theory for every shape;
 - the theory's forced response against scipy.signal.lsim of a state space written here;
@@ -20,8 +20,8 @@ from exu_bicycle.manoeuvres import SHAPES, SineWithDwell, SweptSine
 from exu_bicycle.mathops import MATH, NUMPY
 from exu_bicycle.result import Result
 
-from bicycle_ode import solve_reference
-from conftest import SCENARIOS, STUDY
+from tests.references.bicycle_ode import solve_reference
+from tests.conftest import SCENARIOS, STUDY
 
 SHIPPED = ["ramp", "sine", "pulse", "swept_sine", "sine_with_dwell", "table"]
 

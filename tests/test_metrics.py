@@ -11,7 +11,7 @@ from exu_bicycle.theory.bicycle import simulate_linear
 from exu_bicycle.analysis.metrics import (PEAK_FALLBACK_TOLERANCE, crossing_time, has_settled, peak_value,
                                  response_metrics, step_metrics)
 
-from conftest import SCENARIOS
+from tests.conftest import SCENARIOS
 
 DT = 0.01  # the model's output step
 
@@ -90,10 +90,10 @@ def _small_step(path, **overrides):
 
 def _exact_peak(scenario, step=1e-3):
     """(peak time from t0 [s], overshoot [%]) of the exact 2x2 step response (matrix
-    exponential, tests/state_space.py): the root of dr/dt near the largest sample of a grid of
+    exponential, tests/references/state_space.py): the root of dr/dt near the largest sample of a grid of
     ``step`` [s]; None if r never rises above r_inf on the run."""
     from scipy.optimize import brentq
-    from state_space import exact_state, state_matrices
+    from tests.references.state_space import exact_state, state_matrices
     A, b = state_matrices(scenario)
     span = scenario.simulation.end_time - scenario.steer.reference_time
     taus = np.linspace(0.0, span, int(round(span / step)) + 1)

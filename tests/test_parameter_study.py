@@ -20,7 +20,7 @@ from exu_bicycle.sweeps.executors import open_engine
 from exu_bicycle.sweeps.store import (SweepFile, grid, header, identity, load_sweep, parse_vary,
                                          prepare, read_sweep, run_sweep)
 
-from conftest import ROOT, SCENARIOS
+from tests.conftest import ROOT, SCENARIOS
 
 SHORT = {"simulation.end_time": 3.0}  # the steer is at 2 s; keeps each point ~6 ms
 VARY = {"vehicle.cog_to_front_axle": [0.9, 1.0, 1.1, 1.2, 1.3, 1.4]}

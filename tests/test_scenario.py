@@ -14,7 +14,7 @@ from exu_bicycle.manoeuvres import SHAPES
 from exu_bicycle.parameters import DEG, keys_table
 from exu_bicycle.scenario import parse_override
 
-from conftest import BAD_SCENARIOS, SCENARIOS, STUDY
+from tests.conftest import BAD_SCENARIOS, SCENARIOS, STUDY
 
 
 def test_defaults_are_the_documented_ones():

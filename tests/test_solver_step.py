@@ -13,8 +13,8 @@ from exu_bicycle import model as exudyn_model
 from exu_bicycle.cli import main
 from exu_bicycle.parameters import ScenarioError
 
-from bicycle_ode import solve_reference
-from conftest import ROOT, SCENARIOS
+from tests.references.bicycle_ode import solve_reference
+from tests.conftest import ROOT, SCENARIOS
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
 from step_size_accuracy import observed_orders, yaw_rate_errors  # noqa: E402

@@ -9,8 +9,8 @@ import pytest
 import exu_bicycle
 from exu_bicycle.cli import summary_line
 
-from bicycle_ode import solve_reference
-from conftest import SCENARIOS
+from tests.references.bicycle_ode import solve_reference
+from tests.conftest import SCENARIOS
 
 G = 9.81
 
@@ -73,7 +73,7 @@ def test_friction_coefficient_sets_the_bound():
     assert half["speed_m_s"][-1] <= 60.0
 
 
-# Bounded runs against the independent ODE, which carries the same bound (tests/bicycle_ode.py,
+# Bounded runs against the independent ODE, which carries the same bound (tests/references/bicycle_ode.py,
 # written from the equations). Before the spin the yaw rates agree as on the study cars
 # (measured 0.008-0.013 deg/s; bar 0.05, test_multibody_vs_references); the forward speed
 # agrees over the whole run, spin included (measured 0.0003 / 0.028 / 0.017 m/s; bar 0.1 m/s,

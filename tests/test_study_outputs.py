@@ -12,7 +12,7 @@ from exu_bicycle import plotting
 from exu_bicycle.study.compare import compare
 from exu_bicycle.analysis.metrics import StepMetrics
 
-from conftest import ROOT, SCENARIOS
+from tests.conftest import ROOT, SCENARIOS
 
 STUDY_FILES = [SCENARIOS / f"{n}.toml" for n in ("critical", "under", "over")]
 
@@ -68,7 +68,7 @@ def test_compare_command_writes_metrics_and_figures(tmp_path):
 def _exact_overshoot(scenario):
     """Overshoot [%] of the linear step response from the matrix exponential and a root of r'."""
     from scipy.optimize import brentq
-    from state_space import exact_state, state_matrices
+    from tests.references.state_space import exact_state, state_matrices
     A, b = state_matrices(scenario)
     taus = np.linspace(0.0, 5.0, 501)
     r = exact_state(scenario, taus)[:, 1]

@@ -15,7 +15,7 @@ import pytest
 from exu_bicycle import read_sweep
 from exu_bicycle.sweeps import store as parameter_study
 
-from conftest import ROOT, SCENARIOS
+from tests.conftest import ROOT, SCENARIOS
 
 POINTS = 600
 #: a grid that takes several seconds on two workers (3 s runs), so the signal finds it running

@@ -8,9 +8,9 @@ import pytest
 from exu_bicycle import load_scenario
 from exu_bicycle.cli import main
 
-from bicycle_ode import axle_force
-from conftest import SCENARIOS
-from test_cli import _assert_clean_failure, run
+from tests.references.bicycle_ode import axle_force
+from tests.conftest import SCENARIOS
+from tests.test_cli import _assert_clean_failure, run
 
 CURVE_COLUMNS = ["slip_angle_deg", "linear_front_N", "linear_rear_N", "report_front_N",
                  "report_rear_N", "magic_formula_front_N", "magic_formula_rear_N"]
