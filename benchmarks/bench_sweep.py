@@ -28,7 +28,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 def breakdown(scenario, repeat=21):
     """Median time [ms] of the parts of one point."""
-    from exu_bicycle.theory.bicycle import derivation, simulate_linear
+    from exu_bicycle.theory.derivation import derivation
+    from exu_bicycle.theory.step import simulate_linear
     from exu_bicycle.analysis.metrics import step_metrics
     from exu_bicycle.model import build_model, solve
     from exu_bicycle.sweeps.store import evaluate

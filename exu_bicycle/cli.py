@@ -168,7 +168,8 @@ def drive_speed_note(result) -> str | None:
 
 def _linear(args) -> int:
     from .study.compare import write_derivation
-    from .theory.bicycle import derivation, simulate_linear
+    from .theory.derivation import derivation
+    from .theory.step import simulate_linear
     for scenario in load_all(args):
         result = simulate_linear(scenario)
         print(f"{scenario.name}: linear bicycle at V = {scenario.speed.initial:g} m/s, "
@@ -196,7 +197,8 @@ def print_comparison(comparison) -> None:
     """The metrics of one comparison side by side; a "-" is a metric that does not exist, and
     a note under the table says why."""
     from .study.compare import spin_note
-    from .theory.bicycle import characteristic_speed, damping_class
+    from .theory.bicycle import characteristic_speed
+    from .theory.derivation import damping_class
     zeta = comparison.damping_ratio
     scenario = comparison.scenario
     if zeta is None:

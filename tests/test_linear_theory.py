@@ -6,9 +6,12 @@ import pytest
 from scipy.optimize import brentq
 
 import exu_bicycle
-from exu_bicycle.theory.bicycle import (GRAVITY, branch_yaw_rate, characteristic_speed, derivation,
-                                simulate_linear, step_response, steady_yaw_gain,
-                                understeer_gradient, yaw_equation)
+from exu_bicycle.parameters import GRAVITY
+from exu_bicycle.theory.bicycle import (characteristic_speed, steady_yaw_gain, understeer_gradient,
+                                        yaw_equation)
+from exu_bicycle.theory.derivation import (branch_yaw_rate, derivation, derivation_values,
+                                           printed_nr_stiffness)
+from exu_bicycle.theory.step import simulate_linear, step_response
 
 from tests.conftest import SCENARIOS
 from tests.references.state_space import exact_state
@@ -17,7 +20,7 @@ V = 33.3
 
 
 def table(scenario):
-    return {row.symbol: row.value for row in derivation(scenario)}
+    return derivation_values(scenario)
 
 
 def car(a, speed=V, **more):
@@ -29,6 +32,21 @@ def test_damping_ratios_of_the_study():
     for stem, zeta in {"critical": 0.99, "under": 0.65, "over": 1.69}.items():
         scenario = exu_bicycle.load_scenario(SCENARIOS / f"{stem}.toml")
         assert round(table(scenario)["zeta"], 2) == zeta
+
+
+@pytest.mark.parametrize("a", [0.89, 1.15, 1.27])
+def test_the_printed_sign_of_n_r_gives_the_printed_stiffness(a):
+    """The report's N_r = -(a^2 Cf + b^2 Cr)/V typed into k = N_beta + (Y_beta N_r - N_beta Y_r)/(mV)
+    by hand: the stiffness the report section quotes to show why the plus is right."""
+    m, l = 906.0, 2.54
+    b = l - a
+    cf, cr = -1068.0 * 180 / math.pi, -890.0 * 180 / math.pi  # SAE signs, N/rad
+    yb, yr = cf + cr, (a * cf - b * cr) / V
+    nb, nr_printed = a * cf - b * cr, -(a * a * cf + b * b * cr) / V
+    expected = nb + (yb * nr_printed - nb * yr) / (m * V)
+    # the same sums in another order: equal to rounding (1e-12 of k, ~1e5 N m)
+    assert printed_nr_stiffness(car(a)) == pytest.approx(expected, rel=1e-12)
+    assert printed_nr_stiffness(car(a)) != pytest.approx(table(car(a))["k"], rel=1e-3)
 
 
 @pytest.mark.parametrize("a", [0.89, 1.15, 1.27])

@@ -15,7 +15,8 @@ from scipy.signal import StateSpace, lsim
 
 import exu_bicycle
 from exu_bicycle.theory.forced import forced_response
-from exu_bicycle.theory.bicycle import simulate_linear, understeer_gradient
+from exu_bicycle.theory.bicycle import understeer_gradient
+from exu_bicycle.theory.step import simulate_linear
 from exu_bicycle.manoeuvres import SHAPES, SineWithDwell, SweptSine
 from exu_bicycle.mathops import MATH, NUMPY
 from exu_bicycle.result import Result

@@ -7,7 +7,7 @@ import pytest
 from scipy.optimize import brentq
 
 import exu_bicycle
-from exu_bicycle.theory.bicycle import simulate_linear
+from exu_bicycle.theory.step import simulate_linear
 from exu_bicycle.analysis.metrics import (PEAK_FALLBACK_TOLERANCE, crossing_time, has_settled, peak_value,
                                  response_metrics, step_metrics)
 

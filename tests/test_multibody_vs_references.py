@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import exu_bicycle
-from exu_bicycle.theory.bicycle import yaw_equation, yaw_rate_step_response
+from exu_bicycle.theory.bicycle import yaw_equation
+from exu_bicycle.theory.step import yaw_rate_step_response
 
 from tests.references.bicycle_ode import body_accelerations, solve_reference
 from tests.conftest import SCENARIOS

@@ -129,5 +129,5 @@ class Step(Manoeuvre):
         return lines
 
     def theory(self, scenario):
-        from ..theory.bicycle import simulate_linear
+        from ..theory.step import simulate_linear
         return simulate_linear(scenario)

@@ -12,7 +12,8 @@ import pathlib
 from dataclasses import dataclass
 
 from ..export.tables import write_table
-from ..theory.bicycle import derivation, yaw_equation
+from ..theory.bicycle import yaw_equation
+from ..theory.derivation import derivation
 from ..parameters import Scenario
 from ..result import Result
 from ..simulate import simulate
@@ -117,7 +118,7 @@ def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str,
     """The study's figures as PNG: Fig. 2 speed, Fig. 3 multibody and Fig. 4 theory yaw rates
     of all runs, and one overlay per scenario (Figs. 5-7). Keyed by figure name."""
     from .. import plotting
-    from ..theory.bicycle import damping_class
+    from ..theory.derivation import damping_class
     zetas = {c.scenario.name: c.damping_ratio for c in comparisons}
     multibody = [c.multibody for c in comparisons]
     figures = {

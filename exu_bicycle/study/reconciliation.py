@@ -22,8 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..theory.bicycle import (characteristic_speed, derivation, steady_yaw_gain, yaw_equation,
-                     yaw_rate_step_response)
+from ..theory.bicycle import characteristic_speed, steady_yaw_gain, yaw_equation
+from ..theory.derivation import derivation_values
+from ..theory.step import yaw_rate_step_response
 from ..analysis.metrics import has_settled, steady_value
 from ..parameters import GRAVITY, Scenario
 from ..simulate import simulate
@@ -102,7 +103,7 @@ def reconcile(scenario: Scenario) -> Reconciliation:
         theory = np.degrees(yaw_rate_step_response(linear, run.time))
         ramps[ramp] = (None if not steady else
                        100.0 * float(np.abs(run["yaw_rate_deg_s"] - theory).max()) / abs(steady))
-    table = {row.symbol: row.value for row in derivation(scenario)}
+    table = derivation_values(scenario)
     kind, limit = characteristic_speed(scenario)
     theory = _theory(scenario, scenario.speed.initial)
     return Reconciliation(

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 from .compare import (Comparison, compare, write_comparison, write_derivation, write_figures,
                       yes_no)
-from ..theory.bicycle import (characteristic_speed, damping_class, derivation, stability_derivatives,
-                     understeer_gradient)
+from ..theory.bicycle import characteristic_speed, understeer_gradient
+from ..theory.derivation import damping_class, derivation_values, printed_nr_stiffness
 from .._version import __version__
 from ..errors import ScenarioError, SweepDefinitionError
 from ..parameters import Scenario
@@ -55,14 +55,6 @@ def write_outputs(scenarios: list[Scenario], out: pathlib.Path) -> tuple[list[Co
     return comparisons, paths
 
 
-def printed_nr_stiffness(scenario: Scenario) -> float:
-    """k [N m] with the study's printed sign N_r = -(a²Cf + b²Cr)/V (an erratum): the yaw
-    stiffness of :func:`exu_bicycle.theory.bicycle.yaw_equation` with N_r negated."""
-    d = stability_derivatives(scenario)
-    mv = scenario.vehicle.mass * scenario.speed.initial
-    return d.N_beta + (d.Y_beta * -d.N_r - d.N_beta * d.Y_r) / mv
-
-
 # --- formatting ---------------------------------------------------------------------------------
 
 def _number(value, digits=3) -> str:
@@ -96,7 +88,7 @@ def _cars_section(comparisons: list[Comparison]) -> list[str]:
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in comparisons:
         s = c.scenario
-        table = {row.symbol: row.value for row in derivation(s)}
+        table = derivation_values(s)
         label, speed = characteristic_speed(s)
         front = 100 * s.vehicle.cog_to_rear_axle / s.vehicle.wheelbase
         r_inf = None if table["zeta"] is None else math.degrees(table["r_inf"])

@@ -203,7 +203,8 @@ def load_sweep(path: str | pathlib.Path) -> tuple[Scenario, dict[str, list], dic
 
 def car_row(scenario: Scenario) -> dict[str, Any]:
     """The :data:`CAR_COLUMNS` of a scenario, from the linear theory's derivation table."""
-    from ..theory.bicycle import characteristic_speed, derivation_values, yaw_equation
+    from ..theory.bicycle import characteristic_speed, yaw_equation
+    from ..theory.derivation import derivation_values
     table = derivation_values(scenario)
     kind, limit = characteristic_speed(scenario)
     stable = yaw_equation(scenario).stable

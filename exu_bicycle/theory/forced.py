@@ -42,7 +42,8 @@ def forced_response(scenario, speed: float | None = None):
     """
     from scipy.signal import StateSpace, lsim
 
-    from .bicycle import finish_linear, state_space
+    from .bicycle import state_space
+    from .response import finish_linear
 
     v = scenario.speed.initial if speed is None else speed
     A, B, C, D = state_space(scenario, v)

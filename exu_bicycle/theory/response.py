@@ -1,0 +1,61 @@
+"""The theory's :class:`~exu_bicycle.result.Result`: the multibody Result's columns from the
+linear bicycle's sideslip, yaw rate, lateral acceleration and steer histories (for the closed
+form of :mod:`.step` and the forced response of :mod:`.forced` alike).
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import cumulative_trapezoid
+
+from ..parameters import Scenario
+from ..result import Result
+from .bicycle import cornering_stiffnesses, yaw_equation
+
+
+def finish_linear(scenario: Scenario, v: float, time: np.ndarray, response: dict,
+                  model: str) -> Result:
+    """A theory Result from β, r, a_y and δ histories: the other columns, the stability record,
+    and NaN from the first sample where an unstable car's response leaves the float range."""
+    with np.errstate(over="ignore", invalid="ignore"):  # unstable cars overflow: NaN'd below
+        columns = _linear_columns(scenario, v, time, response)
+    eq = yaw_equation(scenario, v)
+    info = {"source": "linear", "model": model, "speed_m_s": v, "stable": eq.stable}
+    if not eq.stable:
+        info["warning"] = (f"unstable: k = {eq.stiffness:.4g} N m, c = {eq.damping:.4g} N m s; "
+                           f"{v:g} m/s is past the car's critical speed, the response diverges")
+    finite = np.isfinite(np.column_stack(list(columns.values()))).all(axis=1)
+    if not finite.all():  # an unstable car's response leaves the float range
+        first = int(np.argmin(finite))
+        for name, values in columns.items():
+            if name != "time_s":
+                values[first:] = np.nan
+        info["warning"] = (info.get("warning", "") + f"; the response leaves the float range at "
+                           f"t = {time[first]:g} s: later samples are NaN").lstrip("; ")
+    return Result(columns=columns, scenario=scenario, info=info)
+
+
+def _linear_columns(scenario: Scenario, v: float, time: np.ndarray, response: dict) -> dict:
+    beta, r, steer = response["sideslip"], response["yaw_rate"], response["steer"]
+    a, b = scenario.vehicle.cog_to_front_axle, scenario.vehicle.cog_to_rear_axle
+    heading = cumulative_trapezoid(r, time, initial=0.0)
+    course = heading + beta
+    alpha_front, alpha_rear = beta + a * r / v - steer, beta - b * r / v
+    stiffness_front, stiffness_rear = cornering_stiffnesses(scenario)
+    return {
+        "time_s": time.copy(),
+        "steer_deg": np.degrees(steer),
+        "yaw_rate_deg_s": np.degrees(r),
+        "speed_m_s": np.full_like(time, v),
+        "forward_speed_m_s": np.full_like(time, v),
+        "lateral_speed_m_s": v * beta,
+        "lateral_acceleration_m_s2": response["lateral_acceleration"],
+        "sideslip_deg": np.degrees(beta),
+        "x_m": cumulative_trapezoid(v * np.cos(course), time, initial=0.0),
+        "y_m": cumulative_trapezoid(v * np.sin(course), time, initial=0.0),
+        "heading_deg": np.degrees(heading),
+        "slip_angle_front_deg": np.degrees(alpha_front),
+        "slip_angle_rear_deg": np.degrees(alpha_rear),
+        "lateral_force_front_N": -stiffness_front * alpha_front,
+        "lateral_force_rear_N": -stiffness_rear * alpha_rear,
+        "steering_wheel_deg": np.degrees(steer) * scenario.vehicle.steering_ratio,
+    }
