@@ -32,7 +32,7 @@ def breakdown(scenario, repeat=21):
     from exu_bicycle.theory.step import simulate_linear
     from exu_bicycle.analysis.metrics import step_metrics
     from exu_bicycle.model import build_model, solve
-    from exu_bicycle.sweeps.store import evaluate
+    from exu_bicycle.sweeps.point import evaluate
     from exu_bicycle.simulate import simulate
     parts = {
         "build": lambda: build_model(scenario),

@@ -14,7 +14,8 @@ from .parameters import Manoeuvre, Scenario, ScenarioError, Simulation, Speed, S
 from .result import COLUMNS, Result
 from .scenario import load_scenario
 from .simulate import simulate
-from .sweeps.store import read_sweep, sweep
+from .sweeps.run import sweep
+from .sweeps.store import read_sweep
 
 __all__ = ["COLUMNS", "InputError", "Manoeuvre", "Result", "Scenario", "ScenarioError", "Simulation", "Speed", "Steer",
            "Tyres", "Vehicle", "load_scenario", "read_adams", "read_csv", "read_sweep", "simulate",

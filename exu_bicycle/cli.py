@@ -352,8 +352,9 @@ def _sweep(args) -> int:
     import time
     import warnings
     from .sweeps.executors import open_engine
-    from .sweeps.store import (SweepFile, SweepWarning, header, identity, shapes_of, parse_vary, prepare,
-                                  read_sweep, run_sweep)
+    from .sweeps.grid import parse_vary, prepare, shapes_of
+    from .sweeps.run import run_sweep
+    from .sweeps.store import SweepFile, SweepWarning, header, identity, read_sweep
     (scenario,) = load_all(args, make_out=False)
     variations: dict = {}
     for text in args.vary:

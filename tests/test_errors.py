@@ -54,7 +54,8 @@ def test_a_missing_extra_is_named_as_such(monkeypatch):
 
 
 def test_sweep_definitions_and_sweep_files_are_not_scenarios(tmp_path):
-    from exu_bicycle.sweeps.store import load_sweep, parse_vary, read_sweep
+    from exu_bicycle.sweeps.grid import load_sweep, parse_vary
+    from exu_bicycle.sweeps.store import read_sweep
     with pytest.raises(SweepDefinitionError, match="no such sweep file"):
         load_sweep(tmp_path / "missing.toml")
     with pytest.raises(SweepDefinitionError, match="--vary"):

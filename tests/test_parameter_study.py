@@ -14,11 +14,12 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle import ScenarioError
-from exu_bicycle.sweeps import store as parameter_study
+from exu_bicycle.sweeps import run as sweep_run, store as sweep_store
 from exu_bicycle.errors import SweepDefinitionError, SweepFileError
 from exu_bicycle.sweeps.executors import open_engine
-from exu_bicycle.sweeps.store import (SweepFile, grid, header, identity, load_sweep, parse_vary,
-                                         prepare, read_sweep, run_sweep)
+from exu_bicycle.sweeps.grid import grid, load_sweep, parse_vary, prepare
+from exu_bicycle.sweeps.run import run_sweep
+from exu_bicycle.sweeps.store import SweepFile, header, identity, read_sweep
 
 from tests.conftest import ROOT, SCENARIOS
 
@@ -51,7 +52,7 @@ def test_vary_syntax_and_grid():
 
 def test_every_point_is_validated_before_any_run(base, monkeypatch):
     calls = []
-    monkeypatch.setattr(parameter_study, "evaluate_chunk", lambda *a: calls.append(a) or [])
+    monkeypatch.setattr(sweep_run, "evaluate_chunk", lambda *a: calls.append(a) or [])
     with pytest.raises(ScenarioError, match=r"vehicle\.cog_to_front_axle = 2\.6.*sweep point 2"):
         run_sweep(base, {"vehicle.cog_to_front_axle": [1.0, 1.2, 2.6]})
     with pytest.raises(ScenarioError, match=r"vehicle\.mas"):
@@ -75,7 +76,7 @@ def test_rows_hold_theory_and_multibody(serial):
 
 def test_resume_runs_every_point_exactly_once(base, tmp_path, monkeypatch, serial):
     path = tmp_path / "baseline_sweep.csv"
-    original = parameter_study.evaluate_chunk
+    original = sweep_run.evaluate_chunk
     seen = []
 
     def interrupt_after_two(base_mapping, points):
@@ -83,7 +84,7 @@ def test_resume_runs_every_point_exactly_once(base, tmp_path, monkeypatch, seria
             raise KeyboardInterrupt
         seen.extend(p["point"] for p in points)
         return original(base_mapping, points)
-    monkeypatch.setattr(parameter_study, "evaluate_chunk", interrupt_after_two)
+    monkeypatch.setattr(sweep_run, "evaluate_chunk", interrupt_after_two)
     with pytest.raises(KeyboardInterrupt):
         run_sweep(base, VARY, path=path, chunk_size=1)
     assert sorted(int(r["point"]) for r in read_sweep(path)) == [0, 1]
@@ -92,7 +93,7 @@ def test_resume_runs_every_point_exactly_once(base, tmp_path, monkeypatch, seria
     def counting(base_mapping, points):
         seen.extend(p["point"] for p in points)
         return original(base_mapping, points)
-    monkeypatch.setattr(parameter_study, "evaluate_chunk", counting)
+    monkeypatch.setattr(sweep_run, "evaluate_chunk", counting)
     rows = run_sweep(base, VARY, path=path, chunk_size=1)
     assert sorted(seen) == [2, 3, 4, 5]  # none recomputed
     on_disk = read_sweep(path)
@@ -109,9 +110,9 @@ def test_a_truncated_last_row_is_dropped_and_recomputed(base, tmp_path):
     path.write_text(text[: len(text) - 20])  # killed while writing the last row
     keys = ["vehicle.cog_to_front_axle"]
     points = prepare(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]})
-    with pytest.warns(parameter_study.SweepWarning, match=r"s\.csv line 4: .*no end of line"):
+    with pytest.warns(sweep_store.SweepWarning, match=r"s\.csv line 4: .*no end of line"):
         assert len(SweepFile(path, header(keys), identity(base, keys, points)).done) == 1
-    with pytest.warns(parameter_study.SweepWarning, match="line 4: .*no end of line"):
+    with pytest.warns(sweep_store.SweepWarning, match="line 4: .*no end of line"):
         rows = run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]}, path=path)
     assert len(read_sweep(path)) == 2 and len(rows) == 2
     assert path.read_text().startswith(text[:text.index("\n", text.index("\n") + 1)])
@@ -169,17 +170,17 @@ def test_a_row_that_does_not_parse_is_dropped_with_a_warning_and_its_point_runs_
     lines[3] = lines[3].replace(",ok,", ",OK?,")  # point 1's row damaged
     lines.insert(3, "garbage,row\n")  # as `sed -i '3a garbage,row'`: now line 4
     path.write_text("".join(lines))
-    with pytest.warns(parameter_study.SweepWarning) as caught:
+    with pytest.warns(sweep_store.SweepWarning) as caught:
         rows = read_sweep(path)
     messages = sorted(str(w.message) for w in caught)
     assert len(messages) == 2
     assert messages[0].startswith(f"{path} line 4: dropped a row that does not parse (2 fields")
     assert messages[1].startswith(f"{path} line 5: dropped a row that does not parse (status = 'OK?'")
     assert rows == [good[0], good[2]]
-    original, seen = parameter_study.evaluate_chunk, []
-    monkeypatch.setattr(parameter_study, "evaluate_chunk",
+    original, seen = sweep_run.evaluate_chunk, []
+    monkeypatch.setattr(sweep_run, "evaluate_chunk",
                         lambda b, points: seen.extend(p["point"] for p in points) or original(b, points))
-    with pytest.warns(parameter_study.SweepWarning) as caught:
+    with pytest.warns(sweep_store.SweepWarning) as caught:
         assert run_sweep(base, vary, path=path) == good
     assert sorted({str(w.message) for w in caught}) == messages
     assert seen == [1]  # only the point whose row was dropped
@@ -264,8 +265,8 @@ def test_the_lock_is_the_operating_systems_and_ends_with_its_holder(base, tmp_pa
         holder.wait(timeout=60)
     assert len(run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=path)) == 1  # released
     assert os.listdir(tmp_path) == ["s.csv"]  # nothing beside the results
-    assert parameter_study.lock_path(path).parent == pathlib.Path(tempfile.gettempdir())
-    assert parameter_study.lock_path(tmp_path / "." / "s.csv") == parameter_study.lock_path(path)
+    assert sweep_store.lock_path(path).parent == pathlib.Path(tempfile.gettempdir())
+    assert sweep_store.lock_path(tmp_path / "." / "s.csv") == sweep_store.lock_path(path)
 
 
 def test_hashes_that_look_like_numbers_stay_text(base, tmp_path):

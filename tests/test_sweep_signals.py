@@ -13,7 +13,7 @@ import psutil
 import pytest
 
 from exu_bicycle import read_sweep
-from exu_bicycle.sweeps import store as parameter_study
+from exu_bicycle.sweeps import store as sweep_store
 
 from tests.conftest import ROOT, SCENARIOS
 
@@ -88,7 +88,7 @@ def test_sigterm_and_ctrl_c_keep_the_finished_points_and_stop_the_workers(tmp_pa
                                 "(the same command resumes)"]
     assert [c.pid for c in children if not _gone(c)] == []  # stopped before the command exited
     assert os.listdir(tmp_path) == ["baseline_sweep.csv"]  # no lock file, no partial figure
-    lock = filelock.FileLock(parameter_study.lock_path(path), timeout=0)
+    lock = filelock.FileLock(sweep_store.lock_path(path), timeout=0)
     lock.acquire()  # filelock.Timeout if a process still held the sweep's lock
     lock.release()
 

@@ -123,7 +123,7 @@ COLUMNS = ["amplitude_steering_wheel_deg", "amplitude_road_wheel_deg", "multiple
 def run_procedure(scenario: Scenario, out: pathlib.Path, executor=None, workers: int = 1,
                   speed_kmh: float = SPEED_KMH, progress: bool = False) -> Procedure:
     """Run the slowly increasing steer, then the series, through the sweep engine."""
-    from ..sweeps.store import run_sweep
+    from ..sweeps.run import run_sweep
     from ..simulate import simulate
     ramp, dwell = procedure_scenarios(scenario, speed_kmh)
     reference = ramp.steer.metrics(simulate(ramp))["steer_at_0_3g_deg"]

@@ -319,10 +319,10 @@ class SweepSection:
 
 
 def load_report_sweep(definition: pathlib.Path) -> tuple[Scenario, dict, dict[str, float]]:
-    """A sweep definition (:func:`exu_bicycle.sweeps.store.load_sweep`) fit for the
+    """A sweep definition (:func:`exu_bicycle.sweeps.grid.load_sweep`) fit for the
     report: one varied key, marks inside its range (SweepDefinitionError), every point valid
     (ScenarioError)."""
-    from ..sweeps.store import load_sweep, prepare
+    from ..sweeps.grid import load_sweep, prepare
     base, variations, marks = load_sweep(definition)
     if len(variations) != 1:
         raise SweepDefinitionError("a report sweep varies exactly one key", key="vary",
@@ -350,7 +350,7 @@ def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int 
     """
     from .. import plotting
     from ..sweeps.executors import open_engine
-    from ..sweeps.store import run_sweep
+    from ..sweeps.run import run_sweep
     base, variations, marks = load_report_sweep(definition)
     key = next(iter(variations))
     stem = pathlib.Path(definition).stem  # cog.toml -> cog_sweep.csv

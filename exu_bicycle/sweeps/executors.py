@@ -72,12 +72,12 @@ def _local_worker(parent_pid: int) -> None:
     otherwise inherit the command's handler and survive ``terminate()``), Ctrl-C ignored (a
     terminal sends it to every process of the job; the sweep process handles it and stops
     the workers), a watchdog that exits when the parent is gone, then the warm-up."""
-    from .store import _warm
+    from .point import warm_up
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     threading.Thread(target=_exit_with_parent, args=(parent_pid,), daemon=True,
                      name="exu_bicycle parent watchdog").start()
-    _warm()
+    warm_up()
 
 
 def _stop_workers(pool) -> None:

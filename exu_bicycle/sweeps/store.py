@@ -1,33 +1,18 @@
-"""Parameter studies: a grid of scenario overrides, run on any ``concurrent.futures.Executor``.
-
-Each point of the grid is one scenario (the base with the point's overrides, validated
-before anything runs). For each point the multibody model and the linear theory run and
-one row of numbers comes back (:func:`columns`: the point's manoeuvre's metrics, multibody and
-theory). Rows are appended to a CSV as chunks of
-points finish, so an interrupted sweep keeps every finished point, and a rerun with the
-same inputs skips them: a point is identified by a hash of its complete scenario, a sweep
-(:func:`identity`) by its base scenario, varied keys and grid values. While a run appends
-to a file it holds an operating-system lock on it (:meth:`SweepFile.locked`), which the
-OS releases when that process ends, however it ends.
-
-The seam is a ``concurrent.futures.Executor``: ``None`` runs in this process, a
-``ProcessPoolExecutor`` on the cores of one machine, ``mpi4py.futures.MPIPoolExecutor``
-over MPI ranks and ``distributed.Client.get_executor()`` on a Dask cluster
-(:mod:`exu_bicycle.sweeps.executors` builds them). The task, :func:`evaluate_chunk`, is a
-top-level function that takes only plain data and builds its own models, so it pickles
-and runs anywhere the package is installed.
+"""The results file of a sweep, ``<name>_sweep.csv``: one row per point, appended as chunks
+finish, so an interrupted sweep keeps every finished point and a rerun with the same inputs
+skips them. A point is identified by a hash of its complete scenario
+(:func:`exu_bicycle.sweeps.grid.input_hash`), a sweep (:func:`identity`) by its base scenario,
+varied keys and grid values. While a run appends to a file it holds an operating-system lock
+on it (:meth:`SweepFile.locked`), which the OS releases when that process ends, however it
+ends.
 """
 from __future__ import annotations
 
-import concurrent.futures
-import concurrent.futures.process
 import contextlib
 import csv
 import hashlib
 import io
-import itertools
 import json
-import math
 import os
 import pathlib
 import re
@@ -35,256 +20,11 @@ import tempfile
 import warnings
 from typing import Any, Iterable, Mapping, Sequence
 
-import numpy as np
-
+from ..errors import SweepFileError
 from ..export.tables import cell_text
-from ..errors import ScenarioError, SweepDefinitionError, SweepFileError, cause_of
 from ..parameters import Scenario
-from ..scenario import merge_overrides, parse_override, scenario_from_mapping
-
-MAX_POINTS = 1_000_000
-"""Largest grid a sweep accepts (a typo in COUNT should not fill the memory)."""
-
-CAR_COLUMNS = ["zeta", "omega_n", "understeer_gradient_deg_g", "characteristic_speed_m_s",
-               "critical_speed_m_s", "stable", "steady_yaw_gain_1_s", "r_inf_deg_s"]
-"""The linear theory's numbers of the car at the point (the derivation table): ζ, ω_n
-[rad/s], K [deg/g], characteristic or critical speed [m/s], stable, the steady yaw gain r/δ
-[1/s] and r∞ at the manoeuvre's held angle [deg/s] (empty for inputs that return to 0); all
-but K and the speeds empty past the critical speed (``stable`` false)."""
-RUN_COLUMNS = ["final_speed_m_s", "spun_out", "spin_time_s", "speed_force_limited"]
-TAIL_COLUMNS = ["difference_percent", "status", "error", "input_hash"]
-
-
-def columns(shapes: Iterable[type]) -> list[str]:
-    """Row columns after ``point`` and the varied keys, for the manoeuvre classes of a sweep.
-
-    :data:`CAR_COLUMNS`; each manoeuvre metric (``METRICS``, then its ``SWEEP_FLAGS``) of the
-    multibody run under its own name, then the theory's as ``theory_<name>`` (empty past the
-    critical speed); :data:`RUN_COLUMNS`; ``difference_percent`` = 100 (multibody - theory) /
-    theory of the manoeuvre's ``HEADLINE`` metric (step: the steady yaw rate), ``status``,
-    ``error``, ``input_hash``. Units are in the names."""
-    measured, theory = [], []
-    for cls in shapes:
-        for name in [*cls.METRICS, *cls.SWEEP_FLAGS]:
-            if name not in measured:
-                measured.append(name)
-        for name in cls.METRICS:
-            if f"theory_{name}" not in theory:
-                theory.append(f"theory_{name}")
-    return [*CAR_COLUMNS, *measured, *theory, *RUN_COLUMNS, *TAIL_COLUMNS]
-
-
-# --- the grid -----------------------------------------------------------------------------------
-
-def parse_vary(text: str) -> tuple[str, list]:
-    """``table.key=START:STOP:COUNT`` (evenly spaced, ends included) or ``table.key=v1,v2,...``.
-
-    Values are read like ``--set`` values (TOML, a bare word is a string).
-
-    >>> parse_vary("vehicle.cog_to_front_axle=1.0:1.2:3")
-    ('vehicle.cog_to_front_axle', [1.0, 1.1, 1.2])
-    >>> parse_vary("speed.mode=drive,constant")
-    ('speed.mode', ['drive', 'constant'])
-    """
-    key, sep, spec = text.partition("=")
-    key = key.strip()
-    if not sep or not key or not spec.strip():
-        raise SweepDefinitionError("expected --vary table.key=START:STOP:COUNT or table.key=v1,v2,...",
-                            key="--vary", value=text)
-    if ":" in spec:
-        parts = spec.split(":")
-        try:
-            start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
-            if len(parts) != 3 or count < 1 or not (math.isfinite(start) and math.isfinite(stop)):
-                raise ValueError
-        except (ValueError, IndexError):
-            raise SweepDefinitionError("expected START:STOP:COUNT with finite numbers and COUNT >= 1",
-                                key="--vary", value=text) from None
-        if count == 1 and start != stop:
-            raise SweepDefinitionError("COUNT = 1 with START != STOP; give one value or COUNT >= 2",
-                                key="--vary", value=text)
-        if count > MAX_POINTS:
-            raise SweepDefinitionError(f"COUNT above {MAX_POINTS}", key="--vary", value=text)
-        return key, [float(f"{v:.12g}") for v in np.linspace(start, stop, count)]
-    values = [parse_override(f"{key}={item}")[1] for item in spec.split(",")]
-    if len({json.dumps(v) for v in values}) < len(values):
-        raise SweepDefinitionError("a value is given twice", key="--vary", value=text)
-    return key, values
-
-
-def _plain(value):
-    """numpy scalars as Python numbers (they pickle, hash and print as plain values)."""
-    return value.item() if isinstance(value, np.generic) else value
-
-
-def grid(variations: Mapping[str, Sequence]) -> list[dict[str, Any]]:
-    """The full grid of the varied keys, the last key varying fastest."""
-    keys = list(variations)
-    size = math.prod(len(v) for v in variations.values())
-    if size > MAX_POINTS:
-        raise SweepDefinitionError(f"the grid has {size} points, more than {MAX_POINTS}", key="--vary",
-                            value=" x ".join(str(len(v)) for v in variations.values()))
-    return [dict(zip(keys, map(_plain, values))) for values in itertools.product(*variations.values())]
-
-
-def input_hash(mapping: Mapping[str, Any]) -> str:
-    """Identity of a point: a hash of its complete scenario (file keys and units)."""
-    return hashlib.sha256(json.dumps(mapping, sort_keys=True).encode()).hexdigest()[:16]
-
-
-def prepare(base: Scenario, variations: Mapping[str, Sequence]) -> list[dict[str, Any]]:
-    """Every point validated before any run: a list of {"point", "overrides", "hash",
-    "shape"} (``shape``: the point's manoeuvre class).
-
-    Raises
-    ------
-    ScenarioError
-        For the first point whose overrides are not a valid scenario, naming the point.
-    """
-    if not variations:
-        raise SweepDefinitionError("nothing to vary; give at least one --vary table.key=...")
-    points = []
-    base_mapping = base.to_mapping()
-    for index, overrides in enumerate(grid(variations)):
-        try:
-            scenario = scenario_from_mapping(merge_overrides(base_mapping, overrides))
-        except ScenarioError as error:
-            raise ScenarioError(f"{error.reason} (sweep point {index})", key=error.key,
-                                value=error.value) from None
-        points.append({"point": index, "overrides": overrides,
-                       "hash": input_hash(scenario.to_mapping()), "shape": type(scenario.steer)})
-    return points
-
-
-def shapes_of(points: Sequence[Mapping[str, Any]]) -> list[type]:
-    """The manoeuvre classes of a grid's points, in first-seen order."""
-    return list(dict.fromkeys(point["shape"] for point in points))
-
-
-def load_sweep(path: str | pathlib.Path) -> tuple[Scenario, dict[str, list], dict[str, float]]:
-    """A sweep definition file -> (base scenario, variations, marks).
-
-    TOML with ``scenario`` (a scenario file, relative to this one), ``[vary]`` (each key a
-    list of values or ``{start, stop, count}``), optional ``[set]`` (overrides of the base)
-    and ``[marks]`` (labelled values of the first varied key, drawn on the curves).
-    """
-    from ..scenario import load_scenario, tomllib
-    path = pathlib.Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise SweepDefinitionError("no such sweep file", source=str(path)) from None
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
-        raise SweepDefinitionError(f"cannot read the sweep file ({error})", source=str(path)) from None
-    unknown = set(data) - {"scenario", "vary", "set", "marks"}
-    if unknown or "scenario" not in data or not isinstance(data.get("vary"), dict):
-        raise SweepDefinitionError("expected scenario = FILE, [vary] and optional [set], [marks]",
-                            key=", ".join(sorted(unknown)) or "vary", value=None, source=str(path))
-    base = load_scenario(path.parent / data["scenario"], data.get("set", {}))
-    variations = {}
-    for key, spec in data["vary"].items():
-        if isinstance(spec, dict):
-            spec = f"{spec.get('start')}:{spec.get('stop')}:{spec.get('count')}"
-        elif isinstance(spec, list):
-            spec = ",".join(json.dumps(v) for v in spec)
-        try:
-            variations.update([parse_vary(f"{key}={spec}")])
-        except SweepDefinitionError as error:
-            raise error.with_source(str(path)) from None
-    marks = data.get("marks", {})
-    for name, value in marks.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise SweepDefinitionError("expected a number (a value of the varied key)", key=f"marks.{name}",
-                                value=value, source=str(path))
-    return base, variations, {str(k): float(v) for k, v in marks.items()}
-
-
-# --- one point ----------------------------------------------------------------------------------
-
-def car_row(scenario: Scenario) -> dict[str, Any]:
-    """The :data:`CAR_COLUMNS` of a scenario, from the linear theory's derivation table."""
-    from ..theory.bicycle import characteristic_speed, yaw_equation
-    from ..theory.derivation import derivation_values
-    table = derivation_values(scenario)
-    kind, limit = characteristic_speed(scenario)
-    stable = yaw_equation(scenario).stable
-    row = {name: None for name in CAR_COLUMNS}
-    row.update(zeta=table["zeta"], omega_n=table["omega_n"], stable=stable,
-               understeer_gradient_deg_g=table["understeer_gradient_deg_g"])
-    row[f"{kind}_m_s" if kind != "neutral_steer" else "characteristic_speed_m_s"] = (
-        limit if math.isfinite(limit) else None)
-    if stable:
-        held = scenario.steer.final_angle
-        row.update(steady_yaw_gain_1_s=table["yaw_gain"],
-                   r_inf_deg_s=math.degrees(table["yaw_gain"] * held) if held else None)
-    return row
-
-
-def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
-    """Multibody and theory of one point -> one row (without ``point``; see :func:`columns`).
-
-    The point's manoeuvre gives the metrics, of the multibody run and of its theory. Never
-    raises for a failing point: the row then has ``status = "failed"`` and the error.
-    """
-    from ..result import SolverFailure
-    from ..simulate import simulate
-    scenario = scenario_from_mapping(merge_overrides(base_mapping, overrides))
-    steer = scenario.steer
-    row: dict[str, Any] = dict(overrides)
-    row.update({name: None for name in columns([type(steer)])})
-    row["input_hash"] = input_hash(scenario.to_mapping())
-    try:
-        row.update(car_row(scenario))
-        theory = steer.metrics(steer.theory(scenario)) if row["stable"] else {}
-        row.update({f"theory_{name}": theory.get(name) for name in steer.METRICS})
-        try:
-            result = simulate(scenario)
-        except SolverFailure as failure:
-            row.update(status="failed", error=str(failure))
-            if failure.result is None:
-                return row
-            result = failure.result
-        measured = steer.metrics(result)
-        row.update({name: measured.get(name) for name in [*steer.METRICS, *steer.SWEEP_FLAGS]})
-        row.update(final_speed_m_s=float(result["speed_m_s"][-1]),
-                   spun_out=bool(result.info["spun_out"]), spin_time_s=result.info["spin_time_s"],
-                   speed_force_limited=bool(result.info.get("speed_force_limited", False)))
-        mine, theirs = measured.get(steer.HEADLINE), theory.get(steer.HEADLINE)
-        if _number(mine) and _number(theirs):
-            row["difference_percent"] = 100.0 * (mine - theirs) / theirs
-        row["status"] = row["status"] or "ok"
-    except Exception as error:  # a failing point is recorded, the sweep goes on
-        interrupt = cause_of(error, KeyboardInterrupt)
-        if interrupt is not None:  # the same kind (Ctrl-C, or the command's SIGTERM)
-            raise type(interrupt)() from error
-        row.update(status="failed", error=f"{type(error).__name__}: {error}".replace("\n", " "))
-    return row
-
-
-def _number(value) -> bool:
-    """A finite, non-zero number (not a flag): fit to divide by."""
-    return (isinstance(value, (int, float)) and not isinstance(value, bool)
-            and math.isfinite(value) and value != 0.0)
-
-
-def _missing_as_none(row: dict) -> dict:
-    """NaN (a metric that does not exist, e.g. no peak) as None, as the CSV reads it back."""
-    return {k: None if isinstance(v, float) and math.isnan(v) else v for k, v in row.items()}
-
-
-def evaluate_chunk(base_mapping: Mapping[str, Any], points: Sequence[Mapping]) -> list[dict]:
-    """The executor task: evaluate several points, return their rows (with ``point``)."""
-    return [_missing_as_none({"point": p["point"], **evaluate(base_mapping, p["overrides"])})
-            for p in points]
-
-
-def _warm() -> None:
-    """Worker initializer: import Exudyn and build one model, so the first task is not slow."""
-    from ..model import build_model
-    build_model(Scenario())
-
-
-# --- the results file ---------------------------------------------------------------------------
+from .grid import input_hash
+from .point import columns as row_columns
 
 def header(keys: Iterable[str], shapes: Iterable[type] | None = None) -> list[str]:
     """CSV header of a sweep over ``keys`` of points with the manoeuvre classes ``shapes``
@@ -292,7 +32,7 @@ def header(keys: Iterable[str], shapes: Iterable[type] | None = None) -> list[st
     if shapes is None:
         from ..manoeuvres import Step
         shapes = [Step]
-    return ["point", *keys, *columns(shapes)]
+    return ["point", *keys, *row_columns(shapes)]
 
 
 def identity(base: Scenario, keys: Sequence[str], points: Sequence[Mapping[str, Any]],
@@ -300,7 +40,7 @@ def identity(base: Scenario, keys: Sequence[str], points: Sequence[Mapping[str, 
     """What makes two runs the same sweep, as the file's first line records it.
 
     ``base``: hash of the base scenario; ``keys``: the varied keys, in order; ``points``:
-    the grid's size; ``grid``: a hash of the points' hashes (:func:`prepare`) in grid
+    the grid's size; ``grid``: a hash of the points' hashes (:func:`exu_bicycle.sweeps.grid.prepare`) in grid
     order, so it covers every value of every varied key (``0.7:1.5:200`` and ``0.7:1.5:50``
     are two sweeps). ``report``: present only for the sweep of a report
     (:func:`exu_bicycle.study.report.run_sweep_section`), naming its definition; the report owns
@@ -416,8 +156,9 @@ class SweepFile:
 
     The first line, ``# sweep: {...}``, is the sweep's :func:`identity` (base scenario,
     varied keys, grid values). A file of another sweep is refused with a
-    :class:`~exu_bicycle.errors.SweepFileError` (nothing is overwritten or mixed; the message says how to keep
-    both) — except with ``replace``, the report's own file (:func:`exu_bicycle.study.report.run_sweep_section`):
+    :class:`~exu_bicycle.errors.SweepFileError` (nothing is overwritten or mixed; the message
+    says how to keep both) — except with ``replace``, the report's own file
+    (:func:`exu_bicycle.study.report.run_sweep_section`):
     a file written by a report's sweep, or in the format before grids were recorded (when a
     report's file and a sweep's could not be told apart), is then replaced. A file of
     ``exu-bicycle sweep`` is never replaced. Points with ``status = ok`` are done; a failed
@@ -574,143 +315,3 @@ def read_sweep(path: str | pathlib.Path) -> list[dict[str, Any]]:
     for row in _data_rows(path, lines, start, columns, unfinished):
         newest[row["input_hash"]] = row
     return sorted(newest.values(), key=lambda row: row["point"])
-
-
-# --- running ------------------------------------------------------------------------------------
-
-def _chunks(items: list, size: int) -> list[list]:
-    return [items[i:i + size] for i in range(0, len(items), size)]
-
-
-def as_scenario(scenario: Scenario | str | os.PathLike) -> Scenario:
-    """A Scenario as it is, a path (str or path-like) read with :func:`exu_bicycle.load_scenario`."""
-    if isinstance(scenario, Scenario):
-        return scenario
-    if isinstance(scenario, (str, os.PathLike)):
-        from ..scenario import load_scenario
-        return load_scenario(scenario)
-    raise TypeError(f"expected a Scenario or a scenario file path, not {type(scenario).__name__}")
-
-
-def run_sweep(base: Scenario | str | os.PathLike, variations: Mapping[str, Sequence], executor=None,
-              path: str | pathlib.Path | None = None, progress: bool = False,
-              chunk_size: int | None = None, workers: int = 1,
-              timeout: float | None = None, report: str | None = None) -> list[dict[str, Any]]:
-    """Run a sweep and return every row of the grid, in grid order.
-
-    Parameters
-    ----------
-    base : Scenario, or a scenario file path (as for :func:`exu_bicycle.load_scenario`)
-    variations : mapping of dotted key -> sequence of values
-        File keys and units, as for ``--set``.
-    executor : concurrent.futures.Executor, optional
-        Where the points run; None: in this process, one after another.
-    path : path, optional
-        Sweep CSV (:class:`SweepFile`): rows are appended as chunks finish; points already
-        done in it are not run again and their rows are read back from it.
-    progress : bool
-        Show a tqdm bar (points done, rate, ETA).
-    chunk_size : int, optional
-        Points per task; default about eight tasks per worker, at most 32 points each.
-    workers : int
-        Worker count, for the default chunk size.
-    timeout : float, optional
-        Give up (TimeoutError) when no task has finished for this many seconds: guards
-        against a cluster whose workers cannot run the task or have stopped.
-    report : str, optional
-        The name of the report sweep that owns ``path``: a file of an earlier report sweep
-        there is replaced rather than refused (:class:`SweepFile`, ``replace``).
-
-    Raises
-    ------
-    ScenarioError
-        A point is not a valid scenario; ``path`` holds another sweep or another run is
-        writing it (nothing is run or written).
-
-    A worker process that dies (``BrokenProcessPool``) fails the points it still had; they
-    are recorded as failed and run again on resume. An interrupt (KeyboardInterrupt)
-    cancels the tasks not started and propagates; finished chunks are in the file.
-    """
-    base = as_scenario(base)
-    points = prepare(base, variations)
-    keys = list(variations)
-    store = (SweepFile(pathlib.Path(path), header(keys, shapes_of(points)),
-                       identity(base, keys, points, report),
-                       replace=report is not None)
-             if path is not None else None)
-    with store.locked() if store is not None else contextlib.nullcontext():
-        rows = _run(points, base.to_mapping(), store, executor, progress, chunk_size, workers,
-                    timeout)
-        if store is not None and len(rows) < len(points):
-            fresh = {row["input_hash"] for row in rows}
-            with warnings.catch_warnings():  # the rows that do not parse were named on reading
-                warnings.simplefilter("ignore", SweepWarning)
-                rows += [row for row in read_sweep(store.path)
-                         if row["input_hash"] not in fresh and row["input_hash"] in store.done]
-    index = {p["hash"]: p["point"] for p in points}
-    rows = [{**row, "point": index[row["input_hash"]]} for row in rows if row["input_hash"] in index]
-    return sorted(rows, key=lambda row: row["point"])
-
-
-def _run(points, base_mapping, store, executor, progress, chunk_size, workers, timeout) -> list:
-    """Evaluate the points not yet done; append each finished chunk; return the new rows."""
-    from tqdm import tqdm
-    todo = [p for p in points if store is None or p["hash"] not in store.done]
-    size = chunk_size or max(1, min(32, math.ceil(len(todo) / (8 * max(1, workers)))))
-    rows: list[dict[str, Any]] = []
-    with tqdm(total=len(points), initial=len(points) - len(todo), unit="run",
-              disable=not progress, dynamic_ncols=True) as bar:
-        def finished(chunk_rows):
-            rows.extend(chunk_rows)
-            if store is not None:
-                store.append(chunk_rows)
-            bar.update(len(chunk_rows))
-        if executor is None:
-            for chunk in _chunks(todo, size):
-                finished(evaluate_chunk(base_mapping, chunk))
-            return rows
-        pending = {executor.submit(evaluate_chunk, base_mapping, chunk): chunk
-                   for chunk in _chunks(todo, size)}
-        try:
-            while pending:
-                done, _ = concurrent.futures.wait(pending, timeout=timeout,
-                                                  return_when=concurrent.futures.FIRST_COMPLETED)
-                if not done:
-                    outstanding = sum(len(chunk) for chunk in pending.values())
-                    raise TimeoutError(f"no task finished within --timeout {timeout:g} s; "
-                                       f"{outstanding} points outstanding (rerun to resume)")
-                for future in done:
-                    chunk = pending.pop(future)
-                    try:
-                        finished(future.result())
-                    except concurrent.futures.process.BrokenProcessPool as error:
-                        finished([_failed_row(p, f"worker process died ({error})")
-                                  for p in chunk])
-        except BaseException:
-            for future in pending:
-                future.cancel()
-            raise
-    return rows
-
-
-def _failed_row(point, message: str) -> dict[str, Any]:
-    row = {"point": point["point"], **point["overrides"],
-           **{name: None for name in columns([point["shape"]])}}
-    row.update(status="failed", error=message, input_hash=point["hash"])
-    return row
-
-
-def sweep(scenario: Scenario | str | os.PathLike, variations: Mapping[str, Sequence],
-          executor=None, **options) -> list[dict[str, Any]]:
-    """Run a parameter study: ``exu_bicycle.sweep(scenario, {key: values}, executor=None)``.
-
-    ``scenario`` is a Scenario or a scenario file path (anything
-    :func:`exu_bicycle.load_scenario` reads). Returns the table as a list of dicts, one per
-    grid point in grid order (keys: ``point``, the varied keys, :func:`columns`). Options
-    as :func:`run_sweep`.
-
-    >>> import exu_bicycle                                              # doctest: +SKIP
-    >>> rows = exu_bicycle.sweep("scenarios/baseline.toml",
-    ...                          {"vehicle.cog_to_front_axle": [0.9, 1.15, 1.27]})
-    """
-    return run_sweep(scenario, variations, executor=executor, **options)

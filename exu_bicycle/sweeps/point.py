@@ -1,0 +1,132 @@
+"""One point of a sweep: its scenario through the multibody model and the linear theory, one
+row of numbers back (:func:`columns`). :func:`evaluate_chunk` is the executors' task: a
+top-level function of plain data that builds its own models, so it pickles and runs anywhere
+the package is installed.
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Iterable, Mapping, Sequence
+
+from ..errors import cause_of
+from ..parameters import Scenario, merge_overrides, scenario_from_mapping
+from .grid import input_hash
+
+CAR_COLUMNS = ["zeta", "omega_n", "understeer_gradient_deg_g", "characteristic_speed_m_s",
+               "critical_speed_m_s", "stable", "steady_yaw_gain_1_s", "r_inf_deg_s"]
+"""The linear theory's numbers of the car at the point (the derivation table): ζ, ω_n
+[rad/s], K [deg/g], characteristic or critical speed [m/s], stable, the steady yaw gain r/δ
+[1/s] and r∞ at the manoeuvre's held angle [deg/s] (empty for inputs that return to 0); all
+but K and the speeds empty past the critical speed (``stable`` false)."""
+RUN_COLUMNS = ["final_speed_m_s", "spun_out", "spin_time_s", "speed_force_limited"]
+TAIL_COLUMNS = ["difference_percent", "status", "error", "input_hash"]
+
+
+def columns(shapes: Iterable[type]) -> list[str]:
+    """Row columns after ``point`` and the varied keys, for the manoeuvre classes of a sweep.
+
+    :data:`CAR_COLUMNS`; each manoeuvre metric (``METRICS``, then its ``SWEEP_FLAGS``) of the
+    multibody run under its own name, then the theory's as ``theory_<name>`` (empty past the
+    critical speed); :data:`RUN_COLUMNS`; ``difference_percent`` = 100 (multibody - theory) /
+    theory of the manoeuvre's ``HEADLINE`` metric (step: the steady yaw rate), ``status``,
+    ``error``, ``input_hash``. Units are in the names."""
+    measured, theory = [], []
+    for cls in shapes:
+        for name in [*cls.METRICS, *cls.SWEEP_FLAGS]:
+            if name not in measured:
+                measured.append(name)
+        for name in cls.METRICS:
+            if f"theory_{name}" not in theory:
+                theory.append(f"theory_{name}")
+    return [*CAR_COLUMNS, *measured, *theory, *RUN_COLUMNS, *TAIL_COLUMNS]
+
+
+def car_row(scenario: Scenario) -> dict[str, Any]:
+    """The :data:`CAR_COLUMNS` of a scenario, from the linear theory's derivation table."""
+    from ..theory.bicycle import characteristic_speed, yaw_equation
+    from ..theory.derivation import derivation_values
+    table = derivation_values(scenario)
+    kind, limit = characteristic_speed(scenario)
+    stable = yaw_equation(scenario).stable
+    row = {name: None for name in CAR_COLUMNS}
+    row.update(zeta=table["zeta"], omega_n=table["omega_n"], stable=stable,
+               understeer_gradient_deg_g=table["understeer_gradient_deg_g"])
+    row[f"{kind}_m_s" if kind != "neutral_steer" else "characteristic_speed_m_s"] = (
+        limit if math.isfinite(limit) else None)
+    if stable:
+        held = scenario.steer.final_angle
+        row.update(steady_yaw_gain_1_s=table["yaw_gain"],
+                   r_inf_deg_s=math.degrees(table["yaw_gain"] * held) if held else None)
+    return row
+
+
+def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """Multibody and theory of one point -> one row (without ``point``; see :func:`columns`).
+
+    The point's manoeuvre gives the metrics, of the multibody run and of its theory. Never
+    raises for a failing point: the row then has ``status = "failed"`` and the error.
+    """
+    from ..result import SolverFailure
+    from ..simulate import simulate
+    scenario = scenario_from_mapping(merge_overrides(base_mapping, overrides))
+    steer = scenario.steer
+    row: dict[str, Any] = dict(overrides)
+    row.update({name: None for name in columns([type(steer)])})
+    row["input_hash"] = input_hash(scenario.to_mapping())
+    try:
+        row.update(car_row(scenario))
+        theory = steer.metrics(steer.theory(scenario)) if row["stable"] else {}
+        row.update({f"theory_{name}": theory.get(name) for name in steer.METRICS})
+        try:
+            result = simulate(scenario)
+        except SolverFailure as failure:
+            row.update(status="failed", error=str(failure))
+            if failure.result is None:
+                return row
+            result = failure.result
+        measured = steer.metrics(result)
+        row.update({name: measured.get(name) for name in [*steer.METRICS, *steer.SWEEP_FLAGS]})
+        row.update(final_speed_m_s=float(result["speed_m_s"][-1]),
+                   spun_out=bool(result.info["spun_out"]), spin_time_s=result.info["spin_time_s"],
+                   speed_force_limited=bool(result.info.get("speed_force_limited", False)))
+        mine, theirs = measured.get(steer.HEADLINE), theory.get(steer.HEADLINE)
+        if _number(mine) and _number(theirs):
+            row["difference_percent"] = 100.0 * (mine - theirs) / theirs
+        row["status"] = row["status"] or "ok"
+    except Exception as error:  # a failing point is recorded, the sweep goes on
+        interrupt = cause_of(error, KeyboardInterrupt)
+        if interrupt is not None:  # the same kind (Ctrl-C, or the command's SIGTERM)
+            raise type(interrupt)() from error
+        row.update(status="failed", error=f"{type(error).__name__}: {error}".replace("\n", " "))
+    return row
+
+
+def _number(value) -> bool:
+    """A finite, non-zero number (not a flag): fit to divide by."""
+    return (isinstance(value, (int, float)) and not isinstance(value, bool)
+            and math.isfinite(value) and value != 0.0)
+
+
+def _missing_as_none(row: dict) -> dict:
+    """NaN (a metric that does not exist, e.g. no peak) as None, as the CSV reads it back."""
+    return {k: None if isinstance(v, float) and math.isnan(v) else v for k, v in row.items()}
+
+
+def evaluate_chunk(base_mapping: Mapping[str, Any], points: Sequence[Mapping]) -> list[dict]:
+    """The executor task: evaluate several points, return their rows (with ``point``)."""
+    return [_missing_as_none({"point": p["point"], **evaluate(base_mapping, p["overrides"])})
+            for p in points]
+
+
+def warm_up() -> None:
+    """Worker initializer: import Exudyn and build one model, so the first task is not slow."""
+    from ..model import build_model
+    build_model(Scenario())
+
+
+def failed_row(point: Mapping[str, Any], message: str) -> dict[str, Any]:
+    """The row of a point that did not come back (its worker died): status failed, ``message``."""
+    row = {"point": point["point"], **point["overrides"],
+           **{name: None for name in columns([point["shape"]])}}
+    row.update(status="failed", error=message, input_hash=point["hash"])
+    return row

@@ -1,0 +1,149 @@
+"""Running a sweep: the points not yet in its file, in chunks on a
+``concurrent.futures.Executor`` (``None``: this process; :mod:`.executors` opens local
+processes, MPI ranks or a Dask cluster), each finished chunk appended to the file.
+"""
+from __future__ import annotations
+
+import concurrent.futures
+import concurrent.futures.process
+import contextlib
+import math
+import os
+import pathlib
+import warnings
+from typing import Any, Mapping, Sequence
+
+from ..parameters import Scenario
+from .grid import prepare, shapes_of
+from .point import evaluate_chunk, failed_row
+from .store import SweepFile, SweepWarning, header, identity, read_sweep
+
+def _chunks(items: list, size: int) -> list[list]:
+    return [items[i:i + size] for i in range(0, len(items), size)]
+
+
+def as_scenario(scenario: Scenario | str | os.PathLike) -> Scenario:
+    """A Scenario as it is, a path (str or path-like) read with :func:`exu_bicycle.load_scenario`."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    if isinstance(scenario, (str, os.PathLike)):
+        from ..scenario import load_scenario
+        return load_scenario(scenario)
+    raise TypeError(f"expected a Scenario or a scenario file path, not {type(scenario).__name__}")
+
+
+def run_sweep(base: Scenario | str | os.PathLike, variations: Mapping[str, Sequence], executor=None,
+              path: str | pathlib.Path | None = None, progress: bool = False,
+              chunk_size: int | None = None, workers: int = 1,
+              timeout: float | None = None, report: str | None = None) -> list[dict[str, Any]]:
+    """Run a sweep and return every row of the grid, in grid order.
+
+    Parameters
+    ----------
+    base : Scenario, or a scenario file path (as for :func:`exu_bicycle.load_scenario`)
+    variations : mapping of dotted key -> sequence of values
+        File keys and units, as for ``--set``.
+    executor : concurrent.futures.Executor, optional
+        Where the points run; None: in this process, one after another.
+    path : path, optional
+        Sweep CSV (:class:`~exu_bicycle.sweeps.store.SweepFile`): rows are appended as chunks finish; points already
+        done in it are not run again and their rows are read back from it.
+    progress : bool
+        Show a tqdm bar (points done, rate, ETA).
+    chunk_size : int, optional
+        Points per task; default about eight tasks per worker, at most 32 points each.
+    workers : int
+        Worker count, for the default chunk size.
+    timeout : float, optional
+        Give up (TimeoutError) when no task has finished for this many seconds: guards
+        against a cluster whose workers cannot run the task or have stopped.
+    report : str, optional
+        The name of the report sweep that owns ``path``: a file of an earlier report sweep
+        there is replaced rather than refused (:class:`~exu_bicycle.sweeps.store.SweepFile`, ``replace``).
+
+    Raises
+    ------
+    ScenarioError
+        A point is not a valid scenario; ``path`` holds another sweep or another run is
+        writing it (nothing is run or written).
+
+    A worker process that dies (``BrokenProcessPool``) fails the points it still had; they
+    are recorded as failed and run again on resume. An interrupt (KeyboardInterrupt)
+    cancels the tasks not started and propagates; finished chunks are in the file.
+    """
+    base = as_scenario(base)
+    points = prepare(base, variations)
+    keys = list(variations)
+    store = (SweepFile(pathlib.Path(path), header(keys, shapes_of(points)),
+                       identity(base, keys, points, report),
+                       replace=report is not None)
+             if path is not None else None)
+    with store.locked() if store is not None else contextlib.nullcontext():
+        rows = _run(points, base.to_mapping(), store, executor, progress, chunk_size, workers,
+                    timeout)
+        if store is not None and len(rows) < len(points):
+            fresh = {row["input_hash"] for row in rows}
+            with warnings.catch_warnings():  # the rows that do not parse were named on reading
+                warnings.simplefilter("ignore", SweepWarning)
+                rows += [row for row in read_sweep(store.path)
+                         if row["input_hash"] not in fresh and row["input_hash"] in store.done]
+    index = {p["hash"]: p["point"] for p in points}
+    rows = [{**row, "point": index[row["input_hash"]]} for row in rows if row["input_hash"] in index]
+    return sorted(rows, key=lambda row: row["point"])
+
+
+def _run(points, base_mapping, store, executor, progress, chunk_size, workers, timeout) -> list:
+    """Evaluate the points not yet done; append each finished chunk; return the new rows."""
+    from tqdm import tqdm
+    todo = [p for p in points if store is None or p["hash"] not in store.done]
+    size = chunk_size or max(1, min(32, math.ceil(len(todo) / (8 * max(1, workers)))))
+    rows: list[dict[str, Any]] = []
+    with tqdm(total=len(points), initial=len(points) - len(todo), unit="run",
+              disable=not progress, dynamic_ncols=True) as bar:
+        def finished(chunk_rows):
+            rows.extend(chunk_rows)
+            if store is not None:
+                store.append(chunk_rows)
+            bar.update(len(chunk_rows))
+        if executor is None:
+            for chunk in _chunks(todo, size):
+                finished(evaluate_chunk(base_mapping, chunk))
+            return rows
+        pending = {executor.submit(evaluate_chunk, base_mapping, chunk): chunk
+                   for chunk in _chunks(todo, size)}
+        try:
+            while pending:
+                done, _ = concurrent.futures.wait(pending, timeout=timeout,
+                                                  return_when=concurrent.futures.FIRST_COMPLETED)
+                if not done:
+                    outstanding = sum(len(chunk) for chunk in pending.values())
+                    raise TimeoutError(f"no task finished within --timeout {timeout:g} s; "
+                                       f"{outstanding} points outstanding (rerun to resume)")
+                for future in done:
+                    chunk = pending.pop(future)
+                    try:
+                        finished(future.result())
+                    except concurrent.futures.process.BrokenProcessPool as error:
+                        finished([failed_row(p, f"worker process died ({error})")
+                                  for p in chunk])
+        except BaseException:
+            for future in pending:
+                future.cancel()
+            raise
+    return rows
+
+
+def sweep(scenario: Scenario | str | os.PathLike, variations: Mapping[str, Sequence],
+          executor=None, **options) -> list[dict[str, Any]]:
+    """Run a parameter study: ``exu_bicycle.sweep(scenario, {key: values}, executor=None)``.
+
+    ``scenario`` is a Scenario or a scenario file path (anything
+    :func:`exu_bicycle.load_scenario` reads). Returns the table as a list of dicts, one per
+    grid point in grid order (keys: ``point``, the varied keys, :func:`exu_bicycle.sweeps.point.columns`). Options
+    as :func:`run_sweep`.
+
+    >>> import exu_bicycle                                              # doctest: +SKIP
+    >>> rows = exu_bicycle.sweep("scenarios/baseline.toml",
+    ...                          {"vehicle.cog_to_front_axle": [0.9, 1.15, 1.27]})
+    """
+    return run_sweep(scenario, variations, executor=executor, **options)
