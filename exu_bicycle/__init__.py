@@ -9,7 +9,8 @@ Scenario file -> validated :class:`Scenario` -> Exudyn model -> :class:`Result` 
 """
 from ._version import __version__
 from .errors import InputError
-from .export.tables import read_adams, read_csv
+from .export.adams import read_adams
+from .export.tables import read_csv
 from .parameters import Manoeuvre, Scenario, ScenarioError, Simulation, Speed, Steer, Tyres, Vehicle
 from .result import COLUMNS, Result
 from .scenario import load_scenario

@@ -109,12 +109,12 @@ def _spin_words(info) -> str:
 def _result_paths(out: pathlib.Path, scenario) -> tuple[pathlib.Path, pathlib.Path]:
     """``DIR/<name>.csv`` and ``DIR/<name>.tab``; raises OutputError, before anything runs, if
     something other than a file is in the way of either."""
-    from .export.tables import check_target
+    from .export.atomic import check_target
     return (check_target(out / f"{scenario.name}.csv"), check_target(out / f"{scenario.name}.tab"))
 
 
 def _run(args) -> int:
-    from .export.tables import write_result_files
+    from .export import write_result_files
     from .simulate import simulate
     status = EXIT_OK
     scenarios = load_all(args)

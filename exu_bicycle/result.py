@@ -100,5 +100,5 @@ class Result:
 
     def to_adams(self, path: str | pathlib.Path) -> pathlib.Path:
         """Write an ADAMS PostProcessor-style spreadsheet (tab-separated ``%.6e``)."""
-        from .export.tables import write_adams
+        from .export.adams import write_adams
         return write_adams(self, path)

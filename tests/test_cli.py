@@ -135,7 +135,7 @@ def test_run_with_an_output_in_the_way_writes_neither_file(tmp_path):
 def test_run_that_cannot_write_leaves_the_old_pair(tmp_path, monkeypatch, capsys):
     # the disk fills up between the CSV and the .tab: the old pair stays, one line, exit 2
     import os
-    import exu_bicycle.export.tables as export
+    from exu_bicycle.export import atomic
     from exu_bicycle.cli import main
     args = ["run", str(SCENARIOS / "critical.toml"), "--out", str(tmp_path), *SHORT]
     assert main(args) == 0
@@ -146,7 +146,7 @@ def test_run_that_cannot_write_leaves_the_old_pair(tmp_path, monkeypatch, capsys
         if str(target).endswith(".tab"):
             raise OSError(28, "No space left on device")
         return real_replace(source, target)
-    monkeypatch.setattr(export.os, "replace", full_at_the_tab)
+    monkeypatch.setattr(atomic.os, "replace", full_at_the_tab)
     capsys.readouterr()
     assert main(args) == 2
     out, err = capsys.readouterr()

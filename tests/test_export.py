@@ -6,7 +6,8 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle import read_adams, read_csv
-from exu_bicycle.export.tables import ADAMS_NAMES
+from exu_bicycle.errors import OutputError
+from exu_bicycle.export.adams import ADAMS_NAMES
 
 from tests.conftest import SCENARIOS
 
@@ -70,19 +71,20 @@ def test_adams_layout(result, tmp_path):
 
 
 def test_failed_write_leaves_no_file(result, tmp_path, monkeypatch):
-    import exu_bicycle.export.tables as export
+    from exu_bicycle.export import atomic
 
     def broken(*args, **kwargs):
         raise OSError("disk full")
-    monkeypatch.setattr(export.os, "replace", broken)
-    with pytest.raises(export.OutputError, match="x.csv: disk full"):
+    monkeypatch.setattr(atomic.os, "replace", broken)
+    with pytest.raises(OutputError, match="x.csv: disk full"):
         result.to_csv(tmp_path / "x.csv")
     assert list(tmp_path.iterdir()) == []
 
 
 def test_result_files_are_written_together_or_not_at_all(result, tmp_path, monkeypatch):
     import os
-    import exu_bicycle.export.tables as export
+    import exu_bicycle.export as export
+    from exu_bicycle.export import atomic
     csv_path, tab_path = tmp_path / "under.csv", tmp_path / "under.tab"
     real_replace = os.replace
 
@@ -90,30 +92,30 @@ def test_result_files_are_written_together_or_not_at_all(result, tmp_path, monke
         if str(target).endswith(".tab"):
             raise OSError(28, "No space left on device")
         return real_replace(source, target)
-    monkeypatch.setattr(export.os, "replace", second_fails)
+    monkeypatch.setattr(atomic.os, "replace", second_fails)
     # no old files: the CSV that was already renamed into place is taken back out
-    with pytest.raises(export.OutputError) as caught:
+    with pytest.raises(OutputError) as caught:
         export.write_result_files(result, csv_path, tab_path)
     assert str(caught.value) == f"cannot write {tab_path}: No space left on device"
     assert list(tmp_path.iterdir()) == []
     # old files: both stay as they were
-    monkeypatch.setattr(export.os, "replace", real_replace)
+    monkeypatch.setattr(atomic.os, "replace", real_replace)
     csv_path.write_text("old csv")
     tab_path.write_text("old tab")
-    monkeypatch.setattr(export.os, "replace", second_fails)
-    with pytest.raises(export.OutputError):
+    monkeypatch.setattr(atomic.os, "replace", second_fails)
+    with pytest.raises(OutputError):
         export.write_result_files(result, csv_path, tab_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["under.csv", "under.tab"]
     assert (csv_path.read_text(), tab_path.read_text()) == ("old csv", "old tab")
-    monkeypatch.setattr(export.os, "replace", real_replace)
+    monkeypatch.setattr(atomic.os, "replace", real_replace)
     export.write_result_files(result, csv_path, tab_path)
     assert read_csv(csv_path).scenario == result.scenario and read_adams(tab_path)[1]["Model"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["under.csv", "under.tab"]
 
 
 def test_a_directory_in_the_way_is_named(result, tmp_path):
-    import exu_bicycle.export.tables as export
+    import exu_bicycle.export as export
     (tmp_path / "under.tab").mkdir()
-    with pytest.raises(export.OutputError, match="under.tab: Is a directory"):
+    with pytest.raises(OutputError, match="under.tab: Is a directory"):
         export.write_result_files(result, tmp_path / "under.csv", tmp_path / "under.tab")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["under.tab"]

@@ -35,7 +35,7 @@ def save(figure, path: str | pathlib.Path) -> pathlib.Path:
     Raises :class:`exu_bicycle.errors.OutputError` (one line naming the file) if it cannot be
     written."""
     from ..errors import OutputError
-    from ..export.tables import check_target
+    from ..export.atomic import check_target
     path = pathlib.Path(path)
     temporary = path.with_name(f".{path.stem}.tmp{path.suffix}")
     try:

@@ -404,7 +404,7 @@ def write_report(scenarios: list[Scenario], out: pathlib.Path,
                  sweep: pathlib.Path | None = None) -> tuple[pathlib.Path, list]:
     """Run the study (and a sweep definition, if given) and write ``out/report.md`` with all
     the files it refers to."""
-    from ..export.tables import write_text
+    from ..export.atomic import write_text
     comparisons, paths = write_outputs(scenarios, out)
     text = render(comparisons, [reconcile(s) for s in scenarios if s.steer.RECONCILE])
     if sweep is not None:
