@@ -12,7 +12,8 @@ import sys
 import pathlib
 
 import exu_bicycle
-from exu_bicycle import plotting
+from exu_bicycle.plotting import save
+from exu_bicycle.plotting.sweeps import sweep_figure
 from exu_bicycle.sweeps.executors import open_engine
 
 SCENARIOS = pathlib.Path(__file__).resolve().parents[1] / "scenarios"
@@ -34,8 +35,8 @@ def main():
         rows = exu_bicycle.sweep(car, {"vehicle.cog_to_front_axle": positions},
                                  executor=engine.executor, workers=engine.workers,
                                  path=args.out / "cog_study.csv", progress=sys.stderr.isatty())
-    figure = plotting.sweep_figure(rows, "vehicle.cog_to_front_axle", STUDY_CARS)
-    png = plotting.save(figure, args.out / "cog_study.png")
+    figure = sweep_figure(rows, "vehicle.cog_to_front_axle", STUDY_CARS)
+    png = save(figure, args.out / "cog_study.png")
     print(f"{len(rows)} CoG positions, {engine.description}; {args.out / 'cog_study.csv'}, {png}")
     print(f"{'car':9s} {'a [m]':>6s} {'zeta':>6s} {'theory r/delta':>15s} {'multibody r/delta':>18s} "
           f"{'overshoot %':>12s} spun")

@@ -285,7 +285,8 @@ def _sine_with_dwell_arguments(command: argparse.ArgumentParser) -> None:
 
 def _tyre_curve(args) -> int:
     from .export.tables import write_columns
-    from .plotting import tyre_curve_figure, save
+    from .plotting import save
+    from .plotting.tyres import tyre_curve_figure
     from .physics.tyres import TYRE_CURVE_RANGE_DEG, tyre_curve_table
     scenario = load_all(args)[0]
     columns = tyre_curve_table(scenario)
@@ -439,15 +440,16 @@ def _sweep(args) -> int:
 def _sweep_figures(rows, keys, stem, steer) -> list:
     """Curves of the manoeuvre's panel metrics over the one key that varies, or the map over
     two; none for more."""
-    from . import plotting
+    from .plotting import save
+    from .plotting.sweeps import sweep_figure, sweep_map_figure
     varying = [k for k in keys if len({str(r[k]) for r in rows}) > 1]
     numeric = all(isinstance(r[k], (int, float)) for r in rows for k in varying)
     if len(varying) == 1:
         panels = {name: steer.METRICS[name] for name in steer.SWEEP_PANELS}
-        return [plotting.save(plotting.sweep_figure(rows, varying[0], metrics=panels),
+        return [save(sweep_figure(rows, varying[0], metrics=panels),
                               f"{stem}_sweep.png")]
     if len(varying) == 2 and numeric:
-        return [plotting.save(plotting.sweep_map_figure(rows, *varying), f"{stem}_sweep_map.png")]
+        return [save(sweep_map_figure(rows, *varying), f"{stem}_sweep_map.png")]
     return []
 
 

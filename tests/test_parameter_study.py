@@ -468,10 +468,9 @@ def test_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
 
 
 def test_sweep_figure_holds_theory_lines_and_multibody_points(serial):
-    import matplotlib.pyplot as plt
     import numpy as np
-    from exu_bicycle import plotting
-    figure = plotting.sweep_figure(serial, "vehicle.cog_to_front_axle", {"under": 0.9})
+    from exu_bicycle.plotting.sweeps import sweep_figure
+    figure = sweep_figure(serial, "vehicle.cog_to_front_axle", {"under": 0.9})
     axes = figure.axes
     assert len(axes) == 4 and axes[2].get_xlabel() == "vehicle.cog_to_front_axle [m]"
     assert [ax.get_ylabel() for ax in axes] == ["ζ [-]", "steady yaw gain r/δ [1/s]",
@@ -481,7 +480,6 @@ def test_sweep_figure_holds_theory_lines_and_multibody_points(serial):
     np.testing.assert_array_equal(theory.get_ydata(), expected)
     points = {line.get_label(): line for line in axes[1].get_lines()}
     assert "multibody" in points and "multibody, spun out" in points  # a = 1.4 m spins
-    plt.close(figure)
 
 
 def test_the_cog_study_script_runs(tmp_path):

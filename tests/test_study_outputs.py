@@ -3,12 +3,13 @@ import csv
 import subprocess
 import sys
 
-import matplotlib
 import numpy as np
 import pytest
 
 import exu_bicycle
 from exu_bicycle import plotting
+from exu_bicycle.plotting.sweeps import SPUN_MARK_HEIGHT, sweep_figure
+from exu_bicycle.plotting.time import overlay_figure, speed_figure, yaw_rate_figure
 from exu_bicycle.study.compare import compare
 from exu_bicycle.analysis.metrics import StepMetrics
 
@@ -137,7 +138,7 @@ def _lines(axes):
 
 def test_overlay_figure_holds_both_curves(comparisons):
     c = comparisons[1]
-    figure = plotting.overlay_figure(c.multibody, c.theory, c.damping_ratio, "underdamped")
+    figure = overlay_figure(c.multibody, c.theory, c.damping_ratio, "underdamped")
     top, bottom = figure.axes
     assert "ζ = 0.649" in top.get_title() and "underdamped" in top.get_title()
     assert "[°/s]" in top.get_ylabel() and "[s]" in bottom.get_xlabel()
@@ -149,13 +150,12 @@ def test_overlay_figure_holds_both_curves(comparisons):
     assert any("multibody" in t for t in labels) and any("theory" in t for t in labels)
     np.testing.assert_allclose(_lines(bottom)[0].get_ydata(),
                                c.multibody["yaw_rate_deg_s"] - c.theory["yaw_rate_deg_s"])
-    matplotlib.pyplot.close(figure)
 
 
 def test_study_figures_have_one_line_per_car_and_units(comparisons):
     zetas = {c.scenario.name: c.damping_ratio for c in comparisons}
-    speed = plotting.speed_figure([c.multibody for c in comparisons], zetas)
-    yaw = plotting.yaw_rate_figure([c.theory for c in comparisons], "theory", zetas)
+    speed = speed_figure([c.multibody for c in comparisons], zetas)
+    yaw = yaw_rate_figure([c.theory for c in comparisons], "theory", zetas)
     for figure, unit, column in ((speed, "[m/s]", "speed_m_s"), (yaw, "[°/s]", "yaw_rate_deg_s")):
         (axes,) = figure.axes
         assert unit in axes.get_ylabel() and "[s]" in axes.get_xlabel()
@@ -167,10 +167,10 @@ def test_study_figures_have_one_line_per_car_and_units(comparisons):
         source = [c.multibody if figure is speed else c.theory for c in comparisons]
         for line, result in zip(lines, source):
             np.testing.assert_array_equal(line.get_ydata(), result[column])
-        matplotlib.pyplot.close(figure)
     # report-quality: drawn at A4 text width
     assert speed.get_size_inches()[0] == pytest.approx(plotting.A4_WIDTH_IN)
-    assert matplotlib.get_backend().lower() == "agg"
+    # drawn without pyplot (no window whatever the user's backend; the package sets none)
+    assert speed.canvas.manager is None and yaw.canvas.manager is None
 
 
 # --- a spun car and an unstable one: empty metrics that say why, no nan anywhere ------------------
@@ -184,14 +184,13 @@ def spun():
 
 
 def test_overlay_figure_marks_the_spin(spun):
-    figure = plotting.overlay_figure(spun.multibody, spun.theory, spun.damping_ratio, "underdamped")
+    figure = overlay_figure(spun.multibody, spun.theory, spun.damping_ratio, "underdamped")
     top = figure.axes[0]
     marks = [line for line in top.get_lines() if list(line.get_xdata()) == [5.02, 5.02]]
     assert len(marks) == 1
     labels = [t.get_text() for t in top.get_legend().get_texts()]
     assert "multibody spun out at 5.02 s" in labels
     assert "spun out at 5.02 s" in top.get_title()
-    matplotlib.pyplot.close(figure)
 
 
 def test_compare_of_a_spun_car_says_when_it_spun(tmp_path):
@@ -267,18 +266,17 @@ def test_sweep_table_and_plot_of_spun_points():
     lines = "\n".join(_sweep_lines(section))
     assert "| small | 0.5 |" in lines and lines.count("| no |") == 1 and lines.count("| yes |") == 1
     assert not _forbidden(lines), lines
-    figure = plotting.sweep_figure(rows, "steer.angle_deg")
+    figure = sweep_figure(rows, "steer.angle_deg")
     for ax in figure.axes[1:]:  # the multibody panels: gain, overshoot, response time
         spun = [line for line in ax.get_lines() if line.get_label() == "multibody, spun out"]
         assert len(spun) == 1 and list(spun[0].get_xdata()) == [5.0]
         # a cross at the foot of the panel, in axes coordinates: it does not scale the axis
-        assert list(spun[0].get_ydata()) == [plotting.SPUN_MARK_HEIGHT]
+        assert list(spun[0].get_ydata()) == [SPUN_MARK_HEIGHT]
         assert spun[0].get_transform() != ax.transData
         calm = [line for line in ax.get_lines() if line.get_label() == "multibody"][0]
         values = np.asarray(calm.get_ydata(), dtype=float)
         low, high = ax.get_ylim()
         assert high < 10 * max(np.nanmax(np.abs(values)), 1.0)
-    matplotlib.pyplot.close(figure)
 
 
 def test_compare_with_a_figure_in_the_way_is_one_line(tmp_path):

@@ -57,7 +57,7 @@ def test_tyre_curve_bad_input_exits_2_and_writes_nothing(tmp_path):
 
 @pytest.mark.parametrize("stem", ["tyre", "tyre_mf"])
 def test_tyre_curve_figure_shows_the_scenario_model_bold(stem):
-    from exu_bicycle.plotting import tyre_curve_figure
+    from exu_bicycle.plotting.tyres import tyre_curve_figure
     from exu_bicycle.physics.tyres import tyre_curve_table
     scenario = load_scenario(SCENARIOS / f"{stem}.toml")
     figure = tyre_curve_figure(tyre_curve_table(scenario), scenario)
@@ -81,8 +81,6 @@ def test_tyre_curve_figure_shows_the_scenario_model_bold(stem):
     assert "[N]" in axes[0].get_ylabel()
     legend = [t.get_text() for t in axes[0].get_legend().get_texts()]
     assert f"{scenario.tyres.model} (scenario)" in legend and len(legend) == 3
-    import matplotlib.pyplot as plt
-    plt.close(figure)
 
 
 def test_run_reports_a_spin_and_exits_0(tmp_path):

@@ -3,7 +3,7 @@ steering-wheel amplitude, both steer directions, with the standard's limits."""
 from __future__ import annotations
 
 from ..manoeuvres.sine_with_dwell import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
-from . import new_figure, save  # noqa: F401  (save is this module's too)
+from . import new_figure
 
 
 def sine_with_dwell_figure(procedure):

@@ -117,19 +117,20 @@ def write_comparison(comparison: Comparison, out: pathlib.Path) -> list[pathlib.
 def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str, pathlib.Path]:
     """The study's figures as PNG: Fig. 2 speed, Fig. 3 multibody and Fig. 4 theory yaw rates
     of all runs, and one overlay per scenario (Figs. 5-7). Keyed by figure name."""
-    from .. import plotting
+    from ..plotting import save
+    from ..plotting.time import overlay_figure, speed_figure, yaw_rate_figure
     from ..theory.derivation import damping_class
     zetas = {c.scenario.name: c.damping_ratio for c in comparisons}
     multibody = [c.multibody for c in comparisons]
     figures = {
-        "fig2_speed": plotting.speed_figure(multibody, zetas),
-        "fig3_yaw_rate_multibody": plotting.yaw_rate_figure(
+        "fig2_speed": speed_figure(multibody, zetas),
+        "fig3_yaw_rate_multibody": yaw_rate_figure(
             multibody, "Yaw rate, multibody model (Exudyn)", zetas),
-        "fig4_yaw_rate_theory": plotting.yaw_rate_figure(
+        "fig4_yaw_rate_theory": yaw_rate_figure(
             [c.theory for c in comparisons], "Yaw rate, linear theory", zetas),
     }
     for c in comparisons:
         zeta = c.damping_ratio
-        figures[f"{c.scenario.name}_overlay"] = plotting.overlay_figure(
+        figures[f"{c.scenario.name}_overlay"] = overlay_figure(
             c.multibody, c.theory, zeta, damping_class(zeta))
-    return {name: plotting.save(figure, out / f"{name}.png") for name, figure in figures.items()}
+    return {name: save(figure, out / f"{name}.png") for name, figure in figures.items()}

@@ -168,7 +168,8 @@ def _run_row(row: dict, reference_sw: float, ratio: float) -> dict:
 
 def write_procedure(procedure: Procedure, out: pathlib.Path) -> list[pathlib.Path]:
     """``<name>_sine_with_dwell.csv`` (one row per run) and ``<name>_sine_with_dwell.png``."""
-    from ..plotting import fmvss126 as plotting_fmvss126
+    from ..plotting import save
+    from ..plotting.fmvss126 import sine_with_dwell_figure
     from ..export.tables import write_table
     name = procedure.scenario.name
     comments = [f"FMVSS 126 sine with dwell of {name}: A = {procedure.reference_sw_deg:.1f} deg "
@@ -180,6 +181,6 @@ def write_procedure(procedure: Procedure, out: pathlib.Path) -> list[pathlib.Pat
                 f"overall: {'pass' if procedure.passes else 'FAIL'}"]
     table = write_table(out / f"{name}_sine_with_dwell.csv", COLUMNS,
                         [[run[c] for c in COLUMNS] for run in procedure.runs], comments)
-    figure = plotting_fmvss126.save(plotting_fmvss126.sine_with_dwell_figure(procedure),
+    figure = save(sine_with_dwell_figure(procedure),
                                     out / f"{name}_sine_with_dwell.png")
     return [table, figure]

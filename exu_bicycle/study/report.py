@@ -348,7 +348,8 @@ def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int 
     the report replaces its earlier table instead of refusing it. A file of
     ``exu-bicycle sweep`` at that path is never replaced (SweepFileError: use another --out).
     """
-    from .. import plotting
+    from ..plotting import save
+    from ..plotting.sweeps import sweep_figure
     from ..sweeps.executors import open_engine
     from ..sweeps.run import run_sweep
     base, variations, marks = load_report_sweep(definition)
@@ -359,7 +360,7 @@ def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int 
         rows = run_sweep(base, variations, executor=engine.executor, path=table, workers=engine.workers,
                          report=stem)
     panels = {name: base.steer.METRICS[name] for name in base.steer.SWEEP_PANELS}
-    figure = plotting.save(plotting.sweep_figure(rows, key, marks, metrics=panels),
+    figure = save(sweep_figure(rows, key, marks, metrics=panels),
                            out / f"{stem}_sweep.png")
     return SweepSection(rows, key, marks, figure, table, base)
 

@@ -1,0 +1,167 @@
+"""Sweep figures: the damping ratio and a manoeuvre's metrics against one swept key (theory as
+lines, multibody as points), and the damping-ratio map over two keys."""
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+
+from ..parameters import Scenario
+from . import new_figure
+
+SPUN_MARK_HEIGHT = 0.03
+"""Height of the spun-out crosses in a sweep panel, as a fraction of the axes (not data, so
+they do not scale the axis)."""
+
+_REGIONS = {"underdamped": "#d6e6f5", "overdamped": "#fbe3c8", "unstable": "#dddddd"}
+
+
+def _region(row) -> str:
+    if not row["stable"] or row["zeta"] is None:
+        return "unstable"
+    return "underdamped" if row["zeta"] < 1.0 else "overdamped"
+
+
+def _shade_regions(axes, x, rows) -> None:
+    """Shade the x ranges where the theory is under-/overdamped or unstable; ζ = 1 dashed."""
+    kinds = [_region(r) for r in rows]
+    edges = np.concatenate([[x[0]], 0.5 * (x[1:] + x[:-1]), [x[-1]]])
+    start = 0
+    for i in range(1, len(kinds) + 1):
+        if i == len(kinds) or kinds[i] != kinds[start]:
+            axes.axvspan(edges[start], edges[i], color=_REGIONS[kinds[start]], zorder=0, linewidth=0)
+            start = i
+    zeta = np.array([np.nan if r["zeta"] is None else r["zeta"] for r in rows])
+    for i in range(len(x) - 1):
+        if np.isfinite(zeta[i]) and np.isfinite(zeta[i + 1]) and (zeta[i] - 1) * (zeta[i + 1] - 1) < 0:
+            crossing = x[i] + (1 - zeta[i]) / (zeta[i + 1] - zeta[i]) * (x[i + 1] - x[i])
+            axes.axvline(crossing, color="0.3", linestyle="--", linewidth=0.8, zorder=1)
+
+
+LABELS = {"yaw_gain_1_s": "steady yaw gain r/δ [1/s]", "overshoot_percent": "overshoot [%]",
+          "response_time_s": "yaw-rate response time [s]"}
+"""Axis labels of metrics whose names do not say it all (others: the name and its unit)."""
+
+
+def metric_label(name: str, unit: str) -> str:
+    """An axis label for a metric: :data:`LABELS`, else its name in words with its unit."""
+    if name in LABELS:
+        return LABELS[name]
+    words = name
+    for suffix in ("_deg_s_per_deg", "_m_s2_per_deg", "_deg_s", "_m_s2", "_deg_g", "_deg", "_m_s",
+                   "_1_s", "_s", "_m", "_percent"):
+        if words.endswith(suffix):
+            words = words[: -len(suffix)]
+            break
+    return f"{words.replace('_', ' ')} [{unit}]"
+
+
+def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
+                 metrics: dict[str, str] | None = None):
+    """ζ and up to three manoeuvre metrics against one varied key.
+
+    ``metrics``: {name: unit} of the panels (a manoeuvre's ``SWEEP_PANELS`` with their units;
+    default the step's steady yaw gain, overshoot and response time); the theory's values are
+    the rows' ``theory_<name>``.
+
+    Theory as lines, multibody as points; where the multibody car spun out it has no
+    metrics, and a cross at the foot of the panel marks the point instead. The background is
+    blue where the theory is underdamped, orange where overdamped, grey where unstable, with
+    ζ = 1 dashed. ``marks`` labels particular values of the key (e.g. the study's cars).
+    """
+    numeric = all(isinstance(r[key], (int, float)) and not isinstance(r[key], bool) for r in rows)
+    rows = sorted(rows, key=lambda r: r[key]) if numeric else list(rows)
+    labels = [str(r[key]) for r in rows]
+    x = np.array([r[key] for r in rows], dtype=float) if numeric else np.arange(len(rows), dtype=float)
+
+    def column(name):
+        return np.array([np.nan if r[name] is None else r[name] for r in rows], dtype=float)
+    figure, axes = new_figure(5.2, nrows=2, ncols=2, sharex=True)
+    if metrics is None:
+        metrics = {"yaw_gain_1_s": "1/s", "overshoot_percent": "%", "response_time_s": "s"}
+    panels = [("ζ [-]", "zeta", None)] + [(metric_label(name, unit), f"theory_{name}", name)
+                                         for name, unit in list(metrics.items())[:3]]
+    for ax in list(axes.flat)[len(panels):]:
+        ax.set_visible(False)
+    spun = np.array([bool(r["spun_out"]) for r in rows])
+    for ax, (label, theory, multibody) in zip(axes.flat, panels):
+        _shade_regions(ax, x, rows)
+        ax.plot(x, column(theory), color="C0", label="linear theory", zorder=3)
+        if multibody:
+            values = column(multibody)
+            ax.plot(x[~spun], values[~spun], "o", color="C1", markersize=3, label="multibody", zorder=4)
+            if spun.any():  # no steady state, no metrics: a cross at the foot of the panel
+                ax.plot(x[spun], np.full(spun.sum(), SPUN_MARK_HEIGHT), "x", color="C3", markersize=4,
+                        label="multibody, spun out", zorder=4, clip_on=False,
+                        transform=ax.get_xaxis_transform())
+        ax.set_ylabel(label)
+        if theory == "zeta" and np.nanmax(np.append(column("zeta"), 0.0)) > 3.0:
+            ax.set_ylim(0.0, 3.0)  # ζ -> infinity as k -> 0 at the stability limit
+        if multibody:  # near the stability limit the theory runs away: keep the points readable
+            values = np.append(column(multibody), np.nan)
+            top = np.nanmax(np.abs(values)) if np.isfinite(values).any() else np.nan
+            if np.isfinite(top) and np.nanmax(np.append(np.abs(column(theory)), 0.0)) > 3.0 * top:
+                ax.set_ylim(min(0.0, np.nanmin(values) * 1.2), 1.5 * top)
+        if not numeric:
+            ax.set_xticks(x, labels)
+        for name, value in (marks or {}).items():
+            ax.axvline(value, color="k", linewidth=0.8, zorder=2)
+            ax.annotate(name, (value, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
+                        textcoords="offset points", fontsize=7)
+    for ax in axes[1]:
+        ax.set_xlabel(f"{key} [{_unit_of(key)}]")
+    handles, labels = axes.flat[1].get_legend_handles_labels()
+    handles += [Patch(color=c, label=k) for k, c in _REGIONS.items()]
+    axes.flat[1].legend(handles=handles, loc="best", fontsize=7)
+    figure.suptitle(f"Sweep of {key}: theory (lines) and multibody (points)")
+    return figure
+
+
+def sweep_map_figure(rows, key_x: str, key_y: str):
+    """Map of the theory's damping ratio over two varied keys (colours capped at ζ = 3), with
+    the stability boundary (red; the exact critical speed where one key is the speed) and
+    ζ = 1 (white dashed); spun multibody runs are crossed."""
+    xs = sorted({r[key_x] for r in rows})
+    ys = sorted({r[key_y] for r in rows})
+    zeta = np.full((len(ys), len(xs)), np.nan)
+    stable = np.zeros_like(zeta)
+    for r in rows:
+        i, j = ys.index(r[key_y]), xs.index(r[key_x])
+        zeta[i, j] = np.nan if r["zeta"] is None else r["zeta"]
+        stable[i, j] = 1.0 if r["stable"] else 0.0
+    figure, axes = new_figure(4.2)
+    X, Y = np.meshgrid(xs, ys)
+    filled = axes.contourf(X, Y, np.minimum(zeta, 3.0), levels=np.linspace(0.0, 3.0, 31),
+                           cmap="viridis", extend="max")
+    figure.colorbar(filled, ax=axes, label="damping ratio ζ [-] (theory; ≥ 3 in yellow)")
+    handles = []
+    if np.nanmin(zeta) < 1.0 < np.nanmax(zeta):
+        axes.contour(X, Y, zeta, levels=[1.0], colors="w", linestyles="--", linewidths=1.0)
+        handles.append(Line2D([], [], color="w", linestyle="--", label="ζ = 1"))
+    if 0.0 < stable.mean() < 1.0:
+        if key_y == "speed.initial" and any(r["critical_speed_m_s"] for r in rows):
+            boundary = sorted({(r[key_x], r["critical_speed_m_s"]) for r in rows if r["critical_speed_m_s"]})
+            axes.plot(*zip(*boundary), color="r", linewidth=2.0)
+        else:
+            axes.contour(X, Y, stable, levels=[0.5], colors="r", linewidths=2.0)
+        handles.append(Line2D([], [], color="r", linewidth=2.0, label="stability limit (theory)"))
+    spun = [(r[key_x], r[key_y]) for r in rows if r["spun_out"]]
+    if spun:
+        handles.append(axes.plot(*zip(*spun), "x", color="r", markersize=4,
+                                 label="multibody spun out")[0])
+    axes.set_ylim(min(ys), max(ys))
+    if handles:
+        axes.legend(handles=handles, loc="upper left", facecolor="0.85")
+    axes.set_xlabel(f"{key_x} [{_unit_of(key_x)}]")
+    axes.set_ylabel(f"{key_y} [{_unit_of(key_y)}]")
+    axes.set_title("Damping ratio of the linear theory over two keys")
+    return figure
+
+
+def _unit_of(key: str) -> str:
+    table, _, name = key.partition(".")
+    cls = Scenario.tables().get(table)
+    for k in getattr(cls, "KEYS", ()):
+        if k.name == name:
+            return k.unit or "-"
+    return "-"
