@@ -237,7 +237,8 @@ def _compare(args) -> int:
 
 
 def _report(args) -> int:
-    from .study.report import load_report_sweep, write_report
+    from .study.report import write_report
+    from .study.report_sweep import load_report_sweep
     scenarios = load_all(args, make_out=False)
     if args.sweep is not None:
         load_report_sweep(args.sweep)  # validate it before anything runs

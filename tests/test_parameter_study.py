@@ -203,7 +203,7 @@ def test_a_row_that_does_not_parse_is_one_warning_line_in_the_command(tmp_path, 
 
 
 def test_the_report_sweep_replaces_its_own_table_after_a_scenario_edit(tmp_path):
-    from exu_bicycle.study.report import load_report_sweep, run_sweep_section
+    from exu_bicycle.study.report_sweep import load_report_sweep, run_sweep_section
     car = tmp_path / "car.toml"
     shutil.copy(SCENARIOS / "baseline.toml", car)
     definition = tmp_path / "cog.toml"
@@ -224,7 +224,7 @@ def test_the_report_sweep_replaces_its_own_table_after_a_scenario_edit(tmp_path)
 
 
 def test_the_report_never_replaces_a_sweep_commands_file(base, tmp_path):
-    from exu_bicycle.study.report import run_sweep_section
+    from exu_bicycle.study.report_sweep import run_sweep_section
     out = tmp_path / "out"
     users = out / "cog_sweep.csv"  # e.g. exu-bicycle sweep ... --name cog --out out
     run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=users)
@@ -235,7 +235,7 @@ def test_the_report_never_replaces_a_sweep_commands_file(base, tmp_path):
 
 
 def test_a_report_table_of_the_earlier_format_is_replaced(tmp_path):
-    from exu_bicycle.study.report import run_sweep_section
+    from exu_bicycle.study.report_sweep import run_sweep_section
     definition = tmp_path / "cog.toml"
     definition.write_text(f'scenario = "{(SCENARIOS / "baseline.toml").as_posix()}"\n[set]\n'
                           '"simulation.end_time" = 3.0\n[vary]\n"vehicle.cog_to_front_axle" = [0.9, 1.0]\n')

@@ -256,14 +256,14 @@ def test_report_tables_of_a_spun_car(tmp_path):
 
 def test_sweep_table_and_plot_of_spun_points():
     import pathlib
-    from exu_bicycle.study.report import SweepSection, _sweep_lines
+    from exu_bicycle.study.report_sweep import SweepSection, sweep_lines
     base = exu_bicycle.load_scenario(SCENARIOS / "over.toml", {"speed.mode": "constant",
                                                                "speed.initial": 38.0})
     rows = exu_bicycle.sweep(base, {"steer.angle_deg": [0.5, 2.0, 5.0]})
     assert [r["spun_out"] for r in rows] == [False, False, True]
     section = SweepSection(rows, "steer.angle_deg", {"small": 0.5, "large": 5.0},
                            pathlib.Path("s.png"), pathlib.Path("s.csv"), base)
-    lines = "\n".join(_sweep_lines(section))
+    lines = "\n".join(sweep_lines(section))
     assert "| small | 0.5 |" in lines and lines.count("| no |") == 1 and lines.count("| yes |") == 1
     assert not _forbidden(lines), lines
     figure = sweep_figure(rows, "steer.angle_deg")

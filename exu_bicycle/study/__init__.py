@@ -1,4 +1,8 @@
-"""The study: multibody against theory for a scenario (:mod:`.compare`), the runs that say why
-they part (:mod:`.reconciliation`), the report that puts it together (:mod:`.report`) and the
-FMVSS 126 sine-with-dwell procedure (:mod:`.fmvss126`).
+"""The study: multibody against theory and what it adds up to.
+
+- :mod:`.compare`: multibody and theory of one scenario, their metrics and files;
+- :mod:`.reconciliation`: the runs that separate why multibody and theory part;
+- :mod:`.report`: the whole study as ``report.md`` with its files, its sections in
+  :mod:`.report_reconciliation` and :mod:`.report_sweep`, numbers formatted by :mod:`.markdown`;
+- :mod:`.fmvss126`: the FMVSS 126 sine-with-dwell procedure.
 """

@@ -2,7 +2,7 @@
 
 The theory runs at the scenario's ``speed.initial`` (the study's 33.3 m/s); in drive mode
 the multibody car settles at sqrt(F/c_d) before the steer and slows in the turn — the
-reconciliation in :mod:`exu_bicycle.study.report` quantifies what that and the other
+reconciliation in :mod:`exu_bicycle.study.reconciliation` quantifies what that and the other
 differences do.
 """
 from __future__ import annotations

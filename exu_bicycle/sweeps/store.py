@@ -43,7 +43,7 @@ def identity(base: Scenario, keys: Sequence[str], points: Sequence[Mapping[str, 
     the grid's size; ``grid``: a hash of the points' hashes (:func:`exu_bicycle.sweeps.grid.prepare`) in grid
     order, so it covers every value of every varied key (``0.7:1.5:200`` and ``0.7:1.5:50``
     are two sweeps). ``report``: present only for the sweep of a report
-    (:func:`exu_bicycle.study.report.run_sweep_section`), naming its definition; the report owns
+    (:func:`exu_bicycle.study.report_sweep.run_sweep_section`), naming its definition; the report owns
     that file and replaces it when its sweep changes (:class:`SweepFile`).
     """
     grid_hash = hashlib.sha256("".join(p["hash"] for p in points).encode()).hexdigest()[:16]
@@ -158,7 +158,7 @@ class SweepFile:
     varied keys, grid values). A file of another sweep is refused with a
     :class:`~exu_bicycle.errors.SweepFileError` (nothing is overwritten or mixed; the message
     says how to keep both) — except with ``replace``, the report's own file
-    (:func:`exu_bicycle.study.report.run_sweep_section`):
+    (:func:`exu_bicycle.study.report_sweep.run_sweep_section`):
     a file written by a report's sweep, or in the format before grids were recorded (when a
     report's file and a sweep's could not be told apart), is then replaced. A file of
     ``exu-bicycle sweep`` is never replaced. Points with ``status = ok`` are done; a failed
