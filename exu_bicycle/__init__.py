@@ -1,24 +1,29 @@
 """exu_bicycle: the classic three-block multibody "bicycle" car in Exudyn.
 
 Scenario file -> validated :class:`Scenario` -> Exudyn model -> :class:`Result` -> export.
+Importing the package is light: Exudyn is imported when the first model is built, matplotlib
+when the first figure is drawn.
 
 >>> import exu_bicycle
+>>> car = exu_bicycle.Scenario(name="critical").updated({"vehicle.cog_to_front_axle": 1.15})
+>>> result = exu_bicycle.simulate(car)
+>>> round(result.summary()["steady_yaw_rate_deg_s"], 1)
+62.5
 >>> scenario = exu_bicycle.load_scenario("scenarios/critical.toml")   # doctest: +SKIP
->>> result = exu_bicycle.simulate(scenario)                           # doctest: +SKIP
 >>> result.to_csv("output/critical.csv")                              # doctest: +SKIP
 """
 from ._version import __version__
-from .errors import InputError
+from .errors import InputError, ScenarioError
 from .export.adams import read_adams
 from .export.tables import read_csv
-from .parameters import Manoeuvre, Scenario, ScenarioError, Simulation, Speed, Steer, Tyres, Vehicle
+from .manoeuvres import Manoeuvre, Steer
+from .parameters import Scenario, Simulation, Speed, Tyres, Vehicle
 from .result import COLUMNS, Result
 from .scenario import load_scenario
 from .simulate import simulate
 from .sweeps.run import sweep
 from .sweeps.store import read_sweep
 
-__all__ = ["COLUMNS", "InputError", "Manoeuvre", "Result", "Scenario", "ScenarioError", "Simulation", "Speed", "Steer",
-           "Tyres", "Vehicle", "load_scenario", "read_adams", "read_csv", "read_sweep", "simulate",
-           "sweep",
-           "__version__"]
+__all__ = ["COLUMNS", "InputError", "Manoeuvre", "Result", "Scenario", "ScenarioError",
+           "Simulation", "Speed", "Steer", "Tyres", "Vehicle", "__version__", "load_scenario",
+           "read_adams", "read_csv", "read_sweep", "simulate", "sweep"]

@@ -20,14 +20,13 @@ interrupted (Ctrl-C); 141 the reader of the output went away (a closed pipe).
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import pathlib
 import sys
 from dataclasses import dataclass
 from typing import Callable
 
-from .errors import InputError, OptionError, ScenarioError, SweepDefinitionError, cause_of
+from .errors import InputError, OptionError, ScenarioError, cause_of
 from .result import SolverFailure
 from .scenario import load_scenario
 
@@ -83,29 +82,6 @@ def check_output_directory(out: pathlib.Path) -> None:
         raise OptionError("is not writable", key="--out", value=str(out))
 
 
-def summary_line(result) -> str:
-    """One line of headline numbers for a multibody Result (the manoeuvre's own words)."""
-    s = result.summary()
-    headline = result.scenario.steer.summary_text(s)
-    return (f"{result.scenario.name}: {headline}, final speed "
-            f"{s['final_speed_m_s']:.3f} m/s, {_spin_words(result.info)}"
-            f"{_force_limit_words(result.info)}, solve {1e3 * s['solve_time_s']:.0f} ms")
-
-
-def _force_limit_words(info) -> str:
-    if not info.get("speed_force_limited"):
-        return ""
-    return f", speed force limited from {info['speed_force_limit_time_s']:.2f} s"
-
-
-def _spin_words(info) -> str:
-    if "spun_out" not in info:
-        return "spin not checked"
-    if not info["spun_out"]:
-        return "no spin"
-    return f"SPUN OUT at {info['spin_time_s']:.2f} s (|sideslip| > {info['spin_sideslip_deg']:g} deg)"
-
-
 def _result_paths(out: pathlib.Path, scenario) -> tuple[pathlib.Path, pathlib.Path]:
     """``DIR/<name>.csv`` and ``DIR/<name>.tab``; raises OutputError, before anything runs, if
     something other than a file is in the way of either."""
@@ -115,6 +91,7 @@ def _result_paths(out: pathlib.Path, scenario) -> tuple[pathlib.Path, pathlib.Pa
 
 def _run(args) -> int:
     from .export import write_result_files
+    from .analysis.summary import drive_speed_note, summary_line
     from .simulate import simulate
     status = EXIT_OK
     scenarios = load_all(args)
@@ -140,32 +117,6 @@ def _run(args) -> int:
     return status
 
 
-def drive_speed_note(result) -> str | None:
-    """In drive mode, what the speed at the steer is when it is not ``speed.initial``.
-
-    The drive force and the drag set the speed, u -> sqrt(drive_force / drag_coefficient),
-    whatever the car starts at. Returns a one-line note when the speed at ``steer.start``
-    (interpolated between samples) differs from ``speed.initial`` by more than 1 %, else
-    None (also in constant mode, where the controller holds ``speed.initial``).
-    """
-    import numpy as np
-    scenario = result.scenario
-    speed, start = scenario.speed, scenario.steer.start
-    if speed.mode != "drive" or not len(result) or result.time[-1] < start:
-        return None
-    at_steer = float(np.interp(start, result.time, result["speed_m_s"]))
-    if abs(at_steer - speed.initial) <= 0.01 * speed.initial:
-        return None
-    if speed.drag_coefficient > 0.0:
-        tends = (f"the drive force and drag take it to sqrt(drive_force/drag_coefficient) = "
-                 f"{math.sqrt(speed.drive_force / speed.drag_coefficient):.2f} m/s whatever it starts at")
-    else:
-        tends = "with no drag the drive force keeps accelerating it"
-    return (f"{scenario.name}: in drive mode the speed at the steer (t = {start:g} s) is "
-            f"{at_steer:.2f} m/s, not speed.initial = {speed.initial:g} m/s: {tends}; "
-            f'use speed.mode = "constant" to run at speed.initial')
-
-
 def _linear(args) -> int:
     from .study.compare import write_derivation
     from .theory.derivation import derivation
@@ -186,50 +137,14 @@ def _linear(args) -> int:
     return EXIT_OK
 
 
-def _metric_cell(value) -> str:
-    """A metric in the printed table: "-" where it does not exist (NaN; the notes say why),
-    yes/no for a flag."""
-    from .manoeuvres.base import format_metric
-    return f"{format_metric(value):>11s}"
-
-
-def print_comparison(comparison) -> None:
-    """The metrics of one comparison side by side; a "-" is a metric that does not exist, and
-    a note under the table says why."""
-    from .study.compare import spin_note
-    from .theory.bicycle import characteristic_speed
-    from .theory.derivation import damping_class
-    zeta = comparison.damping_ratio
-    scenario = comparison.scenario
-    if zeta is None:
-        kind, limit = characteristic_speed(scenario)
-        past = (f" {limit:.1f} m/s" if kind == "critical_speed" else "")
-        print(f"{scenario.name}: {scenario.steer.describe()}; unstable (past the critical "
-              f"speed{past}): the linear car at {scenario.speed.initial:g} m/s has no damping ratio")
-    else:
-        print(f"{scenario.name}: {scenario.steer.describe()}; zeta = {round(zeta, 3)} "
-              f"({damping_class(zeta)})")
-    print(f"  {'metric':38s} {'multibody':>11s} {'theory':>11s}  unit")
-    for name, mb, th, unit in comparison.metric_rows():
-        print(f"  {name:38s} {_metric_cell(mb)} {_metric_cell(th)}  {unit}")
-    spin = spin_note(comparison.multibody)
-    if spin:
-        print(f"  note: the {spin.replace('spun out', 'SPUN OUT', 1)} (-)")
-    if not comparison.theory.info.get("stable", True):
-        print("  note: the theory is past its critical speed: its response grows without bound, "
-              "no steady state, no metrics (-)")
-    for note in comparison.notes():
-        print(f"  note: {note}")
-
-
 def _compare(args) -> int:
-    from .study.compare import compare, write_comparison, write_figures
+    from .study.compare import compare, comparison_lines, write_comparison, write_figures
     comparisons = []
     for scenario in load_all(args):
         comparison = compare(scenario)
         comparisons.append(comparison)
         paths = write_comparison(comparison, args.out)
-        print_comparison(comparison)
+        print("\n".join(comparison_lines(comparison)))
         print("  -> " + ", ".join(map(str, paths)), flush=True)
     figures = write_figures(comparisons, args.out)
     print("figures -> " + ", ".join(map(str, figures.values())))
@@ -248,31 +163,23 @@ def _report(args) -> int:
     return EXIT_OK
 
 
+def _check_workers(workers: int | None) -> None:
+    if workers is not None and workers < 1:
+        raise OptionError("expected a worker count >= 1", key="--workers", value=workers)
+
+
 def _sine_with_dwell(args) -> int:
     from .sweeps.executors import open_engine
-    from .study.fmvss126 import run_procedure, write_procedure
+    from .study.fmvss126 import run_procedure, summary_text, write_procedure
     if not args.speed_kmh > 0.0:
         raise OptionError("expected a positive speed", key="--speed-kmh", value=args.speed_kmh)
-    if args.workers is not None and args.workers < 1:
-        raise OptionError("expected a worker count >= 1", key="--workers", value=args.workers)
+    _check_workers(args.workers)
     (scenario,) = load_all(args)
     with open_engine("local", args.workers) as engine:
         procedure = run_procedure(scenario, args.out, engine.executor, engine.workers,
                                   args.speed_kmh, progress=not args.quiet and sys.stderr.isatty())
     paths = write_procedure(procedure, args.out)
-    runs = procedure.runs
-    worst = {name: max((r[name] for r in runs if r[name] is not None), default=float("nan"))
-             for name in ("yaw_rate_ratio_1_00_s", "yaw_rate_ratio_1_75_s")}
-    required = [r["lateral_displacement_1_07_s_m"] for r in runs
-                if r["passes_lateral_displacement"] is not None]
-    displacement = (f"smallest lateral displacement from 5A {min(required):.2f} m" if required
-                    else "no run at 5A or more")
-    print(f"{scenario.name}: FMVSS 126 sine with dwell at {args.speed_kmh:g} km/h, A = "
-          f"{procedure.reference_sw_deg:.1f} deg steering wheel ({procedure.reference_road_deg:.3f} "
-          f"deg road wheel); {len(runs)} runs up to {max(r['amplitude_steering_wheel_deg'] for r in runs):.0f} deg; "
-          f"largest yaw-rate ratios {worst['yaw_rate_ratio_1_00_s']:.3f} (1.00 s) and "
-          f"{worst['yaw_rate_ratio_1_75_s']:.3f} (1.75 s), {displacement}; the passive car "
-          f"{'PASSES' if procedure.passes else 'FAILS'} -> " + ", ".join(map(str, paths)), flush=True)
+    print(f"{summary_text(procedure, args.speed_kmh)} -> " + ", ".join(map(str, paths)), flush=True)
     return EXIT_OK
 
 
@@ -354,18 +261,12 @@ def _sweep(args) -> int:
     import time
     import warnings
     from .sweeps.executors import open_engine
-    from .sweeps.grid import parse_vary, prepare, shapes_of
+    from .sweeps.grid import parse_variations, prepare, shapes_of
     from .sweeps.run import run_sweep
-    from .sweeps.store import SweepFile, SweepWarning, header, identity, read_sweep
+    from .sweeps.store import SweepFile, SweepWarning, finished_points, header, identity
     (scenario,) = load_all(args, make_out=False)
-    variations: dict = {}
-    for text in args.vary:
-        key, values = parse_vary(text)
-        if key in variations:
-            raise SweepDefinitionError("varied twice", key="--vary", value=text)
-        variations[key] = values
-    if args.workers is not None and args.workers < 1:
-        raise OptionError("expected a worker count >= 1", key="--workers", value=args.workers)
+    variations = parse_variations(args.vary)
+    _check_workers(args.workers)
     if args.workers is not None and args.executor != "local":
         raise OptionError("only for --executor local; with mpi the workers are the ranks but "
                             "rank 0 (mpiexec -n K+1), with dask the cluster's", key="--workers",
@@ -412,20 +313,16 @@ def _sweep(args) -> int:
                     return EXIT_FAILURE
         except KeyboardInterrupt as interrupt:  # Ctrl-C or SIGTERM; open_engine stopped the workers
             warnings.simplefilter("ignore", SweepWarning)
-            hashes = {point["hash"] for point in points}
-            try:
-                kept = sum(row["status"] == "ok" and row["input_hash"] in hashes
-                           for row in read_sweep(path))
-            except (OSError, InputError):  # stopped before the file had its header
-                kept = 0
+            kept = finished_points(path, points)
             terminated = isinstance(interrupt, Terminated)
             print(f"exu-bicycle: {'terminated (SIGTERM)' if terminated else 'interrupted'}; {kept} "
                   f"finished points kept in {path} (the same command resumes)", file=sys.stderr)
-            return EXIT_TERMINATED if terminated else 130
+            return EXIT_TERMINATED if terminated else EXIT_INTERRUPTED
     elapsed = time.perf_counter() - started
     failed = [row for row in rows if row["status"] != "ok"]
-    try:
-        figures = _sweep_figures(rows, keys, args.out / name, scenario.steer)
+    try:  # matplotlib only now, after the run
+        from .plotting.sweeps import save_sweep_figures
+        figures = save_sweep_figures(rows, keys, args.out / name, scenario.steer)
     except Exception as error:  # a figure must not turn a finished sweep into a failure
         print(f"exu-bicycle: warning: no sweep figure ({type(error).__name__}: {error})", file=sys.stderr)
         figures = []
@@ -436,22 +333,6 @@ def _sweep(args) -> int:
     for row in failed[:5]:
         print(f"  point {row['point']}: {row['error']}", file=sys.stderr)
     return EXIT_FAILURE if rows and len(failed) == len(rows) else EXIT_OK
-
-
-def _sweep_figures(rows, keys, stem, steer) -> list:
-    """Curves of the manoeuvre's panel metrics over the one key that varies, or the map over
-    two; none for more."""
-    from .plotting import save
-    from .plotting.sweeps import sweep_figure, sweep_map_figure
-    varying = [k for k in keys if len({str(r[k]) for r in rows}) > 1]
-    numeric = all(isinstance(r[k], (int, float)) for r in rows for k in varying)
-    if len(varying) == 1:
-        panels = {name: steer.METRICS[name] for name in steer.SWEEP_PANELS}
-        return [save(sweep_figure(rows, varying[0], metrics=panels),
-                              f"{stem}_sweep.png")]
-    if len(varying) == 2 and numeric:
-        return [save(sweep_map_figure(rows, *varying), f"{stem}_sweep_map.png")]
-    return []
 
 
 #: command name -> Command

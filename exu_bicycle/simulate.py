@@ -1,14 +1,17 @@
-"""Run a scenario through the Exudyn model and turn the sensor histories into a Result."""
+"""Run a scenario through the Exudyn model and turn the sensor histories into a Result.
+
+Exudyn is imported by :mod:`exu_bicycle.model` when the first model is built, not when this
+module is: ``import exu_bicycle`` stays light.
+"""
 from __future__ import annotations
 
 import numpy as np
 
-from .model import build_model, solve
 from .parameters import Scenario
-from .result import Result, SolverFailure
 from .physics.speed_control import force_limit_record
 from .physics.spin import spin_record
 from .physics.tyres import lateral_force, slip_angle
+from .result import Result, SolverFailure
 
 
 def simulate(scenario: Scenario) -> Result:
@@ -43,9 +46,10 @@ def simulate(scenario: Scenario) -> Result:
         output sample up to the last completed step, with ``info["solver_failure"]`` the
         message (None when it has no sample at all).
     """
-    model = build_model(scenario)
+    from . import model  # Exudyn: imported where the model is built
+    built = model.build_model(scenario)
     try:
-        histories, info = _solve_on_grid(model)
+        histories, info = _solve_on_grid(built, model.solve)
     except SolverFailure as failure:
         partial = None
         if failure.histories is not None and len(failure.histories["time"]):
@@ -55,10 +59,10 @@ def simulate(scenario: Scenario) -> Result:
     return _result(scenario, histories, {**info, "solver_failure": None})
 
 
-def _solve_on_grid(model) -> tuple[dict, dict]:
-    """Solve writing the sensors every output step; if the rows miss output samples, solve
-    again writing every solver step (a failure of either solve propagates; ``solve_time_s``
-    of a second solve includes the first)."""
+def _solve_on_grid(model, solve) -> tuple[dict, dict]:
+    """Solve (``solve``: :func:`exu_bicycle.model.solve`) writing the sensors every output step;
+    if the rows miss output samples, solve again writing every solver step (a failure of either
+    solve propagates; ``solve_time_s`` of a second solve includes the first)."""
     scenario = model.scenario
     try:
         histories, info = solve(model)

@@ -58,12 +58,12 @@ def study_file(request):
 def failing_solver(monkeypatch):
     """Make the real solver fail at the steer: two Newton iterations, no step halving.
 
-    Wraps ``exu_bicycle.simulate``'s model builder for the test's duration (the package
-    exports the function ``simulate``, so the module is fetched with importlib); runs of the
-    study's drive scenarios then stop at t = 2.01 s with the history to 2.00 s.
+    Wraps the model builder (``exu_bicycle.model.build_model``, which ``simulate`` looks up
+    when it runs) for the test's duration; runs of the study's drive scenarios then stop at
+    t = 2.01 s with the history to 2.00 s.
     """
-    simulate_module = importlib.import_module("exu_bicycle.simulate")
-    build = simulate_module.build_model
+    model_module = importlib.import_module("exu_bicycle.model")
+    build = model_module.build_model
 
     def build_failing(scenario):
         model = build(scenario)
@@ -71,4 +71,4 @@ def failing_solver(monkeypatch):
         model.settings.timeIntegration.newton.maxIterations = 2
         return model
 
-    monkeypatch.setattr(simulate_module, "build_model", build_failing)
+    monkeypatch.setattr(model_module, "build_model", build_failing)

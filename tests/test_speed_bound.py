@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import exu_bicycle
-from exu_bicycle.cli import summary_line
+from exu_bicycle.analysis.summary import summary_line
 
 from tests.references.bicycle_ode import solve_reference
 from tests.conftest import SCENARIOS

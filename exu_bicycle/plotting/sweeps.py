@@ -7,7 +7,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from ..parameters import Scenario
-from . import new_figure
+from . import new_figure, save
 
 SPUN_MARK_HEIGHT = 0.03
 """Height of the spun-out crosses in a sweep panel, as a fraction of the axes (not data, so
@@ -165,3 +165,22 @@ def _unit_of(key: str) -> str:
         if k.name == name:
             return k.unit or "-"
     return "-"
+
+
+def panel_metrics(steer) -> dict[str, str]:
+    """{name: unit} of a manoeuvre's ``SWEEP_PANELS`` (the metrics :func:`sweep_figure` draws)."""
+    return {name: steer.METRICS[name] for name in steer.SWEEP_PANELS}
+
+
+def save_sweep_figures(rows, keys, stem, steer) -> list:
+    """Draw and save the figure of a sweep's rows: the manoeuvre's panel metrics over the one key
+    that varies (``<stem>_sweep.png``), or the damping-ratio map over two numeric keys
+    (``<stem>_sweep_map.png``); none for more. Returns the paths."""
+    varying = [k for k in keys if len({str(r[k]) for r in rows}) > 1]
+    numeric = all(isinstance(r[k], (int, float)) for r in rows for k in varying)
+    if len(varying) == 1:
+        return [save(sweep_figure(rows, varying[0], metrics=panel_metrics(steer)),
+                     f"{stem}_sweep.png")]
+    if len(varying) == 2 and numeric:
+        return [save(sweep_map_figure(rows, *varying), f"{stem}_sweep_map.png")]
+    return []

@@ -12,8 +12,9 @@ import pathlib
 from dataclasses import dataclass
 
 from ..export.tables import write_table
-from ..theory.bicycle import yaw_equation
-from ..theory.derivation import derivation
+from ..manoeuvres.base import format_metric
+from ..theory.bicycle import characteristic_speed, yaw_equation
+from ..theory.derivation import damping_class, derivation
 from ..parameters import Scenario
 from ..result import Result
 from ..simulate import simulate
@@ -119,7 +120,6 @@ def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str,
     of all runs, and one overlay per scenario (Figs. 5-7). Keyed by figure name."""
     from ..plotting import save
     from ..plotting.time import overlay_figure, speed_figure, yaw_rate_figure
-    from ..theory.derivation import damping_class
     zetas = {c.scenario.name: c.damping_ratio for c in comparisons}
     multibody = [c.multibody for c in comparisons]
     figures = {
@@ -134,3 +134,38 @@ def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str,
         figures[f"{c.scenario.name}_overlay"] = overlay_figure(
             c.multibody, c.theory, zeta, damping_class(zeta))
     return {name: save(figure, out / f"{name}.png") for name, figure in figures.items()}
+
+
+def _metric_cell(value) -> str:
+    """A metric in the printed table: "-" where it does not exist (NaN; the notes say why),
+    yes/no for a flag."""
+    return f"{format_metric(value):>11s}"
+
+
+def comparison_lines(comparison: Comparison) -> list[str]:
+    """The metrics of one comparison side by side, as printed by ``exu-bicycle compare``; a "-"
+    is a metric that does not exist, and a note under the table says why."""
+    lines = []
+    zeta = comparison.damping_ratio
+    scenario = comparison.scenario
+    if zeta is None:
+        kind, limit = characteristic_speed(scenario)
+        past = (f" {limit:.1f} m/s" if kind == "critical_speed" else "")
+        lines.append(f"{scenario.name}: {scenario.steer.describe()}; unstable (past the critical "
+                     f"speed{past}): the linear car at {scenario.speed.initial:g} m/s has no "
+                     "damping ratio")
+    else:
+        lines.append(f"{scenario.name}: {scenario.steer.describe()}; zeta = {round(zeta, 3)} "
+                     f"({damping_class(zeta)})")
+    lines.append(f"  {'metric':38s} {'multibody':>11s} {'theory':>11s}  unit")
+    for name, mb, th, unit in comparison.metric_rows():
+        lines.append(f"  {name:38s} {_metric_cell(mb)} {_metric_cell(th)}  {unit}")
+    spin = spin_note(comparison.multibody)
+    if spin:
+        lines.append(f"  note: the {spin.replace('spun out', 'SPUN OUT', 1)} (-)")
+    if not comparison.theory.info.get("stable", True):
+        lines.append("  note: the theory is past its critical speed: its response grows without "
+                     "bound, no steady state, no metrics (-)")
+    for note in comparison.notes():
+        lines.append(f"  note: {note}")
+    return lines

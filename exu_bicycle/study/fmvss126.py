@@ -181,6 +181,23 @@ def write_procedure(procedure: Procedure, out: pathlib.Path) -> list[pathlib.Pat
                 f"overall: {'pass' if procedure.passes else 'FAIL'}"]
     table = write_table(out / f"{name}_sine_with_dwell.csv", COLUMNS,
                         [[run[c] for c in COLUMNS] for run in procedure.runs], comments)
-    figure = save(sine_with_dwell_figure(procedure),
-                                    out / f"{name}_sine_with_dwell.png")
+    figure = save(sine_with_dwell_figure(procedure), out / f"{name}_sine_with_dwell.png")
     return [table, figure]
+
+
+def summary_text(procedure: Procedure, speed_kmh: float = SPEED_KMH) -> str:
+    """The procedure in one line: A, the runs, the largest yaw-rate ratios, the smallest lateral
+    displacement where it is required, and whether the passive car passes."""
+    runs = procedure.runs
+    worst = {name: max((r[name] for r in runs if r[name] is not None), default=float("nan"))
+             for name in ("yaw_rate_ratio_1_00_s", "yaw_rate_ratio_1_75_s")}
+    required = [r["lateral_displacement_1_07_s_m"] for r in runs
+                if r["passes_lateral_displacement"] is not None]
+    displacement = (f"smallest lateral displacement from 5A {min(required):.2f} m" if required
+                    else "no run at 5A or more")
+    return (f"{procedure.scenario.name}: FMVSS 126 sine with dwell at {speed_kmh:g} km/h, A = "
+            f"{procedure.reference_sw_deg:.1f} deg steering wheel ({procedure.reference_road_deg:.3f} "
+            f"deg road wheel); {len(runs)} runs up to {max(r['amplitude_steering_wheel_deg'] for r in runs):.0f} deg; "
+            f"largest yaw-rate ratios {worst['yaw_rate_ratio_1_00_s']:.3f} (1.00 s) and "
+            f"{worst['yaw_rate_ratio_1_75_s']:.3f} (1.75 s), {displacement}; the passive car "
+            f"{'PASSES' if procedure.passes else 'FAILS'}")

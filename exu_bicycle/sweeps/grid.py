@@ -56,6 +56,18 @@ def parse_vary(text: str) -> tuple[str, list]:
     return key, values
 
 
+def parse_variations(texts: Sequence[str]) -> dict[str, list]:
+    """Several ``--vary`` texts (:func:`parse_vary`) -> {key: values}, in the order given; a key
+    varied twice is an error."""
+    variations: dict[str, list] = {}
+    for text in texts:
+        key, values = parse_vary(text)
+        if key in variations:
+            raise SweepDefinitionError("varied twice", key="--vary", value=text)
+        variations[key] = values
+    return variations
+
+
 def _plain(value):
     """numpy scalars as Python numbers (they pickle, hash and print as plain values)."""
     return value.item() if isinstance(value, np.generic) else value

@@ -315,3 +315,14 @@ def read_sweep(path: str | pathlib.Path) -> list[dict[str, Any]]:
     for row in _data_rows(path, lines, start, columns, unfinished):
         newest[row["input_hash"]] = row
     return sorted(newest.values(), key=lambda row: row["point"])
+
+
+def finished_points(path: str | pathlib.Path, points: Sequence[Mapping[str, Any]]) -> int:
+    """How many of a grid's ``points`` (:func:`exu_bicycle.sweeps.grid.prepare`) have an ``ok``
+    row in the sweep file at ``path``; 0 if it has none yet (no file, or no header: a run
+    stopped before writing it). Rows that do not parse warn as in :func:`read_sweep`."""
+    hashes = {point["hash"] for point in points}
+    try:
+        return sum(row["status"] == "ok" and row["input_hash"] in hashes for row in read_sweep(path))
+    except (OSError, SweepFileError):
+        return 0
