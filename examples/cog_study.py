@@ -38,14 +38,31 @@ def main():
     figure = sweep_figure(rows, "vehicle.cog_to_front_axle", STUDY_CARS)
     png = save(figure, args.out / "cog_study.png")
     print(f"{len(rows)} CoG positions, {engine.description}; {args.out / 'cog_study.csv'}, {png}")
-    print(f"{'car':9s} {'a [m]':>6s} {'zeta':>6s} {'theory r/delta':>15s} {'multibody r/delta':>18s} "
-          f"{'overshoot %':>12s} spun")
+    print("\n".join(table(rows)))
+
+
+def cell(value, spec: str) -> str:
+    """A table cell: "-" for a metric the run does not have (None or NaN: past the critical
+    speed, or after a spin), yes/no for a flag, else the number formatted with ``spec``."""
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if value is None or value != value:
+        return "-"
+    return format(value, spec)
+
+
+def table(rows) -> list[str]:
+    """The study's three cars from the sweep rows, one line each."""
+    lines = [f"{'car':9s} {'a [m]':>6s} {'zeta':>6s} {'theory r/delta':>15s} "
+             f"{'multibody r/delta':>18s} {'overshoot %':>12s} spun"]
     by_a = {row["vehicle.cog_to_front_axle"]: row for row in rows}
     for name, a in STUDY_CARS.items():
         row = by_a[a]
-        zeta = "-" if row["zeta"] is None else f"{row['zeta']:.3f}"
-        print(f"{name:9s} {a:6.2f} {zeta:>6s} {row['theory_yaw_gain_1_s'] or float('nan'):15.3f} "
-              f"{row['yaw_gain_1_s']:18.3f} {row['overshoot_percent']:12.2f} {row['spun_out']}")
+        lines.append(f"{name:9s} {a:6.2f} {cell(row['zeta'], '.3f'):>6s} "
+                     f"{cell(row['theory_yaw_gain_1_s'], '.3f'):>15s} "
+                     f"{cell(row['yaw_gain_1_s'], '.3f'):>18s} "
+                     f"{cell(row['overshoot_percent'], '.2f'):>12s} {cell(row['spun_out'], '')}")
+    return lines
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """The three-block Exudyn bicycle: the only module that creates Exudyn items.
 
-The study's ADAMS model, in Exudyn terms (DESIGN.md, "The model"):
+The study's ADAMS model (the three-part bicycle of the report "Steering response of a
+system": a body and two massless tyre blocks), in Exudyn terms:
 
 =====================================  ========================================================
 ADAMS (the study)                      here
@@ -22,8 +23,9 @@ Exudyn hands that function the relative velocity in the part's frame, which is w
 needs, and applies the returned force to the part in its own frame. The functions are
 written once against a math namespace and run either as Exudyn symbolic functions
 (recorded once, evaluated in C++; ``simulation.user_functions = "symbolic"``, default) or
-as plain-Python callbacks (``"python"``). Both call the pure physics of :mod:`.tyres`,
-:mod:`.speed_control` and :mod:`.steer`.
+as plain-Python callbacks (``"python"``). Both call the pure physics of
+:mod:`exu_bicycle.physics.tyres`, :mod:`exu_bicycle.physics.speed_control` and the scenario's
+manoeuvre (:meth:`exu_bicycle.manoeuvres.Manoeuvre.steer_angle`).
 
 Axes are ISO 8855: x forward, y left, z up; the car starts at the origin heading along +x.
 
@@ -221,8 +223,8 @@ def _settings(scenario: Scenario):
     every output step (:func:`sensor_write_period`).
 
     Modified Newton is Exudyn's default and is kept on purpose: on the first, 3D-node version
-    of this model full Newton or a Jacobian update every step gave wrong yaw rates
-    (DESIGN.md); on the planar model full Newton is right but slower (855 Jacobians a run).
+    of this model (Exudyn 1.13), full Newton or a Jacobian update every step gave wrong yaw
+    rates; on the planar model full Newton is right but slower (855 Jacobians a run).
     """
     simulation = scenario.simulation
     settings = exu.SimulationSettings()

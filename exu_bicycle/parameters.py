@@ -17,11 +17,13 @@ import re
 from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar, Mapping
 
+from .errors import ScenarioError
 from .manoeuvres import Manoeuvre, Steer, Step
-from .schema import DEG, GRAVITY, Key, KeyTable, ScenarioError, _Table, tidy
+from .schema import DEG, Key, KeyTable, tidy
+
 
 @dataclass(frozen=True)
-class Vehicle(_Table):
+class Vehicle(KeyTable):
     """Body and geometry of the bicycle model.
 
     Attributes
@@ -77,7 +79,7 @@ class Vehicle(_Table):
 
 
 @dataclass(frozen=True)
-class Tyres(_Table):
+class Tyres(KeyTable):
     """Tyre lateral-force model (formulas in :mod:`exu_bicycle.physics.tyres`).
 
     Attributes
@@ -128,7 +130,7 @@ class Tyres(_Table):
 
 
 @dataclass(frozen=True)
-class Speed(_Table):
+class Speed(KeyTable):
     """Longitudinal speed control.
 
     Attributes
@@ -161,7 +163,7 @@ class Speed(_Table):
 
 
 @dataclass(frozen=True)
-class Simulation(_Table):
+class Simulation(KeyTable):
     """Time span and output sampling.
 
     Attributes
@@ -359,6 +361,5 @@ def scenario_from_mapping(data: Mapping[str, Any]) -> Scenario:
     return Scenario(**top, **parts)
 
 
-__all__ = ["DEG", "GRAVITY", "Key", "KeyTable", "Manoeuvre", "Scenario", "ScenarioError",
-           "Simulation", "Speed", "Steer", "Tyres", "Vehicle", "keys_table", "merge_overrides",
+__all__ = ["Scenario", "Simulation", "Speed", "Tyres", "Vehicle", "keys_table", "merge_overrides",
            "scenario_from_mapping"]

@@ -13,7 +13,8 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib  # type: ignore[no-redef]
 
-from .parameters import Scenario, ScenarioError, merge_overrides, scenario_from_mapping
+from .errors import ScenarioError
+from .parameters import Scenario, merge_overrides, scenario_from_mapping
 
 MAX_SCENARIO_BYTES = 1024 * 1024
 """Largest scenario file read (1 MiB); a larger one, or an endless one, is refused."""
@@ -109,5 +110,4 @@ def parse_overrides(overrides: Mapping[str, Any] | Iterable[str]) -> dict[str, A
     return dict(parse_override(item) for item in overrides)
 
 
-__all__ = ["load_scenario", "merge_overrides", "parse_override", "parse_overrides",
-           "scenario_from_mapping"]
+__all__ = ["MAX_SCENARIO_BYTES", "load_scenario", "parse_override", "parse_overrides"]

@@ -144,8 +144,4 @@ class KeyTable:
         return out
 
 
-
-_Table = KeyTable  # the name the package used first
-
-
-__all__ = ["DEG", "GRAVITY", "Key", "KeyTable", "ScenarioError", "tidy"]
+__all__ = ["DEG", "GRAVITY", "Key", "KeyTable", "tidy"]

@@ -1,6 +1,11 @@
-"""Shared fixtures: the study's scenario files, the project root, a solver made to fail."""
+"""Shared fixtures: the study's scenario files, the project root, a solver made to fail; the
+``mpi`` and ``dask`` markers skip where those extras are missing."""
 import importlib
+import importlib.util
+import os
 import pathlib
+import shutil
+import sys
 
 import pytest
 
@@ -72,3 +77,27 @@ def failing_solver(monkeypatch):
         return model
 
     monkeypatch.setattr(model_module, "build_model", build_failing)
+
+
+def mpiexec() -> str | None:
+    """The ``mpiexec`` beside this Python (the mpich wheel of the [mpi] extra) or on PATH."""
+    return shutil.which("mpiexec", path=os.path.dirname(sys.executable)) or shutil.which("mpiexec")
+
+
+def _installed(module: str) -> bool:
+    return importlib.util.find_spec(module) is not None
+
+
+def _missing(marker: str) -> str | None:
+    """Why a test with ``marker`` cannot run here (None: it can)."""
+    if marker == "mpi" and not (mpiexec() and _installed("mpi4py")):
+        return "needs mpiexec and mpi4py: pip install 'exu_bicycle[mpi]'"
+    if marker == "dask" and not _installed("distributed"):
+        return "needs dask distributed: pip install 'exu_bicycle[dask]'"
+    return None
+
+
+def pytest_runtest_setup(item):
+    for marker in ("mpi", "dask"):
+        if item.get_closest_marker(marker) is not None and _missing(marker):
+            pytest.skip(_missing(marker))

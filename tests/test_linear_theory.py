@@ -6,7 +6,7 @@ import pytest
 from scipy.optimize import brentq
 
 import exu_bicycle
-from exu_bicycle.parameters import GRAVITY
+from exu_bicycle.schema import GRAVITY
 from exu_bicycle.theory.bicycle import (characteristic_speed, steady_yaw_gain, understeer_gradient,
                                         yaw_equation)
 from exu_bicycle.theory.derivation import (branch_yaw_rate, derivation, derivation_values,

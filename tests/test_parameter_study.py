@@ -21,7 +21,7 @@ from exu_bicycle.sweeps.grid import grid, load_sweep, parse_vary, prepare
 from exu_bicycle.sweeps.run import run_sweep
 from exu_bicycle.sweeps.store import SweepFile, header, identity, read_sweep
 
-from tests.conftest import ROOT, SCENARIOS
+from tests.conftest import ROOT, SCENARIOS, mpiexec
 
 SHORT = {"simulation.end_time": 3.0}  # the steer is at 2 s; keeps each point ~6 ms
 VARY = {"vehicle.cog_to_front_axle": [0.9, 1.0, 1.1, 1.2, 1.3, 1.4]}
@@ -397,11 +397,10 @@ def test_two_keys_draw_a_map(tmp_path):
     assert (tmp_path / "baseline_sweep_map.png").exists()
 
 
+@pytest.mark.mpi
 def test_mpi_three_ranks_two_workers(tmp_path, serial_csv):
-    mpiexec = shutil.which("mpiexec", path=os.path.dirname(sys.executable)) or shutil.which("mpiexec")
-    assert mpiexec, "mpiexec not found: install the [mpi] extra (mpi4py, mpich)"
     p = _cli("sweep", *CLI_ARGS, "--executor", "mpi", "--out", tmp_path,
-             runner=(mpiexec, "-n", "3", sys.executable, "-m", "mpi4py.futures", "-m", "exu_bicycle"),
+             runner=(mpiexec(), "-n", "3", sys.executable, "-m", "mpi4py.futures", "-m", "exu_bicycle"),
              timeout=180)
     assert p.returncode == 0, p.stdout + p.stderr
     assert "mpi: 2 workers" in p.stdout
@@ -414,6 +413,7 @@ def _free_port():
         return s.getsockname()[1]
 
 
+@pytest.mark.dask
 def test_dask_scheduler_and_worker_processes_on_loopback(tmp_path, serial_csv):
     bin_dir = os.path.dirname(sys.executable)
     port = _free_port()
@@ -461,6 +461,7 @@ def test_workers_with_mpi_or_dask_is_an_error_not_ignored(tmp_path, engine):
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.dask
 def test_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
     p = _cli("sweep", *CLI_ARGS, "--executor", "dask", "--scheduler", f"tcp://127.0.0.1:{_free_port()}",
              "--out", tmp_path, timeout=120)
@@ -492,3 +493,15 @@ def test_the_cog_study_script_runs(tmp_path):
     again = subprocess.run([sys.executable, str(ROOT / "examples" / "cog_study.py"), "--out", str(tmp_path)],
                            capture_output=True, text=True, timeout=240)
     assert again.returncode == 1 and "another sweep" in again.stderr and "Traceback" not in again.stderr
+
+
+def test_the_cog_study_script_prints_a_spun_car_in_words(tmp_path):
+    # at 10 deg the over car spins: no multibody gain or overshoot ("-"), spun "yes"; it used to
+    # stop with a TypeError formatting None, and printed Python's True/False
+    p = subprocess.run([sys.executable, str(ROOT / "examples" / "cog_study.py"), "--out",
+                        str(tmp_path), "--steer", "10", "--constant-speed"], capture_output=True,
+                       text=True, timeout=240)
+    assert p.returncode == 0, p.stderr
+    over = [line.split() for line in p.stdout.splitlines() if line.startswith("over ")]
+    assert over == [["over", "1.27", "1.689", "37.075", "-", "-", "yes"]]
+    assert not set(p.stdout.split()) & {"None", "nan", "True", "False"}

@@ -11,7 +11,7 @@ import pytest
 import exu_bicycle
 from exu_bicycle import model as exudyn_model
 from exu_bicycle.cli import main
-from exu_bicycle.parameters import ScenarioError
+from exu_bicycle.errors import ScenarioError
 
 from tests.references.bicycle_ode import solve_reference
 from tests.conftest import ROOT, SCENARIOS

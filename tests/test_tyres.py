@@ -8,7 +8,7 @@ from scipy.optimize import minimize_scalar
 
 from exu_bicycle import Scenario, ScenarioError
 from exu_bicycle.mathops import MATH
-from exu_bicycle.parameters import DEG
+from exu_bicycle.schema import DEG
 from exu_bicycle.physics.tyres import (axle_load, axle_mass, force_curves, lateral_force, magic_formula,
                                report_force, slope_at_zero)
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from ..schema import ScenarioError
+from ..errors import ScenarioError
 from .base import Manoeuvre
 from .pulse import Pulse
 from .ramp import Ramp

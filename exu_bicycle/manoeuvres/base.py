@@ -24,7 +24,8 @@ from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
 from ..mathops import NUMPY
-from ..schema import DEG, Key, ScenarioError, _Table, tidy
+from ..errors import ScenarioError
+from ..schema import DEG, Key, KeyTable, tidy
 
 START = Key("start", "start", 2.0, "s", "time the steer input begins", minimum=0.0)
 """The ``start`` key every shape has."""
@@ -37,7 +38,7 @@ def angle_key(meaning: str, default: float = 5.0) -> Key:
 
 
 @dataclass(frozen=True)
-class Manoeuvre(_Table):
+class Manoeuvre(KeyTable):
     """Base of the steer inputs (one subclass per ``steer.shape``).
 
     Attributes

@@ -53,7 +53,8 @@ class Sine(Manoeuvre):
     HEADLINE: ClassVar[str] = "peak_yaw_rate_deg_s"
 
     def _check_together(self) -> None:
-        from ..schema import ScenarioError, tidy
+        from ..errors import ScenarioError
+        from ..schema import tidy
         if abs(2.0 * self.cycles - round(2.0 * self.cycles)) > 1e-9:
             raise ScenarioError("expected a whole number of half periods (0.5, 1, 1.5, ...) so "
                                 "the sine ends at a zero", key="steer.cycles", value=tidy(self.cycles))

@@ -17,8 +17,9 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from ..mathops import NUMPY
-from ..schema import DEG, Key, ScenarioError, tidy
-from .base import START, Manoeuvre, angle_key, degrees
+from ..errors import ScenarioError
+from ..schema import DEG, Key, tidy
+from .base import Manoeuvre, angle_key, degrees
 
 
 def adams_step(t, t0: float, h0: float, t1: float, h1: float, ops=NUMPY):

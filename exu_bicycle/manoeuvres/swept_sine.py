@@ -23,7 +23,8 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from ..mathops import NUMPY
-from ..schema import Key, ScenarioError, tidy
+from ..errors import ScenarioError
+from ..schema import Key, tidy
 from .base import START, Manoeuvre, angle_key, degrees
 from .signals import before_spin, extremum
 

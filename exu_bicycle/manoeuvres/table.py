@@ -23,7 +23,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..mathops import NUMPY
-from ..schema import Key, ScenarioError
+from ..errors import ScenarioError
+from ..schema import Key
 from .base import START, Manoeuvre
 from .signals import before_spin, extremum
 

@@ -35,7 +35,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..mathops import NUMPY
-from ..parameters import GRAVITY, Scenario, Speed, tidy
+from ..parameters import Scenario, Speed
+from ..schema import GRAVITY, tidy
 
 SPEED_GAIN = 20.0
 """k_u [1/s] of the constant-speed controller: a 0.05 s time constant for drift."""

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..parameters import DEG, tidy
+from ..schema import DEG, tidy
 
 
 def spin_index(sideslip, threshold: float) -> int | None:

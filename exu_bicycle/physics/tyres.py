@@ -20,7 +20,8 @@ from dataclasses import replace
 import numpy as np
 
 from ..mathops import NUMPY
-from ..parameters import GRAVITY, Tyres, Vehicle
+from ..parameters import Tyres, Vehicle
+from ..schema import GRAVITY
 
 
 def axle_velocity(forward_speed, lateral_speed, yaw_rate, axle_position, steer, ops=NUMPY):
@@ -45,7 +46,8 @@ def slip_angle(longitudinal_velocity, lateral_velocity, ops=NUMPY):
     """Slip angle α = atan2(v_y, |v_x|) [rad] of a tyre moving with (v_x, v_y) in its frame.
 
     The absolute value keeps α in [-π/2, π/2] and its sign with the lateral velocity
-    when the tyre rolls backwards. Source: DESIGN.md, Conventions.
+    when the tyre rolls backwards; the lateral force opposes it (:func:`lateral_force`). Axes
+    and signs are ISO 8855 (x along the wheel heading, y to its left, module docstring).
     """
     return ops.atan2(lateral_velocity, ops.abs(longitudinal_velocity))
 
@@ -110,8 +112,10 @@ def report_force(alpha, mass: float, ops=NUMPY):
 
     with M the static axle *mass* [kg] (588.9 front, 317.1 rear for a = 0.89 m). Source: the
     study's "Tyre function" section (its Function 2, LAT_F_LEAD_TYRE / LAT_F_REAR_TYRE,
-    "multiplied by -1"). It is a garbled Magic Formula (DESIGN.md, errata): the curvature
-    term adds at most 0.95 * (10α - atan 10α), about 12 N at 12°, and is not scaled by M;
+    "multiplied by -1"). It is a garbled Magic Formula (compare :func:`magic_formula`,
+    D sin(C atan(Bα - E(Bα - atan Bα)))): the sine has no arctangent in it, and the curvature
+    term (Bα - atan Bα), which belongs inside that arctangent, stands outside the sine. It
+    adds at most 0.95 * (10α - atan 10α), about 12 N at 12°, and is not scaled by M;
     the force peaks at 15 M [N] (1.53 times the axle weight) near α = 9° and, because
     sin(10α) is periodic, it *reverses* beyond α = 18° (π/10) - the study looked at ±12°
     only. Its slope at zero is 150 M [N/rad], proportional to the axle load at both ends,

@@ -30,7 +30,8 @@ from dataclasses import dataclass
 
 from ..manoeuvres.sine_with_dwell import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
 from ..errors import OptionError, ScenarioError
-from ..parameters import GRAVITY, Scenario
+from ..parameters import Scenario
+from ..schema import GRAVITY
 
 SIS_RATE_SW_DEG_S = 13.5
 """Steering-wheel rate of the slowly increasing steer [deg/s] (S7.6)."""

@@ -26,7 +26,8 @@ from ..theory.bicycle import characteristic_speed, steady_yaw_gain, yaw_equation
 from ..theory.derivation import derivation_values
 from ..theory.step import yaw_rate_step_response
 from ..analysis.metrics import has_settled, steady_value
-from ..parameters import GRAVITY, Scenario
+from ..parameters import Scenario
+from ..schema import GRAVITY
 from ..simulate import simulate
 
 SMALL_STEER_DEG = (0.05, 0.5)

@@ -139,11 +139,15 @@ def sweep(scenario: Scenario | str | os.PathLike, variations: Mapping[str, Seque
 
     ``scenario`` is a Scenario or a scenario file path (anything
     :func:`exu_bicycle.load_scenario` reads). Returns the table as a list of dicts, one per
-    grid point in grid order (keys: ``point``, the varied keys, :func:`exu_bicycle.sweeps.point.columns`). Options
-    as :func:`run_sweep`.
+    grid point in grid order (keys: ``point``, the varied keys,
+    :func:`exu_bicycle.sweeps.point.columns`). Options as :func:`run_sweep`.
 
-    >>> import exu_bicycle                                              # doctest: +SKIP
-    >>> rows = exu_bicycle.sweep("scenarios/baseline.toml",
-    ...                          {"vehicle.cog_to_front_axle": [0.9, 1.15, 1.27]})
+    The study's three cars (its CoG positions a [m]), in this process:
+
+    >>> import exu_bicycle
+    >>> rows = exu_bicycle.sweep(exu_bicycle.Scenario(),
+    ...                          {"vehicle.cog_to_front_axle": [0.89, 1.15, 1.27]})
+    >>> [(row["vehicle.cog_to_front_axle"], round(row["zeta"], 2), row["status"]) for row in rows]
+    [(0.89, 0.65, 'ok'), (1.15, 0.99, 'ok'), (1.27, 1.69, 'ok')]
     """
     return run_sweep(scenario, variations, executor=executor, **options)

@@ -36,7 +36,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..parameters import GRAVITY, Scenario
+from ..parameters import Scenario
+from ..schema import GRAVITY
 from ..physics.tyres import axle_load, slope_at_zero
 
 

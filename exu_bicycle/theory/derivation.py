@@ -8,7 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..parameters import GRAVITY, Scenario
+from ..parameters import Scenario
+from ..schema import GRAVITY
 from .bicycle import (characteristic_speed, stability_derivatives, steady_yaw_gain,
                       understeer_gradient, yaw_equation)
 
