@@ -15,7 +15,7 @@ from exu_bicycle.manoeuvres.signals import extremum
 from exu_bicycle.mathops import NUMPY
 from exu_bicycle.schema import DEG, Key
 
-from bicycle_ode import solve_reference
+from tests.references.bicycle_ode import solve_reference
 
 
 @dataclass(frozen=True)
@@ -109,7 +109,7 @@ def test_a_new_manoeuvre_runs_through_run_linear_compare_report_and_sweep(double
 
 @pytest.mark.parametrize("shape", ["ramp", "sine", "pulse", "swept_sine", "sine_with_dwell", "table"])
 def test_linear_writes_the_theory_of_every_shipped_manoeuvre(shape, tmp_path):
-    from conftest import SCENARIOS
+    from tests.conftest import SCENARIOS
     assert main(["linear", str(SCENARIOS / f"{shape}.toml"), "--out", str(tmp_path)]) == 0
     theory = exu_bicycle.read_csv(tmp_path / f"{shape}_linear.csv")
     scenario = exu_bicycle.load_scenario(SCENARIOS / f"{shape}.toml")

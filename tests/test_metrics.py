@@ -7,11 +7,11 @@ import pytest
 from scipy.optimize import brentq
 
 import exu_bicycle
-from exu_bicycle.linear import simulate_linear
-from exu_bicycle.metrics import (PEAK_FALLBACK_TOLERANCE, crossing_time, has_settled, peak_value,
+from exu_bicycle.theory.step import simulate_linear
+from exu_bicycle.analysis.metrics import (PEAK_FALLBACK_TOLERANCE, crossing_time, has_settled, peak_value,
                                  response_metrics, step_metrics)
 
-from conftest import SCENARIOS
+from tests.conftest import SCENARIOS
 
 DT = 0.01  # the model's output step
 
@@ -90,10 +90,10 @@ def _small_step(path, **overrides):
 
 def _exact_peak(scenario, step=1e-3):
     """(peak time from t0 [s], overshoot [%]) of the exact 2x2 step response (matrix
-    exponential, tests/state_space.py): the root of dr/dt near the largest sample of a grid of
+    exponential, tests/references/state_space.py): the root of dr/dt near the largest sample of a grid of
     ``step`` [s]; None if r never rises above r_inf on the run."""
     from scipy.optimize import brentq
-    from state_space import exact_state, state_matrices
+    from tests.references.state_space import exact_state, state_matrices
     A, b = state_matrices(scenario)
     span = scenario.simulation.end_time - scenario.steer.reference_time
     taus = np.linspace(0.0, span, int(round(span / step)) + 1)
@@ -180,7 +180,7 @@ def test_theory_peaks_where_the_exact_response_does_even_overdamped():
     scenario = exu_bicycle.load_scenario(SCENARIOS / "baseline.toml", {
         "vehicle.cog_to_front_axle": 1.0, "speed.initial": 20.0, "speed.mode": "constant",
         "vehicle.yaw_inertia": 300.0, "steer.angle_deg": 0.05})
-    from exu_bicycle.linear import yaw_equation
+    from exu_bicycle.theory.bicycle import yaw_equation
     assert yaw_equation(scenario).damping_ratio > 1.1
     peak_time, overshoot = _exact_peak(scenario)
     m = step_metrics(simulate_linear(scenario))

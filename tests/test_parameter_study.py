@@ -13,12 +13,15 @@ import time
 import pytest
 
 import exu_bicycle
-from exu_bicycle import ScenarioError, parameter_study
-from exu_bicycle.executors import open_engine
-from exu_bicycle.parameter_study import (SweepFile, grid, header, identity, load_sweep, parse_vary,
-                                         prepare, read_sweep, run_sweep)
+from exu_bicycle import ScenarioError
+from exu_bicycle.sweeps import run as sweep_run, store as sweep_store
+from exu_bicycle.errors import SweepDefinitionError, SweepFileError
+from exu_bicycle.sweeps.executors import open_engine
+from exu_bicycle.sweeps.grid import grid, load_sweep, parse_vary, prepare
+from exu_bicycle.sweeps.run import run_sweep
+from exu_bicycle.sweeps.store import SweepFile, header, identity, read_sweep
 
-from conftest import ROOT, SCENARIOS
+from tests.conftest import ROOT, SCENARIOS, mpiexec
 
 SHORT = {"simulation.end_time": 3.0}  # the steer is at 2 s; keeps each point ~6 ms
 VARY = {"vehicle.cog_to_front_axle": [0.9, 1.0, 1.1, 1.2, 1.3, 1.4]}
@@ -43,13 +46,13 @@ def test_vary_syntax_and_grid():
     assert points == [{"a.x": 1, "b.y": "p"}, {"a.x": 1, "b.y": "q"}, {"a.x": 1, "b.y": "r"},
                       {"a.x": 2, "b.y": "p"}, {"a.x": 2, "b.y": "q"}, {"a.x": 2, "b.y": "r"}]
     for bad in ("vehicle.mass", "vehicle.mass=1:2", "vehicle.mass=1:2:0", "vehicle.mass=a:b:3", "=1,2"):
-        with pytest.raises(ScenarioError, match="--vary"):
+        with pytest.raises(SweepDefinitionError, match="--vary"):
             parse_vary(bad)
 
 
 def test_every_point_is_validated_before_any_run(base, monkeypatch):
     calls = []
-    monkeypatch.setattr(parameter_study, "evaluate_chunk", lambda *a: calls.append(a) or [])
+    monkeypatch.setattr(sweep_run, "evaluate_chunk", lambda *a: calls.append(a) or [])
     with pytest.raises(ScenarioError, match=r"vehicle\.cog_to_front_axle = 2\.6.*sweep point 2"):
         run_sweep(base, {"vehicle.cog_to_front_axle": [1.0, 1.2, 2.6]})
     with pytest.raises(ScenarioError, match=r"vehicle\.mas"):
@@ -73,7 +76,7 @@ def test_rows_hold_theory_and_multibody(serial):
 
 def test_resume_runs_every_point_exactly_once(base, tmp_path, monkeypatch, serial):
     path = tmp_path / "baseline_sweep.csv"
-    original = parameter_study.evaluate_chunk
+    original = sweep_run.evaluate_chunk
     seen = []
 
     def interrupt_after_two(base_mapping, points):
@@ -81,7 +84,7 @@ def test_resume_runs_every_point_exactly_once(base, tmp_path, monkeypatch, seria
             raise KeyboardInterrupt
         seen.extend(p["point"] for p in points)
         return original(base_mapping, points)
-    monkeypatch.setattr(parameter_study, "evaluate_chunk", interrupt_after_two)
+    monkeypatch.setattr(sweep_run, "evaluate_chunk", interrupt_after_two)
     with pytest.raises(KeyboardInterrupt):
         run_sweep(base, VARY, path=path, chunk_size=1)
     assert sorted(int(r["point"]) for r in read_sweep(path)) == [0, 1]
@@ -90,7 +93,7 @@ def test_resume_runs_every_point_exactly_once(base, tmp_path, monkeypatch, seria
     def counting(base_mapping, points):
         seen.extend(p["point"] for p in points)
         return original(base_mapping, points)
-    monkeypatch.setattr(parameter_study, "evaluate_chunk", counting)
+    monkeypatch.setattr(sweep_run, "evaluate_chunk", counting)
     rows = run_sweep(base, VARY, path=path, chunk_size=1)
     assert sorted(seen) == [2, 3, 4, 5]  # none recomputed
     on_disk = read_sweep(path)
@@ -107,9 +110,9 @@ def test_a_truncated_last_row_is_dropped_and_recomputed(base, tmp_path):
     path.write_text(text[: len(text) - 20])  # killed while writing the last row
     keys = ["vehicle.cog_to_front_axle"]
     points = prepare(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]})
-    with pytest.warns(parameter_study.SweepWarning, match=r"s\.csv line 4: .*no end of line"):
+    with pytest.warns(sweep_store.SweepWarning, match=r"s\.csv line 4: .*no end of line"):
         assert len(SweepFile(path, header(keys), identity(base, keys, points)).done) == 1
-    with pytest.warns(parameter_study.SweepWarning, match="line 4: .*no end of line"):
+    with pytest.warns(sweep_store.SweepWarning, match="line 4: .*no end of line"):
         rows = run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]}, path=path)
     assert len(read_sweep(path)) == 2 and len(rows) == 2
     assert path.read_text().startswith(text[:text.index("\n", text.index("\n") + 1)])
@@ -119,9 +122,9 @@ def test_another_sweeps_file_is_refused_not_overwritten(base, tmp_path):
     path = tmp_path / "s.csv"
     run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=path)
     before = path.read_text()
-    with pytest.raises(ScenarioError, match="another sweep"):
+    with pytest.raises(SweepFileError, match="another sweep"):
         run_sweep(base, {"speed.initial": [30.0]}, path=path)  # other key
-    with pytest.raises(ScenarioError, match="another sweep"):  # same key, other base car
+    with pytest.raises(SweepFileError, match="another sweep"):  # same key, other base car
         run_sweep(base.updated({"steer.angle_deg": 0.5}), {"vehicle.cog_to_front_axle": [0.9]}, path=path)
     assert path.read_text() == before
 
@@ -131,7 +134,7 @@ def test_another_grid_of_the_same_key_is_refused_not_mixed(base, tmp_path):
     run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0, 1.1]}, path=path)
     before = path.read_text()
     for other in ([0.9, 1.0], [0.9, 1.0, 1.2], [1.1, 1.0, 0.9]):  # fewer, one other value, order
-        with pytest.raises(ScenarioError, match="other values of vehicle.cog_to_front_axle.*"
+        with pytest.raises(SweepFileError, match="other values of vehicle.cog_to_front_axle.*"
                                                 "use another --out or --name to keep both"):
             run_sweep(base, {"vehicle.cog_to_front_axle": other}, path=path)
     assert path.read_text() == before
@@ -167,17 +170,17 @@ def test_a_row_that_does_not_parse_is_dropped_with_a_warning_and_its_point_runs_
     lines[3] = lines[3].replace(",ok,", ",OK?,")  # point 1's row damaged
     lines.insert(3, "garbage,row\n")  # as `sed -i '3a garbage,row'`: now line 4
     path.write_text("".join(lines))
-    with pytest.warns(parameter_study.SweepWarning) as caught:
+    with pytest.warns(sweep_store.SweepWarning) as caught:
         rows = read_sweep(path)
     messages = sorted(str(w.message) for w in caught)
     assert len(messages) == 2
     assert messages[0].startswith(f"{path} line 4: dropped a row that does not parse (2 fields")
     assert messages[1].startswith(f"{path} line 5: dropped a row that does not parse (status = 'OK?'")
     assert rows == [good[0], good[2]]
-    original, seen = parameter_study.evaluate_chunk, []
-    monkeypatch.setattr(parameter_study, "evaluate_chunk",
+    original, seen = sweep_run.evaluate_chunk, []
+    monkeypatch.setattr(sweep_run, "evaluate_chunk",
                         lambda b, points: seen.extend(p["point"] for p in points) or original(b, points))
-    with pytest.warns(parameter_study.SweepWarning) as caught:
+    with pytest.warns(sweep_store.SweepWarning) as caught:
         assert run_sweep(base, vary, path=path) == good
     assert sorted({str(w.message) for w in caught}) == messages
     assert seen == [1]  # only the point whose row was dropped
@@ -200,7 +203,7 @@ def test_a_row_that_does_not_parse_is_one_warning_line_in_the_command(tmp_path, 
 
 
 def test_the_report_sweep_replaces_its_own_table_after_a_scenario_edit(tmp_path):
-    from exu_bicycle.report import load_report_sweep, run_sweep_section
+    from exu_bicycle.study.report_sweep import load_report_sweep, run_sweep_section
     car = tmp_path / "car.toml"
     shutil.copy(SCENARIOS / "baseline.toml", car)
     definition = tmp_path / "cog.toml"
@@ -221,18 +224,18 @@ def test_the_report_sweep_replaces_its_own_table_after_a_scenario_edit(tmp_path)
 
 
 def test_the_report_never_replaces_a_sweep_commands_file(base, tmp_path):
-    from exu_bicycle.report import run_sweep_section
+    from exu_bicycle.study.report_sweep import run_sweep_section
     out = tmp_path / "out"
     users = out / "cog_sweep.csv"  # e.g. exu-bicycle sweep ... --name cog --out out
     run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=users)
     before = users.read_text()
-    with pytest.raises(ScenarioError, match="exu-bicycle sweep, which a report never replaces"):
+    with pytest.raises(SweepFileError, match="exu-bicycle sweep, which a report never replaces"):
         run_sweep_section(SCENARIOS / "sweeps" / "cog.toml", out, workers=1)
     assert users.read_text() == before
 
 
 def test_a_report_table_of_the_earlier_format_is_replaced(tmp_path):
-    from exu_bicycle.report import run_sweep_section
+    from exu_bicycle.study.report_sweep import run_sweep_section
     definition = tmp_path / "cog.toml"
     definition.write_text(f'scenario = "{(SCENARIOS / "baseline.toml").as_posix()}"\n[set]\n'
                           '"simulation.end_time" = 3.0\n[vary]\n"vehicle.cog_to_front_axle" = [0.9, 1.0]\n')
@@ -250,20 +253,20 @@ def test_a_report_table_of_the_earlier_format_is_replaced(tmp_path):
 def test_the_lock_is_the_operating_systems_and_ends_with_its_holder(base, tmp_path):
     path = tmp_path / "s.csv"
     holder = subprocess.Popen(
-        [sys.executable, "-c", "import sys, time\nfrom exu_bicycle.parameter_study import SweepFile\n"
+        [sys.executable, "-c", "import sys, time\nfrom exu_bicycle.sweeps.store import SweepFile\n"
          "with SweepFile(sys.argv[1], [], {}).locked():\n    print('locked', flush=True)\n"
          "    time.sleep(600)\n", str(path)], cwd=ROOT, stdout=subprocess.PIPE, text=True)
     try:
         assert holder.stdout.readline() == "locked\n"
-        with pytest.raises(ScenarioError, match="being written by another run"):
+        with pytest.raises(SweepFileError, match="being written by another run"):
             run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=path)
     finally:
         holder.kill()
         holder.wait(timeout=60)
     assert len(run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=path)) == 1  # released
     assert os.listdir(tmp_path) == ["s.csv"]  # nothing beside the results
-    assert parameter_study.lock_path(path).parent == pathlib.Path(tempfile.gettempdir())
-    assert parameter_study.lock_path(tmp_path / "." / "s.csv") == parameter_study.lock_path(path)
+    assert sweep_store.lock_path(path).parent == pathlib.Path(tempfile.gettempdir())
+    assert sweep_store.lock_path(tmp_path / "." / "s.csv") == sweep_store.lock_path(path)
 
 
 def test_hashes_that_look_like_numbers_stay_text(base, tmp_path):
@@ -394,11 +397,10 @@ def test_two_keys_draw_a_map(tmp_path):
     assert (tmp_path / "baseline_sweep_map.png").exists()
 
 
+@pytest.mark.mpi
 def test_mpi_three_ranks_two_workers(tmp_path, serial_csv):
-    mpiexec = shutil.which("mpiexec", path=os.path.dirname(sys.executable)) or shutil.which("mpiexec")
-    assert mpiexec, "mpiexec not found: install the [mpi] extra (mpi4py, mpich)"
     p = _cli("sweep", *CLI_ARGS, "--executor", "mpi", "--out", tmp_path,
-             runner=(mpiexec, "-n", "3", sys.executable, "-m", "mpi4py.futures", "-m", "exu_bicycle"),
+             runner=(mpiexec(), "-n", "3", sys.executable, "-m", "mpi4py.futures", "-m", "exu_bicycle"),
              timeout=180)
     assert p.returncode == 0, p.stdout + p.stderr
     assert "mpi: 2 workers" in p.stdout
@@ -411,6 +413,7 @@ def _free_port():
         return s.getsockname()[1]
 
 
+@pytest.mark.dask
 def test_dask_scheduler_and_worker_processes_on_loopback(tmp_path, serial_csv):
     bin_dir = os.path.dirname(sys.executable)
     port = _free_port()
@@ -458,6 +461,7 @@ def test_workers_with_mpi_or_dask_is_an_error_not_ignored(tmp_path, engine):
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.dask
 def test_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
     p = _cli("sweep", *CLI_ARGS, "--executor", "dask", "--scheduler", f"tcp://127.0.0.1:{_free_port()}",
              "--out", tmp_path, timeout=120)
@@ -465,10 +469,9 @@ def test_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
 
 
 def test_sweep_figure_holds_theory_lines_and_multibody_points(serial):
-    import matplotlib.pyplot as plt
     import numpy as np
-    from exu_bicycle import plotting
-    figure = plotting.sweep_figure(serial, "vehicle.cog_to_front_axle", {"under": 0.9})
+    from exu_bicycle.plotting.sweeps import sweep_figure
+    figure = sweep_figure(serial, "vehicle.cog_to_front_axle", {"under": 0.9})
     axes = figure.axes
     assert len(axes) == 4 and axes[2].get_xlabel() == "vehicle.cog_to_front_axle [m]"
     assert [ax.get_ylabel() for ax in axes] == ["ζ [-]", "steady yaw gain r/δ [1/s]",
@@ -478,16 +481,27 @@ def test_sweep_figure_holds_theory_lines_and_multibody_points(serial):
     np.testing.assert_array_equal(theory.get_ydata(), expected)
     points = {line.get_label(): line for line in axes[1].get_lines()}
     assert "multibody" in points and "multibody, spun out" in points  # a = 1.4 m spins
-    plt.close(figure)
 
 
 def test_the_cog_study_script_runs(tmp_path):
-    p = subprocess.run([sys.executable, str(SCENARIOS / "cog_study.py"), "--out", str(tmp_path),
+    p = subprocess.run([sys.executable, str(ROOT / "examples" / "cog_study.py"), "--out", str(tmp_path),
                         "--steer", "0.5", "--constant-speed"], capture_output=True, text=True,
                        timeout=240)
     assert p.returncode == 0, p.stderr
     assert "critical" in p.stdout and len(read_sweep(tmp_path / "cog_study.csv")) == 81
     assert (tmp_path / "cog_study.png").exists()
-    again = subprocess.run([sys.executable, str(SCENARIOS / "cog_study.py"), "--out", str(tmp_path)],
+    again = subprocess.run([sys.executable, str(ROOT / "examples" / "cog_study.py"), "--out", str(tmp_path)],
                            capture_output=True, text=True, timeout=240)
     assert again.returncode == 1 and "another sweep" in again.stderr and "Traceback" not in again.stderr
+
+
+def test_the_cog_study_script_prints_a_spun_car_in_words(tmp_path):
+    # at 10 deg the over car spins: no multibody gain or overshoot ("-"), spun "yes"; it used to
+    # stop with a TypeError formatting None, and printed Python's True/False
+    p = subprocess.run([sys.executable, str(ROOT / "examples" / "cog_study.py"), "--out",
+                        str(tmp_path), "--steer", "10", "--constant-speed"], capture_output=True,
+                       text=True, timeout=240)
+    assert p.returncode == 0, p.stderr
+    over = [line.split() for line in p.stdout.splitlines() if line.startswith("over ")]
+    assert over == [["over", "1.27", "1.689", "37.075", "-", "-", "yes"]]
+    assert not set(p.stdout.split()) & {"None", "nan", "True", "False"}

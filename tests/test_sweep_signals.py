@@ -12,9 +12,10 @@ import filelock
 import psutil
 import pytest
 
-from exu_bicycle import parameter_study, read_sweep
+from exu_bicycle import read_sweep
+from exu_bicycle.sweeps import store as sweep_store
 
-from conftest import ROOT, SCENARIOS
+from tests.conftest import ROOT, SCENARIOS
 
 POINTS = 600
 #: a grid that takes several seconds on two workers (3 s runs), so the signal finds it running
@@ -87,7 +88,7 @@ def test_sigterm_and_ctrl_c_keep_the_finished_points_and_stop_the_workers(tmp_pa
                                 "(the same command resumes)"]
     assert [c.pid for c in children if not _gone(c)] == []  # stopped before the command exited
     assert os.listdir(tmp_path) == ["baseline_sweep.csv"]  # no lock file, no partial figure
-    lock = filelock.FileLock(parameter_study.lock_path(path), timeout=0)
+    lock = filelock.FileLock(sweep_store.lock_path(path), timeout=0)
     lock.acquire()  # filelock.Timeout if a process still held the sweep's lock
     lock.release()
 

@@ -11,7 +11,7 @@ A manoeuvre is the ``[steer]`` table of a scenario. Its class says
 - its reference instant (:attr:`Manoeuvre.reference_time`, where the metrics' times start),
 - its metrics (:meth:`Manoeuvre.metrics`, with units in :attr:`Manoeuvre.METRICS`),
 - its linear theory (:meth:`Manoeuvre.theory`; by default the exact response of the linear
-  bicycle to the sampled input, :func:`exu_bicycle.forced.forced_response`).
+  bicycle to the sampled input, :func:`exu_bicycle.theory.forced.forced_response`).
 
 Every command (``run``, ``compare``, ``report``, ``sweep``) asks the scenario's manoeuvre
 and never which one it is; :mod:`exu_bicycle.manoeuvres` keeps the registry of shapes.
@@ -24,7 +24,8 @@ from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
 from ..mathops import NUMPY
-from ..schema import DEG, Key, ScenarioError, _Table, tidy
+from ..errors import ScenarioError
+from ..schema import DEG, Key, KeyTable, tidy
 
 START = Key("start", "start", 2.0, "s", "time the steer input begins", minimum=0.0)
 """The ``start`` key every shape has."""
@@ -37,7 +38,7 @@ def angle_key(meaning: str, default: float = 5.0) -> Key:
 
 
 @dataclass(frozen=True)
-class Manoeuvre(_Table):
+class Manoeuvre(KeyTable):
     """Base of the steer inputs (one subclass per ``steer.shape``).
 
     Attributes
@@ -61,7 +62,7 @@ class Manoeuvre(_Table):
     HEADLINE: ClassVar[str] = ""
     """The metric the sweep's ``difference_percent`` column compares (multibody vs theory)."""
     FIGURES: ClassVar[dict[str, str]] = {}
-    """The manoeuvre's own figures: name -> the function of :mod:`exu_bicycle.plotting_manoeuvres`
+    """The manoeuvre's own figures: name -> the function of :mod:`exu_bicycle.plotting.manoeuvres`
     that draws it from (multibody, theory); ``compare`` and ``report`` write
     ``<scenario>_<name>.png``."""
     RECONCILE: ClassVar[bool] = False
@@ -157,13 +158,13 @@ class Manoeuvre(_Table):
 
     def figure(self, name: str, multibody, theory):
         """The manoeuvre's figure ``name`` (one of :attr:`FIGURES`) of a comparison."""
-        from .. import plotting_manoeuvres
-        return getattr(plotting_manoeuvres, self.FIGURES[name])(multibody, theory)
+        from ..plotting import manoeuvres as figures
+        return getattr(figures, self.FIGURES[name])(multibody, theory)
 
     def theory(self, scenario):
         """The linear theory's Result for this input (default: the exact response of the
         linear bicycle to the sampled, linearly interpolated δ(t))."""
-        from ..forced import forced_response
+        from ..theory.forced import forced_response
         return forced_response(scenario)
 
     # --- file values ---------------------------------------------------------------------------

@@ -7,8 +7,8 @@
 (MSC Adams/Solver function reference, STEP): its slope is continuous, zero at both ends.
 Reference instant t0 (ISO 7401): the steer at 50 % of its final value, ``start +
 duration/2`` (the cubic is symmetric about its midpoint). Metrics: the ISO 7401 step set
-(:mod:`exu_bicycle.metrics`). Theory: the closed-form response of the linear bicycle to an
-ideal step at t0 (:func:`exu_bicycle.linear.simulate_linear`).
+(:mod:`exu_bicycle.analysis.metrics`). Theory: the closed-form response of the linear bicycle to an
+ideal step at t0 (:func:`exu_bicycle.theory.bicycle.simulate_linear`).
 """
 from __future__ import annotations
 
@@ -17,8 +17,9 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from ..mathops import NUMPY
-from ..schema import DEG, Key, ScenarioError, tidy
-from .base import START, Manoeuvre, angle_key, degrees
+from ..errors import ScenarioError
+from ..schema import DEG, Key, tidy
+from .base import Manoeuvre, angle_key, degrees
 
 
 def adams_step(t, t0: float, h0: float, t1: float, h1: float, ops=NUMPY):
@@ -99,7 +100,7 @@ class Step(Manoeuvre):
         return "times from t0 = steer at 50 % (ISO 7401)"
 
     def metrics(self, result) -> dict[str, Any]:
-        from ..metrics import step_metrics
+        from ..analysis.metrics import step_metrics
         measured = step_metrics(result)
         return {**measured.table(), "settled": measured.settled}
 
@@ -129,5 +130,5 @@ class Step(Manoeuvre):
         return lines
 
     def theory(self, scenario):
-        from ..linear import simulate_linear
+        from ..theory.step import simulate_linear
         return simulate_linear(scenario)

@@ -2,7 +2,7 @@
 
 The theory runs at the scenario's ``speed.initial`` (the study's 33.3 m/s); in drive mode
 the multibody car settles at sqrt(F/c_d) before the steer and slows in the turn — the
-reconciliation in :mod:`exu_bicycle.report` quantifies what that and the other
+reconciliation in :mod:`exu_bicycle.study.reconciliation` quantifies what that and the other
 differences do.
 """
 from __future__ import annotations
@@ -11,11 +11,13 @@ import math
 import pathlib
 from dataclasses import dataclass
 
-from .export import write_table
-from .linear import derivation, yaw_equation
-from .parameters import Scenario
-from .result import Result
-from .simulate import simulate
+from ..export.tables import write_table
+from ..manoeuvres.base import format_metric
+from ..theory.bicycle import characteristic_speed, yaw_equation
+from ..theory.derivation import damping_class, derivation
+from ..parameters import Scenario
+from ..result import Result
+from ..simulate import simulate
 
 
 @dataclass(frozen=True)
@@ -116,21 +118,56 @@ def write_comparison(comparison: Comparison, out: pathlib.Path) -> list[pathlib.
 def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str, pathlib.Path]:
     """The study's figures as PNG: Fig. 2 speed, Fig. 3 multibody and Fig. 4 theory yaw rates
     of all runs, and one overlay per scenario (Figs. 5-7). Keyed by figure name."""
-    from . import plotting
-    from .linear import damping_class
+    from ..plotting import save
+    from ..plotting.time import overlay_figure, speed_figure, yaw_rate_figure
     zetas = {c.scenario.name: c.damping_ratio for c in comparisons}
     multibody = [c.multibody for c in comparisons]
     figures = {
-        "fig2_speed": plotting.speed_figure(multibody, zetas),
-        "fig3_yaw_rate_multibody": plotting.yaw_rate_figure(
+        "fig2_speed": speed_figure(multibody, zetas),
+        "fig3_yaw_rate_multibody": yaw_rate_figure(
             multibody, "Yaw rate, multibody model (Exudyn)", zetas),
-        "fig4_yaw_rate_theory": plotting.yaw_rate_figure(
+        "fig4_yaw_rate_theory": yaw_rate_figure(
             [c.theory for c in comparisons], "Yaw rate, linear theory", zetas),
     }
     for c in comparisons:
         zeta = c.damping_ratio
-        figures[f"{c.scenario.name}_overlay"] = plotting.overlay_figure(
+        figures[f"{c.scenario.name}_overlay"] = overlay_figure(
             c.multibody, c.theory, zeta, damping_class(zeta))
         for name in c.scenario.steer.FIGURES:  # the manoeuvre's own
             figures[f"{c.scenario.name}_{name}"] = c.scenario.steer.figure(name, c.multibody, c.theory)
-    return {name: plotting.save(figure, out / f"{name}.png") for name, figure in figures.items()}
+    return {name: save(figure, out / f"{name}.png") for name, figure in figures.items()}
+
+
+def _metric_cell(value) -> str:
+    """A metric in the printed table: "-" where it does not exist (NaN; the notes say why),
+    yes/no for a flag."""
+    return f"{format_metric(value):>11s}"
+
+
+def comparison_lines(comparison: Comparison) -> list[str]:
+    """The metrics of one comparison side by side, as printed by ``exu-bicycle compare``; a "-"
+    is a metric that does not exist, and a note under the table says why."""
+    lines = []
+    zeta = comparison.damping_ratio
+    scenario = comparison.scenario
+    if zeta is None:
+        kind, limit = characteristic_speed(scenario)
+        past = (f" {limit:.1f} m/s" if kind == "critical_speed" else "")
+        lines.append(f"{scenario.name}: {scenario.steer.describe()}; unstable (past the critical "
+                     f"speed{past}): the linear car at {scenario.speed.initial:g} m/s has no "
+                     "damping ratio")
+    else:
+        lines.append(f"{scenario.name}: {scenario.steer.describe()}; zeta = {round(zeta, 3)} "
+                     f"({damping_class(zeta)})")
+    lines.append(f"  {'metric':38s} {'multibody':>11s} {'theory':>11s}  unit")
+    for name, mb, th, unit in comparison.metric_rows():
+        lines.append(f"  {name:38s} {_metric_cell(mb)} {_metric_cell(th)}  {unit}")
+    spin = spin_note(comparison.multibody)
+    if spin:
+        lines.append(f"  note: the {spin.replace('spun out', 'SPUN OUT', 1)} (-)")
+    if not comparison.theory.info.get("stable", True):
+        lines.append("  note: the theory is past its critical speed: its response grows without "
+                     "bound, no steady state, no metrics (-)")
+    for note in comparison.notes():
+        lines.append(f"  note: {note}")
+    return lines

@@ -1,177 +1,13 @@
-"""Figures (matplotlib, Agg backend, never a window). Imported only when a figure is drawn.
-
-Every ``*_figure`` function takes computed data (Results, tables) and returns a matplotlib
-Figure; :func:`save` writes it. No physics is computed here.
-"""
+"""Sweep figures: the damping ratio and a manoeuvre's metrics against one swept key (theory as
+lines, multibody as points), and the damping-ratio map over two keys."""
 from __future__ import annotations
 
-import math
-import pathlib
+import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-A4_WIDTH_IN = 6.3
-"""Text width of an A4 page with 25 mm margins [in]: figures are drawn at this width so the
-fonts read at print size."""
-
-STYLE = {"font.size": 9, "axes.titlesize": 10, "axes.labelsize": 9, "legend.fontsize": 8,
-         "axes.grid": True, "grid.alpha": 0.3, "lines.linewidth": 1.4, "savefig.dpi": 200}
-
-
-def new_figure(height_in: float = 3.4, **subplots):
-    """A report-width figure and its axes, in the project style."""
-    with plt.rc_context(STYLE):
-        figure, axes = plt.subplots(figsize=(A4_WIDTH_IN, height_in), constrained_layout=True,
-                                    **subplots)
-    return figure, axes
-
-
-def save(figure, path: str | pathlib.Path) -> pathlib.Path:
-    """Save as PNG (written beside and renamed, so no half file) and close the figure.
-
-    Raises :class:`exu_bicycle.export.OutputError` (one line naming the file) if it cannot be
-    written."""
-    from .export import OutputError, check_target
-    path = pathlib.Path(path)
-    temporary = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        check_target(path)
-        with plt.rc_context(STYLE):
-            figure.savefig(temporary)
-        temporary.replace(path)
-    except OSError as error:
-        temporary.unlink(missing_ok=True)
-        raise OutputError(error.errno, error.strerror or str(error), str(path)) from None
-    finally:
-        plt.close(figure)
-    return path
-
-
-def _label(result, zeta: float | None = None) -> str:
-    a = result.scenario.vehicle.cog_to_front_axle
-    text = f"{result.scenario.name} (a = {a:.2f} m"
-    return text + (f", ζ = {zeta:.2f})" if zeta is not None else ")")
-
-
-def speed_figure(results, zetas=None):
-    """Speed vs time of multibody runs (the study's Fig. 2)."""
-    figure, axes = new_figure()
-    for result in results:
-        zeta = (zetas or {}).get(result.scenario.name)
-        axes.plot(result.time, result["speed_m_s"],
-                  label=f"{_label(result, zeta)}, {result.scenario.speed.mode}")
-    steer = results[0].scenario.steer
-    axes.axvline(steer.reference_time, color="0.5", linestyle=":", linewidth=1.0)
-    axes.set_xlabel("time [s]")
-    axes.set_ylabel("speed |V| [m/s]")
-    axes.set_title(f"Speed of the CoG, multibody model (reference instant {steer.reference_time:g} s, "
-                   "dotted)")
-    axes.legend(loc="best")
-    return figure
-
-
-def yaw_rate_figure(results, title: str, zetas=None):
-    """Yaw rate vs time of several runs of one kind (the study's Figs. 3 and 4)."""
-    figure, axes = new_figure()
-    for result in results:
-        axes.plot(result.time, result["yaw_rate_deg_s"],
-                  label=_label(result, (zetas or {}).get(result.scenario.name)))
-    axes.set_xlabel("time [s]")
-    axes.set_ylabel("yaw rate r [°/s]")
-    axes.set_title(title)
-    axes.legend(loc="best")
-    return figure
-
-
-def damping_text(zeta: float | None, damping: str) -> str:
-    """"ζ = 0.649 (underdamped)", or "unstable (past the critical speed)" when the linear car
-    has no ζ (None or NaN: k <= 0)."""
-    if zeta is None or not math.isfinite(zeta):
-        return "unstable (past the critical speed)"
-    return f"ζ = {zeta:.3f} ({damping})"
-
-
-def overlay_figure(multibody, theory, zeta: float | None, damping: str):
-    """Multibody and theory yaw rate of one car, and their difference (Figs. 5-7).
-
-    ``zeta`` is the theory's damping ratio (None past the critical speed) and ``damping`` its
-    class. A multibody run that spun out has its spin time marked by a vertical line (in the
-    legend and the title): its yaw rate after it is that of a car sliding sideways.
-    """
-    figure, (top, bottom) = new_figure(4.2, nrows=2, sharex=True,
-                                       gridspec_kw={"height_ratios": [3, 1]})
-    top.plot(multibody.time, multibody["yaw_rate_deg_s"],
-             label=f"multibody (Exudyn), {multibody.scenario.speed.mode} speed")
-    stable = theory.info.get("stable", True)
-    top.plot(theory.time, theory["yaw_rate_deg_s"], linestyle="--",
-             label=f"linear theory, V = {theory.info.get('speed_m_s', 0.0):.4g} m/s"
-                   + ("" if stable else ", unstable: grows without bound"))
-    top.set_ylabel("yaw rate r [°/s]")
-    name = multibody.scenario.name
-    title = (f"{name}: a = {multibody.scenario.vehicle.cog_to_front_axle:.2f} m, "
-             f"{damping_text(zeta, damping)},\n{multibody.scenario.steer.describe()}")
-    spin_time = multibody.info.get("spin_time_s") if multibody.info.get("spun_out") else None
-    if spin_time is not None:
-        spin = f"multibody spun out at {spin_time:g} s"
-        for ax in (top, bottom):
-            ax.axvline(spin_time, color="C3", linestyle=":", linewidth=1.2,
-                       label=spin if ax is top else None)
-        title += f"\n{spin} (|sideslip| > {multibody.info.get('spin_sideslip_deg', 30):g}°)"
-    top.set_title(title)
-    top.legend(loc="best")
-    bottom.plot(multibody.time, multibody["yaw_rate_deg_s"] - theory["yaw_rate_deg_s"], color="0.3")
-    bottom.set_xlabel("time [s]")
-    bottom.set_ylabel("multibody − theory [°/s]")
-    return figure
-
-
-def tyre_curve_figure(columns, scenario):
-    """Lateral force vs slip angle, front and rear axle side by side.
-
-    Parameters
-    ----------
-    columns : dict
-        :func:`exu_bicycle.tyres.tyre_curve_table`: ``slip_angle_deg`` and
-        ``<model>_front_N`` / ``<model>_rear_N`` for each model.
-    scenario : Scenario
-        Its tyre model is drawn bold, the other models faint behind it.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    from .tyres import axle_load
-    with plt.rc_context(STYLE):
-        return _draw_tyre_curves(columns, scenario, axle_load)
-
-
-def _draw_tyre_curves(columns, scenario, axle_load):
-    figure, axes = new_figure(3.0, ncols=2, sharey=True)
-    chosen = scenario.tyres.model
-    models = [k[: -len("_front_N")] for k in columns if k.endswith("_front_N")]
-    colours = {m: f"C{i}" for i, m in enumerate(models)}
-    for ax, axle in zip(axes, ("front", "rear")):
-        for model in sorted(models, key=lambda m: m == chosen):  # the chosen one on top
-            bold = model == chosen
-            ax.plot(columns["slip_angle_deg"], columns[f"{model}_{axle}_N"], color=colours[model],
-                    linewidth=2.2 if bold else 1.0, alpha=1.0 if bold else 0.35,
-                    label=model + (" (scenario)" if bold else ""), zorder=3 if bold else 2)
-        ax.set_title(f"{axle} axle, static load {axle_load(scenario.vehicle, axle):.0f} N")
-        ax.set_xlabel("slip angle α [deg]")
-        ax.axhline(0.0, color="0.5", linewidth=0.6)
-        ax.axvline(0.0, color="0.5", linewidth=0.6)
-    axes[0].set_ylabel("lateral force F_y [N]")
-    handles, labels = axes[0].get_legend_handles_labels()
-    order = sorted(range(len(labels)), key=lambda i: models.index(labels[i].split(" ")[0]))
-    axes[0].legend([handles[i] for i in order], [labels[i] for i in order], loc="lower left")
-    figure.suptitle(f"{scenario.name}: tyre lateral force, a = "
-                    f"{scenario.vehicle.cog_to_front_axle:g} m")
-    return figure
-
+from ..parameters import Scenario
+from . import new_figure, save
 
 SPUN_MARK_HEIGHT = 0.03
 """Height of the spun-out crosses in a sweep panel, as a fraction of the axes (not data, so
@@ -188,7 +24,6 @@ def _region(row) -> str:
 
 def _shade_regions(axes, x, rows) -> None:
     """Shade the x ranges where the theory is under-/overdamped or unstable; ζ = 1 dashed."""
-    import numpy as np
     kinds = [_region(r) for r in rows]
     edges = np.concatenate([[x[0]], 0.5 * (x[1:] + x[:-1]), [x[-1]]])
     start = 0
@@ -234,8 +69,6 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
     blue where the theory is underdamped, orange where overdamped, grey where unstable, with
     ζ = 1 dashed. ``marks`` labels particular values of the key (e.g. the study's cars).
     """
-    import numpy as np
-    from matplotlib.patches import Patch
     numeric = all(isinstance(r[key], (int, float)) and not isinstance(r[key], bool) for r in rows)
     rows = sorted(rows, key=lambda r: r[key]) if numeric else list(rows)
     labels = [str(r[key]) for r in rows]
@@ -288,8 +121,6 @@ def sweep_map_figure(rows, key_x: str, key_y: str):
     """Map of the theory's damping ratio over two varied keys (colours capped at ζ = 3), with
     the stability boundary (red; the exact critical speed where one key is the speed) and
     ζ = 1 (white dashed); spun multibody runs are crossed."""
-    import numpy as np
-    from matplotlib.lines import Line2D
     xs = sorted({r[key_x] for r in rows})
     ys = sorted({r[key_y] for r in rows})
     zeta = np.full((len(ys), len(xs)), np.nan)
@@ -328,10 +159,28 @@ def sweep_map_figure(rows, key_x: str, key_y: str):
 
 
 def _unit_of(key: str) -> str:
-    from .parameters import Scenario
     table, _, name = key.partition(".")
     cls = Scenario.tables().get(table)
     for k in getattr(cls, "KEYS", ()):
         if k.name == name:
             return k.unit or "-"
     return "-"
+
+
+def panel_metrics(steer) -> dict[str, str]:
+    """{name: unit} of a manoeuvre's ``SWEEP_PANELS`` (the metrics :func:`sweep_figure` draws)."""
+    return {name: steer.METRICS[name] for name in steer.SWEEP_PANELS}
+
+
+def save_sweep_figures(rows, keys, stem, steer) -> list:
+    """Draw and save the figure of a sweep's rows: the manoeuvre's panel metrics over the one key
+    that varies (``<stem>_sweep.png``), or the damping-ratio map over two numeric keys
+    (``<stem>_sweep_map.png``); none for more. Returns the paths."""
+    varying = [k for k in keys if len({str(r[k]) for r in rows}) > 1]
+    numeric = all(isinstance(r[k], (int, float)) for r in rows for k in varying)
+    if len(varying) == 1:
+        return [save(sweep_figure(rows, varying[0], metrics=panel_metrics(steer)),
+                     f"{stem}_sweep.png")]
+    if len(varying) == 2 and numeric:
+        return [save(sweep_map_figure(rows, *varying), f"{stem}_sweep_map.png")]
+    return []

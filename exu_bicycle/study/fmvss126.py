@@ -28,8 +28,10 @@ import math
 import pathlib
 from dataclasses import dataclass
 
-from .manoeuvres.sine_with_dwell import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
-from .parameters import GRAVITY, Scenario, ScenarioError
+from ..manoeuvres.sine_with_dwell import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
+from ..errors import OptionError, ScenarioError
+from ..parameters import Scenario
+from ..schema import GRAVITY
 
 SIS_RATE_SW_DEG_S = 13.5
 """Steering-wheel rate of the slowly increasing steer [deg/s] (S7.6)."""
@@ -73,13 +75,13 @@ def amplitude_series(reference_sw_deg: float) -> list[float]:
 def procedure_scenarios(scenario: Scenario, speed_kmh: float = SPEED_KMH) -> tuple[Scenario, Scenario]:
     """(slowly increasing steer, sine-with-dwell base) for a car: its vehicle and tyres, the
     standard's inputs, constant speed."""
-    from .linear import understeer_gradient
+    from ..theory.bicycle import understeer_gradient
     speed = speed_kmh / 3.6
     vehicle = scenario.vehicle
     # road-wheel angle for 0.6 g in the linear theory, l/R + K a_y, to size the ramp
     per_g = vehicle.wheelbase * GRAVITY / speed ** 2 + understeer_gradient(scenario)
     if per_g <= 0.0:
-        raise ScenarioError(f"the car is past its critical speed at {speed_kmh:g} km/h: no "
+        raise OptionError(f"the car is past its critical speed at {speed_kmh:g} km/h: no "
                             "slowly increasing steer reaches 0.3 g", key="--speed-kmh",
                             value=speed_kmh)
     rate = SIS_RATE_SW_DEG_S / vehicle.steering_ratio
@@ -122,8 +124,8 @@ COLUMNS = ["amplitude_steering_wheel_deg", "amplitude_road_wheel_deg", "multiple
 def run_procedure(scenario: Scenario, out: pathlib.Path, executor=None, workers: int = 1,
                   speed_kmh: float = SPEED_KMH, progress: bool = False) -> Procedure:
     """Run the slowly increasing steer, then the series, through the sweep engine."""
-    from .parameter_study import run_sweep
-    from .simulate import simulate
+    from ..sweeps.run import run_sweep
+    from ..simulate import simulate
     ramp, dwell = procedure_scenarios(scenario, speed_kmh)
     reference = ramp.steer.metrics(simulate(ramp))["steer_at_0_3g_deg"]
     if not math.isfinite(reference) or reference <= 0.0:
@@ -167,8 +169,9 @@ def _run_row(row: dict, reference_sw: float, ratio: float) -> dict:
 
 def write_procedure(procedure: Procedure, out: pathlib.Path) -> list[pathlib.Path]:
     """``<name>_sine_with_dwell.csv`` (one row per run) and ``<name>_sine_with_dwell.png``."""
-    from . import plotting_fmvss126
-    from .export import write_table
+    from ..plotting import save
+    from ..plotting.fmvss126 import sine_with_dwell_figure
+    from ..export.tables import write_table
     name = procedure.scenario.name
     comments = [f"FMVSS 126 sine with dwell of {name}: A = {procedure.reference_sw_deg:.1f} deg "
                 f"steering wheel ({procedure.reference_road_deg:.3f} deg road wheel, steering ratio "
@@ -179,6 +182,23 @@ def write_procedure(procedure: Procedure, out: pathlib.Path) -> list[pathlib.Pat
                 f"overall: {'pass' if procedure.passes else 'FAIL'}"]
     table = write_table(out / f"{name}_sine_with_dwell.csv", COLUMNS,
                         [[run[c] for c in COLUMNS] for run in procedure.runs], comments)
-    figure = plotting_fmvss126.save(plotting_fmvss126.sine_with_dwell_figure(procedure),
-                                    out / f"{name}_sine_with_dwell.png")
+    figure = save(sine_with_dwell_figure(procedure), out / f"{name}_sine_with_dwell.png")
     return [table, figure]
+
+
+def summary_text(procedure: Procedure, speed_kmh: float = SPEED_KMH) -> str:
+    """The procedure in one line: A, the runs, the largest yaw-rate ratios, the smallest lateral
+    displacement where it is required, and whether the passive car passes."""
+    runs = procedure.runs
+    worst = {name: max((r[name] for r in runs if r[name] is not None), default=float("nan"))
+             for name in ("yaw_rate_ratio_1_00_s", "yaw_rate_ratio_1_75_s")}
+    required = [r["lateral_displacement_1_07_s_m"] for r in runs
+                if r["passes_lateral_displacement"] is not None]
+    displacement = (f"smallest lateral displacement from 5A {min(required):.2f} m" if required
+                    else "no run at 5A or more")
+    return (f"{procedure.scenario.name}: FMVSS 126 sine with dwell at {speed_kmh:g} km/h, A = "
+            f"{procedure.reference_sw_deg:.1f} deg steering wheel ({procedure.reference_road_deg:.3f} "
+            f"deg road wheel); {len(runs)} runs up to {max(r['amplitude_steering_wheel_deg'] for r in runs):.0f} deg; "
+            f"largest yaw-rate ratios {worst['yaw_rate_ratio_1_00_s']:.3f} (1.00 s) and "
+            f"{worst['yaw_rate_ratio_1_75_s']:.3f} (1.75 s), {displacement}; the passive car "
+            f"{'PASSES' if procedure.passes else 'FAILS'}")

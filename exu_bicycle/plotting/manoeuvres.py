@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .plotting import new_figure
+from . import new_figure
 
 
 def _understeer(result):
@@ -32,9 +32,9 @@ def _understeer(result):
 
 def ramp_figure(multibody, theory):
     """Handling diagram of a slowly increasing steer: understeer and steer against a_y."""
-    from .linear import understeer_gradient
-    from .manoeuvres.ramp import GRADIENT_FIT_M_S2, REFERENCE_FIT_G
-    from .schema import GRAVITY
+    from ..theory.bicycle import understeer_gradient
+    from ..manoeuvres.ramp import GRADIENT_FIT_M_S2, REFERENCE_FIT_G
+    from ..schema import GRAVITY
     steer = multibody.scenario.steer
     sign = 1.0 if steer.angle >= 0 else -1.0
     figure, (left, right) = new_figure(3.4, ncols=2)
@@ -68,8 +68,8 @@ def ramp_figure(multibody, theory):
 
 def _intercept(result, k_deg_g: float) -> float:
     """Offset [deg] of the line of slope K through the multibody data at the fit range's middle."""
-    from .manoeuvres.ramp import GRADIENT_FIT_M_S2
-    from .schema import GRAVITY
+    from ..manoeuvres.ramp import GRADIENT_FIT_M_S2
+    from ..schema import GRAVITY
     ay, _, understeer = _understeer(result)
     sign = 1.0 if result.scenario.steer.angle >= 0 else -1.0
     middle = 0.5 * sum(GRADIENT_FIT_M_S2)

@@ -22,11 +22,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .linear import (characteristic_speed, derivation, steady_yaw_gain, yaw_equation,
-                     yaw_rate_step_response)
-from .metrics import has_settled, steady_value
-from .parameters import GRAVITY, Scenario
-from .simulate import simulate
+from ..theory.bicycle import characteristic_speed, steady_yaw_gain, yaw_equation
+from ..theory.derivation import derivation_values
+from ..theory.step import yaw_rate_step_response
+from ..analysis.metrics import has_settled, steady_value
+from ..parameters import Scenario
+from ..schema import GRAVITY
+from ..simulate import simulate
 
 SMALL_STEER_DEG = (0.05, 0.5)
 RAMPS_S = (0.01, 0.2)
@@ -102,7 +104,7 @@ def reconcile(scenario: Scenario) -> Reconciliation:
         theory = np.degrees(yaw_rate_step_response(linear, run.time))
         ramps[ramp] = (None if not steady else
                        100.0 * float(np.abs(run["yaw_rate_deg_s"] - theory).max()) / abs(steady))
-    table = {row.symbol: row.value for row in derivation(scenario)}
+    table = derivation_values(scenario)
     kind, limit = characteristic_speed(scenario)
     theory = _theory(scenario, scenario.speed.initial)
     return Reconciliation(

@@ -1,0 +1,8 @@
+"""The study: multibody against theory and what it adds up to.
+
+- :mod:`.compare`: multibody and theory of one scenario, their metrics and files;
+- :mod:`.reconciliation`: the runs that separate why multibody and theory part;
+- :mod:`.report`: the whole study as ``report.md`` with its files, its sections in
+  :mod:`.report_reconciliation` and :mod:`.report_sweep`, numbers formatted by :mod:`.markdown`;
+- :mod:`.fmvss126`: the FMVSS 126 sine-with-dwell procedure.
+"""
