@@ -101,3 +101,21 @@ def pytest_runtest_setup(item):
     for marker in ("mpi", "dask"):
         if item.get_closest_marker(marker) is not None and _missing(marker):
             pytest.skip(_missing(marker))
+
+
+@pytest.fixture
+def disk_full_at_tab(monkeypatch):
+    """A switch: ``disk_full_at_tab(True)`` makes the atomic writer's rename fail with ENOSPC for
+    a ``.tab`` target (the disk fills up between a run's CSV and its ADAMS file);
+    ``disk_full_at_tab(False)`` undoes it."""
+    from exu_bicycle.export import atomic
+    real_replace = os.replace
+
+    def full_at_the_tab(source, target):
+        if str(target).endswith(".tab"):
+            raise OSError(28, "No space left on device")
+        return real_replace(source, target)
+
+    def switch(on: bool = True):
+        monkeypatch.setattr(atomic.os, "replace", full_at_the_tab if on else real_replace)
+    return switch

@@ -132,21 +132,13 @@ def test_run_with_an_output_in_the_way_writes_neither_file(tmp_path):
     assert not any((tmp_path / "critical.tab").iterdir())
 
 
-def test_run_that_cannot_write_leaves_the_old_pair(tmp_path, monkeypatch, capsys):
+def test_run_that_cannot_write_leaves_the_old_pair(tmp_path, disk_full_at_tab, capsys):
     # the disk fills up between the CSV and the .tab: the old pair stays, one line, exit 2
-    import os
-    from exu_bicycle.export import atomic
     from exu_bicycle.cli import main
     args = ["run", str(SCENARIOS / "critical.toml"), "--out", str(tmp_path), *SHORT]
     assert main(args) == 0
     before = {x.name: x.read_bytes() for x in tmp_path.iterdir()}
-    real_replace = os.replace
-
-    def full_at_the_tab(source, target):
-        if str(target).endswith(".tab"):
-            raise OSError(28, "No space left on device")
-        return real_replace(source, target)
-    monkeypatch.setattr(atomic.os, "replace", full_at_the_tab)
+    disk_full_at_tab(True)
     capsys.readouterr()
     assert main(args) == 2
     out, err = capsys.readouterr()

@@ -81,33 +81,25 @@ def test_failed_write_leaves_no_file(result, tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_result_files_are_written_together_or_not_at_all(result, tmp_path, monkeypatch):
-    import os
+def test_result_files_are_written_together_or_not_at_all(result, tmp_path, disk_full_at_tab):
     import exu_bicycle.export as export
-    from exu_bicycle.export import atomic
     csv_path, tab_path = tmp_path / "under.csv", tmp_path / "under.tab"
-    real_replace = os.replace
-
-    def second_fails(source, target):
-        if str(target).endswith(".tab"):
-            raise OSError(28, "No space left on device")
-        return real_replace(source, target)
-    monkeypatch.setattr(atomic.os, "replace", second_fails)
+    disk_full_at_tab(True)
     # no old files: the CSV that was already renamed into place is taken back out
     with pytest.raises(OutputError) as caught:
         export.write_result_files(result, csv_path, tab_path)
     assert str(caught.value) == f"cannot write {tab_path}: No space left on device"
     assert list(tmp_path.iterdir()) == []
     # old files: both stay as they were
-    monkeypatch.setattr(atomic.os, "replace", real_replace)
+    disk_full_at_tab(False)
     csv_path.write_text("old csv")
     tab_path.write_text("old tab")
-    monkeypatch.setattr(atomic.os, "replace", second_fails)
+    disk_full_at_tab(True)
     with pytest.raises(OutputError):
         export.write_result_files(result, csv_path, tab_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["under.csv", "under.tab"]
     assert (csv_path.read_text(), tab_path.read_text()) == ("old csv", "old tab")
-    monkeypatch.setattr(atomic.os, "replace", real_replace)
+    disk_full_at_tab(False)
     export.write_result_files(result, csv_path, tab_path)
     assert read_csv(csv_path).scenario == result.scenario and read_adams(tab_path)[1]["Model"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["under.csv", "under.tab"]
