@@ -1,7 +1,9 @@
 """Result of a run: time histories keyed by column name, the scenario and solver info.
 
-The multibody solve (:func:`exu_bicycle.simulate`) returns one; the linear theory of a
-later issue returns the same type, so export, metrics and plots treat both alike.
+The multibody solve (:func:`exu_bicycle.simulate`) returns one; the linear theory
+(:mod:`exu_bicycle.theory`) returns the same type, so export, metrics and plots treat both
+alike. The file writers are :mod:`exu_bicycle.export`'s, which builds on this module; the
+:meth:`Result.to_csv` and :meth:`Result.to_adams` shortcuts import it when called.
 """
 from __future__ import annotations
 
@@ -19,7 +21,8 @@ class SolverFailure(RuntimeError):
     Attributes
     ----------
     histories : dict or None
-        The sensor histories up to the last completed step (as :func:`solve` returns them).
+        The sensor histories up to the last completed step (as
+        :func:`exu_bicycle.model.solve` returns them).
     info : dict or None
         Solver statistics of the failed run.
     result : Result or None

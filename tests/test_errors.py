@@ -36,7 +36,7 @@ def test_errors_pickle_as_they_are():  # a worker process hands them back to the
 
 
 def test_the_output_directory_is_an_option_not_a_scenario(tmp_path):
-    from exu_bicycle.cli import check_output_directory
+    from exu_bicycle.cli.common import check_output_directory
     blocker = tmp_path / "file"
     blocker.write_text("")
     with pytest.raises(OptionError, match="--out") as caught:

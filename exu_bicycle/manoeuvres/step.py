@@ -8,7 +8,7 @@
 Reference instant t0 (ISO 7401): the steer at 50 % of its final value, ``start +
 duration/2`` (the cubic is symmetric about its midpoint). Metrics: the ISO 7401 step set
 (:mod:`exu_bicycle.analysis.metrics`). Theory: the closed-form response of the linear bicycle to an
-ideal step at t0 (:func:`exu_bicycle.theory.bicycle.simulate_linear`).
+ideal step at t0 (:func:`exu_bicycle.theory.step.simulate_linear`).
 """
 from __future__ import annotations
 

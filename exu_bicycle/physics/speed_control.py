@@ -46,7 +46,7 @@ def traction_limit(scenario: Scenario) -> float:
     """μ m g [N]: the largest longitudinal force the tyres can transmit.
 
     μ is ``tyres.friction_coefficient``, m the body mass (the axle loads carry the body
-    only, as in :func:`exu_bicycle.physics.tyres.axle_load`), g = :data:`~exu_bicycle.parameters.GRAVITY`.
+    only, as in :func:`exu_bicycle.physics.tyres.axle_load`), g = :data:`~exu_bicycle.schema.GRAVITY`.
     """
     return scenario.tyres.friction_coefficient * scenario.vehicle.mass * GRAVITY
 

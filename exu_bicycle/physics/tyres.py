@@ -178,7 +178,7 @@ def axle_mass(vehicle: Vehicle, axle: str) -> float:
 
 
 def axle_load(vehicle: Vehicle, axle: str) -> float:
-    """Static axle load F_z = g * :func:`axle_mass` [N] (g = :data:`~exu_bicycle.parameters.GRAVITY`)."""
+    """Static axle load F_z = g * :func:`axle_mass` [N] (g = :data:`~exu_bicycle.schema.GRAVITY`)."""
     return GRAVITY * axle_mass(vehicle, axle)
 
 

@@ -36,7 +36,7 @@ def theory_grid(scenario) -> tuple[np.ndarray, int]:
 def forced_response(scenario, speed: float | None = None):
     """The linear theory's :class:`~exu_bicycle.result.Result` for the scenario's steer input.
 
-    Same columns as :func:`exu_bicycle.theory.bicycle.simulate_linear`; ``info["model"]`` says how it
+    Same columns as :func:`exu_bicycle.theory.step.simulate_linear`; ``info["model"]`` says how it
     was computed. Past the critical speed the response diverges: ``info["stable"]`` is False
     and the samples after it leaves the float range are NaN.
     """

@@ -1,0 +1,164 @@
+"""Command line: ``exu-bicycle COMMAND ...``.
+
+Commands (one function each, registered in :data:`COMMANDS`):
+
+- ``run SCENARIO.toml ... [--out DIR] [--set table.key=value ...]``: multibody runs, CSV and
+  ADAMS-style files.
+- ``linear SCENARIO.toml ...``: the linear theory's derivation table and response.
+- ``compare SCENARIO.toml ...``: multibody vs theory, metrics and the study's figures.
+- ``report SCENARIO.toml ...``: all of it plus the reconciliation runs and report.md.
+- ``sine-with-dwell SCENARIO.toml [--speed-kmh KMH]``: the FMVSS 126 procedure.
+- ``tyre-curve SCENARIO.toml [--out DIR] [--set ...]``: lateral force vs slip angle of each
+  tyre model, front and rear, as CSV and PNG.
+- ``sweep SCENARIO.toml --vary table.key=... [--workers N] [--executor local|mpi|dask]``:
+  a parameter study, one CSV row per grid point.
+
+Exit codes: 0 success (a spin is a result); 1 a solver failure (the history computed so far
+is written, and the message says so); 2 bad input (file, key or value) or an output file
+that cannot be written, with a one-line message and nothing written for that run; 130
+interrupted (Ctrl-C); 141 the reader of the output went away (a closed pipe); 143 terminated
+(SIGTERM).
+
+This module is the program (parser, command registry, exit codes); each command is a function
+in :mod:`.run`, :mod:`.study` or :mod:`.sweep`, with what they share in :mod:`.common`. The
+commands import the library's modules when they run, so ``exu-bicycle --help`` stays fast.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from dataclasses import dataclass
+from typing import Callable
+
+from ..errors import InputError, cause_of
+from ..result import SolverFailure
+from . import run, study, sweep
+from .common import (EXIT_BROKEN_PIPE, EXIT_FAILURE, EXIT_INPUT, EXIT_INTERRUPTED, EXIT_OK,
+                     EXIT_TERMINATED, Terminated, raise_terminated, scenario_arguments)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with the project's exit code for bad input."""
+
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_INPUT, f"{self.prog}: error: {message}\n")
+
+
+@dataclass(frozen=True)
+class Command:
+    """A subcommand: what runs it and its help texts."""
+
+    run: Callable
+    help: str
+    description: str
+    many: bool = True
+    arguments: Callable | None = None  # adds the command's own options
+
+
+#: command name -> Command
+COMMANDS: dict[str, Command] = {
+    "run": Command(
+        run.run_command, "simulate scenarios; write CSV and ADAMS-style files",
+        "Simulate scenario files with the multibody model; write DIR/<name>.csv and "
+        "DIR/<name>.tab."),
+    "linear": Command(
+        run.linear_command, "linear bicycle theory: derivation table and closed-form response",
+        "Print the linear bicycle's derivation table; write DIR/<name>_linear.csv and "
+        "DIR/<name>_derivation.csv."),
+    "compare": Command(
+        study.compare_command, "multibody vs linear theory: metrics, CSV and the study's figures",
+        "Run multibody and theory; write DIR/<name>_compare.csv, DIR/<name>_metrics.csv, "
+        "DIR/<name>_overlay.png and the figures fig2_speed.png, fig3_yaw_rate_multibody.png, "
+        "fig4_yaw_rate_theory.png."),
+    "report": Command(
+        study.report_command, "the whole study: runs, theory, comparison, figures and report.md",
+        "Run multibody and theory for each scenario, the reconciliation runs (constant vs "
+        "drive speed, 0.05/0.5/5 deg, steer ramp) and write every CSV, ADAMS-style file and "
+        "figure with DIR/report.md.", arguments=study.report_arguments),
+    "sine-with-dwell": Command(
+        study.sine_with_dwell_command, "the FMVSS 126 procedure: slowly increasing steer, then the sine-with-dwell series",
+        "Find A from a slowly increasing steer (13.5 deg/s at the steering wheel, 0.3 g), run "
+        "the sine-with-dwell series from 1.5A in 0.5A steps both ways (through the sweep "
+        "engine), score it against the standard's limits; writes "
+        "DIR/<name>_sine_with_dwell.csv and DIR/<name>_sine_with_dwell.png.", many=False,
+        arguments=study.sine_with_dwell_arguments),
+    "tyre-curve": Command(
+        run.tyre_curve_command, "plot and tabulate lateral force vs slip angle of the tyre models",
+        "Lateral force vs slip angle over the study's +-12 deg, front and rear axle, for the "
+        "scenario's tyre model (bold) and the others (faint); writes "
+        "DIR/<name>_tyre_curve.csv and DIR/<name>_tyre_curve.png.", many=False),
+    "sweep": Command(
+        sweep.sweep_command, "parameter study over any scenario keys (CoG position, speed, ...)",
+        "Run the grid of the varied keys, multibody and theory at each point; append one row "
+        "per point to DIR/<name>_sweep.csv as points finish (a rerun skips the points already "
+        "there) and plot the curves (one key) or the damping-ratio map (two keys).",
+        many=False, arguments=sweep.sweep_arguments),
+}
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="exu-bicycle",
+                     description="Three-block Exudyn bicycle model of a car's steering response.")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for name, command in COMMANDS.items():
+        sub = commands.add_parser(name, help=command.help, description=command.description)
+        scenario_arguments(sub, command.many)
+        if command.arguments:
+            command.arguments(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``exu-bicycle`` console script."""
+    args = _parser().parse_args(argv)
+    import signal
+    import threading
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, raise_terminated) if main_thread else None
+    try:
+        return COMMANDS[args.command].run(args)
+    except Terminated:
+        print("exu-bicycle: terminated (SIGTERM)", file=sys.stderr)
+        return EXIT_TERMINATED
+    except InputError as error:  # a scenario, an option, an output that cannot be written, ...
+        print(f"exu-bicycle: error: {error}", file=sys.stderr)
+        return EXIT_INPUT
+    except SolverFailure as failure:  # compare, report: a run the solver could not finish
+        print(f"exu-bicycle: error: {failure}", file=sys.stderr)
+        return EXIT_FAILURE
+    except KeyboardInterrupt:
+        print("exu-bicycle: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except SystemError as error:  # Exudyn hands a signal inside its solver back as SystemError
+        if cause_of(error, Terminated):
+            print("exu-bicycle: terminated (SIGTERM)", file=sys.stderr)
+            return EXIT_TERMINATED
+        if not cause_of(error, KeyboardInterrupt):
+            raise
+        print("exu-bicycle: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:  # the reader of our output went away (| head)
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
+    except OSError as error:  # anything else of the system (e.g. no processes for the workers)
+        where = f"{error.filename}: " if error.filename else ""
+        print(f"exu-bicycle: error: {where}{error.strerror or error}", file=sys.stderr)
+        return EXIT_FAILURE
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _silence_stdout() -> None:
+    """Point stdout at the null device: the interpreter's final flush into the closed pipe
+    would otherwise print "Exception ignored ... BrokenPipeError" and exit 120."""
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+
+
+__all__ = ["COMMANDS", "EXIT_BROKEN_PIPE", "EXIT_FAILURE", "EXIT_INPUT", "EXIT_INTERRUPTED",
+           "EXIT_OK", "EXIT_TERMINATED", "main"]

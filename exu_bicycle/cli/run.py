@@ -1,0 +1,81 @@
+"""The commands of one scenario's own files: ``run`` (multibody), ``linear`` (theory) and
+``tyre-curve``."""
+from __future__ import annotations
+
+import pathlib
+import sys
+
+from ..result import SolverFailure
+from .common import EXIT_FAILURE, EXIT_OK, load_all
+
+
+def result_paths(out: pathlib.Path, scenario) -> tuple[pathlib.Path, pathlib.Path]:
+    """``DIR/<name>.csv`` and ``DIR/<name>.tab``; raises OutputError, before anything runs, if
+    something other than a file is in the way of either."""
+    from ..export.atomic import check_target
+    return (check_target(out / f"{scenario.name}.csv"), check_target(out / f"{scenario.name}.tab"))
+
+
+def run_command(args) -> int:
+    from ..analysis.summary import drive_speed_note, summary_line
+    from ..export import write_result_files
+    from ..simulate import simulate
+    status = EXIT_OK
+    scenarios = load_all(args)
+    targets = [result_paths(args.out, scenario) for scenario in scenarios]
+    for scenario, (csv_target, tab_target) in zip(scenarios, targets):
+        try:
+            result = simulate(scenario)
+        except SolverFailure as failure:
+            written = ""
+            if failure.result is not None:  # keep what was computed
+                partial = failure.result
+                files = write_result_files(partial, csv_target, tab_target)
+                written = (f"; partial results to t = {partial.time[-1]:g} s written to "
+                           f"{files[0]}, {files[1]}")
+            print(f"exu-bicycle: error: {failure}{written}", file=sys.stderr, flush=True)
+            status = EXIT_FAILURE
+            continue
+        csv_path, tab_path = write_result_files(result, csv_target, tab_target)  # both or neither
+        print(f"{summary_line(result)} -> {csv_path}, {tab_path}", flush=True)
+        note = drive_speed_note(result)
+        if note:
+            print(f"exu-bicycle: note: {note}", file=sys.stderr, flush=True)
+    return status
+
+
+def linear_command(args) -> int:
+    from ..study.compare import write_derivation
+    from ..theory.derivation import derivation
+    from ..theory.step import simulate_linear
+    for scenario in load_all(args):
+        result = simulate_linear(scenario)
+        print(f"{scenario.name}: linear bicycle at V = {scenario.speed.initial:g} m/s, "
+              f"steer {scenario.to_mapping()['steer']['angle_deg']:g} deg")
+        for row in derivation(scenario):
+            value = "-" if row.value is None else f"{row.value:.6g}"
+            print(f"  {row.symbol:20s} {value:>14s} {row.unit:12s} {row.quantity}"
+                  + (f" ({row.note})" if row.note else ""))
+        if not result.info["stable"]:
+            print(f"  WARNING: {result.info['warning']}")
+        linear_csv = result.to_csv(args.out / f"{scenario.name}_linear.csv")
+        derivation_csv = write_derivation(scenario, args.out)
+        print(f"  -> {linear_csv}, {derivation_csv}", flush=True)
+    return EXIT_OK
+
+
+def tyre_curve_command(args) -> int:
+    from ..export.tables import write_columns
+    from ..plotting import save
+    from ..plotting.tyres import tyre_curve_figure
+    from ..physics.tyres import TYRE_CURVE_RANGE_DEG, tyre_curve_table
+    scenario = load_all(args)[0]
+    columns = tyre_curve_table(scenario)
+    stem = args.out / f"{scenario.name}_tyre_curve"
+    meta = {"scenario_name": scenario.name, "tyre_model": scenario.tyres.model,
+            "slip_range_deg": TYRE_CURVE_RANGE_DEG, "scenario": scenario.to_mapping()}
+    csv_path = write_columns(stem.with_suffix(".csv"), columns, "exu_bicycle tyre curve", meta)
+    png_path = save(tyre_curve_figure(columns, scenario), stem.with_suffix(".png"))
+    print(f"{scenario.name}: tyre model {scenario.tyres.model}, front and rear over "
+          f"+-{TYRE_CURVE_RANGE_DEG:g} deg -> {csv_path}, {png_path}", flush=True)
+    return EXIT_OK

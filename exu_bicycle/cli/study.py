@@ -1,0 +1,65 @@
+"""The study's commands: ``compare`` (multibody against theory), ``report`` (the whole study)
+and ``sine-with-dwell`` (the FMVSS 126 procedure)."""
+from __future__ import annotations
+
+import argparse
+import pathlib
+import sys
+
+from ..errors import OptionError
+from .common import EXIT_OK, check_output_directory, check_workers, load_all
+
+
+def compare_command(args) -> int:
+    from ..study.compare import compare, comparison_lines, write_comparison, write_figures
+    comparisons = []
+    for scenario in load_all(args):
+        comparison = compare(scenario)
+        comparisons.append(comparison)
+        paths = write_comparison(comparison, args.out)
+        print("\n".join(comparison_lines(comparison)))
+        print("  -> " + ", ".join(map(str, paths)), flush=True)
+    figures = write_figures(comparisons, args.out)
+    print("figures -> " + ", ".join(map(str, figures.values())))
+    return EXIT_OK
+
+
+def report_command(args) -> int:
+    from ..study.report import write_report
+    from ..study.report_sweep import load_report_sweep
+    scenarios = load_all(args, make_out=False)
+    if args.sweep is not None:
+        load_report_sweep(args.sweep)  # validate it before anything runs
+    check_output_directory(args.out)
+    report, paths = write_report(scenarios, args.out, args.sweep)
+    print(f"{len(paths)} files and {report} written to {args.out}/")
+    return EXIT_OK
+
+
+def report_arguments(command: argparse.ArgumentParser) -> None:
+    command.add_argument("--sweep", type=pathlib.Path, default=None, metavar="SWEEP.toml",
+                         help="also run this sweep definition and show its curve "
+                              "(e.g. scenarios/sweeps/cog.toml)")
+
+
+def sine_with_dwell_command(args) -> int:
+    from ..sweeps.executors import open_engine
+    from ..study.fmvss126 import run_procedure, summary_text, write_procedure
+    if not args.speed_kmh > 0.0:
+        raise OptionError("expected a positive speed", key="--speed-kmh", value=args.speed_kmh)
+    check_workers(args.workers)
+    (scenario,) = load_all(args)
+    with open_engine("local", args.workers) as engine:
+        procedure = run_procedure(scenario, args.out, engine.executor, engine.workers,
+                                  args.speed_kmh, progress=not args.quiet and sys.stderr.isatty())
+    paths = write_procedure(procedure, args.out)
+    print(f"{summary_text(procedure, args.speed_kmh)} -> " + ", ".join(map(str, paths)), flush=True)
+    return EXIT_OK
+
+
+def sine_with_dwell_arguments(command: argparse.ArgumentParser) -> None:
+    command.add_argument("--speed-kmh", type=float, default=80.0, metavar="KMH",
+                         help="test speed (default: the standard's 80 km/h), held constant")
+    command.add_argument("--workers", type=int, default=None, metavar="N",
+                         help="local worker processes for the series (default: all cores)")
+    command.add_argument("--quiet", action="store_true", help="no progress bar")
