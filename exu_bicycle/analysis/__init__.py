@@ -1,3 +1,7 @@
-"""Measurements on time histories (pure functions): the step-steer metrics of ISO 7401 in
-:mod:`.metrics`; the manoeuvres (:mod:`exu_bicycle.manoeuvres`) build their metrics on them.
+"""What a run measured, as pure functions of its time histories:
+
+- :mod:`.metrics`: the step-steer metrics of ISO 7401 (the manoeuvres,
+  :mod:`exu_bicycle.manoeuvres`, build their metrics on them);
+- :mod:`.summary`: a multibody run in words (the command line's one-line summary, the
+  drive-mode speed note).
 """
