@@ -27,7 +27,6 @@ class Doublet(Manoeuvre):
     angle: float = 1.0 * DEG
 
     SHAPE: ClassVar[str] = "doublet_test"
-    TITLE: ClassVar[str] = "test doublet"
     KEYS: ClassVar[tuple] = (
         Key("start", "start", 2.0, "s", "start", minimum=0.0),
         Key("width", "width", 1.0, "s", "length of the doublet", minimum=0.0, open_minimum=True),

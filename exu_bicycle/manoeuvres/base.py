@@ -51,8 +51,6 @@ class Manoeuvre(KeyTable):
 
     TABLE: ClassVar[str] = "steer"
     SHAPE: ClassVar[str] = ""
-    TITLE: ClassVar[str] = ""
-    """What the input is, for titles and docs, with the standard that defines it."""
     METRICS: ClassVar[dict[str, str]] = {}
     """The manoeuvre's metrics and their units, in the order of the metrics CSV."""
     SWEEP_FLAGS: ClassVar[tuple[str, ...]] = ()
@@ -99,8 +97,10 @@ class Manoeuvre(KeyTable):
 
     @property
     def final_angle(self) -> float:
-        """δ held after the input ends [rad] (0 for inputs that return to straight ahead)."""
-        return float(self.steer_angle(self.input_end + 1.0))
+        """δ held after the input ends [rad]: δ(t) after its last breakpoint, 0 for inputs that
+        return to straight ahead (a sine's sin(2πN) residue, ~1e-16 of the amplitude, is 0)."""
+        held = float(self.steer_angle(self.input_end + 1.0))
+        return 0.0 if abs(held) <= 1e-12 * self.amplitude else held
 
     @property
     def amplitude(self) -> float:

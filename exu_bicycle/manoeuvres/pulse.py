@@ -33,7 +33,6 @@ class Pulse(Manoeuvre):
     angle: float = 1.0 * DEG
 
     SHAPE: ClassVar[str] = "pulse"
-    TITLE: ClassVar[str] = "triangular pulse steer (ISO 7401)"
     KEYS: ClassVar[tuple[Key, ...]] = (
         START,
         Key("duration", "duration", 0.5, "s", "base of the triangular pulse", minimum=0.0,
@@ -52,10 +51,6 @@ class Pulse(Manoeuvre):
 
     def breakpoints(self) -> tuple[float, ...]:
         return (self.start, self.start + 0.5 * self.duration, self.start + self.duration)
-
-    @property
-    def final_angle(self) -> float:
-        return 0.0
 
     @property
     def reference_time(self) -> float:

@@ -60,7 +60,6 @@ class Ramp(Manoeuvre):
     angle: float = 5.0 * DEG
 
     SHAPE: ClassVar[str] = "ramp"
-    TITLE: ClassVar[str] = "slowly increasing steer (ISO 4138 constant speed, FMVSS 126 S7.6)"
     KEYS: ClassVar[tuple[Key, ...]] = (
         START,
         Key("rate_deg_s", "rate", 1.0, "deg/s", "road-wheel steer rate", scale=DEG,
@@ -86,10 +85,6 @@ class Ramp(Manoeuvre):
 
     def breakpoints(self) -> tuple[float, ...]:
         return (self.start, self.ramp_end)
-
-    @property
-    def final_angle(self) -> float:
-        return self.angle
 
     def scaled(self, factor: float):
         return replace(self, angle=self.angle * factor, rate=self.rate * abs(factor))

@@ -37,7 +37,6 @@ class Sine(Manoeuvre):
     cycles: float = 1.0
 
     SHAPE: ClassVar[str] = "sine"
-    TITLE: ClassVar[str] = "sinusoidal steer (ISO 7401)"
     KEYS: ClassVar[tuple[Key, ...]] = (
         START,
         Key("frequency_hz", "frequency", 0.5, "Hz", "frequency of the sine", minimum=0.0,
@@ -70,10 +69,6 @@ class Sine(Manoeuvre):
 
     def breakpoints(self) -> tuple[float, ...]:
         return (self.start, self.start + self.duration)
-
-    @property
-    def final_angle(self) -> float:
-        return 0.0
 
     def describe(self) -> str:
         return (f"{degrees(self.angle)} sine at {self.frequency:g} Hz, {self.cycles:g} "

@@ -68,7 +68,6 @@ class SineWithDwell(Manoeuvre):
     dwell: float = 0.5
 
     SHAPE: ClassVar[str] = "sine_with_dwell"
-    TITLE: ClassVar[str] = "sine with dwell (FMVSS 126 / UN R140)"
     KEYS: ClassVar[tuple[Key, ...]] = (
         START,
         angle_key("amplitude, + turns left first"),
@@ -100,10 +99,6 @@ class SineWithDwell(Manoeuvre):
     def breakpoints(self) -> tuple[float, ...]:
         quarter3 = self.start + 0.75 / self.frequency
         return (self.start, quarter3, quarter3 + self.dwell, self.completion_time)
-
-    @property
-    def final_angle(self) -> float:
-        return 0.0
 
     def describe(self) -> str:
         return (f"{degrees(self.angle)} sine with dwell, {self.frequency:g} Hz, {self.dwell:g} s "

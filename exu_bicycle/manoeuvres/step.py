@@ -52,7 +52,6 @@ class Step(Manoeuvre):
     angle: float = 5.0 * DEG
 
     SHAPE: ClassVar[str] = "step"
-    TITLE: ClassVar[str] = "step steer (ISO 7401), ADAMS STEP cubic ramp"
     KEYS: ClassVar[tuple[Key, ...]] = (
         Key("start", "start", 2.0, "s", "time the steer ramp starts", minimum=0.0),
         Key("duration", "duration", 0.01, "s", "duration of the steer ramp", minimum=0.0,
@@ -73,10 +72,6 @@ class Step(Manoeuvre):
 
     def breakpoints(self) -> tuple[float, ...]:
         return (self.start, self.start + self.duration)
-
-    @property
-    def final_angle(self) -> float:
-        return self.angle
 
     @property
     def reference_time(self) -> float:

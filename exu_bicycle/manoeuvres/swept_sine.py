@@ -52,7 +52,6 @@ class SweptSine(Manoeuvre):
     spacing: str = "logarithmic"
 
     SHAPE: ClassVar[str] = "swept_sine"
-    TITLE: ClassVar[str] = "swept-sine steer (ISO 7401, continuous sinusoidal input)"
     KEYS: ClassVar[tuple[Key, ...]] = (
         START,
         angle_key("amplitude, + turns left first", default=0.5),
@@ -103,10 +102,6 @@ class SweptSine(Manoeuvre):
 
     def breakpoints(self) -> tuple[float, ...]:
         return (self.start, self.start + self.sweep_end)
-
-    @property
-    def final_angle(self) -> float:
-        return 0.0
 
     def describe(self) -> str:
         return (f"{degrees(self.angle)} {self.spacing} sweep {self.frequency_start:g}-"

@@ -110,7 +110,6 @@ class Table(Manoeuvre):
     angles: tuple = field(default=(), compare=False, repr=False)
 
     SHAPE: ClassVar[str] = "table"
-    TITLE: ClassVar[str] = "steer table (measured or designed record)"
     KEYS: ClassVar[tuple[Key, ...]] = (
         START,
         PathKey("file", "file", "steer.csv", "", "CSV of time_s, steer_deg (relative to the "
@@ -135,10 +134,6 @@ class Table(Manoeuvre):
 
     def breakpoints(self) -> tuple[float, ...]:
         return tuple(self.start + t for t in self.times)
-
-    @property
-    def final_angle(self) -> float:
-        return self.angles[-1]
 
     @property
     def amplitude(self) -> float:
