@@ -103,8 +103,12 @@ class Procedure:
 
     scenario: Scenario
     reference_road_deg: float
-    reference_sw_deg: float
     runs: list[dict]
+
+    @property
+    def reference_sw_deg(self) -> float:
+        """A at the steering wheel [deg]: the road-wheel A times ``vehicle.steering_ratio``."""
+        return self.reference_road_deg * self.scenario.vehicle.steering_ratio
 
     @property
     def passes(self) -> bool:
@@ -147,7 +151,7 @@ def run_procedure(scenario: Scenario, out: pathlib.Path, executor=None, workers:
                      path=out / f"{scenario.name}_sine_with_dwell_sweep.csv", progress=progress,
                      report="fmvss126")
     runs = [_run_row(row, reference_sw, ratio) for row in rows]
-    return Procedure(scenario, reference, reference_sw, runs)
+    return Procedure(scenario, reference, runs)
 
 
 def _run_row(row: dict, reference_sw: float, ratio: float) -> dict:
