@@ -93,16 +93,20 @@ class Ramp(Manoeuvre):
         return (f"ramp at {math.degrees(self.rate):.3g}°/s from {self.start:g} s "
                 f"to {degrees(self.angle)}")
 
-    def metrics(self, result) -> dict[str, Any]:
-        end = before_spin(result)
-        keep = (result.time >= self.start) & (result.time <= end)
-        ay = result["lateral_acceleration_m_s2"][keep]
+    def understeer_curve(self, result, end: float | None = None):
+        """(a_y [m/s^2], δ [rad], δ − l r/u [rad]) of a Result from the ramp's start to ``end``
+        [s] (default: the end of the run): the data of the handling diagram, ISO 4138's
+        understeer δ − l/R with R = u/r."""
+        time = result.time
+        keep = (time >= self.start) & (time <= (time[-1] if end is None else end))
         delta = np.radians(result["steer_deg"][keep])
-        u = result["forward_speed_m_s"][keep]
         r = np.radians(result["yaw_rate_deg_s"][keep])
-        wheelbase = result.scenario.vehicle.wheelbase
         with np.errstate(divide="ignore", invalid="ignore"):
-            understeer = delta - wheelbase * r / u     # δ - l/R, R = u/r
+            understeer = delta - result.scenario.vehicle.wheelbase * r / result["forward_speed_m_s"][keep]
+        return result["lateral_acceleration_m_s2"][keep], delta, understeer
+
+    def metrics(self, result) -> dict[str, Any]:
+        ay, delta, understeer = self.understeer_curve(result, before_spin(result))
         fit = (np.abs(ay) >= GRADIENT_FIT_M_S2[0]) & (np.abs(ay) <= GRADIENT_FIT_M_S2[1])
         gradient, _ = slope(np.abs(ay[fit]), np.sign(self.angle) * understeer[fit])
         reference = ((np.abs(ay) >= REFERENCE_FIT_G[0] * GRAVITY)

@@ -35,7 +35,6 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid
 
 from ..mathops import NUMPY
 from ..schema import Key
@@ -114,20 +113,24 @@ class SineWithDwell(Manoeuvre):
             ratio = value_at(time, yaw, self.completion_time + after) / peak if peak else math.nan
             out[name] = ratio
             out[f"passes_{name}"] = bool(ratio <= limit) if math.isfinite(ratio) else None
-        out["lateral_displacement_1_07_s_m"] = sign * self._path_displacement(result)
+        out["lateral_displacement_1_07_s_m"] = value_at(
+            result.time, self.lateral_offset(result), self.start + DISPLACEMENT_TIME_S)
         out["lateral_displacement_1_07_s_integrated_m"] = sign * self._integrated_displacement(result)
         displacement = out["lateral_displacement_1_07_s_m"]
         out["passes_lateral_displacement"] = (bool(displacement >= DISPLACEMENT_LIMIT_M)
                                               if math.isfinite(displacement) else None)
         return out
 
-    def _path_displacement(self, result) -> float:
-        """Distance of the CoG from the straight line it was on at BOS [m], left positive."""
-        time, at = result.time, self.start + DISPLACEMENT_TIME_S
+    def lateral_offset(self, result):
+        """The CoG's distance from the straight line it was on at BOS [m] over the whole run,
+        positive towards the first steer: the line through its position at BOS along its
+        heading there."""
+        time = result.time
         x0, y0 = value_at(time, result["x_m"], self.start), value_at(time, result["y_m"], self.start)
         heading = math.radians(value_at(time, result["heading_deg"], self.start))
-        x1, y1 = value_at(time, result["x_m"], at), value_at(time, result["y_m"], at)
-        return -(x1 - x0) * math.sin(heading) + (y1 - y0) * math.cos(heading)
+        sign = 1.0 if self.angle >= 0.0 else -1.0
+        return sign * (-(result["x_m"] - x0) * math.sin(heading)
+                       + (result["y_m"] - y0) * math.cos(heading))
 
     def _integrated_displacement(self, result) -> float:
         """∫∫ a_y dt dt from BOS with zero initial values [m] (the standard's estimate)."""
@@ -135,7 +138,8 @@ class SineWithDwell(Manoeuvre):
         keep = time >= self.start
         if not keep.any():
             return math.nan
-        t, ay = time[keep], result["lateral_acceleration_m_s2"][keep]
+        from scipy.integrate import cumulative_trapezoid  # here: scipy.integrate costs 0.5 s to import
+        t = time[keep]
         t = np.concatenate([[self.start], t]) if t[0] > self.start else t
         ay = np.interp(t, time, result["lateral_acceleration_m_s2"])
         velocity = cumulative_trapezoid(ay, t, initial=0.0)

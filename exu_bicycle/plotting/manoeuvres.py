@@ -20,14 +20,10 @@ from . import new_figure
 
 
 def _understeer(result):
-    """(a_y [m/s^2], δ [deg], δ − l r/u [deg]) of a Result from the ramp's start on."""
-    keep = result.time >= result.scenario.steer.start
-    ay = result["lateral_acceleration_m_s2"][keep]
-    delta = result["steer_deg"][keep]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        kinematic = np.degrees(result.scenario.vehicle.wheelbase * np.radians(result["yaw_rate_deg_s"][keep])
-                               / result["forward_speed_m_s"][keep])
-    return ay, delta, delta - kinematic
+    """The ramp's handling-diagram data of a Result in degrees: (a_y [m/s^2], δ [deg],
+    δ − l/R [deg]) (:meth:`exu_bicycle.manoeuvres.ramp.Ramp.understeer_curve`)."""
+    ay, delta, understeer = result.scenario.steer.understeer_curve(result)
+    return ay, np.degrees(delta), np.degrees(understeer)
 
 
 def ramp_figure(multibody, theory):
@@ -39,8 +35,9 @@ def ramp_figure(multibody, theory):
     sign = 1.0 if steer.angle >= 0 else -1.0
     figure, (left, right) = new_figure(3.4, ncols=2)
     metrics = {"multibody": steer.metrics(multibody), "theory": steer.metrics(theory)}
-    for result, kind, style in ((multibody, "multibody", "-"), (theory, "theory", "--")):
-        ay, delta, understeer = _understeer(result)
+    curves = {"multibody": _understeer(multibody), "theory": _understeer(theory)}
+    for kind, style in (("multibody", "-"), ("theory", "--")):
+        ay, delta, understeer = curves[kind]
         left.plot(sign * ay, sign * understeer, style, label=f"{kind}: "
                   f"{metrics[kind]['understeer_gradient_deg_g']:.3g} °/g fitted"
                   if math.isfinite(metrics[kind]["understeer_gradient_deg_g"]) else kind)
@@ -48,7 +45,7 @@ def ramp_figure(multibody, theory):
     k = math.degrees(understeer_gradient(multibody.scenario))
     span = np.array(GRADIENT_FIT_M_S2)
     left.axvspan(*span, color="0.92", zorder=0, label="fit range")
-    left.plot(span, k * span / GRAVITY + _intercept(multibody, k), ":", color="k",
+    left.plot(span, k * span / GRAVITY + _intercept(curves["multibody"], sign, k), ":", color="k",
               label=f"linear theory K = {k:.3g} °/g (slope)")
     left.set_xlabel("lateral acceleration |a_y| [m/s²]")
     left.set_ylabel("understeer δ − l/R [deg]")
@@ -66,12 +63,12 @@ def ramp_figure(multibody, theory):
     return figure
 
 
-def _intercept(result, k_deg_g: float) -> float:
-    """Offset [deg] of the line of slope K through the multibody data at the fit range's middle."""
+def _intercept(curve, sign: float, k_deg_g: float) -> float:
+    """Offset [deg] of the line of slope K through the multibody data at the fit range's middle
+    (``curve``: :func:`_understeer`'s)."""
     from ..manoeuvres.ramp import GRADIENT_FIT_M_S2
     from ..schema import GRAVITY
-    ay, _, understeer = _understeer(result)
-    sign = 1.0 if result.scenario.steer.angle >= 0 else -1.0
+    ay, _, understeer = curve
     middle = 0.5 * sum(GRADIENT_FIT_M_S2)
     order = np.argsort(sign * ay)
     value = np.interp(middle, (sign * ay)[order], (sign * understeer)[order])
@@ -105,11 +102,7 @@ def sine_with_dwell_run_figure(multibody, theory):
     handles, labels = top.get_legend_handles_labels()
     steer_handles, steer_labels = twin.get_legend_handles_labels()
     top.legend(handles + steer_handles, labels + steer_labels, loc="lower right", fontsize=7)
-    heading = math.radians(float(np.interp(steer.start, multibody.time, multibody["heading_deg"])))
-    x0 = float(np.interp(steer.start, multibody.time, multibody["x_m"]))
-    y0 = float(np.interp(steer.start, multibody.time, multibody["y_m"]))
-    sign = 1.0 if steer.angle >= 0 else -1.0
-    lateral = sign * (-(multibody["x_m"] - x0) * math.sin(heading) + (multibody["y_m"] - y0) * math.cos(heading))
+    lateral = steer.lateral_offset(multibody)
     bottom.plot(multibody.time, lateral, color="C2", label="from the path")
     bottom.axvline(steer.start + 1.07, color="C2", linestyle="--", linewidth=0.8)
     bottom.axhline(1.83, color="C2", linestyle=":", linewidth=0.8, label="1.83 m (from 5A)")
