@@ -276,3 +276,44 @@ def test_the_manoeuvres_own_figures(shape, name, tmp_path):
         assert f"{metrics['understeer_gradient_deg_g']:.3g} °/g" in texts
     else:
         assert f"{metrics['lateral_displacement_1_07_s_m']:.2f} m" in texts
+
+
+BAD_TABLES = {
+    "times that do not increase": ("time_s,steer_deg\n0,0\n1,1\n1,2\n", "line 4"),
+    "not a number": ("time_s,steer_deg\n0,0\n1,abc\n", "line 3"),
+    "not finite": ("time_s,steer_deg\n0,0\n1,nan\n", "line 3"),
+    "beyond 45 deg": ("time_s,steer_deg\n0,0\n1,50\n", "line 3"),
+    "no steer column": ("time_s,angle\n0,0\n1,1\n", "line 1"),
+    "one row": ("time_s,steer_deg\n0,0\n", "at least two rows"),
+    "negative time": ("time_s,steer_deg\n-1,0\n1,1\n", "line 2"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_TABLES))
+def test_a_bad_steer_table_is_one_line_naming_the_file_and_line(case, tmp_path):
+    from exu_bicycle.cli import main
+    text, where = BAD_TABLES[case]
+    (tmp_path / "steer.csv").write_text(text)
+    scenario = tmp_path / "t.toml"
+    scenario.write_text('[steer]\nshape = "table"\nfile = "steer.csv"\n')
+    with pytest.raises(exu_bicycle.ScenarioError) as caught:
+        exu_bicycle.load_scenario(scenario)
+    message = str(caught.value)
+    assert "steer.file" in message and str(tmp_path / "steer.csv") in message and where in message
+    assert "\n" not in message
+    assert main(["run", str(scenario), "--out", str(tmp_path / "out")]) == 2
+    assert not (tmp_path / "out" / "t.csv").exists()
+
+
+def test_an_edited_steer_table_is_read_again(tmp_path):
+    import os
+    table = tmp_path / "steer.csv"
+    table.write_text("time_s,steer_deg\n0,0\n1,1\n")
+    scenario = tmp_path / "t.toml"
+    scenario.write_text('[steer]\nshape = "table"\nfile = "steer.csv"\n')
+    first = exu_bicycle.load_scenario(scenario).steer
+    table.write_text("time_s,steer_deg\n0,0\n1,2\n2,2\n")
+    os.utime(table, ns=(os.stat(table).st_atime_ns, os.stat(table).st_mtime_ns + 10**9))
+    second = exu_bicycle.load_scenario(scenario).steer
+    assert first.angles[-1] == pytest.approx(math.radians(1.0))
+    assert second.angles[-1] == pytest.approx(math.radians(2.0)) and len(second.times) == 3

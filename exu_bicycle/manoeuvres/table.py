@@ -15,7 +15,9 @@ relative to the scenario file. Metrics: peak yaw rate, lateral acceleration and 
 from __future__ import annotations
 
 import csv
+import functools
 import math
+import os
 import pathlib
 from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
@@ -45,7 +47,22 @@ class PathKey(Key):
 
 
 def read_steer_table(path: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """(times [s], angles [rad]) of a steer table; ScenarioError naming the file and line."""
+    """(times [s], angles [rad]) of a steer table; ScenarioError naming the file and line.
+
+    Every scenario built from the same file (each ``updated`` copy, each sweep point) reads it
+    once: the rows are kept by path, modification time and size, so an edited file is read
+    again.
+    """
+    try:
+        stat = os.stat(path)
+    except OSError as error:
+        raise ScenarioError(f"cannot read the steer table ({error.strerror or error})",
+                            key="steer.file", value=str(path)) from None
+    return _read_steer_table(str(path), stat.st_mtime_ns, stat.st_size)
+
+
+@functools.lru_cache(maxsize=32)
+def _read_steer_table(path: str, mtime_ns: int, size: int):
     def refuse(reason: str):
         raise ScenarioError(reason, key="steer.file", value=str(path))
     file = pathlib.Path(path)
