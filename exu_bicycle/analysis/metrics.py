@@ -19,6 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..manoeuvres.signals import refine_extremum
+
 STEADY_WINDOW_S = 0.5
 """Length of the end-of-run window that defines a steady value [s]."""
 
@@ -72,16 +74,7 @@ def peak_value(time, values, after: float = 0.0) -> tuple[float, float]:
     time, values = np.asarray(time, dtype=float), np.asarray(values, dtype=float)
     index = np.flatnonzero(time >= after)
     best = int(index[np.argmax(np.abs(values[index]))])
-    if index[0] < best < len(values) - 1:
-        y0, y1, y2 = values[best - 1:best + 2]
-        curvature = y0 - 2.0 * y1 + y2
-        if curvature != 0.0:
-            shift = 0.5 * (y0 - y2) / curvature  # in samples, within (-1, 1) at a true peak
-            if abs(shift) < 1.0:
-                step = 0.5 * (time[best + 1] - time[best - 1])
-                return (float(time[best] + shift * step),
-                        float(y1 - 0.25 * (y0 - y2) * shift))
-    return float(time[best]), float(values[best])
+    return refine_extremum(time, values, best, int(index[0]), len(values) - 1)
 
 
 def crossing_time(time, values, level: float, after: float = 0.0) -> float:

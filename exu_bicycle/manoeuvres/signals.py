@@ -10,7 +10,7 @@ import math
 import numpy as np
 
 
-def _refined(time: np.ndarray, values: np.ndarray, best: int, lo: int, hi: int) -> tuple[float, float]:
+def refine_extremum(time: np.ndarray, values: np.ndarray, best: int, lo: int, hi: int) -> tuple[float, float]:
     """Parabolic refinement of a sampled extremum at index ``best`` (neighbours inside
     [lo, hi]); exact for a locally quadratic peak, O(Δt³) in time otherwise."""
     if lo < best < hi:
@@ -34,7 +34,7 @@ def extremum(time, values, start: float = -math.inf, stop: float = math.inf,
         return math.nan, math.nan
     score = np.abs(values[index]) if sign is None else sign * values[index]
     best = int(index[np.argmax(score)])
-    return _refined(time, values, best, int(index[0]), int(index[-1]))
+    return refine_extremum(time, values, best, int(index[0]), int(index[-1]))
 
 
 def first_peak(time, values, after: float, sign: float, stop: float = math.inf) -> tuple[float, float]:
@@ -45,7 +45,7 @@ def first_peak(time, values, after: float, sign: float, stop: float = math.inf) 
     index = np.flatnonzero((time > after) & (time <= stop))
     for i in index:
         if 0 < i < len(values) - 1 and signed[i] > 0.0 and signed[i - 1] <= signed[i] > signed[i + 1]:
-            return _refined(time, values, int(i), int(index[0]), int(index[-1]))
+            return refine_extremum(time, values, int(i), int(index[0]), int(index[-1]))
     return math.nan, math.nan
 
 
