@@ -69,11 +69,6 @@ def write_derivation(scenario: Scenario, out: pathlib.Path) -> pathlib.Path:
                                        f"({scenario.steer.describe()})"])
 
 
-def yes_no(flag: bool) -> str:
-    """A flag in text meant for a reader: "yes" or "no"."""
-    return "yes" if flag else "no"
-
-
 def spin_note(result: Result) -> str | None:
     """"multibody car spun out at 5.02 s (|sideslip| > 30 deg): ..." for a run that spun, else None."""
     if not result.info.get("spun_out"):

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from ..errors import ScenarioError, SweepDefinitionError
 from ..parameters import Scenario
-from .compare import yes_no
+from ..manoeuvres.base import format_metric
 from .markdown import number
 
 @dataclass(frozen=True)
@@ -101,5 +101,5 @@ def sweep_lines(section: SweepSection) -> list[str]:
         cells = " | ".join(f"{number(row.get('theory_' + metric), 4)} / {number(row.get(metric), 4)}"
                            for metric in shown)
         lines.append(f"| {name} | {row[section.key]:g} | {number(row['zeta'], 3)} | {cells} | "
-                     f"{'—' if row['spun_out'] is None else yes_no(row['spun_out'])} |")
+                     f"{'—' if row['spun_out'] is None else format_metric(row['spun_out'])} |")
     return lines + [""]
