@@ -2,7 +2,8 @@
 
 Scenario file -> validated :class:`Scenario` -> Exudyn model -> :class:`Result` -> export.
 Importing the package is light: Exudyn is imported when the first model is built, matplotlib
-when the first figure is drawn.
+when the first figure is drawn, and the sweep machinery (process pools) when
+:func:`sweep` or :func:`read_sweep` is first used (PEP 562 module ``__getattr__``).
 
 >>> import exu_bicycle
 >>> car = exu_bicycle.Scenario(name="critical").updated({"vehicle.cog_to_front_axle": 1.15})
@@ -21,9 +22,23 @@ from .parameters import Scenario, Simulation, Speed, Tyres, Vehicle
 from .result import COLUMNS, Result
 from .scenario import load_scenario
 from .simulate import simulate
-from .sweeps.run import sweep
-from .sweeps.store import read_sweep
 
 __all__ = ["COLUMNS", "InputError", "Manoeuvre", "Result", "Scenario", "ScenarioError",
            "Simulation", "Speed", "Steer", "Tyres", "Vehicle", "__version__", "load_scenario",
            "read_adams", "read_csv", "read_sweep", "simulate", "sweep"]
+
+#: public names loaded on first use: name -> module (the sweeps bring process pools)
+_LAZY = {"sweep": "exu_bicycle.sweeps.run", "read_sweep": "exu_bicycle.sweeps.store"}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'exu_bicycle' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted([*globals(), *_LAZY])

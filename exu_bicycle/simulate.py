@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .hermite import cubic_hermite
 from .parameters import Scenario
 from .physics.speed_control import force_limit_record
 from .physics.spin import spin_record
@@ -185,12 +186,13 @@ def kinematics_on_grid(scenario: Scenario, histories: dict) -> dict:
     2h, ... up to the last solver time, from a scheduled solve's rows every solver step
     (:data:`exu_bicycle.model.KINEMATICS`: the body's motion).
 
-    Each quantity is interpolated with a cubic Hermite spline
-    (:class:`scipy.interpolate.CubicHermiteSpline`) through its values and time derivatives
-    at the solver steps: position from velocity, velocity from acceleration, heading from yaw
-    rate, yaw rate from yaw acceleration. A cubic Hermite interpolant is exact for cubics and
-    off by at most h^4/384 max|f''''| over a step h (Burden & Faires, *Numerical Analysis*,
-    sec. 3.4); measured on the study's cars in tests/test_schedule.py. The acceleration is
+    Each quantity is interpolated with a cubic Hermite spline through its values and time
+    derivatives at the solver steps: position from velocity, velocity from acceleration, heading from yaw
+    rate, yaw rate from yaw acceleration (:func:`exu_bicycle.hermite.cubic_hermite`, numpy: the
+    numbers of ``scipy.interpolate.CubicHermiteSpline`` without its second of import). A cubic
+    Hermite interpolant is exact for cubics and off by at most h^4/384 max|f''''| over a step h
+    (Burden & Faires, *Numerical Analysis*, sec. 3.4); measured on the study's cars in
+    tests/test_schedule.py. The acceleration is
     the velocity spline's derivative: the solver's acceleration at every step, O(h^3) between.
     The body's local velocity is its global velocity in the body frame,
     (u, v) = R(ψ)ᵀ (ẋ, ẏ); the tyre blocks' velocities in their own frames follow from it
@@ -199,7 +201,6 @@ def kinematics_on_grid(scenario: Scenario, histories: dict) -> dict:
     at x = a with δ(t) and at x = -b with 0. At a sample that is a solver step every value is
     the solver's own.
     """
-    from scipy.interpolate import CubicHermiteSpline
     h = scenario.simulation.output_step
     times = np.asarray(histories["time"], dtype=float)
     tolerance = _time_tolerance(scenario)
@@ -220,8 +221,7 @@ def kinematics_on_grid(scenario: Scenario, histories: dict) -> dict:
     if t.size < 2:  # at most the row at t = 0
         on_grid, rates = values[:count], slopes[:count]
     else:
-        spline = CubicHermiteSpline(t, values, slopes, axis=0)
-        on_grid, rates = spline(grid), spline(grid, 1)
+        on_grid, rates = cubic_hermite(t, values, slopes, grid)
         nearest = np.clip(np.searchsorted(t, grid), 1, t.size - 1)
         nearest = np.where(np.abs(t[nearest - 1] - grid) < np.abs(t[nearest] - grid), nearest - 1, nearest)
         on_step = np.abs(t[nearest] - grid) <= tolerance  # samples that are solver steps

@@ -23,6 +23,7 @@ LAYERS = [
     "exu_bicycle._version",
     "exu_bicycle.errors",
     "exu_bicycle.mathops",
+    "exu_bicycle.hermite",
     "exu_bicycle.schema",
     "exu_bicycle.manoeuvres",
     "exu_bicycle.parameters",
@@ -74,6 +75,17 @@ def test_the_linear_command_runs_without_exudyn(tmp_path):
             f"assert main(['linear', {scenario!r}, '--out', {str(tmp_path)!r}]) == 0")
     assert "exudyn" not in _loaded(code)
     assert (tmp_path / "critical_derivation.csv").exists()
+
+
+def test_the_run_command_imports_only_what_it_uses(tmp_path):
+    """``run`` (the start-up cost every script pays) loads Exudyn and numpy, not scipy (1 s of
+    import for the Hermite output grid before), matplotlib or the sweeps' process pools."""
+    scenario = str(ROOT / "scenarios" / "critical.toml")
+    code = ("from exu_bicycle.cli import main\n"
+            f"assert main(['run', {scenario!r}, '--out', {str(tmp_path)!r}]) == 0")
+    heavy = ("scipy", "matplotlib", "multiprocessing", "concurrent.futures.process", "tqdm")
+    assert _loaded(code, ("exudyn", *heavy)) == ["exudyn"]
+    assert (tmp_path / "critical.csv").exists()
 
 
 def _python_files():
