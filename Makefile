@@ -11,6 +11,9 @@ $(BIN)/python:
 
 $(VENV)/.installed: $(BIN)/python setup.cfg pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[test]"
+	@# byte-compile the package: an editable install under PYTHONDONTWRITEBYTECODE (set on
+	@# this machine) would otherwise compile its 13 000 lines again at every start
+	$(BIN)/python -m compileall -q exu_bicycle
 	touch $@
 
 STUDY := scenarios/critical.toml scenarios/under.toml scenarios/over.toml
