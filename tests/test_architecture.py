@@ -23,6 +23,7 @@ LAYERS = [
     "exu_bicycle._version",
     "exu_bicycle.errors",
     "exu_bicycle.mathops",
+    "exu_bicycle.tyre_files",
     "exu_bicycle.schema",
     "exu_bicycle.manoeuvres",
     "exu_bicycle.parameters",
