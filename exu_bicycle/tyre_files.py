@@ -313,7 +313,8 @@ def _identify(path: str, sections) -> dict:
     form = _model_key(sections, "PROPERTY_FILE_FORMAT")
     if fittyp is not None:
         if isinstance(fittyp, str) or fittyp != int(fittyp) or int(fittyp) not in FITTYPS:
-            refuse(f"FITTYP = {fittyp!r}: unsupported Magic Formula version "
+            shown = repr(fittyp) if isinstance(fittyp, str) else f"{fittyp:g}"
+            refuse(f"FITTYP = {shown}: unsupported Magic Formula version "
                    f"(read: {', '.join(str(k) for k in FITTYPS)})")
         equations = FITTYPS[int(fittyp)]
         if equations == MF52 and isinstance(form, str) and form.upper() not in FORMATS:
