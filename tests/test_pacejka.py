@@ -113,6 +113,28 @@ def test_lateral_force_matches_the_published_equations_on_public_files(name):
     assert np.ptp(got) > 0.5 * p["FNOMIN"]  # a real curve, not zeros
 
 
+SCALES = {"LMUY": 0.9, "LKY": 1.1, "LCY": 0.95, "LEY": 1.2, "LHY": 1.5, "LVY": 0.8}
+
+
+@pytest.mark.parametrize("name", PUBLIC[:2])
+def test_every_scaling_factor_acts_as_published(tmp_path, name):
+    """The public files have their factors at 1 (but LFZO): the same files with every factor
+    of the lateral force changed, against the reference."""
+    text = (DATA / name).read_text(encoding="latin-1")
+    for key, value in SCALES.items():
+        text, count = re.subn(rf"(?m)^{key}(\s*=\s*)\S+", rf"{key}\g<1>{value}", text)
+        assert count == 1
+    path = tmp_path / name
+    path.write_text(text, encoding="latin-1")
+    p = coefficients(text)
+    alpha, fz = _grid(p)
+    expected, _ = reference(p, alpha, fz)
+    np.testing.assert_allclose(pacejka.file_force(read_tir(path), alpha, fz), expected,
+                               rtol=1e-9, atol=0)
+    unscaled, _ = reference(coefficients((DATA / name).read_text(encoding="latin-1")), alpha, fz)
+    assert np.max(np.abs(expected - unscaled)) > 0.05 * p["FNOMIN"]
+
+
 def test_lateral_force_matches_the_mf61_equations(mf61):
     tyre, p = mf61
     assert tyre.version == "MF 6.1" and tyre.equations == "MF 6.x"
