@@ -137,17 +137,20 @@ def file_force(tyre: TyreFile, alpha, fz, ops=NUMPY, slip: str = "angle"):
         alpha = ops.sin(alpha) / ops.cos(alpha)
     elif slip != "angle":
         raise ValueError(f"slip must be 'angle' or 'tangent', not {slip!r}")
+    # a load given as a number keeps the load terms numbers (not symbolic constants)
+    load_ops = MATH if isinstance(fz, (int, float)) else ops
     dfz = load_change(tyre, fz)
     alpha_y = alpha + horizontal_shift(tyre, fz)
     shape = tyre.number("PCY1") * tyre.scale("LCY")
     peak = friction_coefficient(tyre, fz) * fz
+    # E_y on either side of alpha_y = 0 (the sgn term), each at most 1; sgn(0) does not
+    # matter: E_y multiplies B alpha_y - atan(B alpha_y) = 0 there
+    curvature = (tyre.number("PEY1") + tyre.number("PEY2") * dfz) * tyre.scale("LEY")
+    positive = load_ops.minimum(curvature * (1.0 - tyre.number("PEY3")), 1.0)
+    negative = load_ops.minimum(curvature * (1.0 + tyre.number("PEY3")), 1.0)
     zero = 0.0 * alpha_y  # where() takes expressions of the slip on every namespace
-    sign = ops.where(alpha_y < 0.0, zero - 1.0, zero + 1.0)  # sgn(α_y); its value at 0 multiplies 0
-    curvature = ops.minimum((tyre.number("PEY1") + tyre.number("PEY2") * dfz)
-                            * (1.0 - tyre.number("PEY3") * sign) * tyre.scale("LEY"), 1.0)
-    # a load given as a number makes the stiffness a number (not a symbolic constant)
-    stiffness = cornering_stiffness(tyre, fz, MATH if isinstance(fz, (int, float)) else ops)
-    x = stiffness / (shape * peak) * alpha_y
+    curvature = ops.where(alpha_y < 0.0, zero + negative, zero + positive)
+    x = cornering_stiffness(tyre, fz, load_ops) / (shape * peak) * alpha_y
     return (peak * ops.sin(shape * ops.atan(x - curvature * (x - ops.atan(x))))
             + vertical_shift(tyre, fz))
 
