@@ -320,6 +320,9 @@ def _identify(path: str, sections) -> dict:
         if equations == MF52 and isinstance(form, str) and form.upper() not in FORMATS:
             refuse(f"PROPERTY_FILE_FORMAT = {form!r} with FITTYP = {int(fittyp)}: "
                    f"expected one of {', '.join(FORMATS)}")
+        if equations == MF6 and isinstance(form, str) and form.upper() in FORMATS:
+            refuse(f"PROPERTY_FILE_FORMAT = {form!r} with FITTYP = {int(fittyp)}: an MF 5.2 "
+                   f"format with an MF 6 version; correct one of them")
         version = (form.upper() if equations == MF52 and isinstance(form, str)
                    else f"MF {int(fittyp) // 10}.{int(fittyp) % 10}" if fittyp > 9 else "MF_05")
     elif isinstance(form, str) and form.upper() in FORMATS:

@@ -6,6 +6,8 @@ import re
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from exu_bicycle import tyre_files
 from exu_bicycle.errors import InputError
@@ -200,6 +202,8 @@ def test_mf6_needs_pky4_and_at_another_pressure_its_pressure_terms(tmp_path):
      ["PROPERTY_FILE_FORMAT = 'PAC89' and no FITTYP: unsupported tyre model"]),
     ("PROPERTY_FILE_FORMAT     ='PAC2002'", "PROPERTY_FILE_FORMAT = 'FTIRE'\nFITTYP = 5",
      ["PROPERTY_FILE_FORMAT = 'FTIRE' with FITTYP = 5"]),
+    ("PROPERTY_FILE_FORMAT     ='PAC2002'", "PROPERTY_FILE_FORMAT     ='PAC2002'\nFITTYP = 61",
+     ["PROPERTY_FILE_FORMAT = 'PAC2002' with FITTYP = 61: an MF 5.2 format with an MF 6"]),
 ])
 def test_an_unsupported_format(tmp_path, old, new, words):
     _refused(_bad(tmp_path, old, new), *words)
@@ -272,3 +276,24 @@ def test_coefficients_that_make_no_iso_tyre(tmp_path, old, new, words):
 def test_lines_that_are_not_tir(tmp_path, old, new, words):
     path = _bad(tmp_path, old, new)
     _refused(path, _line_of(path, new.splitlines()[-1].strip(), last=True), *words)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_any_damaged_file_is_read_or_refused_in_one_line(tmp_path, data):
+    """A public file with one line replaced, removed or cut anywhere: a tyre or one line of
+    TyreFileError, never another exception."""
+    lines = _text(VAN).split("\r\n")
+    i = data.draw(st.integers(0, len(lines) - 1))
+    edit = data.draw(st.sampled_from(["replace", "remove", "cut"]))
+    if edit == "replace":
+        lines[i] = data.draw(st.text(st.characters(min_codepoint=32, max_codepoint=255), max_size=40))
+    elif edit == "remove":
+        del lines[i]
+    else:
+        lines = lines[:i] + [lines[i][:data.draw(st.integers(0, len(lines[i])))]]
+    path = _write(tmp_path, "\r\n".join(lines), "damaged.tir")
+    try:
+        read_tir(path)
+    except TyreFileError as error:
+        assert "\n" not in str(error) and str(error).startswith(f"{path}: ")
