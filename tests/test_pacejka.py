@@ -151,7 +151,7 @@ def test_mf61_with_the_pac2002_stiffness_law_at_nominal_pressure_is_the_pac2002_
     path.write_text(_mf61_text(text, "PKY4 = 2\n"), encoding="latin-1")
     alpha, fz = _grid(coefficients(text))
     np.testing.assert_allclose(pacejka.file_force(read_tir(path), alpha, fz),
-                               pacejka.file_force(read_tir(DATA / "Sedan_Pac02Tire.tir"), alpha, fz),
+                               pacejka.file_force(read_tir(DATA / PUBLIC[0]), alpha, fz),
                                rtol=1e-12, atol=0)
 
 
@@ -176,7 +176,8 @@ def test_curve_origin_slope_and_peak(mf61, load):
         # the curve's origin: F_y(-S_Hy) = S_Vy (rounding of D sin(C atan(~1e-19)): 1e-9 N)
         assert abs(force(-shy) - svy) < 1e-9 * abs(dy)
         # F_y(0) = S_Vy + K_y S_Hy to first order; the rest is the cubic term
-        assert abs(force(0.0) - svy - ky * shy) <= 1.1 * abs(ky * shy) * _third_order(parts, by * shy)
+        cubic = abs(ky * shy) * _third_order(parts, by * shy)
+        assert abs(force(0.0) - svy - ky * shy) <= 1.1 * cubic
         # slope at alpha_y = 0: central difference, truncation (cubic term) k (B h)^2 relative,
         # rounding eps |F| / h ~ 1e-12 relative; h = 1e-5 rad
         h = 1e-5
@@ -311,8 +312,8 @@ def test_relaxation_length_pac2002_and_mf61(mf61):
     dpi = (p6["INFLPRES"] - p6["NOMPRES"]) / p6["NOMPRES"]
     stiffness = (p6["LATERAL_STIFFNESS"] * (1 + p6["PCFY1"] * dfz + p6["PCFY2"] * dfz ** 2)
                  * (1 + p6["PCFY3"] * dpi))
-    np.testing.assert_allclose(pacejka.relaxation_length(tyre6, fz), np.abs(parts["ky"]) / stiffness,
-                               rtol=1e-12)
+    np.testing.assert_allclose(pacejka.relaxation_length(tyre6, fz),
+                               np.abs(parts["ky"]) / stiffness, rtol=1e-12)
     # a file without relaxation data (PTY1 = 0) has none
     truck, _ = _public(PUBLIC[2])
     assert pacejka.relaxation_length(truck, 20000.0, MATH) == 0.0

@@ -101,7 +101,8 @@ def test_scaling_factors_default_to_one(tmp_path):
     full, lean = read_tir(DATA / SEDAN), read_tir(_write(tmp_path, others, "others.tir"))
     np.testing.assert_array_equal(pacejka.file_force(lean, alpha, 4000.0),
                                   pacejka.file_force(full, alpha, 4000.0))
-    at_one = read_tir(_write(tmp_path, re.sub(r"(?m)^LFZO\s*=\s*0.81", "LFZO = 1", text), "one.tir"))
+    at_one = re.sub(r"(?m)^LFZO\s*=\s*0.81", "LFZO = 1", text)
+    at_one = read_tir(_write(tmp_path, at_one, "one.tir"))
     np.testing.assert_array_equal(
         pacejka.file_force(read_tir(_write(tmp_path, no_lfzo, "no_lfzo.tir")), alpha, 4000.0),
         pacejka.file_force(at_one, alpha, 4000.0))
@@ -238,7 +239,8 @@ def test_a_100_mb_file_is_refused_before_it_is_read(tmp_path, monkeypatch):
     _refused(path, f"is larger than {MAX_BYTES // 1024} KiB (104857600 bytes)")
     monkeypatch.undo()
     just = tmp_path / "just.tir"  # one byte over the bound, with the real open
-    just.write_bytes((DATA / SEDAN).read_bytes() + b"$" * (MAX_BYTES + 1 - os.path.getsize(DATA / SEDAN)))
+    padding = b"$" * (MAX_BYTES + 1 - os.path.getsize(DATA / SEDAN))
+    just.write_bytes((DATA / SEDAN).read_bytes() + padding)
     _refused(just, "is larger than 1024 KiB")
 
 
@@ -267,7 +269,8 @@ def test_coefficients_that_make_no_iso_tyre(tmp_path, old, new, words):
     ("[MODEL]", "[MODEL]\nthis is not a key", ["expected KEY = value", "this is not a key"]),
     ("[MODEL]", "[MODEL]\n[MODEL]", ["section [MODEL] appears twice"]),
     ("[MODEL]", "[MODEL\n", ["expected a section header"]),
-    ("[ALIGNING_COEFFICIENTS]", "[ALIGNING_COEFFICIENTS]\nPKY1 = -3", ["PKY1 appears twice (first in [LATERAL_COEFFICIENTS]"]),
+    ("[ALIGNING_COEFFICIENTS]", "[ALIGNING_COEFFICIENTS]\nPKY1 = -3",
+     ["PKY1 appears twice (first in [LATERAL_COEFFICIENTS]"]),
     ("[MODEL]", "[MODEL]\n2BAD = 1", ["expected a key name", "2BAD"]),
     ("[MODEL]", "[MODEL]\nNAME = 'x' junk", ["unexpected text after the quoted string"]),
     ("{radial width}", "{radial width", ["expected a table header"]),
@@ -278,7 +281,8 @@ def test_lines_that_are_not_tir(tmp_path, old, new, words):
     _refused(path, _line_of(path, new.splitlines()[-1].strip(), last=True), *words)
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=150, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_any_damaged_file_is_read_or_refused_in_one_line(tmp_path, data):
     """A public file with one line replaced, removed or cut anywhere: a tyre or one line of
@@ -287,7 +291,8 @@ def test_any_damaged_file_is_read_or_refused_in_one_line(tmp_path, data):
     i = data.draw(st.integers(0, len(lines) - 1))
     edit = data.draw(st.sampled_from(["replace", "remove", "cut"]))
     if edit == "replace":
-        lines[i] = data.draw(st.text(st.characters(min_codepoint=32, max_codepoint=255), max_size=40))
+        latin1 = st.characters(min_codepoint=32, max_codepoint=255)
+        lines[i] = data.draw(st.text(latin1, max_size=40))
     elif edit == "remove":
         del lines[i]
     else:

@@ -17,7 +17,8 @@ slip (no longitudinal slip, no combined-slip weighting):
     S_{Hy} = (p_{Hy1} + p_{Hy2} df_z)\\lambda_{Hy},
     \\quad S_{Vy} = F_z (p_{Vy1} + p_{Vy2} df_z)\\lambda_{Vy}\\lambda'_{\\mu y}
 
-    C_y = p_{Cy1}\\lambda_{Cy}, \\quad \\mu_y = (p_{Dy1} + p_{Dy2} df_z)\\,\\Pi_\\mu\\,\\lambda_{\\mu y},
+    C_y = p_{Cy1}\\lambda_{Cy},
+    \\quad \\mu_y = (p_{Dy1} + p_{Dy2} df_z)\\,\\Pi_\\mu\\,\\lambda_{\\mu y},
     \\quad D_y = \\mu_y F_z
 
     E_y = (p_{Ey1} + p_{Ey2} df_z)(1 - p_{Ey3}\\,\\mathrm{sgn}\\,\\alpha_y)\\lambda_{Ey} \\le 1,
