@@ -7,7 +7,7 @@ rows of numbers). :func:`read_tir` reads one (pure Python, no Exudyn) into a
 :class:`TyreFile`:
 
 - formats: ``PROPERTY_FILE_FORMAT = 'PAC2002'`` and ``'MF_05'`` (MF 5.2 equations, ``FITTYP``
-  5 or 52 or absent) and MF 6.1 / 6.2 (``FITTYP`` 61 or 62, with any or no
+  5, 6, 21, 52 or absent) and MF 6.1 / 6.2 (``FITTYP`` 61 or 62, with any or no
   ``PROPERTY_FILE_FORMAT``); anything else is refused;
 - any key order, files without ``[MDI_HEADER]``, LF or CRLF line ends, UTF-8 or Latin-1;
 - ``[UNITS]``: SI only (meter, newton, radian, kg, second, pascal); a file without
@@ -44,8 +44,10 @@ CACHE_SIZE = 16
 MF52, MF6 = "MF 5.2", "MF 6.x"
 """The two equation sets: PAC2002 / MF 5.2 and MF 6.1 / 6.2."""
 
-FITTYPS = {5: MF52, 52: MF52, 61: MF6, 62: MF6}
-"""``FITTYP`` values read, and their equation set."""
+FITTYPS = {5: (MF52, "MF 5.0"), 6: (MF52, "MF 5.2"), 21: (MF52, "MF 5.2"),
+           52: (MF52, "MF 5.2"), 61: (MF6, "MF 6.1"), 62: (MF6, "MF 6.2")}
+"""``FITTYP`` values read: their equation set and version. 6 and 21 are how MF-Tyre 5.2 files
+number themselves (MFeval's reading), 5 is MF-Tyre 5.0 (same pure-slip lateral equations)."""
 
 FORMATS = {"PAC2002": MF52, "MF_05": MF52}
 """``PROPERTY_FILE_FORMAT`` values read without a ``FITTYP`` (MF 6.x files are told by
@@ -316,15 +318,15 @@ def _identify(path: str, sections) -> dict:
             shown = repr(fittyp) if isinstance(fittyp, str) else f"{fittyp:g}"
             refuse(f"FITTYP = {shown}: unsupported Magic Formula version "
                    f"(read: {', '.join(str(k) for k in FITTYPS)})")
-        equations = FITTYPS[int(fittyp)]
+        equations, version = FITTYPS[int(fittyp)]
         if equations == MF52 and isinstance(form, str) and form.upper() not in FORMATS:
             refuse(f"PROPERTY_FILE_FORMAT = {form!r} with FITTYP = {int(fittyp)}: "
                    f"expected one of {', '.join(FORMATS)}")
         if equations == MF6 and isinstance(form, str) and form.upper() in FORMATS:
             refuse(f"PROPERTY_FILE_FORMAT = {form!r} with FITTYP = {int(fittyp)}: an MF 5.2 "
                    f"format with an MF 6 version; correct one of them")
-        version = (form.upper() if equations == MF52 and isinstance(form, str)
-                   else f"MF {int(fittyp) // 10}.{int(fittyp) % 10}" if fittyp > 9 else "MF_05")
+        if equations == MF52 and isinstance(form, str):
+            version = form.upper()
     elif isinstance(form, str) and form.upper() in FORMATS:
         equations, version = FORMATS[form.upper()], form.upper()
     else:

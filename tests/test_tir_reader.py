@@ -182,6 +182,16 @@ def test_a_missing_lateral_coefficient(tmp_path, key):
     _refused(_write(tmp_path, text), f"{key} is missing (the lateral force needs it)")
 
 
+@pytest.mark.parametrize("fittyp, version", [(5, "MF 5.0"), (6, "MF 5.2"), (21, "MF 5.2"),
+                                             (52, "MF 5.2")])
+def test_mf5_version_numbers(tmp_path, fittyp, version):
+    text = _text(SEDAN).replace("PROPERTY_FILE_FORMAT     ='PAC2002'", f"FITTYP = {fittyp}")
+    tyre = read_tir(_write(tmp_path, text))
+    assert (tyre.version, tyre.equations) == (version, "MF 5.2")
+    with_format = _text(SEDAN).replace("='PAC2002'", f"='PAC2002'\nFITTYP = {fittyp}")
+    assert read_tir(_write(tmp_path, with_format, "b.tir")).version == "PAC2002"
+
+
 def test_mf6_needs_pky4_and_at_another_pressure_its_pressure_terms(tmp_path):
     text = _text(SEDAN).replace("PROPERTY_FILE_FORMAT     ='PAC2002'", "FITTYP = 62")
     _refused(_write(tmp_path, text, "a.tir"), "PKY4 is missing (the lateral force needs it)")
@@ -196,8 +206,8 @@ def test_mf6_needs_pky4_and_at_another_pressure_its_pressure_terms(tmp_path):
 
 
 @pytest.mark.parametrize("old, new, words", [
-    ("PROPERTY_FILE_FORMAT     ='PAC2002'", "PROPERTY_FILE_FORMAT     ='PAC2002'\nFITTYP = 21",
-     ["FITTYP = 21: unsupported Magic Formula version", "5, 52, 61, 62"]),
+    ("PROPERTY_FILE_FORMAT     ='PAC2002'", "PROPERTY_FILE_FORMAT     ='PAC2002'\nFITTYP = 22",
+     ["FITTYP = 22: unsupported Magic Formula version", "5, 6, 21, 52, 61, 62"]),
     ("PROPERTY_FILE_FORMAT     ='PAC2002'", "FITTYP = 6.5", ["FITTYP = 6.5"]),
     ("PROPERTY_FILE_FORMAT     ='PAC2002'", "PROPERTY_FILE_FORMAT = 'PAC89'",
      ["PROPERTY_FILE_FORMAT = 'PAC89' and no FITTYP: unsupported tyre model"]),
