@@ -121,6 +121,12 @@ class TyreFile:
     sections: Mapping[str, Mapping[str, float | str]]
     tables: Mapping[str, tuple[str, tuple[tuple[float, ...], ...]]]
 
+    def __reduce__(self):
+        """Pickled as plain dicts (a read-only mapping does not pickle), for process pools."""
+        sections = {name: dict(keys) for name, keys in self.sections.items()}
+        return _rebuild, (self.path, self.equations, self.version, self.side, sections,
+                          dict(self.tables))
+
     def values(self) -> dict[str, float | str]:
         """Every key of every section in one mapping (a key is in one section only)."""
         return {key: value for keys in self.sections.values() for key, value in keys.items()}
@@ -158,6 +164,13 @@ class TyreFile:
             if not self.has(key):
                 raise TyreFileError(f"{key} is missing ({purpose} needs it)", source=self.path)
             self.number(key)
+
+
+def _rebuild(path, equations, version, side, sections, tables) -> TyreFile:
+    return TyreFile(path, equations, version, side,
+                    MappingProxyType({name: MappingProxyType(keys)
+                                      for name, keys in sections.items()}),
+                    MappingProxyType(tables))
 
 
 def read_tir(path) -> TyreFile:

@@ -54,6 +54,16 @@ def test_public_files_are_read_whole(name, version, equations, side, header, sha
     assert tyre.sections["LATERAL_COEFFICIENTS"]["PKY1"] == numbers["PKY1"]
 
 
+def test_a_tyre_pickles_for_process_pools():
+    import pickle
+    tyre = read_tir(DATA / VAN)
+    copy = pickle.loads(pickle.dumps(tyre))
+    assert copy == tyre and copy.values() == tyre.values() and copy.tables == tyre.tables
+    alpha = np.radians(np.linspace(-15, 15, 31))
+    np.testing.assert_array_equal(pacejka.file_force(copy, alpha, 3000.0),
+                                  pacejka.file_force(tyre, alpha, 3000.0))
+
+
 def test_lf_and_crlf_give_the_same_tyre(tmp_path):
     crlf = read_tir(DATA / SEDAN)
     lf = read_tir(_write(tmp_path, _text(SEDAN).replace("\r\n", "\n")))
