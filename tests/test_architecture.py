@@ -24,6 +24,7 @@ LAYERS = [
     "exu_bicycle.errors",
     "exu_bicycle.mathops",
     "exu_bicycle.hermite",
+    "exu_bicycle.tyre_files",
     "exu_bicycle.schema",
     "exu_bicycle.manoeuvres",
     "exu_bicycle.parameters",
