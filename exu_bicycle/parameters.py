@@ -1,9 +1,11 @@
 """Scenario parameters: frozen dataclasses in SI units, validated when built.
 
-Every field is described once by a :class:`Key`: its name in the scenario file, its unit
-there, the factor to SI, its default and the values it accepts. The file loader
-(:mod:`exu_bicycle.scenario`), the validation below and the README's schema table all read
-these descriptions, so a key cannot be documented one way and checked another.
+Every field is described once, on the field itself, by :func:`~exu_bicycle.schema.key_field`:
+its name in the scenario file, its unit there, the factor to SI, its default (in file units;
+the field's SI default is derived from it) and the values it accepts. Each class's ``KEYS``
+table is collected from its fields (:func:`~exu_bicycle.schema.keys_from_fields`). The file
+loader (:mod:`exu_bicycle.scenario`), the validation below and the README's schema table all
+read these descriptions, so a key cannot be documented one way and checked another.
 
 Values in the dataclasses are SI (kg, m, s, rad, N/rad); degrees and N/° appear only in
 the scenario file keys whose names say so (``angle_deg``,
@@ -19,9 +21,10 @@ from typing import Any, ClassVar, Mapping
 
 from .errors import ScenarioError
 from .manoeuvres import Manoeuvre, Steer, Step
-from .schema import DEG, Key, KeyTable, tidy
+from .schema import DEG, Key, KeyTable, key_field, keys_from_fields, tidy
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class Vehicle(KeyTable):
     """Body and geometry of the bicycle model.
@@ -48,37 +51,27 @@ class Vehicle(KeyTable):
         = front_overhang + wheelbase + rear_overhang), used only for the lane change's cones.
     """
 
-    mass: float = 906.0
-    yaw_inertia: float = 1556.0
-    wheelbase: float = 2.54
-    cog_to_front_axle: float = 1.22
-    tyre_block_mass: float = 0.0
-    steering_ratio: float = 16.0
-    width: float = 1.6
-    front_overhang: float = 0.8
-    rear_overhang: float = 0.6
+    mass: float = key_field(906.0, "kg", "body mass m", minimum=0.0, open_minimum=True)
+    yaw_inertia: float = key_field(1556.0, "kg m^2", "yaw inertia I_z about the CoG",
+                                   minimum=0.0, open_minimum=True)
+    wheelbase: float = key_field(2.54, "m", "wheelbase l", minimum=0.0, open_minimum=True)
+    cog_to_front_axle: float = key_field(1.22, "m", "a, CoG to front axle (b = l - a); 0 < a < l",
+                                         minimum=0.0, open_minimum=True)
+    tyre_block_mass: float = key_field(0.0, "kg", "mass of each tyre block (the study: 0)",
+                                       minimum=0.0)
+    steering_ratio: float = key_field(
+        16.0, "-", "steering-wheel angle / road-wheel angle (a typical passenger car; the study "
+        "has none): the steering_wheel_deg column and FMVSS 126 amplitudes", minimum=1.0,
+        maximum=50.0)
+    width: float = key_field(1.6, "m", "overall body width (a small hatchback; the study has "
+                             "none): ISO 3888-1 lane widths and the body rectangle", minimum=0.5,
+                             maximum=3.0)
+    front_overhang: float = key_field(0.8, "m", "front axle to front bumper (the body rectangle "
+                                      "of the lane change)", minimum=0.0, maximum=3.0)
+    rear_overhang: float = key_field(0.6, "m", "rear axle to rear bumper (the body rectangle of "
+                                     "the lane change)", minimum=0.0, maximum=3.0)
 
     TABLE: ClassVar[str] = "vehicle"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        Key("mass", "mass", 906.0, "kg", "body mass m", minimum=0.0, open_minimum=True),
-        Key("yaw_inertia", "yaw_inertia", 1556.0, "kg m^2", "yaw inertia I_z about the CoG",
-            minimum=0.0, open_minimum=True),
-        Key("wheelbase", "wheelbase", 2.54, "m", "wheelbase l", minimum=0.0, open_minimum=True),
-        Key("cog_to_front_axle", "cog_to_front_axle", 1.22, "m",
-            "a, CoG to front axle (b = l - a); 0 < a < l", minimum=0.0, open_minimum=True),
-        Key("tyre_block_mass", "tyre_block_mass", 0.0, "kg",
-            "mass of each tyre block (the study: 0)", minimum=0.0),
-        Key("steering_ratio", "steering_ratio", 16.0, "-",
-            "steering-wheel angle / road-wheel angle (a typical passenger car; the study has "
-            "none): the steering_wheel_deg column and FMVSS 126 amplitudes", minimum=1.0,
-            maximum=50.0),
-        Key("width", "width", 1.6, "m", "overall body width (a small hatchback; the study has "
-            "none): ISO 3888-1 lane widths and the body rectangle", minimum=0.5, maximum=3.0),
-        Key("front_overhang", "front_overhang", 0.8, "m", "front axle to front bumper (the body "
-            "rectangle of the lane change)", minimum=0.0, maximum=3.0),
-        Key("rear_overhang", "rear_overhang", 0.6, "m", "rear axle to rear bumper (the body "
-            "rectangle of the lane change)", minimum=0.0, maximum=3.0),
-    )
 
     def _check_together(self) -> None:
         if self.cog_to_front_axle >= self.wheelbase:
@@ -92,6 +85,7 @@ class Vehicle(KeyTable):
         return self.wheelbase - self.cog_to_front_axle
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class Tyres(KeyTable):
     """Tyre lateral-force model (formulas in :mod:`exu_bicycle.physics.tyres`).
@@ -116,33 +110,27 @@ class Tyres(KeyTable):
         smaller slip and sharpens it, E -> 1 moves it out and flattens it.
     """
 
-    model: str = "linear"
-    cornering_stiffness_front: float = 1068.0 / DEG
-    cornering_stiffness_rear: float = 890.0 / DEG
-    friction_coefficient: float = 1.0
-    shape_factor: float = 1.3
-    curvature_factor: float = -1.0
-
     MODELS: ClassVar[tuple[str, ...]] = ("linear", "report", "magic_formula")
     TABLE: ClassVar[str] = "tyres"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        Key("model", "model", "linear", "", "lateral-force model", choices=MODELS),
-        Key("cornering_stiffness_front_N_per_deg", "cornering_stiffness_front", 1068.0, "N/deg",
-            "front axle cornering stiffness, magnitude (study: -1068 N/deg, SAE sign)",
-            scale=1.0 / DEG, minimum=0.0, open_minimum=True),
-        Key("cornering_stiffness_rear_N_per_deg", "cornering_stiffness_rear", 890.0, "N/deg",
-            "rear axle cornering stiffness, magnitude (study: -890 N/deg, SAE sign)",
-            scale=1.0 / DEG, minimum=0.0, open_minimum=True),
-        Key("friction_coefficient", "friction_coefficient", 1.0, "-",
-            "mu: Magic Formula peak D = mu * axle load", minimum=0.0, open_minimum=True,
-            maximum=3.0),
-        Key("shape_factor", "shape_factor", 1.3, "-", "Magic Formula shape factor C",
-            minimum=1.0, open_minimum=True, maximum=2.0),
-        Key("curvature_factor", "curvature_factor", -1.0, "-", "Magic Formula curvature factor E",
-            maximum=1.0, open_maximum=True),
-    )
+
+    model: str = key_field("linear", "", "lateral-force model", choices=MODELS)
+    cornering_stiffness_front: float = key_field(
+        1068.0, "N/deg", "front axle cornering stiffness, magnitude (study: -1068 N/deg, SAE "
+        "sign)", name="cornering_stiffness_front_N_per_deg", scale=1.0 / DEG, minimum=0.0,
+        open_minimum=True)
+    cornering_stiffness_rear: float = key_field(
+        890.0, "N/deg", "rear axle cornering stiffness, magnitude (study: -890 N/deg, SAE sign)",
+        name="cornering_stiffness_rear_N_per_deg", scale=1.0 / DEG, minimum=0.0,
+        open_minimum=True)
+    friction_coefficient: float = key_field(1.0, "-", "mu: Magic Formula peak D = mu * axle load",
+                                            minimum=0.0, open_minimum=True, maximum=3.0)
+    shape_factor: float = key_field(1.3, "-", "Magic Formula shape factor C", minimum=1.0,
+                                    open_minimum=True, maximum=2.0)
+    curvature_factor: float = key_field(-1.0, "-", "Magic Formula curvature factor E",
+                                        maximum=1.0, open_maximum=True)
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class Speed(KeyTable):
     """Longitudinal speed control.
@@ -169,29 +157,21 @@ class Speed(KeyTable):
         Speed at which the ramp stops and is held [m/s] (mode ramp); above ``initial``.
     """
 
-    mode: str = "drive"
-    initial: float = 33.3
-    drive_force: float = 60000.0
-    drag_coefficient: float = 53.0
-    ramp_rate: float = 0.5
-    ramp_start: float = 0.0
-    ramp_end_speed: float = 40.0
+    mode: str = key_field("drive", "", "speed control", choices=("drive", "constant", "ramp"))
+    initial: float = key_field(33.3, "m/s", "forward speed at t = 0 (slip angles and the linear "
+                               "theory divide by it)", minimum=1.0, maximum=150.0)
+    drive_force: float = key_field(60000.0, "N", "drive force (mode drive)", minimum=0.0)
+    drag_coefficient: float = key_field(53.0, "N s^2/m^2",
+                                        "drag = coefficient * u * abs(u) (mode drive)",
+                                        minimum=0.0)
+    ramp_rate: float = key_field(0.5, "m/s^2", "du/dt of the speed ramp (mode ramp)",
+                                 minimum=0.0, open_minimum=True, maximum=10.0)
+    ramp_start: float = key_field(0.0, "s", "time the speed ramp begins (mode ramp)",
+                                  minimum=0.0)
+    ramp_end_speed: float = key_field(40.0, "m/s", "speed at which the ramp stops and is held "
+                                      "(mode ramp); > speed.initial", minimum=1.0, maximum=150.0)
 
     TABLE: ClassVar[str] = "speed"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        Key("mode", "mode", "drive", "", "speed control", choices=("drive", "constant", "ramp")),
-        Key("initial", "initial", 33.3, "m/s", "forward speed at t = 0 (slip angles and the "
-            "linear theory divide by it)", minimum=1.0, maximum=150.0),
-        Key("drive_force", "drive_force", 60000.0, "N", "drive force (mode drive)", minimum=0.0),
-        Key("drag_coefficient", "drag_coefficient", 53.0, "N s^2/m^2",
-            "drag = coefficient * u * abs(u) (mode drive)", minimum=0.0),
-        Key("ramp_rate", "ramp_rate", 0.5, "m/s^2", "du/dt of the speed ramp (mode ramp)",
-            minimum=0.0, open_minimum=True, maximum=10.0),
-        Key("ramp_start", "ramp_start", 0.0, "s", "time the speed ramp begins (mode ramp)",
-            minimum=0.0),
-        Key("ramp_end_speed", "ramp_end_speed", 40.0, "m/s", "speed at which the ramp stops "
-            "and is held (mode ramp); > speed.initial", minimum=1.0, maximum=150.0),
-    )
 
     def _check_together(self) -> None:
         if self.mode == "ramp" and self.ramp_end_speed <= self.initial:
@@ -205,6 +185,7 @@ class Speed(KeyTable):
         return self.ramp_start + (self.ramp_end_speed - self.initial) / self.ramp_rate
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class Driver(KeyTable):
     """The path-following driver of ``steer.shape = "path"`` (the law:
@@ -228,32 +209,26 @@ class Driver(KeyTable):
         |dδ/dt| limit [rad/s].
     """
 
-    preview_time: float = 1.0
-    min_preview_distance: float = 5.0
-    gain: float = 3.0
-    integral_time: float = 2.0
-    curvature_preview: float = 0.2
-    steer_limit: float = 30.0 * DEG
-    steer_rate_limit: float = 40.0 * DEG
+    preview_time: float = key_field(1.0, "s", "T_p: preview distance L = max(u T_p, "
+                                    "min_preview_distance)", minimum=0.05, maximum=10.0)
+    min_preview_distance: float = key_field(5.0, "m", "L_min, the preview distance at low speed",
+                                            minimum=0.5, maximum=200.0)
+    gain: float = key_field(3.0, "-", "g_k, multiplies pure pursuit's gain 2 l / L^2",
+                            minimum=0.0, open_minimum=True, maximum=10.0)
+    integral_time: float = key_field(2.0, "s", "T_i of the lateral error's integral (0: none; "
+                                     "stable above T_p / (2 gain) for a kinematic car)",
+                                     minimum=0.0, maximum=1000.0)
+    curvature_preview: float = key_field(0.2, "s", "T_kappa: the feedforward l*kappa uses the "
+                                         "path's curvature u T_kappa ahead", minimum=0.0,
+                                         maximum=5.0)
+    steer_limit: float = key_field(30.0, "deg", "road-wheel steer angle limit |delta| of the "
+                                   "driver", name="steer_limit_deg", scale=DEG, minimum=0.0,
+                                   open_minimum=True, maximum=45.0)
+    steer_rate_limit: float = key_field(40.0, "deg/s", "road-wheel steer rate limit of the "
+                                        "driver", name="steer_rate_limit_deg_s", scale=DEG,
+                                        minimum=0.0, open_minimum=True, maximum=1000.0)
 
     TABLE: ClassVar[str] = "driver"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        Key("preview_time", "preview_time", 1.0, "s", "T_p: preview distance L = max(u T_p, "
-            "min_preview_distance)", minimum=0.05, maximum=10.0),
-        Key("min_preview_distance", "min_preview_distance", 5.0, "m", "L_min, the preview "
-            "distance at low speed", minimum=0.5, maximum=200.0),
-        Key("gain", "gain", 3.0, "-", "g_k, multiplies pure pursuit's gain 2 l / L^2",
-            minimum=0.0, open_minimum=True, maximum=10.0),
-        Key("integral_time", "integral_time", 2.0, "s", "T_i of the lateral error's integral "
-            "(0: none; stable above T_p / (2 gain) for a kinematic car)", minimum=0.0,
-            maximum=1000.0),
-        Key("curvature_preview", "curvature_preview", 0.2, "s", "T_kappa: the feedforward "
-            "l*kappa uses the path's curvature u T_kappa ahead", minimum=0.0, maximum=5.0),
-        Key("steer_limit_deg", "steer_limit", 30.0, "deg", "road-wheel steer angle limit "
-            "|delta| of the driver", scale=DEG, minimum=0.0, open_minimum=True, maximum=45.0),
-        Key("steer_rate_limit_deg_s", "steer_rate_limit", 40.0, "deg/s", "road-wheel steer rate "
-            "limit of the driver", scale=DEG, minimum=0.0, open_minimum=True, maximum=1000.0),
-    )
 
     def _check_together(self) -> None:
         bound = self.preview_time / (2.0 * self.gain)
@@ -263,6 +238,7 @@ class Driver(KeyTable):
                                 key="driver.integral_time", value=tidy(self.integral_time))
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class Simulation(KeyTable):
     """Time span and output sampling.
@@ -291,33 +267,25 @@ class Simulation(KeyTable):
         interpolated onto the grid; ``"fixed"``: ``solver_step`` throughout.
     """
 
-    end_time: float = 7.0
-    output_step: float = 0.01
-    max_solver_step: float = 0.1
-    user_functions: str = "symbolic"
-    spin_sideslip: float = 30.0 * DEG
-    step_schedule: str = "manoeuvre"
+    end_time: float = key_field(7.0, "s", "simulated time", minimum=0.0, open_minimum=True,
+                                maximum=3600.0)
+    output_step: float = key_field(0.01, "s", "output sample interval (the sensors write every "
+                                   "output_step)", minimum=0.0, open_minimum=True, maximum=1.0)
+    max_solver_step: float = key_field(0.1, "s", "largest solver step (both schedules); the "
+                                       "fixed step is output_step / ceil(output_step / "
+                                       "max_solver_step)", minimum=0.0, open_minimum=True,
+                                       maximum=1.0)
+    user_functions: str = key_field("symbolic", "", "loads and steer as Exudyn symbolic (C++) or "
+                                    "plain-Python user functions", choices=("symbolic", "python"))
+    spin_sideslip: float = key_field(30.0, "deg", "spin-out when the body sideslip |beta| first "
+                                     "exceeds this", name="spin_sideslip_deg", scale=DEG,
+                                     minimum=0.0, open_minimum=True, maximum=90.0)
+    step_schedule: str = key_field("manoeuvre", "", "solver steps from the manoeuvre's "
+                                   "breakpoints and the car's time scales (output interpolated "
+                                   "onto the grid) or fixed at the solver step",
+                                   choices=("manoeuvre", "fixed"))
 
     TABLE: ClassVar[str] = "simulation"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        Key("end_time", "end_time", 7.0, "s", "simulated time", minimum=0.0, open_minimum=True,
-            maximum=3600.0),
-        Key("output_step", "output_step", 0.01, "s", "output sample interval (the sensors write "
-            "every output_step)", minimum=0.0, open_minimum=True, maximum=1.0),
-        Key("max_solver_step", "max_solver_step", 0.1, "s", "largest solver step (both "
-            "schedules); the fixed step is output_step / ceil(output_step / max_solver_step)",
-            minimum=0.0, open_minimum=True, maximum=1.0),
-        Key("user_functions", "user_functions", "symbolic", "",
-            "loads and steer as Exudyn symbolic (C++) or plain-Python user functions",
-            choices=("symbolic", "python")),
-        Key("spin_sideslip_deg", "spin_sideslip", 30.0, "deg",
-            "spin-out when the body sideslip |beta| first exceeds this", scale=DEG,
-            minimum=0.0, open_minimum=True, maximum=90.0),
-        Key("step_schedule", "step_schedule", "manoeuvre", "",
-            "solver steps from the manoeuvre's breakpoints and the car's time scales "
-            "(output interpolated onto the grid) or fixed at the solver step",
-            choices=("manoeuvre", "fixed")),
-    )
 
     def _check_together(self) -> None:
         steps = self.end_time / self.output_step

@@ -4,12 +4,13 @@ Every field of a scenario dataclass is described once by a :class:`Key`: its nam
 scenario file, its unit there, the factor to SI, its default and the values it accepts.
 Validation (:class:`KeyTable`), the loader's unknown-key check and the documentation's key
 tables all read these descriptions, so a key cannot be documented one way and checked
-another.
+another. A table may write each Key on its field (:func:`key_field`) and have
+:func:`keys_from_fields` collect them into ``KEYS``, so the default too is written once.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, fields, is_dataclass, replace
 from typing import Any, ClassVar, Mapping
 
 from .errors import ScenarioError
@@ -96,6 +97,63 @@ def tidy(value: float) -> float:
     return float(f"{value:.12g}") if math.isfinite(value) else value
 
 
+_KEY = "key"
+"""The name under which :func:`key_field` stores a field's :class:`Key` in its metadata."""
+
+
+def key_field(default: float | str, unit: str, doc: str, *, name: str | None = None,
+              scale: float = 1.0, minimum: float | None = None, maximum: float | None = None,
+              open_minimum: bool = False, open_maximum: bool = False,
+              choices: tuple[str, ...] | None = None) -> Any:
+    """A dataclass field described by a :class:`Key`, its default written once, in file units.
+
+    Parameters
+    ----------
+    default : float or str
+        Default in file units; the field's own default is the SI value ``default * scale``
+        (for a number), the product the loader takes for a key the file leaves out.
+    name : str, optional
+        Key in the scenario file; the field's name if not given.
+    unit, doc, scale, minimum, maximum, open_minimum, open_maximum, choices
+        As in :class:`Key`.
+
+    Returns
+    -------
+    dataclasses.Field
+        The field; :func:`keys_from_fields` completes its Key with the field's name.
+    """
+    key = Key(name or "", "", default, unit, doc, scale=scale, minimum=minimum,
+              maximum=maximum, open_minimum=open_minimum, open_maximum=open_maximum,
+              choices=choices)
+    si_default = default if choices is not None else default * scale
+    return field(default=si_default, metadata={_KEY: key})
+
+
+def keys_from_fields(cls: type) -> type:
+    """Class decorator (above ``@dataclass``): set ``cls.KEYS`` from the fields' Keys.
+
+    Every field must come from :func:`key_field`; the Keys keep the fields' order, and each
+    names its field as ``attribute`` (and as ``name`` unless :func:`key_field` was given one).
+
+    Raises
+    ------
+    TypeError
+        If ``cls`` is not a dataclass, writes its own ``KEYS`` too, or has a field not made by
+        :func:`key_field` (a programming error, found at import).
+    """
+    if not is_dataclass(cls) or "KEYS" in vars(cls):
+        raise TypeError(f"{cls.__name__}: @keys_from_fields goes above @dataclass, on a class "
+                        "that does not write KEYS itself")
+    keys = []
+    for f in fields(cls):
+        key = f.metadata.get(_KEY)
+        if key is None:
+            raise TypeError(f"{cls.__name__}.{f.name}: every field needs a key_field(...)")
+        keys.append(replace(key, name=key.name or f.name, attribute=f.name))
+    cls.KEYS = tuple(keys)
+    return cls
+
+
 class KeyTable:
     """Mixin: validation and file-unit conversion driven by ``KEYS``."""
 
@@ -144,4 +202,4 @@ class KeyTable:
         return out
 
 
-__all__ = ["DEG", "GRAVITY", "Key", "KeyTable", "tidy"]
+__all__ = ["DEG", "GRAVITY", "Key", "KeyTable", "key_field", "keys_from_fields", "tidy"]
