@@ -31,11 +31,8 @@ def test_defaults_are_the_documented_ones():
     assert s.steer.angle == pytest.approx(5.0 * DEG)
     assert (s.simulation.end_time, s.simulation.output_step) == (7.0, 0.01)
     assert s.simulation.sample_count == 701
-    # the Key table and the dataclass defaults say the same, for every manoeuvre too
-    for table, key in keys_table():
-        if table != "steer":
-            value = Scenario().to_mapping()[table][key.name]
-            assert value == pytest.approx(key.default) if key.choices is None else value == key.default
+    # the manoeuvres write each default twice (field and Key): the two say the same (the other
+    # tables collect their Keys from their fields: tests/test_schema.py)
     for shape, cls in SHAPES.items():
         if shape in ("table", "path"):  # a file (or a radius): no default to check
             continue
