@@ -36,11 +36,18 @@ def drive_speed_note(result) -> str | None:
     The drive force and the drag set the speed, u -> sqrt(drive_force / drag_coefficient),
     whatever the car starts at. Returns a one-line note when the speed at ``steer.start``
     (interpolated between samples) differs from ``speed.initial`` by more than 1 %, else
-    None (also in constant mode, where the controller holds ``speed.initial``).
+    None: also in constant mode, where the controller holds ``speed.initial``, and for the
+    study's own drive (``speed.initial``, ``drive_force`` and ``drag_coefficient`` all at
+    their defaults: 33.3 m/s becomes 33.65 m/s, as the docs say once) — so a command over the
+    study's files is not told the same thing for every file.
     """
     scenario = result.scenario
     speed, start = scenario.speed, scenario.steer.start
     if speed.mode != "drive" or not len(result) or result.time[-1] < start:
+        return None
+    study = type(speed)()
+    if all(getattr(speed, key) == getattr(study, key)
+           for key in ("initial", "drive_force", "drag_coefficient")):
         return None
     at_steer = float(np.interp(start, result.time, result["speed_m_s"]))
     if abs(at_steer - speed.initial) <= 0.01 * speed.initial:

@@ -35,7 +35,7 @@ def raise_interrupted(signum, frame):
 def scenario_arguments(command: argparse.ArgumentParser, many: bool = True) -> None:
     """SCENARIO.toml positional(s), ``--out DIR`` and ``--set`` shared by the commands."""
     command.add_argument("scenarios", nargs="+" if many else 1, type=pathlib.Path,
-                         metavar="SCENARIO.toml", help="scenario file(s)")
+                         metavar="SCENARIO.toml", help="scenario files" if many else "scenario file")
     command.add_argument("--out", type=pathlib.Path, default=pathlib.Path("output"), metavar="DIR",
                          help="output directory (default: output/)")
     command.add_argument("--set", dest="overrides", action="append", default=[],

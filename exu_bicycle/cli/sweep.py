@@ -23,7 +23,8 @@ def sweep_arguments(command: argparse.ArgumentParser) -> None:
     command.add_argument("--scheduler", default=None, metavar="ADDRESS",
                          help="Dask scheduler address, e.g. tcp://127.0.0.1:8786")
     command.add_argument("--timeout", type=float, default=600.0, metavar="SECONDS",
-                         help="give up if one task takes longer (mpi, dask; default 600)")
+                         help="give up when no chunk of points has finished for this long; the "
+                              "finished points stay in the file (mpi, dask; default 600)")
     command.add_argument("--name", default=None, metavar="NAME",
                          help="name the results DIR/NAME_sweep.csv (default: the scenario's "
                               "name), e.g. to keep two grids of one scenario in one DIR")
@@ -88,8 +89,11 @@ def sweep_command(args) -> int:
             warnings.simplefilter("ignore", SweepWarning)
             kept = finished_points(path, points)
             terminated = isinstance(interrupt, Terminated)
-            print(f"exu-bicycle: {'terminated (SIGTERM)' if terminated else 'interrupted'}; {kept} "
-                  f"finished points kept in {path} (the same command resumes)", file=sys.stderr)
+            kept_text = (f"{kept} finished point{'' if kept == 1 else 's'} kept in {path}"
+                         " (the same command resumes)" if path.is_file()
+                         else f"no point had finished, nothing written to {path}")
+            print(f"exu-bicycle: {'terminated (SIGTERM)' if terminated else 'interrupted'}; "
+                  f"{kept_text}", file=sys.stderr)
             return EXIT_TERMINATED if terminated else EXIT_INTERRUPTED
     elapsed = time.perf_counter() - started
     failed = [row for row in rows if row["status"] != "ok"]

@@ -217,7 +217,8 @@ class LaneChange(Path):
     def summary_text(self, metrics: dict[str, Any]) -> str:
         verdict = "PASSED" if metrics.get("passed") else "FAILED"
         why = "" if metrics.get("completed") else " (course not completed)"
-        return (f"{verdict}{why}: {metrics.get('cones_hit', 0):g} cones hit, peak lateral "
+        cones = metrics.get('cones_hit', 0)
+        return (f"{verdict}{why}: {cones:g} cone{'' if cones == 1 else 's'} hit, peak lateral "
                 f"acceleration {metrics.get('peak_lateral_acceleration_m_s2', math.nan):.3g} m/s^2")
 
     def metrics(self, result) -> dict[str, Any]:

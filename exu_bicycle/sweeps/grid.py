@@ -42,7 +42,8 @@ def parse_vary(text: str) -> tuple[str, list]:
             if len(parts) != 3 or count < 1 or not (math.isfinite(start) and math.isfinite(stop)):
                 raise ValueError
         except (ValueError, IndexError):
-            raise SweepDefinitionError("expected START:STOP:COUNT with finite numbers and COUNT >= 1",
+            raise SweepDefinitionError("expected START:STOP:COUNT with finite numbers and COUNT a "
+                                       "whole number >= 1 written with digits only (e.g. 81)",
                                 key="--vary", value=text) from None
         if count == 1 and start != stop:
             raise SweepDefinitionError("COUNT = 1 with START != STOP; give one value or COUNT >= 2",
