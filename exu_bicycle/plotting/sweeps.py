@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.lines import Line2D
+from matplotlib.ticker import MaxNLocator
 from matplotlib.patches import Patch
 
 from ..parameters import Scenario
@@ -14,6 +15,14 @@ SPUN_MARK_HEIGHT = 0.03
 they do not scale the axis)."""
 
 _REGIONS = {"underdamped": "#d6e6f5", "overdamped": "#fbe3c8", "unstable": "#dddddd"}
+
+ZETA_CAP = 3.0
+"""The damping-ratio map's colours end at ζ = 3 (ζ -> infinity at the stability limit);
+larger values take the colour bar's top colour."""
+
+MULTIBODY_ZETA = "linearised_damping_ratio"
+"""The row column of the multibody car's damping ratio (Exudyn's linearisation at the point),
+drawn as points on the ζ panel."""
 
 
 def _region(row) -> str:
@@ -64,7 +73,8 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
     default the step's steady yaw gain, overshoot and response time); the theory's values are
     the rows' ``theory_<name>``.
 
-    Theory as lines, multibody as points; where the multibody car spun out it has no
+    Theory as lines, multibody as points (on the ζ panel the damping ratio of Exudyn's
+    linearisation at the point); where the multibody car spun out it has no
     metrics, and a cross at the foot of the panel marks the point instead. The background is
     blue where the theory is underdamped, orange where overdamped, grey where unstable, with
     ζ = 1 dashed. ``marks`` labels particular values of the key (e.g. the study's cars).
@@ -79,7 +89,8 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
     figure, axes = new_figure(5.2, nrows=2, ncols=2, sharex=True)
     if metrics is None:
         metrics = {"yaw_gain_1_s": "1/s", "overshoot_percent": "%", "response_time_s": "s"}
-    panels = [("ζ [-]", "zeta", None)] + [(metric_label(name, unit), f"theory_{name}", name)
+    zeta_points = MULTIBODY_ZETA if any(r.get(MULTIBODY_ZETA) is not None for r in rows) else None
+    panels = [("ζ [-]", "zeta", zeta_points)] + [(metric_label(name, unit), f"theory_{name}", name)
                                          for name, unit in list(metrics.items())[:3]]
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
@@ -97,11 +108,14 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
         ax.set_ylabel(label)
         if theory == "zeta" and np.nanmax(np.append(column("zeta"), 0.0)) > 3.0:
             ax.set_ylim(0.0, 3.0)  # ζ -> infinity as k -> 0 at the stability limit
-        if multibody:  # near the stability limit the theory runs away: keep the points readable
+        if multibody and theory != "zeta":  # near the stability limit the theory runs away:
+            # keep the points readable
             values = np.append(column(multibody), np.nan)
             top = np.nanmax(np.abs(values)) if np.isfinite(values).any() else np.nan
             if np.isfinite(top) and np.nanmax(np.append(np.abs(column(theory)), 0.0)) > 3.0 * top:
                 ax.set_ylim(min(0.0, np.nanmin(values) * 1.2), 1.5 * top)
+        if multibody and _counts(np.append(column(theory), column(multibody))):
+            ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # cones hit: no 0.5 ticks
         if not numeric:
             ax.set_xticks(x, labels)
         for name, value in (marks or {}).items():
@@ -110,9 +124,15 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
                         textcoords="offset points", fontsize=7)
     for ax in axes[1]:
         ax.set_xlabel(f"{key} [{_unit_of(key)}]")
-    handles, labels = axes.flat[1].get_legend_handles_labels()
-    handles += [Patch(color=c, label=k) for k, c in _REGIONS.items()]
-    axes.flat[1].legend(handles=handles, loc="best", fontsize=7)
+    handles = {}  # one entry per thing drawn somewhere: no empty entries
+    for ax in axes.flat[: len(panels)]:
+        for line in ax.get_lines():
+            if not line.get_label().startswith("_") and np.isfinite(
+                    np.asarray(line.get_ydata(), dtype=float)).any():
+                handles.setdefault(line.get_label(), line)
+    shown = {_region(r) for r in rows}
+    handles.update({k: Patch(color=c, label=k) for k, c in _REGIONS.items() if k in shown})
+    axes.flat[1].legend(handles=list(handles.values()), loc="best", fontsize=7)
     figure.suptitle(f"Sweep of {key}: theory (lines) and multibody (points)")
     return figure
 
@@ -131,9 +151,10 @@ def sweep_map_figure(rows, key_x: str, key_y: str):
         stable[i, j] = 1.0 if r["stable"] else 0.0
     figure, axes = new_figure(4.2)
     X, Y = np.meshgrid(xs, ys)
-    filled = axes.contourf(X, Y, np.minimum(zeta, 3.0), levels=np.linspace(0.0, 3.0, 31),
-                           cmap="viridis", extend="max")
-    figure.colorbar(filled, ax=axes, label="damping ratio ζ [-] (theory; ≥ 3 in yellow)")
+    # above the cap (not at it: a value on the top level is left out) -> the "max" colour
+    filled = axes.contourf(X, Y, np.minimum(zeta, 2.0 * ZETA_CAP),
+                           levels=np.linspace(0.0, ZETA_CAP, 31), cmap="viridis", extend="max")
+    figure.colorbar(filled, ax=axes, label=f"damping ratio ζ [-] (theory; ≥ {ZETA_CAP:g} in yellow)")
     handles = []
     if np.nanmin(zeta) < 1.0 < np.nanmax(zeta):
         axes.contour(X, Y, zeta, levels=[1.0], colors="w", linestyles="--", linewidths=1.0)
@@ -156,6 +177,12 @@ def sweep_map_figure(rows, key_x: str, key_y: str):
     axes.set_ylabel(f"{key_y} [{_unit_of(key_y)}]")
     axes.set_title("Damping ratio of the linear theory over two keys")
     return figure
+
+
+def _counts(values) -> bool:
+    """Whether the finite ``values`` are all whole numbers (a count such as cones hit)."""
+    finite = values[np.isfinite(values)]
+    return bool(finite.size) and bool(np.all(finite == np.round(finite)))
 
 
 def _unit_of(key: str) -> str:
