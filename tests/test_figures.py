@@ -69,3 +69,67 @@ def test_the_map_colours_large_damping_ratios_as_its_colour_bar_says():
         assert inside, f"ζ = {row['zeta']:.2f} at ({row['a.x']}, {row['speed.initial']}) is not coloured"
         if row["zeta"] > ZETA_CAP:
             assert inside == [len(paths) - 1]  # the "max" region: the colour bar's top colour
+
+
+def _over_car():
+    from exu_bicycle import load_scenario
+    from tests.conftest import SCENARIOS
+    return load_scenario(SCENARIOS / "over.toml", {"speed.mode": "constant"})
+
+
+def test_the_root_locus_theory_follows_the_poles_between_the_sampled_speeds():
+    """The over car's pair breaks away onto the real axis between 10 and 50 m/s: the theory
+    line must follow the poles there (the exact 2x2 eigenvalues of tests/references), not a
+    chord between the five linearised speeds (which misses them by up to ~1 1/s)."""
+    from exu_bicycle.cli.modes import theory_locus
+    from exu_bicycle.linearisation import theory_modes
+    from exu_bicycle.plotting.modes import root_locus_figure
+    from tests.references.state_space import state_matrices
+    car = _over_car()
+    coarse = [10.0, 20.0, 30.0, 40.0, 50.0]
+    rows = []
+    for v in coarse:
+        for i, pole in enumerate(theory_modes(car, v).lateral, start=1):
+            rows.append({"speed_m_s": v, "mode": f"lateral_{i}", "real_1_s": pole.real,
+                         "imag_rad_s": pole.imag, "theory_real_1_s": pole.real,
+                         "theory_imag_rad_s": pole.imag})
+    figure = root_locus_figure(rows, "over", 41.419, theory_locus(car, 10.0, 50.0))
+    real = figure.axes[1]
+    lines = [line for line in real.get_lines() if line.get_color() == "0.2"]
+    assert len(lines) == 2
+    checks = np.linspace(11.0, 49.0, 77)
+    exact = np.array([sorted(np.linalg.eigvals(state_matrices(car.updated({"speed.initial": v}))[0]).real,
+                             reverse=True) for v in checks])
+    for k, line in enumerate(lines):  # lateral_1: the slower (larger real part) root
+        drawn = np.interp(checks, line.get_xdata(), line.get_ydata())
+        # 400 samples over 40 m/s: measured within 4e-5 1/s, even next to the breakaway's
+        # square root; the chord through the five speeds is 1.0 1/s off
+        np.testing.assert_allclose(drawn, exact[:, k], atol=1e-3)
+
+
+def _drawn(figure):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    FigureCanvasAgg(figure).draw()
+    return figure.canvas.get_renderer()
+
+
+def _overlap(box, other) -> bool:
+    return box.x0 < other.x1 and other.x0 < box.x1 and box.y0 < other.y1 and other.y0 < box.y1
+
+
+def test_the_steady_turn_legend_covers_no_points():
+    """Turns up to 9.2 m/s^2 (where the legend used to sit over the last points): the legend
+    is outside both panels."""
+    from exu_bicycle.plotting.modes import steady_turn_figure
+    rows = [{"steer_deg": d, "lateral_acceleration_m_s2": ay, "natural_frequency_rad_s": w,
+             "damping_ratio": z, "settled": True}
+            for d, ay, w, z in [(0.25, 0.6, 6.9, 0.72), (1.0, 2.4, 6.1, 0.66), (2.0, 4.8, 5.0, 0.58),
+                                (3.0, 7.1, 3.9, 0.50), (3.5, 8.4, 3.0, 0.44), (4.0, 9.0, 2.2, 0.35),
+                                (4.2, 9.2, 1.6, 0.30)]]
+    figure = steady_turn_figure(rows, "tyre_mf")
+    renderer = _drawn(figure)
+    legends = figure.legends + [ax.get_legend() for ax in figure.axes if ax.get_legend()]
+    assert len(legends) == 1
+    box = legends[0].get_window_extent(renderer)
+    for ax in figure.axes:
+        assert not _overlap(box, ax.get_window_extent(renderer)), "the legend is inside a panel"

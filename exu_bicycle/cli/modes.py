@@ -17,6 +17,8 @@ STEADY_COLUMNS = ["steer_deg", "lateral_acceleration_m_s2", "yaw_rate_deg_s", "s
                   "lateral_1_real_1_s", "lateral_1_imag_rad_s", "lateral_2_real_1_s",
                   "lateral_2_imag_rad_s", "speed_pole_1_s", "settling_rad_s2"]
 """``<name>_steady_turn_modes.csv``: one row per held steer angle (docs/results.md)."""
+THEORY_LOCUS_SAMPLES = 400
+"""Speeds at which the root locus draws the theory's poles (closed form, microseconds each)."""
 SETTLED_RAD_S2 = 1e-5
 """A turn counts as steady when its yaw rate changed by less than this [rad/s²] over the last
 second of the run: settled turns measured 5e-8 to 9e-7, a car still weaving or spinning 3e-2."""
@@ -145,7 +147,9 @@ def modes_command(args) -> int:
         from ..plotting import save
         from ..plotting.modes import root_locus_figure
         critical = limit if kind == "critical_speed" else None
-        written.append(save(root_locus_figure(rows, name, critical), targets["locus"]))
+        written.append(save(root_locus_figure(rows, name, critical,
+                                              theory_locus(scenario, min(speeds), max(speeds))),
+                            targets["locus"]))
     if angles:
         steady = []
         from ..result import SolverFailure
@@ -175,6 +179,16 @@ def modes_command(args) -> int:
         written.append(save(steady_turn_figure(steady, name), targets["steady_png"]))
     print(f"  -> {', '.join(map(str, written))}", flush=True)
     return EXIT_OK
+
+
+def theory_locus(scenario, low: float, high: float, samples: int = THEORY_LOCUS_SAMPLES) -> dict:
+    """The linear theory's lateral poles at ``samples`` speeds from ``low`` to ``high`` [m/s]:
+    ``speed_m_s`` and ``lateral_1``, ``lateral_2`` (complex arrays, [1/s]) for the root locus."""
+    import numpy as np
+    from ..linearisation import theory_modes
+    speeds = np.linspace(low, high, samples)
+    poles = np.array([theory_modes(scenario, float(v)).lateral for v in speeds])
+    return {"speed_m_s": speeds, "lateral_1": poles[:, 0], "lateral_2": poles[:, 1]}
 
 
 def steady_turn_modes_of(row):

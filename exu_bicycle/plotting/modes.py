@@ -8,7 +8,7 @@ from matplotlib import rc_context
 from . import STYLE, new_figure
 
 
-def root_locus_figure(rows, name: str, critical_speed: float | None = None):
+def root_locus_figure(rows, name: str, critical_speed: float | None = None, theory=None):
     """The lateral poles of the linearised multibody car against speed, with the theory's.
 
     Parameters
@@ -20,6 +20,11 @@ def root_locus_figure(rows, name: str, critical_speed: float | None = None):
         Scenario name (title).
     critical_speed : float, optional
         The theory's critical speed [m/s], marked where it falls in the speed range.
+    theory : dict, optional
+        The theory's poles sampled finely over the speed range, ``speed_m_s`` and per mode
+        (``lateral_1``, ``lateral_2``) an array of complex eigenvalues, drawn as its lines (a
+        line through the rows' few speeds would cut straight across the breakaway, where the
+        complex pair becomes two real roots); default the rows' own theory columns.
 
     Returns
     -------
@@ -28,10 +33,10 @@ def root_locus_figure(rows, name: str, critical_speed: float | None = None):
         a line); right: the real parts against speed, with the critical speed marked.
     """
     with rc_context(STYLE):
-        return _draw_root_locus(rows, name, critical_speed)
+        return _draw_root_locus(rows, name, critical_speed, theory)
 
 
-def _draw_root_locus(rows, name, critical_speed):
+def _draw_root_locus(rows, name, critical_speed, theory):
     figure, (plane, real) = new_figure(3.6, ncols=2)
     speeds = np.array([row["speed_m_s"] for row in rows], dtype=float)
     for mode, marker in (("lateral_1", "o"), ("lateral_2", "s")):
@@ -39,14 +44,19 @@ def _draw_root_locus(rows, name, critical_speed):
         v = np.array([row["speed_m_s"] for row in mine], dtype=float)
         re = np.array([row["real_1_s"] for row in mine], dtype=float)
         im = np.array([row["imag_rad_s"] for row in mine], dtype=float)
-        th_re = np.array([row["theory_real_1_s"] for row in mine], dtype=float)
-        th_im = np.array([row["theory_imag_rad_s"] for row in mine], dtype=float)
+        if theory is None:
+            th_v = v
+            th_re = np.array([row["theory_real_1_s"] for row in mine], dtype=float)
+            th_im = np.array([row["theory_imag_rad_s"] for row in mine], dtype=float)
+        else:
+            th_v = np.asarray(theory["speed_m_s"], dtype=float)
+            th_re, th_im = np.real(theory[mode]), np.imag(theory[mode])
         points = plane.scatter(re, im, c=v, cmap="viridis", marker=marker, s=14, zorder=3,
                                vmin=speeds.min(), vmax=speeds.max())
         plane.plot(th_re, th_im, color="0.2", linewidth=0.9, zorder=4)
         real.plot(v, re, marker=marker, linestyle="none", markersize=3.5, color="C0",
                   label=f"multibody {mode} (Exudyn linearisation)")
-        real.plot(v, th_re, color="0.2", linewidth=0.9,
+        real.plot(th_v, th_re, color="0.2", linewidth=0.9,
                   label="linear theory" if mode == "lateral_1" else None)
     plane.axvline(0.0, color="0.5", linewidth=0.6)
     plane.axhline(0.0, color="0.5", linewidth=0.6)
@@ -85,7 +95,7 @@ def steady_turn_figure(rows, name: str):
 
 
 def _draw_steady_turn(rows, name):
-    figure, (omega, zeta) = new_figure(3.0, ncols=2, sharex=True)
+    figure, (omega, zeta) = new_figure(3.3, ncols=2, sharex=True)
     kept = [row for row in rows if row["settled"] and row["natural_frequency_rad_s"] is not None]
     ay = [row["lateral_acceleration_m_s2"] for row in kept]
     omega.plot(ay, [row["natural_frequency_rad_s"] for row in kept], marker="o", markersize=3,
@@ -99,7 +109,7 @@ def _draw_steady_turn(rows, name):
     zeta.set_ylabel("damping ratio ζ [-]")
     omega.set_title("natural frequency")
     zeta.set_title("damping ratio")
-    omega.legend(loc="best")
+    figure.legend(*omega.get_legend_handles_labels(), loc="outside lower center")  # off the points
     unsteady = [row for row in rows if not row["settled"]]
     note = (f" (not steady from {min(row['steer_deg'] for row in unsteady):g}° steer)"
             if unsteady else "")
