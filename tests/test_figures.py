@@ -71,40 +71,37 @@ def test_the_map_colours_large_damping_ratios_as_its_colour_bar_says():
             assert inside == [len(paths) - 1]  # the "max" region: the colour bar's top colour
 
 
-def _over_car():
+@pytest.mark.parametrize("name, coarse", [
+    ("critical", [5.0, 15.0, 25.0, 35.0, 45.0]),  # the pair breaks away from the real axis near 7 m/s
+    ("over", [10.0, 20.0, 30.0, 40.0, 50.0]),     # two real roots, one crossing 0 at 41.4 m/s
+])
+def test_the_root_locus_theory_follows_the_poles_between_the_sampled_speeds(name, coarse):
+    """The theory line follows the poles (the exact 2x2 eigenvalues of tests/references) between
+    the few linearised speeds, across the breakaway too, instead of a chord between them."""
     from exu_bicycle import load_scenario
-    from tests.conftest import SCENARIOS
-    return load_scenario(SCENARIOS / "over.toml", {"speed.mode": "constant"})
-
-
-def test_the_root_locus_theory_follows_the_poles_between_the_sampled_speeds():
-    """The over car's pair breaks away onto the real axis between 10 and 50 m/s: the theory
-    line must follow the poles there (the exact 2x2 eigenvalues of tests/references), not a
-    chord between the five linearised speeds (which misses them by up to ~1 1/s)."""
     from exu_bicycle.cli.modes import theory_locus
     from exu_bicycle.linearisation import theory_modes
     from exu_bicycle.plotting.modes import root_locus_figure
+    from tests.conftest import SCENARIOS
     from tests.references.state_space import state_matrices
-    car = _over_car()
-    coarse = [10.0, 20.0, 30.0, 40.0, 50.0]
+    car = load_scenario(SCENARIOS / f"{name}.toml", {"speed.mode": "constant"})
     rows = []
     for v in coarse:
         for i, pole in enumerate(theory_modes(car, v).lateral, start=1):
             rows.append({"speed_m_s": v, "mode": f"lateral_{i}", "real_1_s": pole.real,
                          "imag_rad_s": pole.imag, "theory_real_1_s": pole.real,
                          "theory_imag_rad_s": pole.imag})
-    figure = root_locus_figure(rows, "over", 41.419, theory_locus(car, 10.0, 50.0))
-    real = figure.axes[1]
-    lines = [line for line in real.get_lines() if line.get_color() == "0.2"]
+    figure = root_locus_figure(rows, name, None, theory_locus(car, coarse[0], coarse[-1]))
+    lines = [line for line in figure.axes[1].get_lines() if line.get_color() == "0.2"]
     assert len(lines) == 2
-    checks = np.linspace(11.0, 49.0, 77)
+    checks = np.linspace(coarse[0] + 0.5, coarse[-1] - 0.5, 79)
     exact = np.array([sorted(np.linalg.eigvals(state_matrices(car.updated({"speed.initial": v}))[0]).real,
                              reverse=True) for v in checks])
-    for k, line in enumerate(lines):  # lateral_1: the slower (larger real part) root
+    for k, line in enumerate(lines):  # lateral_1: the larger real part
         drawn = np.interp(checks, line.get_xdata(), line.get_ydata())
-        # 400 samples over 40 m/s: measured within 4e-5 1/s, even next to the breakaway's
-        # square root; the chord through the five speeds is 1.0 1/s off
-        np.testing.assert_allclose(drawn, exact[:, k], atol=1e-3)
+        # 400 samples: measured within 4e-3 1/s next to the breakaway's square root, 4e-5
+        # elsewhere; the chord through the five speeds was 1.0 (over) and 4.7 (critical) 1/s off
+        np.testing.assert_allclose(drawn, exact[:, k], atol=0.02)
 
 
 def _drawn(figure):
