@@ -130,3 +130,64 @@ def test_the_steady_turn_legend_covers_no_points():
     box = legends[0].get_window_extent(renderer)
     for ax in figure.axes:
         assert not _overlap(box, ax.get_window_extent(renderer)), "the legend is inside a panel"
+
+
+@pytest.fixture(scope="module")
+def lane_change_run():
+    import exu_bicycle
+    from exu_bicycle.study.lane_change import lane_change_scenario
+    from tests.conftest import SCENARIOS
+    scenario = lane_change_scenario(exu_bicycle.load_scenario(SCENARIOS / "double_lane_change.toml"),
+                                    80 / 3.6)
+    return exu_bicycle.simulate(scenario)
+
+
+def test_the_lane_change_top_view_shows_every_outline_whole(lane_change_run):
+    from exu_bicycle.plotting.lane_change import lane_change_figure
+    metrics = lane_change_run.scenario.steer.metrics(lane_change_run)
+    (axes,) = lane_change_figure(lane_change_run, metrics).axes
+    outlines = [line for line in axes.lines if len(line.get_xdata()) == 5
+                and line.get_xdata()[0] == line.get_xdata()[-1]]
+    assert len(outlines) >= 20
+    low, high = axes.get_xlim()
+    for outline in outlines:
+        assert low <= min(outline.get_xdata()) and max(outline.get_xdata()) <= high
+
+
+def _scene(result):
+    from exu_bicycle.plotting.animation import _Scene, frame_plan
+    scene = _Scene(result, frame_plan(result["time_s"], 20, 1.0))
+    scene.draw(len(scene.plan) // 2)
+    return scene
+
+
+def test_the_lane_change_animation_draws_the_cones_and_lanes(lane_change_run):
+    from exu_bicycle.manoeuvres.lane_change import cones
+    scenario = lane_change_run.scenario
+    expected = cones(scenario.steer.gates(scenario.vehicle))
+    scene = _scene(lane_change_run)
+    for ax in (scene.view, scene.overview):
+        (drawn,) = [line for line in ax.get_lines() if line.get_marker() == "^"]
+        np.testing.assert_array_equal(np.column_stack(drawn.get_data()), expected)
+        limits = [line for line in ax.get_lines() if len(line.get_xdata()) == 2
+                  and line.get_ydata()[0] == line.get_ydata()[1]]
+        assert len(limits) == 2 * len(scenario.steer.gates(scenario.vehicle))  # both sides of each gate
+
+
+def test_the_animation_text_is_readable_and_its_path_inset_labelled(lane_change_run):
+    """At 80 dpi a 640 x 360 frame's texts are at least 9 pt (10 pixels); the path inset has
+    its axis labels and ticks like the yaw-rate trace."""
+    from exu_bicycle.plotting.animation import FRAME_SIZE_IN
+    scene = _scene(lane_change_run)
+    renderer = _drawn(scene.figure)
+    texts = [text for text in scene.figure.findobj(lambda a: hasattr(a, "get_fontsize")
+                                                   and hasattr(a, "get_text"))
+             if text.get_text() and text.get_visible()]
+    assert texts and min(text.get_fontsize() for text in texts) >= 9
+    assert scene.overview.get_xlabel() == "x [m]" and scene.overview.get_ylabel() == "y [m]"
+    assert all(label.get_text() for label in scene.overview.get_xticklabels()
+               if label.get_visible())
+    width = FRAME_SIZE_IN[0] * scene.figure.dpi
+    title = scene.figure.get_suptitle()
+    box = scene.figure._suptitle.get_window_extent(renderer)
+    assert title and 0 <= box.x0 and box.x1 <= width  # the title is not cut at the frame's edges

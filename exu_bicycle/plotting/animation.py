@@ -24,6 +24,7 @@ import math
 import pathlib
 import shutil
 import tempfile
+import textwrap
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,6 +62,14 @@ GRID_M = 5.0
 
 VIEW_HALF_WIDTH_M = 9.0
 """Half the width of the ground seen around the car [m] (the view follows the CoG)."""
+
+TEXT_PT = 10
+"""Size [pt] of the frame's texts (readout, titles, labels, ticks): at 80 dpi 11 pixels, read
+on a 640 x 360 frame as shown; the caption and tick labels are one size smaller."""
+
+TITLE_CHARS = 80
+"""The title is wrapped at this many characters (at :data:`TEXT_PT` a line of ~90 fills the
+frame's width)."""
 
 #: columns the animation reads (all in exu_bicycle.result.COLUMNS)
 NEEDED = ("time_s", "x_m", "y_m", "heading_deg", "steer_deg", "yaw_rate_deg_s", "sideslip_deg",
@@ -155,8 +164,8 @@ class _Scene:
             # canvas, whose draw (which the animation calls after each frame) does nothing
             self.canvas = FigureCanvasAgg(self.figure)
             FigureCanvasBase(self.figure)
-            grid = self.figure.add_gridspec(2, 2, width_ratios=[1.55, 1.0], left=0.07, right=0.98,
-                                            bottom=0.11, top=0.88, wspace=0.22, hspace=0.45)
+            grid = self.figure.add_gridspec(2, 2, width_ratios=[1.55, 1.0], left=0.02, right=0.98,
+                                            bottom=0.13, top=0.88, wspace=0.3, hspace=0.6)
             self.view = self.figure.add_subplot(grid[:, 0])
             self.overview = self.figure.add_subplot(grid[0, 1])
             self.trace = self.figure.add_subplot(grid[1, 1])
@@ -164,8 +173,8 @@ class _Scene:
 
     def _draw_static(self, result):
         c, scenario = self.c, result.scenario
-        self.figure.suptitle(f"{scenario.name}: {scenario.steer.describe()}  "
-                             f"(×{self.plan.speed_up:g} real time)", fontsize=9)
+        title = f"{scenario.name}: {scenario.steer.describe()}  (×{self.plan.speed_up:g} real time)"
+        self.figure.suptitle(textwrap.fill(title, TITLE_CHARS), fontsize=TEXT_PT, y=0.99)
         view = self.view
         view.set_aspect("equal", adjustable="box")
         box = view.get_position()  # figure fraction: the ground window fills it at equal scale
@@ -178,33 +187,38 @@ class _Scene:
                                          transform=self.figure.transFigure))
         self.figure.text(box.x0 + 0.5 * box.width, box.y0 - 0.02,
                          f"ground grid {GRID_M:g} m; the view ({2 * VIEW_HALF_WIDTH_M:g} m wide) "
-                         "follows the CoG", ha="center", va="top", fontsize=7)
+                         "follows the CoG", ha="center", va="top", fontsize=TEXT_PT - 1)
         self.ground = LineCollection([], colors="0.85", linewidths=0.6, zorder=0)
         view.add_collection(self.ground)
         (self.trail,) = view.plot([], [], color="0.2", linewidth=1.4, zorder=3)
+        self.course = _draw_course(scenario, (view, self.overview))
         self.car = CarDrawing(view, CarGeometry.of(scenario.vehicle), forces=True,
                               mass=scenario.vehicle.mass)
         self.readout = view.text(0.02, 0.98, "", transform=view.transAxes, va="top", ha="left",
-                                 family="monospace", fontsize=8, zorder=10,
+                                 family="monospace", fontsize=TEXT_PT, zorder=10,
                                  bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "0.7"})
         self.spin_text = view.text(0.98, 0.02, "", transform=view.transAxes, va="bottom",
-                                   ha="right", color="C3", fontsize=9, fontweight="bold", zorder=10)
+                                   ha="right", color="C3", fontsize=TEXT_PT + 1, fontweight="bold",
+                                   zorder=10)
         over = self.overview
         over.plot(c["x_m"], c["y_m"], color="0.4", linewidth=0.8)
         over.set_aspect("equal", adjustable="datalim")
-        over.tick_params(labelbottom=False, labelleft=False, length=0)
-        span = max(np.ptp(c["x_m"]), np.ptp(c["y_m"]))
-        over.set_title(f"whole path ({span:.0f} m across)", fontsize=7)
+        over.tick_params(labelsize=TEXT_PT - 1)
+        over.xaxis.set_major_locator(MaxNLocator(4))
+        over.yaxis.set_major_locator(MaxNLocator(3))
+        over.set_xlabel("x [m]", fontsize=TEXT_PT, labelpad=1)
+        over.set_ylabel("y [m]", fontsize=TEXT_PT, labelpad=1)
+        over.set_title("whole path", fontsize=TEXT_PT)
         (self.where,) = over.plot([], [], "o", color="C0", markersize=4)
         trace = self.trace
         trace.plot(c["time_s"], c["yaw_rate_deg_s"], color="C0", linewidth=1.0)
         (self.cursor,) = trace.plot([], [], color="0.2", linewidth=0.8)
         (self.dot,) = trace.plot([], [], "o", color="C0", markersize=4)
-        trace.tick_params(labelsize=6)
+        trace.tick_params(labelsize=TEXT_PT - 1)
         trace.xaxis.set_major_locator(MaxNLocator(5))
         trace.yaxis.set_major_locator(MaxNLocator(4))
-        trace.set_xlabel("time [s]", fontsize=7)
-        trace.set_ylabel("yaw rate r [°/s]", fontsize=7)
+        trace.set_xlabel("time [s]", fontsize=TEXT_PT, labelpad=1)
+        trace.set_ylabel("yaw rate r [°/s]", fontsize=TEXT_PT, labelpad=1)
         self.spin_marks = []
         if self.spin is not None:
             t_spin = c["time_s"][self.spin]
@@ -262,6 +276,29 @@ class _Scene:
         for artist in self.moving:
             artist.draw(renderer)
         return self.canvas.buffer_rgba()
+
+
+def _draw_course(scenario, axes) -> list:
+    """The course of a manoeuvre that has one, on each of ``axes``: a lane change's cones and
+    lane limits (``gates``), a path-following manoeuvre's centre line (``reference_path``,
+    dashed). Returns the artists (none for an open-loop input)."""
+    steer, artists = scenario.steer, []
+    gates = steer.gates(scenario.vehicle) if hasattr(steer, "gates") else ()
+    path = steer.reference_path(scenario).points() if hasattr(steer, "reference_path") else None
+    if gates:
+        from ..manoeuvres.lane_change import cones
+        cone_xy = cones(gates)
+    for ax, size in zip(axes, (6, 2)):
+        if path is not None:
+            artists += ax.plot(path[:, 0], path[:, 1], "--", color="0.5", linewidth=0.8, zorder=1)
+        for gate in gates:
+            for limit in (gate.right, gate.left):
+                artists += ax.plot([gate.x_start, gate.x_end], [limit, limit], color="0.55",
+                                   linewidth=0.8, zorder=1)
+        if gates:
+            artists += ax.plot(cone_xy[:, 0], cone_xy[:, 1], "^", color="C1", markersize=size,
+                               linestyle="none", zorder=2)
+    return artists
 
 
 def _blitting_writer(kind: str, scene: _Scene, fps: float):

@@ -45,12 +45,17 @@ def lane_change_figure(result, metrics: dict):
     if touched.any():
         axes.plot(cone_xy[touched, 0], cone_xy[touched, 1], "^", color="red", markersize=6,
                   linestyle="none", label="cone touched")
-    axes.set_xlim(start, stop)
+    drawn_x = np.concatenate([corners[..., 0].ravel(), [start, stop]])
+    axes.set_xlim(drawn_x.min() - 1.0, drawn_x.max() + 1.0)  # every outline whole
     axes.set_xlabel("x [m]")
     axes.set_ylabel("y [m]")
     verdict = "passed" if metrics.get("passed") else "FAILED"
     axes.set_title(f"{scenario.name}: ISO 3888-1 double lane change at "
                    f"{scenario.speed.initial * 3.6:.1f} km/h\n{verdict}: "
-                   f"{int(metrics.get('cones_hit', 0))} cones touched (y stretched)")
+                   f"{_cones(int(metrics.get('cones_hit', 0)))} touched (y stretched)")
     figure.legend(loc="outside lower center", fontsize=7, ncols=5)
     return figure
+
+
+def _cones(count: int) -> str:
+    return f"{count} cone{'' if count == 1 else 's'}"
