@@ -191,3 +191,18 @@ def test_the_animation_text_is_readable_and_its_path_inset_labelled(lane_change_
     title = scene.figure.get_suptitle()
     box = scene.figure._suptitle.get_window_extent(renderer)
     assert title and 0 <= box.x0 and box.x1 <= width  # the title is not cut at the frame's edges
+
+
+def test_the_overlay_labels_stay_in_their_panels_and_the_title_in_the_figure(lane_change_run):
+    """The double lane change's long description: the title is wrapped inside the figure; the
+    lower panel's y label does not reach into the upper panel."""
+    from exu_bicycle.plotting.time import overlay_figure
+    scenario = lane_change_run.scenario
+    figure = overlay_figure(lane_change_run, scenario.steer.theory(scenario), 0.99, "underdamped")
+    renderer = _drawn(figure)
+    top, bottom = figure.axes
+    title = top.title.get_window_extent(renderer)
+    assert 0 <= title.x0 and title.x1 <= figure.bbox.width, "the title is cut at the edges"
+    label = bottom.yaxis.label.get_window_extent(renderer)
+    panel = bottom.get_window_extent(renderer)
+    assert panel.y0 - 1 <= label.y0 and label.y1 <= panel.y1 + 1, "the y label leaves its panel"

@@ -3,8 +3,13 @@ yaw rates with their difference."""
 from __future__ import annotations
 
 import math
+import textwrap
 
 from . import new_figure
+
+TITLE_CHARS = 66
+"""Title lines are wrapped at this many characters: a longer line (a lane change's
+description) runs past the edges of a report-width figure at the title's 12 pt."""
 
 def _label(result, zeta: float | None = None) -> str:
     a = result.scenario.vehicle.cog_to_front_axle
@@ -57,8 +62,8 @@ def overlay_figure(multibody, theory, zeta: float | None, damping: str):
     class. A multibody run that spun out has its spin time marked by a vertical line (in the
     legend and the title): its yaw rate after it is that of a car sliding sideways.
     """
-    figure, (top, bottom) = new_figure(4.2, nrows=2, sharex=True,
-                                       gridspec_kw={"height_ratios": [3, 1]})
+    figure, (top, bottom) = new_figure(4.6, nrows=2, sharex=True,
+                                       gridspec_kw={"height_ratios": [2.4, 1]})
     top.plot(multibody.time, multibody["yaw_rate_deg_s"],
              label=f"multibody (Exudyn), {multibody.scenario.speed.mode} speed")
     stable = theory.info.get("stable", True)
@@ -76,9 +81,9 @@ def overlay_figure(multibody, theory, zeta: float | None, damping: str):
             ax.axvline(spin_time, color="C3", linestyle=":", linewidth=1.2,
                        label=spin if ax is top else None)
         title += f"\n{spin} (|sideslip| > {multibody.info.get('spin_sideslip_deg', 30):g}°)"
-    top.set_title(title)
+    top.set_title("\n".join(textwrap.fill(line, TITLE_CHARS) for line in title.split("\n")))
     top.legend(loc="best")
     bottom.plot(multibody.time, multibody["yaw_rate_deg_s"] - theory["yaw_rate_deg_s"], color="0.3")
     bottom.set_xlabel("time [s]")
-    bottom.set_ylabel("multibody − theory [°/s]")
+    bottom.set_ylabel("multibody −\ntheory [°/s]")  # two lines: within the lower panel
     return figure
