@@ -206,3 +206,57 @@ def test_the_overlay_labels_stay_in_their_panels_and_the_title_in_the_figure(lan
     label = bottom.yaxis.label.get_window_extent(renderer)
     panel = bottom.get_window_extent(renderer)
     assert panel.y0 - 1 <= label.y0 and label.y1 <= panel.y1 + 1, "the y label leaves its panel"
+
+
+def test_the_sine_with_dwell_instants_stay_inside_the_panel():
+    """BOS, COS, COS + 1.00 s and COS + 1.75 s: each label inside the yaw-rate panel (the last
+    one used to run past its right edge into the steer axis's tick labels), none on another."""
+    import exu_bicycle
+    from tests.conftest import SCENARIOS
+    scenario = exu_bicycle.load_scenario(SCENARIOS / "sine_with_dwell.toml")
+    figure = scenario.steer.figure("instants", exu_bicycle.simulate(scenario),
+                                   scenario.steer.theory(scenario))
+    renderer = _drawn(figure)
+    top = figure.axes[0]
+    panel = top.get_window_extent(renderer)
+    labels = [text for text in top.texts if text.get_text().startswith(("BOS", "COS"))]
+    assert len(labels) == 4
+    boxes = [label.get_window_extent(renderer) for label in labels]
+    for label, box in zip(labels, boxes):
+        assert panel.x0 <= box.x0 and box.x1 <= panel.x1, label.get_text()
+    for i, box in enumerate(boxes):
+        assert not any(_overlap(box, other) for other in boxes[i + 1:])
+
+
+def _procedure():
+    """A made-up FMVSS 126 series (A = 18.3°): ratios near 0 at small amplitudes, then a spin."""
+    from types import SimpleNamespace
+    from exu_bicycle.study.fmvss126 import amplitude_series
+    runs = []
+    for direction in ("counter-clockwise", "clockwise"):
+        for amplitude in amplitude_series(18.3):
+            spun = amplitude > 80.0
+            ratio = 1.0 if spun else 0.002 * amplitude / 10.0
+            runs.append({"direction": direction, "amplitude_steering_wheel_deg": amplitude,
+                         "yaw_rate_ratio_1_00_s": ratio, "yaw_rate_ratio_1_75_s": ratio * 1.02,
+                         "lateral_displacement_1_07_s_m": min(1.0 + amplitude / 40.0, 4.0),
+                         "spun_out": spun})
+    return SimpleNamespace(runs=runs, reference_sw_deg=18.3, passes=False,
+                           scenario=SimpleNamespace(name="critical"))
+
+
+def test_the_fmvss126_figure_labels_its_limits_and_keeps_its_note_off_the_points():
+    from exu_bicycle.plotting.fmvss126 import sine_with_dwell_figure
+    from exu_bicycle.manoeuvres.sine_with_dwell import DISPLACEMENT_LIMIT_M
+    figure = sine_with_dwell_figure(_procedure())
+    renderer = _drawn(figure)
+    top, bottom = figure.axes
+    labels = [text.get_text() for text in bottom.get_legend().get_texts()]
+    assert f"limit {DISPLACEMENT_LIMIT_M:g} m (from 5A)" in labels
+    notes = [artist for artist in [*top.texts, top.get_legend()._legend_title_box._text]
+             if "ψ̇_peak:" in artist.get_text()]
+    assert len(notes) == 1
+    note = notes[0].get_window_extent(renderer)
+    for line in top.get_lines():
+        points = top.transData.transform(np.column_stack(line.get_data()))
+        assert not any(note.contains(*point) for point in points), "the note covers a point"

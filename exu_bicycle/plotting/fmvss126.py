@@ -31,14 +31,15 @@ def sine_with_dwell_figure(procedure):
                     color="#f6d5d5", zorder=0, label="the car spun out")
     for name, (after, limit) in RATIO_LIMITS.items():
         top.axhline(limit, color=colours[name], linestyle="--", linewidth=0.9)
-        top.annotate(f"limit {limit:g} ({after:.2f} s)", (1.0, limit), xycoords=("axes fraction", "data"),
-                     xytext=(-4, 3), textcoords="offset points", ha="right", fontsize=7)
+        top.annotate(f"limit {limit:g} ({after:.2f} s)", (0.0, limit), xycoords=("axes fraction", "data"),
+                     xytext=(4, 3), textcoords="offset points", ha="left", fontsize=7)
+        # at the left, where the small amplitudes' ratios are near 0 and no legend goes
     top.set_ylabel("yaw rate / ψ̇_peak [-]")
-    top.annotate("ψ̇_peak: the first yaw-rate peak after the steer reverses", (0.01, 0.02),
-                 xycoords="axes fraction", fontsize=7, color="0.3")
-    top.legend(loc="best", fontsize=7)
+    top.legend(loc="best", fontsize=7, title_fontsize=7,  # the note where "best" puts it, off the points
+               title="ψ̇_peak: the first yaw-rate peak after the steer reverses")
     start = 5.0 * procedure.reference_sw_deg
-    bottom.axhline(DISPLACEMENT_LIMIT_M, color="C2", linestyle="--", linewidth=0.9)
+    bottom.axhline(DISPLACEMENT_LIMIT_M, color="C2", linestyle="--", linewidth=0.9,
+                   label=f"limit {DISPLACEMENT_LIMIT_M:g} m (from 5A)")
     bottom.axvspan(0.0, start, color="0.9", zorder=0, label="limit not required (< 5A)")
     bottom.set_xlim(left=0.0)
     bottom.set_ylabel("displacement at 1.07 s [m]")

@@ -91,8 +91,9 @@ def sine_with_dwell_run_figure(multibody, theory):
     for label, instant in instants.items():
         for ax in (top, bottom):
             ax.axvline(instant, color="0.6", linestyle=":", linewidth=0.8)
-        top.annotate(label, (instant, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -9),
-                     textcoords="offset points", fontsize=6)
+        top.annotate(label, (instant, 1.0), xycoords=("data", "axes fraction"), xytext=(-1, -3),
+                     textcoords="offset points", fontsize=6, rotation=90, ha="right", va="top")
+        # along the line, left of it: inside the panel, clear of the next label and the ticks
     peak = metrics["peak_yaw_rate_after_reversal_deg_s"]
     if math.isfinite(peak):
         top.axhline(peak, color="C3", linewidth=0.8, linestyle="--",
@@ -101,7 +102,8 @@ def sine_with_dwell_run_figure(multibody, theory):
     top.set_ylabel("yaw rate r [°/s]")
     handles, labels = top.get_legend_handles_labels()
     steer_handles, steer_labels = twin.get_legend_handles_labels()
-    top.legend(handles + steer_handles, labels + steer_labels, loc="lower right", fontsize=7)
+    figure.legend(handles + steer_handles, labels + steer_labels, loc="outside lower center",
+                  fontsize=7, ncols=2)  # below the panels: the curves fill the yaw-rate panel
     lateral = steer.lateral_offset(multibody)
     bottom.plot(multibody.time, lateral, color="C2", label="from the path")
     bottom.axvline(steer.start + 1.07, color="C2", linestyle="--", linewidth=0.8)
