@@ -260,3 +260,34 @@ def test_the_fmvss126_figure_labels_its_limits_and_keeps_its_note_off_the_points
     for line in top.get_lines():
         points = top.transData.transform(np.column_stack(line.get_data()))
         assert not any(note.contains(*point) for point in points), "the note covers a point"
+
+
+def _steady_state(method, ay, understeer, limit_at):
+    """A made-up handling diagram: quasi-steady samples and a limit at sample ``limit_at``."""
+    from types import SimpleNamespace
+    time = np.linspace(0.0, 100.0, len(ay))
+    samples = {"lateral_acceleration_m_s2": np.asarray(ay), "understeer_deg": np.asarray(understeer),
+               "time_s": time}
+    limit = SimpleNamespace(kind="limit understeer", lateral_acceleration=ay[limit_at],
+                            time=time[limit_at])
+    return SimpleNamespace(method=method, samples=samples, understeer_gradient_deg_g=0.3,
+                           theory_gradient_deg_g=0.3, limit=limit)
+
+
+def test_the_handling_diagram_keeps_the_past_limit_curves_inside_its_frame():
+    """Past the limit U runs to 40° (a car sliding on): the faint curve stops at the frame's
+    edge with an arrow head there, the curve up to the limit is whole."""
+    from exu_bicycle.plotting.steady_state import handling_diagrams_figure
+    ay = np.linspace(0.5, 8.0, 60)
+    understeer = 0.03 * ay
+    understeer[50:] = np.linspace(understeer[49], 40.0, 10)  # past the limit at sample 49
+    figure = handling_diagrams_figure({"critical": {
+        "constant-radius": _steady_state("constant-radius", ay, understeer, 49)}})
+    ax = figure.axes[0]
+    low, high = ax.get_ylim()
+    assert high < 5.0  # framed on the curve up to the limit, not on the 40° past it
+    for line in ax.get_lines():
+        x, y = (np.asarray(values, dtype=float) for values in line.get_data())
+        assert np.all((y >= low - 1e-9) & (y <= high + 1e-9)), f"{line.get_label()} leaves the frame"
+    arrows = [line for line in ax.get_lines() if line.get_marker() == "^" and not line.get_clip_on()]
+    assert len(arrows) == 1 and arrows[0].get_ydata()[0] == pytest.approx(high)

@@ -16,6 +16,8 @@ from . import new_figure
 METHOD_STYLES = {"constant-radius": ("C0", "-"), "constant-steer": ("C1", "-"),
                  "constant-speed": ("C2", "-")}
 LIMIT_MARKERS = {"limit understeer": "s", "limit oversteer": "^", "spin": "X", "not reached": "o"}
+PAST_LIMIT = "past the limit"
+"""``gid`` of the faint curves past a limit: cut where they leave the frame (:func:`_frame`)."""
 
 
 def _signed(state):
@@ -44,7 +46,7 @@ def _draw(ax, state, colour: str, label: str, limit_label: bool = True) -> None:
     fitted = f", K = {k:.3g} °/g" if math.isfinite(k) else ", K not measured"
     at = _limit_index(state)
     ax.plot(ay[:at + 1], understeer[:at + 1], "-", color=colour, label=f"{label}{fitted}")
-    ax.plot(ay[at:], understeer[at:], "-", color=colour, linewidth=0.7, alpha=0.35)
+    ax.plot(ay[at:], understeer[at:], "-", color=colour, linewidth=0.7, alpha=0.35, gid=PAST_LIMIT)
     limit = state.limit
     if math.isfinite(limit.lateral_acceleration):
         ax.plot([limit.lateral_acceleration], [understeer[at]], LIMIT_MARKERS[limit.kind],
@@ -53,8 +55,9 @@ def _draw(ax, state, colour: str, label: str, limit_label: bool = True) -> None:
 
 
 def _frame(ax, states) -> None:
-    """y limits from the curves up to their limits (past the limit the understeer of a car that
-    is no longer steady runs off: drawn faint, partly outside)."""
+    """y limits from the curves up to their limits; past the limit the understeer of a car that
+    is no longer steady runs off: drawn faint up to where it leaves the frame, then an arrow
+    head on the frame's edge says it goes on."""
     values = [0.0]
     for state in states:
         ay, understeer = _signed(state)
@@ -64,8 +67,25 @@ def _frame(ax, states) -> None:
                    state.theory_gradient_deg_g * float(np.nanmax(ay, initial=0.0)) / GRAVITY]
     low, high = min(values), max(values)
     margin = 0.15 * (high - low) + 0.2
-    ax.set_ylim(low - margin, high + margin)
+    low, high = low - margin, high + margin
+    ax.set_ylim(low, high)
     ax.set_xlim(0.0, 1.05 * _top(states))
+    for line in [line for line in ax.get_lines() if line.get_gid() == PAST_LIMIT]:
+        x, y = (np.asarray(values, dtype=float) for values in line.get_data())
+        outside = np.flatnonzero(~((y >= low) & (y <= high)))
+        if not len(outside):
+            continue
+        k = outside[0]
+        edge = high if y[k] > high else low
+        if k > 0:  # up to the edge, where it leaves
+            x_edge = np.interp(edge, sorted((y[k - 1], y[k])), [x[k - 1], x[k]] if y[k - 1] <= y[k]
+                               else [x[k], x[k - 1]])
+            x, y = np.append(x[:k], x_edge), np.append(y[:k], edge)
+        else:
+            x, y = x[:1], np.array([edge])
+        line.set_data(x, y)
+        ax.plot(x[-1:], y[-1:], "^" if edge == high else "v", color=line.get_color(),
+                alpha=0.5, markersize=4, clip_on=False)
 
 
 def _theory(ax, k_deg_g: float, top: float) -> None:
