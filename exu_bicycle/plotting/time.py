@@ -7,9 +7,9 @@ import textwrap
 
 from . import new_figure
 
-TITLE_CHARS = 66
-"""Title lines are wrapped at this many characters: a longer line (a lane change's
-description) runs past the edges of a report-width figure at the title's 12 pt."""
+TITLE_CHARS = 72
+"""The overlay's title lines are wrapped at this many characters: a longer line (a lane
+change's description) runs past the edges of a report-width figure at the title's 10 pt."""
 
 def _label(result, zeta: float | None = None) -> str:
     a = result.scenario.vehicle.cog_to_front_axle
@@ -81,7 +81,8 @@ def overlay_figure(multibody, theory, zeta: float | None, damping: str):
             ax.axvline(spin_time, color="C3", linestyle=":", linewidth=1.2,
                        label=spin if ax is top else None)
         title += f"\n{spin} (|sideslip| > {multibody.info.get('spin_sideslip_deg', 30):g}°)"
-    top.set_title("\n".join(textwrap.fill(line, TITLE_CHARS) for line in title.split("\n")))
+    top.set_title("\n".join(textwrap.fill(line, TITLE_CHARS) for line in title.split("\n")),
+                  fontsize=10)
     top.legend(loc="best")
     bottom.plot(multibody.time, multibody["yaw_rate_deg_s"] - theory["yaw_rate_deg_s"], color="0.3")
     bottom.set_xlabel("time [s]")
