@@ -5,7 +5,9 @@ scenario file, its unit there, the factor to SI, its default and the values it a
 Validation (:class:`KeyTable`), the loader's unknown-key check and the documentation's key
 tables all read these descriptions, so a key cannot be documented one way and checked
 another. A table may write each Key on its field (:func:`key_field`) and have
-:func:`keys_from_fields` collect them into ``KEYS``, so the default too is written once.
+:func:`keys_from_fields` collect them into ``KEYS``, so the default too is written once; a field
+a file does not set (data read from a file, a value fixed by the table) says so with
+:func:`not_a_key`.
 """
 from __future__ import annotations
 
@@ -104,7 +106,7 @@ _KEY = "key"
 def key_field(default: float | str, unit: str, doc: str, *, name: str | None = None,
               scale: float = 1.0, minimum: float | None = None, maximum: float | None = None,
               open_minimum: bool = False, open_maximum: bool = False,
-              choices: tuple[str, ...] | None = None) -> Any:
+              choices: tuple[str, ...] | None = None, kind: type[Key] = Key) -> Any:
     """A dataclass field described by a :class:`Key`, its default written once, in file units.
 
     Parameters
@@ -116,39 +118,66 @@ def key_field(default: float | str, unit: str, doc: str, *, name: str | None = N
         Key in the scenario file; the field's name if not given.
     unit, doc, scale, minimum, maximum, open_minimum, open_maximum, choices
         As in :class:`Key`.
+    kind : type, optional
+        The class of the Key: :class:`Key` or a subclass with its own ``allowed`` and
+        ``check`` (a path, say).
 
     Returns
     -------
     dataclasses.Field
         The field; :func:`keys_from_fields` completes its Key with the field's name.
     """
-    key = Key(name or "", "", default, unit, doc, scale=scale, minimum=minimum,
-              maximum=maximum, open_minimum=open_minimum, open_maximum=open_maximum,
-              choices=choices)
+    key = kind(name or "", "", default, unit, doc, scale=scale, minimum=minimum,
+               maximum=maximum, open_minimum=open_minimum, open_maximum=open_maximum,
+               choices=choices)
     si_default = default if choices is not None else default * scale
     return field(default=si_default, metadata={_KEY: key})
+
+
+def not_a_key(default: Any, *, compare: bool = True, repr: bool = True) -> Any:
+    """A dataclass field with no :class:`Key`: no file sets it (data read from a file, a value
+    the table fixes, or an inherited field the subclass has no key for).
+
+    Parameters
+    ----------
+    default : object
+        The field's default (immutable).
+    compare, repr : bool
+        As in :func:`dataclasses.field`.
+
+    Returns
+    -------
+    dataclasses.Field
+        The field; :func:`keys_from_fields` leaves it out of ``KEYS``.
+    """
+    return field(default=default, compare=compare, repr=repr, metadata={_KEY: None})
 
 
 def keys_from_fields(cls: type) -> type:
     """Class decorator (above ``@dataclass``): set ``cls.KEYS`` from the fields' Keys.
 
-    Every field must come from :func:`key_field`; the Keys keep the fields' order, and each
-    names its field as ``attribute`` (and as ``name`` unless :func:`key_field` was given one).
+    Every field must come from :func:`key_field` or :func:`not_a_key` (inherited fields
+    first, as :func:`dataclasses.fields` gives them; a subclass redefines an inherited field to
+    change its Key); the Keys keep the fields' order, and each names its field as ``attribute``
+    (and as ``name`` unless :func:`key_field` was given one).
 
     Raises
     ------
     TypeError
         If ``cls`` is not a dataclass, writes its own ``KEYS`` too, or has a field not made by
-        :func:`key_field` (a programming error, found at import).
+        :func:`key_field` or :func:`not_a_key` (a programming error, found at import).
     """
     if not is_dataclass(cls) or "KEYS" in vars(cls):
         raise TypeError(f"{cls.__name__}: @keys_from_fields goes above @dataclass, on a class "
                         "that does not write KEYS itself")
     keys = []
     for f in fields(cls):
-        key = f.metadata.get(_KEY)
+        if _KEY not in f.metadata:
+            raise TypeError(f"{cls.__name__}.{f.name}: every field needs a key_field(...) "
+                            "or not_a_key(...)")
+        key = f.metadata[_KEY]
         if key is None:
-            raise TypeError(f"{cls.__name__}.{f.name}: every field needs a key_field(...)")
+            continue
         keys.append(replace(key, name=key.name or f.name, attribute=f.name))
     cls.KEYS = tuple(keys)
     return cls
@@ -202,4 +231,5 @@ class KeyTable:
         return out
 
 
-__all__ = ["DEG", "GRAVITY", "Key", "KeyTable", "key_field", "keys_from_fields", "tidy"]
+__all__ = ["DEG", "GRAVITY", "Key", "KeyTable", "key_field", "keys_from_fields", "not_a_key",
+           "tidy"]

@@ -26,16 +26,18 @@ from typing import Any, ClassVar
 
 from ..mathops import NUMPY
 from ..errors import ScenarioError
-from ..schema import DEG, Key, KeyTable, tidy
-
-START = Key("start", "start", 2.0, "s", "time the steer input begins", minimum=0.0)
-"""The ``start`` key every shape has."""
+from ..schema import DEG, KeyTable, key_field, tidy
 
 
-def angle_key(meaning: str, default: float = 5.0) -> Key:
-    """An ``angle_deg`` key (road-wheel degrees, ±45°)."""
-    return Key("angle_deg", "angle", default, "deg", meaning, scale=DEG, minimum=-45.0,
-               maximum=45.0)
+def start_field(meaning: str = "time the steer input begins") -> Any:
+    """The ``start`` field every shape has (2 s, >= 0); a shape may word its meaning."""
+    return key_field(2.0, "s", meaning, minimum=0.0)
+
+
+def angle_field(meaning: str, default: float = 5.0) -> Any:
+    """An ``angle`` field, key ``angle_deg`` (road-wheel degrees, ±45°; ``default`` in deg)."""
+    return key_field(default, "deg", meaning, name="angle_deg", scale=DEG, minimum=-45.0,
+                     maximum=45.0)
 
 
 @dataclass(frozen=True)
@@ -48,7 +50,7 @@ class Manoeuvre(KeyTable):
         Time the input begins [s].
     """
 
-    start: float = 2.0
+    start: float = start_field()
 
     TABLE: ClassVar[str] = "steer"
     SHAPE: ClassVar[str] = ""

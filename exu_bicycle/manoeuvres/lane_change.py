@@ -47,7 +47,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ..schema import Key
+from ..schema import key_field, keys_from_fields, not_a_key
 from .path import Path, PolylinePath
 from .signals import before_spin, extremum
 
@@ -152,6 +152,7 @@ def _path(width: float, lateral_offset: float, approach: float, exit_length: flo
     return PolylinePath(points[:, 0], points[:, 1])
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class LaneChange(Path):
     """ISO 3888-1 double lane change driven by the path-following driver.
@@ -166,19 +167,16 @@ class LaneChange(Path):
         Straight path after the last cones [m].
     """
 
-    lateral_offset: float = 3.5
-    approach: float = 20.0
-    exit_length: float = 30.0
+    radius: float = not_a_key(0.0)  # the path is the course's, built from the car's width
+    file: str = not_a_key("")
+    lateral_offset: float = key_field(3.5, "m", "ISO 3888-1: section 3's right limit left of "
+                                      "section 1's", minimum=0.0, maximum=20.0)
+    approach: float = key_field(20.0, "m", "straight from the start to the first cones",
+                                minimum=0.0, maximum=1000.0)
+    exit_length: float = key_field(30.0, "m", "straight path after the last cones",
+                                   minimum=0.0, maximum=1000.0)
 
     SHAPE: ClassVar[str] = "lane_change"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        Key("lateral_offset", "lateral_offset", 3.5, "m", "ISO 3888-1: section 3's right limit "
-            "left of section 1's", minimum=0.0, maximum=20.0),
-        Key("approach", "approach", 20.0, "m", "straight from the start to the first cones",
-            minimum=0.0, maximum=1000.0),
-        Key("exit_length", "exit_length", 30.0, "m", "straight path after the last cones",
-            minimum=0.0, maximum=1000.0),
-    )
     METRICS: ClassVar[dict[str, str]] = {
         "cones_hit": "-", "max_lateral_error_m": "m", "peak_steer_deg": "deg",
         "peak_lateral_acceleration_m_s2": "m/s^2", "peak_yaw_rate_deg_s": "deg/s",

@@ -31,13 +31,13 @@ import bisect
 import functools
 import math
 import pathlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
 
 from ..errors import ScenarioError
-from ..schema import Key, tidy
+from ..schema import Key, key_field, keys_from_fields, not_a_key, tidy
 from .base import Manoeuvre
 from .pairs_file import PairsFile, read_pairs
 from .signals import before_spin, extremum
@@ -232,6 +232,7 @@ def write_path_csv(target, points: np.ndarray, comment: str = "") -> pathlib.Pat
     return write_text(pathlib.Path(target), "\n".join(lines) + "\n")
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class Path(Manoeuvre):
     """Closed-loop path following (module docstring).
@@ -244,20 +245,18 @@ class Path(Manoeuvre):
         Path CSV (x_m, y_m); "" when the path is a circle.
     """
 
-    start: float = 0.0
-    radius: float = 0.0
-    file: str = ""
-    points: tuple = field(default=(), compare=False, repr=False)
+    start: float = not_a_key(0.0)  # the driver follows the path from t = 0: no start key
+    radius: float = key_field(0.0, "m", "circle radius, + left turn, centre (0, R), the car "
+                              "starts on it tangent to +x (0: the path is file)",
+                              minimum=-1e5, maximum=1e5)
+    file: str = key_field("", "", "CSV of x_m, y_m (relative to the scenario file) the driver "
+                          "follows (\"\": the path is a circle of radius)", choices=(),
+                          kind=PathFileKey)
+    points: tuple = not_a_key((), compare=False, repr=False)
 
     SHAPE: ClassVar[str] = "path"
     CLOSED_LOOP: ClassVar[bool] = True
     """The steer comes from the driver (:mod:`exu_bicycle.physics.driver`), not δ(t)."""
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        Key("radius", "radius", 0.0, "m", "circle radius, + left turn, centre (0, R), the car "
-            "starts on it tangent to +x (0: the path is file)", minimum=-1e5, maximum=1e5),
-        PathFileKey("file", "file", "", "", "CSV of x_m, y_m (relative to the scenario file) "
-                    "the driver follows (\"\": the path is a circle of radius)", choices=()),
-    )
     METRICS: ClassVar[dict[str, str]] = {
         "settled_lateral_error_m": "m", "settled_steer_deg": "deg",
         "max_lateral_error_m": "m", "peak_steer_deg": "deg",

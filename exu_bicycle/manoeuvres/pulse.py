@@ -12,11 +12,12 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from ..mathops import NUMPY
-from ..schema import DEG, Key
-from .base import START, Manoeuvre, angle_key, degrees
+from ..schema import key_field, keys_from_fields
+from .base import Manoeuvre, angle_field, degrees
 from .transient import PEAK_METRICS, peak_response
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class Pulse(Manoeuvre):
     """Triangular steer pulse.
@@ -29,16 +30,11 @@ class Pulse(Manoeuvre):
         Peak A [rad].
     """
 
-    duration: float = 0.5
-    angle: float = 1.0 * DEG
+    duration: float = key_field(0.5, "s", "base of the triangular pulse", minimum=0.0,
+                                open_minimum=True)
+    angle: float = angle_field("peak road-wheel angle, + turns left", default=1.0)
 
     SHAPE: ClassVar[str] = "pulse"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        START,
-        Key("duration", "duration", 0.5, "s", "base of the triangular pulse", minimum=0.0,
-            open_minimum=True),
-        angle_key("peak road-wheel angle, + turns left", default=1.0),
-    )
     METRICS: ClassVar[dict[str, str]] = dict(PEAK_METRICS)
     SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("yaw_rate_gain_deg_s_per_deg",
                                                "lateral_acceleration_gain_m_s2_per_deg",

@@ -31,8 +31,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..mathops import NUMPY
-from ..schema import DEG, GRAVITY, Key
-from .base import START, Manoeuvre, angle_key, degrees
+from ..schema import DEG, GRAVITY, key_field, keys_from_fields
+from .base import Manoeuvre, angle_field, degrees
 from .signals import before_spin, slope
 
 GRADIENT_FIT_M_S2 = (0.5, 3.0)
@@ -42,6 +42,7 @@ REFERENCE_FIT_G = (0.1, 0.375)
 REFERENCE_G = 0.3
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class Ramp(Manoeuvre):
     """Slowly increasing steer.
@@ -56,16 +57,11 @@ class Ramp(Manoeuvre):
         Angle at which the ramp stops and is held [rad]; its sign is the steer direction.
     """
 
-    rate: float = 1.0 * DEG
-    angle: float = 5.0 * DEG
+    rate: float = key_field(1.0, "deg/s", "road-wheel steer rate", name="rate_deg_s", scale=DEG,
+                            minimum=0.0, open_minimum=True, maximum=1000.0)
+    angle: float = angle_field("angle at which the ramp stops (then held), + turns left")
 
     SHAPE: ClassVar[str] = "ramp"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        START,
-        Key("rate_deg_s", "rate", 1.0, "deg/s", "road-wheel steer rate", scale=DEG,
-            minimum=0.0, open_minimum=True, maximum=1000.0),
-        angle_key("angle at which the ramp stops (then held), + turns left"),
-    )
     METRICS: ClassVar[dict[str, str]] = {
         "understeer_gradient_deg_g": "deg/g", "steer_at_0_3g_deg": "deg",
         "max_lateral_acceleration_m_s2": "m/s^2"}

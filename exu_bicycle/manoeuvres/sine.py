@@ -13,11 +13,12 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from ..mathops import NUMPY
-from ..schema import Key
-from .base import START, Manoeuvre, angle_key, degrees
+from ..schema import key_field, keys_from_fields
+from .base import Manoeuvre, angle_field, degrees
 from .transient import PEAK_METRICS, peak_response
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class Sine(Manoeuvre):
     """Sine steer of ``cycles`` periods.
@@ -32,19 +33,13 @@ class Sine(Manoeuvre):
         Number of periods N (whole or half periods end at a zero of the sine).
     """
 
-    frequency: float = 0.5
-    angle: float = 1.0 * math.pi / 180.0
-    cycles: float = 1.0
+    frequency: float = key_field(0.5, "Hz", "frequency of the sine", name="frequency_hz",
+                                 minimum=0.0, open_minimum=True, maximum=50.0)
+    angle: float = angle_field("amplitude, + turns left first", default=1.0)
+    cycles: float = key_field(1.0, "-", "number of periods (a multiple of 0.5 ends at a zero)",
+                              minimum=0.5, maximum=10000.0)
 
     SHAPE: ClassVar[str] = "sine"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        START,
-        Key("frequency_hz", "frequency", 0.5, "Hz", "frequency of the sine", minimum=0.0,
-            open_minimum=True, maximum=50.0),
-        angle_key("amplitude, + turns left first", default=1.0),
-        Key("cycles", "cycles", 1.0, "-", "number of periods (a multiple of 0.5 ends at a zero)",
-            minimum=0.5, maximum=10000.0),
-    )
     METRICS: ClassVar[dict[str, str]] = dict(PEAK_METRICS)
     SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("yaw_rate_gain_deg_s_per_deg",
                                                "lateral_acceleration_gain_m_s2_per_deg",

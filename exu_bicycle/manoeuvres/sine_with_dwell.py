@@ -37,8 +37,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..mathops import NUMPY
-from ..schema import Key
-from .base import START, Manoeuvre, angle_key, degrees
+from ..schema import key_field, keys_from_fields
+from .base import Manoeuvre, angle_field, degrees
 from .signals import first_peak, value_at
 
 RATIO_LIMITS = {"yaw_rate_ratio_1_00_s": (1.00, 0.35), "yaw_rate_ratio_1_75_s": (1.75, 0.20)}
@@ -48,6 +48,7 @@ DISPLACEMENT_LIMIT_M = 1.83
 """Lateral displacement 1.07 s after BOS must reach 1.83 m (S5.2.3, GVWR <= 3500 kg)."""
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class SineWithDwell(Manoeuvre):
     """FMVSS 126 sine with dwell.
@@ -62,18 +63,12 @@ class SineWithDwell(Manoeuvre):
         Hold at the second peak [s] (0.5 in the standard).
     """
 
-    angle: float = 5.0 * math.pi / 180.0
-    frequency: float = 0.7
-    dwell: float = 0.5
+    angle: float = angle_field("amplitude, + turns left first")
+    frequency: float = key_field(0.7, "Hz", "frequency of the sine", name="frequency_hz",
+                                 minimum=0.0, open_minimum=True, maximum=50.0)
+    dwell: float = key_field(0.5, "s", "hold at the second peak", minimum=0.0)
 
     SHAPE: ClassVar[str] = "sine_with_dwell"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        START,
-        angle_key("amplitude, + turns left first"),
-        Key("frequency_hz", "frequency", 0.7, "Hz", "frequency of the sine", minimum=0.0,
-            open_minimum=True, maximum=50.0),
-        Key("dwell", "dwell", 0.5, "s", "hold at the second peak", minimum=0.0),
-    )
     METRICS: ClassVar[dict[str, str]] = {
         "peak_yaw_rate_after_reversal_deg_s": "deg/s", "yaw_rate_ratio_1_00_s": "-",
         "yaw_rate_ratio_1_75_s": "-", "lateral_displacement_1_07_s_m": "m",

@@ -18,8 +18,8 @@ from typing import Any, ClassVar
 
 from ..mathops import NUMPY
 from ..errors import ScenarioError
-from ..schema import DEG, Key, tidy
-from .base import Manoeuvre, angle_key, degrees
+from ..schema import key_field, keys_from_fields, tidy
+from .base import Manoeuvre, angle_field, degrees, start_field
 
 
 def adams_step(t, t0: float, h0: float, t1: float, h1: float, ops=NUMPY):
@@ -34,6 +34,7 @@ def adams_step(t, t0: float, h0: float, t1: float, h1: float, ops=NUMPY):
     return h0 + (h1 - h0) * lam * lam * (3.0 - 2.0 * lam)
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class Step(Manoeuvre):
     """Step steer: a cubic ramp of ``duration`` from 0 to ``angle``, then held.
@@ -48,16 +49,12 @@ class Step(Manoeuvre):
         Final road-wheel steer angle [rad].
     """
 
-    duration: float = 0.01
-    angle: float = 5.0 * DEG
+    start: float = start_field("time the steer ramp starts")
+    duration: float = key_field(0.01, "s", "duration of the steer ramp", minimum=0.0,
+                                open_minimum=True)
+    angle: float = angle_field("final road-wheel steer angle, + turns left")
 
     SHAPE: ClassVar[str] = "step"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        Key("start", "start", 2.0, "s", "time the steer ramp starts", minimum=0.0),
-        Key("duration", "duration", 0.01, "s", "duration of the steer ramp", minimum=0.0,
-            open_minimum=True),
-        angle_key("final road-wheel steer angle, + turns left"),
-    )
     METRICS: ClassVar[dict[str, str]] = {
         "steady_yaw_rate_deg_s": "deg/s", "peak_yaw_rate_deg_s": "deg/s",
         "overshoot_percent": "%", "response_time_s": "s", "peak_response_time_s": "s",

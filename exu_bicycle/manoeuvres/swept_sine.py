@@ -24,11 +24,12 @@ from typing import Any, ClassVar
 
 from ..mathops import NUMPY
 from ..errors import ScenarioError
-from ..schema import Key, tidy
-from .base import START, Manoeuvre, angle_key, degrees
+from ..schema import key_field, keys_from_fields, tidy
+from .base import Manoeuvre, angle_field, degrees
 from .signals import before_spin, extremum
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class SweptSine(Manoeuvre):
     """Constant-amplitude chirp.
@@ -45,25 +46,18 @@ class SweptSine(Manoeuvre):
         ``"linear"`` or ``"logarithmic"`` frequency sweep.
     """
 
-    angle: float = 0.5 * math.pi / 180.0
-    frequency_start: float = 0.2
-    frequency_end: float = 2.0
-    duration: float = 20.0
-    spacing: str = "logarithmic"
+    angle: float = angle_field("amplitude, + turns left first", default=0.5)
+    frequency_start: float = key_field(0.2, "Hz", "frequency at the start",
+                                       name="frequency_start_hz", minimum=0.0,
+                                       open_minimum=True, maximum=50.0)
+    frequency_end: float = key_field(2.0, "Hz", "frequency at the end", name="frequency_end_hz",
+                                     minimum=0.0, open_minimum=True, maximum=50.0)
+    duration: float = key_field(20.0, "s", "length of the sweep", minimum=0.0,
+                                open_minimum=True)
+    spacing: str = key_field("logarithmic", "", "how the frequency runs from start to end",
+                             choices=("linear", "logarithmic"))
 
     SHAPE: ClassVar[str] = "swept_sine"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        START,
-        angle_key("amplitude, + turns left first", default=0.5),
-        Key("frequency_start_hz", "frequency_start", 0.2, "Hz", "frequency at the start",
-            minimum=0.0, open_minimum=True, maximum=50.0),
-        Key("frequency_end_hz", "frequency_end", 2.0, "Hz", "frequency at the end",
-            minimum=0.0, open_minimum=True, maximum=50.0),
-        Key("duration", "duration", 20.0, "s", "length of the sweep", minimum=0.0,
-            open_minimum=True),
-        Key("spacing", "spacing", "logarithmic", "", "how the frequency runs from start to end",
-            choices=("linear", "logarithmic")),
-    )
     METRICS: ClassVar[dict[str, str]] = {"peak_yaw_rate_deg_s": "deg/s",
                                          "peak_lateral_acceleration_m_s2": "m/s^2"}
     SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("peak_yaw_rate_deg_s",

@@ -16,14 +16,14 @@ from __future__ import annotations
 
 import math
 import pathlib
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
 
 from ..mathops import NUMPY
 from ..errors import ScenarioError
-from ..schema import Key
-from .base import START, Manoeuvre
+from ..schema import Key, key_field, keys_from_fields, not_a_key
+from .base import Manoeuvre
 from .pairs_file import PairsFile, read_pairs
 from .signals import before_spin, extremum
 
@@ -64,6 +64,7 @@ def read_steer_table(path: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
     return times, tuple(math.radians(d) for d in degrees)
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class Table(Manoeuvre):
     """Steer from a table of (time, angle) rows.
@@ -77,16 +78,12 @@ class Table(Manoeuvre):
         The rows, read from the file [s, rad] (times from ``start``).
     """
 
-    file: str = "steer.csv"
-    times: tuple = field(default=(), compare=False, repr=False)
-    angles: tuple = field(default=(), compare=False, repr=False)
+    file: str = key_field("steer.csv", "", "CSV of time_s, steer_deg (relative to the scenario "
+                          "file; times from start)", choices=(), kind=PathKey)
+    times: tuple = not_a_key((), compare=False, repr=False)
+    angles: tuple = not_a_key((), compare=False, repr=False)
 
     SHAPE: ClassVar[str] = "table"
-    KEYS: ClassVar[tuple[Key, ...]] = (
-        START,
-        PathKey("file", "file", "steer.csv", "", "CSV of time_s, steer_deg (relative to the "
-                "scenario file; times from start)", choices=()),
-    )
     METRICS: ClassVar[dict[str, str]] = {"peak_yaw_rate_deg_s": "deg/s",
                                          "peak_lateral_acceleration_m_s2": "m/s^2",
                                          "peak_sideslip_deg": "deg"}
