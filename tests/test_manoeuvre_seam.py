@@ -12,26 +12,24 @@ from exu_bicycle.cli import main
 from exu_bicycle.manoeuvres import Manoeuvre, register, unregister
 from exu_bicycle.manoeuvres.signals import extremum
 from exu_bicycle.mathops import NUMPY
-from exu_bicycle.schema import DEG, Key
+from exu_bicycle.schema import DEG, key_field, keys_from_fields
 
 from tests.conftest import csv_rows as _rows
 from tests.references.bicycle_ode import solve_reference
 
 
+@keys_from_fields
 @dataclass(frozen=True)
 class Doublet(Manoeuvre):
     """A square-cornered doublet made of two linear ramps: up to +A, down through to -A over
     ``width``, back to 0 (a trapezoid-free 'lane change' of three straight segments)."""
 
-    width: float = 1.0
-    angle: float = 1.0 * DEG
+    # start (2 s) is inherited; each key is written once, on its field, default in file units
+    width: float = key_field(1.0, "s", "length of the doublet", minimum=0.0, open_minimum=True)
+    angle: float = key_field(1.0, "deg", "amplitude", name="angle_deg", scale=DEG,
+                             minimum=-45.0, maximum=45.0)
 
     SHAPE: ClassVar[str] = "doublet_test"
-    KEYS: ClassVar[tuple] = (
-        Key("start", "start", 2.0, "s", "start", minimum=0.0),
-        Key("width", "width", 1.0, "s", "length of the doublet", minimum=0.0, open_minimum=True),
-        Key("angle_deg", "angle", 1.0, "deg", "amplitude", scale=DEG, minimum=-45.0, maximum=45.0),
-    )
     METRICS: ClassVar[dict] = {"largest_yaw_rate_deg_s": "deg/s"}
     SWEEP_PANELS: ClassVar[tuple] = ("largest_yaw_rate_deg_s",)
     HEADLINE: ClassVar[str] = "largest_yaw_rate_deg_s"
@@ -68,6 +66,9 @@ def test_a_new_manoeuvre_is_checked_and_simulated_like_the_others(doublet, tmp_p
                                                        "steer.width": 1.2, "steer.start": 1.0,
                                                        "simulation.end_time": 5.0})
     assert isinstance(scenario.steer, Doublet)
+    # its [steer] keys come from its fields, the inherited start first
+    assert [key.name for key in Doublet.KEYS] == ["start", "width", "angle_deg"]
+    assert Doublet.from_file_values({}) == Doublet(start=2.0, width=1.0, angle=math.radians(1.0))
     with pytest.raises(exu_bicycle.ScenarioError, match="steer.duration.*doublet_test"):
         scenario.updated({"steer.duration": 0.1})
     result = exu_bicycle.simulate(scenario)

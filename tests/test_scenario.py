@@ -10,7 +10,6 @@ from hypothesis import strategies as st
 
 import exu_bicycle
 from exu_bicycle import Scenario, ScenarioError, load_scenario
-from exu_bicycle.manoeuvres import SHAPES
 from exu_bicycle.parameters import keys_table
 from exu_bicycle.schema import DEG
 from exu_bicycle.scenario import parse_override
@@ -31,16 +30,8 @@ def test_defaults_are_the_documented_ones():
     assert s.steer.angle == pytest.approx(5.0 * DEG)
     assert (s.simulation.end_time, s.simulation.output_step) == (7.0, 0.01)
     assert s.simulation.sample_count == 701
-    # the manoeuvres write each default twice (field and Key): the two say the same (the other
-    # tables collect their Keys from their fields: tests/test_schema.py)
-    for shape, cls in SHAPES.items():
-        if shape in ("table", "path"):  # a file (or a radius): no default to check
-            continue
-        values = cls().file_values()
-        assert values["shape"] == shape
-        for key in cls.KEYS:
-            assert values[key.name] == (pytest.approx(key.default) if key.choices is None
-                                        else key.default), (shape, key.name)
+    # every table, the manoeuvres too, collects its Keys from its fields, each default written
+    # once: tests/test_schema.py checks the generated tables against the dataclasses
 
 
 @pytest.mark.parametrize("stem", sorted(STUDY))

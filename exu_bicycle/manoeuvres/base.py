@@ -2,8 +2,9 @@
 
 A manoeuvre is the ``[steer]`` table of a scenario. Its class says
 
-- which keys it has (:attr:`Manoeuvre.KEYS`, validated like every scenario key; ``shape`` and
-  ``start`` are common to all),
+- which keys it has: its fields, each written once with :func:`exu_bicycle.schema.key_field`
+  and collected into :attr:`Manoeuvre.KEYS` by :func:`exu_bicycle.schema.keys_from_fields`
+  (validated like every scenario key; ``shape`` and ``start`` are common to all but the paths),
 - the road-wheel steer angle δ(t) (:meth:`Manoeuvre.steer_angle`), written once against a
   math namespace (:mod:`exu_bicycle.mathops`) so the same formula runs vectorised in numpy,
   as a plain-Python Exudyn user function and as an Exudyn symbolic (C++) function,
