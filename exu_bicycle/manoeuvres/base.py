@@ -2,8 +2,9 @@
 
 A manoeuvre is the ``[steer]`` table of a scenario. Its class says
 
-- which keys it has (:attr:`Manoeuvre.KEYS`, validated like every scenario key; ``shape`` and
-  ``start`` are common to all),
+- which keys it has: its fields, each written once with :func:`exu_bicycle.schema.key_field`
+  and collected into :attr:`Manoeuvre.KEYS` by :func:`exu_bicycle.schema.keys_from_fields`
+  (validated like every scenario key; ``shape`` and ``start`` are common to all but the paths),
 - the road-wheel steer angle δ(t) (:meth:`Manoeuvre.steer_angle`), written once against a
   math namespace (:mod:`exu_bicycle.mathops`) so the same formula runs vectorised in numpy,
   as a plain-Python Exudyn user function and as an Exudyn symbolic (C++) function,
@@ -26,16 +27,18 @@ from typing import Any, ClassVar
 
 from ..mathops import NUMPY
 from ..errors import ScenarioError
-from ..schema import DEG, Key, KeyTable, tidy
-
-START = Key("start", "start", 2.0, "s", "time the steer input begins", minimum=0.0)
-"""The ``start`` key every shape has."""
+from ..schema import DEG, KeyTable, key_field, tidy
 
 
-def angle_key(meaning: str, default: float = 5.0) -> Key:
-    """An ``angle_deg`` key (road-wheel degrees, ±45°)."""
-    return Key("angle_deg", "angle", default, "deg", meaning, scale=DEG, minimum=-45.0,
-               maximum=45.0)
+def start_field(meaning: str = "time the steer input begins") -> Any:
+    """The ``start`` field every shape has (2 s, >= 0); a shape may word its meaning."""
+    return key_field(2.0, "s", meaning, minimum=0.0)
+
+
+def angle_field(meaning: str, default: float = 5.0) -> Any:
+    """An ``angle`` field, key ``angle_deg`` (road-wheel degrees, ±45°; ``default`` in deg)."""
+    return key_field(default, "deg", meaning, name="angle_deg", scale=DEG, minimum=-45.0,
+                     maximum=45.0)
 
 
 @dataclass(frozen=True)
@@ -48,7 +51,7 @@ class Manoeuvre(KeyTable):
         Time the input begins [s].
     """
 
-    start: float = 2.0
+    start: float = start_field()
 
     TABLE: ClassVar[str] = "steer"
     SHAPE: ClassVar[str] = ""
