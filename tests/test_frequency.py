@@ -43,8 +43,9 @@ def test_theory_yaw_rate_response_is_the_yaw_equation(name):
 
 
 def test_theory_is_scipys_state_space_response():
-    """The transfer functions (``ss2tf`` + ``freqs``) equal ``scipy.signal.freqresp`` of each
-    output's ``StateSpace`` (1e-12 relative)."""
+    """C (jωI - A)⁻¹ B + D as the module evaluates it equals ``scipy.signal.freqresp`` of each
+    output's ``StateSpace`` (scipy's own route through zeros and poles; 1e-12 relative: the
+    measured difference is ~1e-15, rounding in two exact evaluations)."""
     import warnings
     from scipy.signal import BadCoefficients, freqresp
     from exu_bicycle.theory.frequency import systems

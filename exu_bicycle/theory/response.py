@@ -5,7 +5,6 @@ form of :mod:`.step` and the forced response of :mod:`.forced` alike).
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid
 
 from ..parameters import Scenario
 from ..result import Result
@@ -34,10 +33,17 @@ def finish_linear(scenario: Scenario, v: float, time: np.ndarray, response: dict
     return Result(columns=columns, scenario=scenario, info=info)
 
 
+def _integral(values: np.ndarray, time: np.ndarray) -> np.ndarray:
+    """The running trapezoidal integral from 0, ∫₀ᵗ f dt at every sample: the formula of
+    ``scipy.integrate.cumulative_trapezoid(values, time, initial=0)``, the same numbers, without
+    importing scipy.integrate (~1 s, with scipy.optimize and scipy.sparse) in every sweep point."""
+    return np.concatenate([[0.0], np.cumsum(np.diff(time) * (values[1:] + values[:-1]) / 2.0)])
+
+
 def _linear_columns(scenario: Scenario, v: float, time: np.ndarray, response: dict) -> dict:
     beta, r, steer = response["sideslip"], response["yaw_rate"], response["steer"]
     a, b = scenario.vehicle.cog_to_front_axle, scenario.vehicle.cog_to_rear_axle
-    heading = cumulative_trapezoid(r, time, initial=0.0)
+    heading = _integral(r, time)
     course = heading + beta
     alpha_front, alpha_rear = beta + a * r / v - steer, beta - b * r / v
     stiffness_front, stiffness_rear = cornering_stiffnesses(scenario)
@@ -50,8 +56,8 @@ def _linear_columns(scenario: Scenario, v: float, time: np.ndarray, response: di
         "lateral_speed_m_s": v * beta,
         "lateral_acceleration_m_s2": response["lateral_acceleration"],
         "sideslip_deg": np.degrees(beta),
-        "x_m": cumulative_trapezoid(v * np.cos(course), time, initial=0.0),
-        "y_m": cumulative_trapezoid(v * np.sin(course), time, initial=0.0),
+        "x_m": _integral(v * np.cos(course), time),
+        "y_m": _integral(v * np.sin(course), time),
         "heading_deg": np.degrees(heading),
         "slip_angle_front_deg": np.degrees(alpha_front),
         "slip_angle_rear_deg": np.degrees(alpha_rear),
