@@ -14,6 +14,7 @@ except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib  # type: ignore[no-redef]
 
 from .errors import ScenarioError
+from .files import NotRegularFile, read_regular
 from .parameters import Scenario, merge_overrides, scenario_from_mapping
 
 MAX_SCENARIO_BYTES = 1024 * 1024
@@ -45,11 +46,12 @@ def load_scenario(path: str | pathlib.Path,
     """
     path = pathlib.Path(path)
     source = str(path)
-    try:
-        with open(path, "rb") as stream:  # bounded: /dev/zero or a FIFO must not read forever
-            raw = stream.read(MAX_SCENARIO_BYTES + 1)
+    try:  # a regular file only, bounded: a FIFO or /dev/zero must not block or read forever
+        raw = read_regular(path, MAX_SCENARIO_BYTES)
     except FileNotFoundError:
         raise ScenarioError("no such scenario file", source=source) from None
+    except NotRegularFile as error:
+        raise ScenarioError(f"not a scenario file: it {error.strerror}", source=source) from None
     except OSError as error:
         raise ScenarioError(f"cannot read the scenario file ({error})", source=source) from None
     if len(raw) > MAX_SCENARIO_BYTES:

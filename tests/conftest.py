@@ -15,10 +15,10 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
 
-def run_command(*args, cwd=ROOT):
-    """``python -m exu_bicycle ARGS`` in a subprocess (text output captured, 300 s timeout)."""
+def run_command(*args, cwd=ROOT, timeout=300):
+    """``python -m exu_bicycle ARGS`` in a subprocess (text output captured, ``timeout`` s)."""
     return subprocess.run([sys.executable, "-m", "exu_bicycle", *map(str, args)], cwd=cwd,
-                          capture_output=True, text=True, timeout=300)
+                          capture_output=True, text=True, timeout=timeout)
 
 
 def csv_rows(path):

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from ..errors import ScenarioError
+from ..files import NotRegularFile, read_regular
 
 
 @dataclass(frozen=True)
@@ -60,9 +61,10 @@ def read_pairs(path: str, kind: PairsFile) -> tuple[tuple[float, ...], tuple[flo
 def _read_pairs(path: str, mtime_ns: int, size: int, kind: PairsFile):
     def refuse(reason: str):
         raise ScenarioError(reason, key="steer.file", value=str(path))
-    try:
-        with open(path, "rb") as stream:
-            raw = stream.read(kind.max_bytes + 1)
+    try:  # a regular file only: a FIFO or a device must not block the command
+        raw = read_regular(path, kind.max_bytes)
+    except NotRegularFile as error:
+        refuse(f"{kind.what} {error.strerror}")
     except OSError as error:
         refuse(f"cannot read {kind.what} ({error.strerror or error})")
     if len(raw) > kind.max_bytes:

@@ -1,0 +1,42 @@
+"""A FIFO (or any file that is not a regular file) given as a scenario, a steer table or a path
+file is refused at once: one line naming the file, exit 2, nothing written. Before, opening a
+FIFO without a writer blocked every command forever; the timeout here is what catches that."""
+import os
+
+import pytest
+
+from tests.conftest import SCENARIOS
+from tests.conftest import run_command
+
+pytestmark = pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs os.mkfifo (POSIX)")
+TIMEOUT_S = 60  # the refusal itself takes the interpreter's start-up (~2 s on a loaded machine)
+
+
+def _refused(tmp_path, scenario, where):
+    out = tmp_path / "out"
+    p = run_command("run", scenario, "--out", out, timeout=TIMEOUT_S)
+    assert p.returncode == 2, p.stderr
+    assert p.stderr.splitlines() == [p.stderr.strip()] and where in p.stderr, p.stderr
+    assert "FIFO" in p.stderr and "Traceback" not in p.stderr
+    assert not out.exists() or os.listdir(out) == []
+
+
+def test_a_fifo_as_the_scenario_file_is_refused(tmp_path):
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    _refused(tmp_path, fifo, f"exu-bicycle: error: {fifo}: not a scenario file: it is a FIFO")
+
+
+@pytest.mark.parametrize("shape", ["table", "path"])
+def test_a_fifo_as_a_steer_table_or_path_file_is_refused(tmp_path, shape):
+    fifo = tmp_path / f"{shape}.csv"
+    os.mkfifo(fifo)
+    scenario = tmp_path / "car.toml"
+    scenario.write_text(f'[steer]\nshape = "{shape}"\nfile = "{fifo.name}"\n')
+    _refused(tmp_path, scenario, f"steer.file = '{fifo}'")
+
+
+def test_a_directory_as_the_scenario_file_is_refused(tmp_path):
+    _refused_text = run_command("run", SCENARIOS, "--out", tmp_path / "out", timeout=TIMEOUT_S)
+    assert _refused_text.returncode == 2
+    assert "is a directory, not a regular file" in _refused_text.stderr
