@@ -34,8 +34,10 @@ def frequency_command(args) -> int:
               "with like", file=sys.stderr)
     progress = not args.quiet and sys.stderr.isatty()
     if args.method == "stepped":
+        from ..study.frequency import stepped_frequencies
         from ..sweeps.executors import open_engine
-        with open_engine("local", args.workers) as engine:
+        tasks = len(stepped_frequencies(scenario, frequencies))
+        with open_engine("local", args.workers, tasks=tasks) as engine:
             study = run_frequency(scenario, "stepped", frequencies, engine.executor,
                                   engine.workers, args.out, progress)
     else:

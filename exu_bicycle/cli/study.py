@@ -44,12 +44,12 @@ def report_arguments(command: argparse.ArgumentParser) -> None:
 
 def sine_with_dwell_command(args) -> int:
     from ..sweeps.executors import open_engine
-    from ..study.fmvss126 import run_procedure, summary_text, write_procedure
+    from ..study.fmvss126 import MAX_RUNS, run_procedure, summary_text, write_procedure
     if not args.speed_kmh > 0.0:
         raise OptionError("expected a positive speed", key="--speed-kmh", value=args.speed_kmh)
     check_workers(args.workers)
     (scenario,) = load_all(args)
-    with open_engine("local", args.workers) as engine:
+    with open_engine("local", args.workers, tasks=MAX_RUNS) as engine:
         procedure = run_procedure(scenario, args.out, engine.executor, engine.workers,
                                   args.speed_kmh, progress=not args.quiet and sys.stderr.isatty())
     paths = write_procedure(procedure, args.out)

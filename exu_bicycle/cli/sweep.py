@@ -76,7 +76,8 @@ def sweep_command(args) -> int:
         progress = not args.quiet and sys.stderr.isatty()
         started = time.perf_counter()
         try:
-            with open_engine(args.executor, args.workers, args.scheduler) as engine:
+            with open_engine(args.executor, args.workers, args.scheduler,
+                             tasks=len(points) - skipped) as engine:
                 try:
                     rows = run_sweep(scenario, variations, executor=engine.executor, path=path,
                                      progress=progress, workers=engine.workers,

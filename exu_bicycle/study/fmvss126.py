@@ -40,6 +40,9 @@ SPEED_KMH = 80.0
 FIRST_MULTIPLE, STEP_MULTIPLE, LAST_MULTIPLE = 1.5, 0.5, 6.5
 MIN_LAST_SW_DEG, MAX_SW_DEG = 270.0, 300.0
 """The series' amplitudes in multiples of A and the steering-wheel bounds [deg] (S7.9.4)."""
+MAX_RUNS = 2 * (round((LAST_MULTIPLE - FIRST_MULTIPLE) / STEP_MULTIPLE) + 2)
+"""The most runs a series can have (each amplitude both ways; the 270 deg run may follow 6.5A),
+the bound of its pool."""
 DISPLACEMENT_FROM_MULTIPLE = 5.0
 """The displacement limit applies from 5A (S5.2.3)."""
 START_S = 1.0

@@ -4,7 +4,13 @@ Each is an existing engine behind the ``concurrent.futures.Executor`` interface;
 module only opens and closes them and says how many workers they have.
 
 - ``local``: ``ProcessPoolExecutor`` with ``workers`` processes (default: all cores), each
-  warmed once (Exudyn imported, one model built). ``workers = 1`` runs in this process.
+  warmed once (Exudyn imported, one model built), never more than the tasks there are and
+  never more than :data:`MAX_WORKERS_PER_CORE` per core this process may run on
+  (:func:`usable_cores`): ``--workers 100000`` for one task runs it in this process, and a
+  request past the cap gets the cap (:func:`local_worker_count`). ``workers = 1`` runs in
+  this process. A worker takes the default SIGTERM action and ignores Ctrl-C from the moment
+  it is forked (:func:`os.register_at_fork`), so a signal while the pool starts does not run
+  the command's handler in a half-started worker.
   The workers never outlive the sweep: when the sweep ends with an exception (Ctrl-C,
   the command's SIGTERM, an error) they are terminated, and each one polls its parent
   every :data:`PARENT_POLL_S` and exits when the parent is gone (killed with SIGKILL, say).
@@ -40,6 +46,9 @@ PARENT_POLL_S = 1.0
 """How often a local worker checks that the sweep process is still there."""
 STOP_TIMEOUT_S = 10.0
 """How long terminated local workers get to exit before they are killed."""
+MAX_WORKERS_PER_CORE = 2
+"""Local workers per usable core at most: a multibody point is pure computation, so more
+processes than cores only cost memory (each warmed worker holds Exudyn and a model)."""
 
 
 @dataclass
@@ -49,6 +58,48 @@ class Engine:
     executor: Any
     workers: int
     description: str
+
+
+def usable_cores() -> int:
+    """The cores this process may run on (its CPU affinity where the system tells, else
+    ``os.cpu_count()``; at least 1)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def local_worker_count(workers: int | None, tasks: int | None = None) -> int:
+    """The local pool's size: ``workers`` (None: every usable core), at most ``tasks`` and
+    at most :data:`MAX_WORKERS_PER_CORE` times :func:`usable_cores`; at least 1.
+
+    >>> local_worker_count(100000, tasks=1)
+    1
+    """
+    cores = usable_cores()
+    count = min(workers or cores, MAX_WORKERS_PER_CORE * cores)
+    if tasks is not None:
+        count = min(count, tasks)
+    return max(1, count)
+
+
+_FORKING_WORKERS = False
+"""True while a local pool is open: a process forked then is one of its workers."""
+
+
+def _worker_signals() -> None:
+    """In a freshly forked child of an open pool, before any of its Python code: the default
+    SIGTERM action and Ctrl-C ignored (as :func:`_local_worker` sets them again), so that a
+    signal which lands while the pool starts kills the half-started worker cleanly instead of
+    running the command's handler in it ("Exception ignored in threading" on the shared
+    stderr)."""
+    if _FORKING_WORKERS:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_worker_signals)
 
 
 def _parent_alive(parent_pid: int) -> bool:
@@ -105,8 +156,11 @@ def _probe() -> str:
 
 @contextlib.contextmanager
 def open_engine(kind: str = "local", workers: int | None = None,
-                scheduler: str | None = None) -> Iterator[Engine]:
+                scheduler: str | None = None, tasks: int | None = None) -> Iterator[Engine]:
     """Open the executor of ``kind`` ("local", "mpi", "dask") and close it afterwards.
+
+    ``workers`` and ``tasks`` (the most tasks that will run at once, e.g. the points of a
+    sweep; None: not known) size a local pool (:func:`local_worker_count`).
 
     Raises
     ------
@@ -117,20 +171,25 @@ def open_engine(kind: str = "local", workers: int | None = None,
         scheduler that cannot be reached or whose workers cannot import exu_bicycle (within
         :data:`PROBE_TIMEOUT_S`).
     """
+    global _FORKING_WORKERS
     if kind == "local":
-        count = workers or os.cpu_count() or 1
+        count = local_worker_count(workers, tasks)
         if count == 1:
             yield Engine(None, 1, "serial, in this process")
             return
         from concurrent.futures import ProcessPoolExecutor
         pool = ProcessPoolExecutor(max_workers=count, initializer=_local_worker,
                                    initargs=(os.getpid(),))
+        _FORKING_WORKERS = True
         try:
             yield Engine(pool, count, f"local: {count} worker processes")
         except BaseException:
             _stop_workers(pool)
             raise
-        pool.shutdown(wait=True)
+        else:
+            pool.shutdown(wait=True)
+        finally:
+            _FORKING_WORKERS = False
         return
     if kind == "mpi":
         try:
