@@ -12,7 +12,10 @@ when the first figure is drawn.
 >>> scenario = exu_bicycle.load_scenario("scenarios/critical.toml")   # doctest: +SKIP
 >>> result.to_csv("output/critical.csv")                              # doctest: +SKIP
 """
-from ._version import __version__
+from . import program as _program
+
+_program.install_early()  # the exu-bicycle process only: a signal while it starts is one line
+from ._version import __version__  # noqa: E402
 from .errors import InputError, ScenarioError
 from .export.adams import read_adams
 from .export.tables import read_csv

@@ -108,6 +108,11 @@ def cause_of(error: BaseException | None, kind: type) -> BaseException | None:
     return None
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (``kill``, ``timeout``, Slurm's ``scancel``), raised in the main thread so that
+    it is handled like Ctrl-C: finished work kept, workers stopped; exit 143 (128 + 15)."""
+
+
 _NOTED: list[type[BaseException]] = []
 
 
@@ -131,5 +136,5 @@ def forget_interrupts() -> None:
 
 
 __all__ = ["InputError", "MissingExtraError", "OptionError", "OutputError", "ScenarioError",
-           "SweepDefinitionError", "SweepFileError", "cause_of", "forget_interrupts", "note_interrupt",
+           "SweepDefinitionError", "SweepFileError", "Terminated", "cause_of", "forget_interrupts", "note_interrupt",
            "noted_interrupt"]

@@ -22,6 +22,8 @@ PACKAGE = ROOT / "exu_bicycle"
 LAYERS = [
     "exu_bicycle._version",
     "exu_bicycle.errors",
+    "exu_bicycle.program",
+    "exu_bicycle.files",
     "exu_bicycle.mathops",
     "exu_bicycle.schema",
     "exu_bicycle.manoeuvres",

@@ -146,3 +146,57 @@ def test_a_signal_that_comes_back_from_exudyn_as_another_error_still_stops_the_s
     monkeypatch.setattr(simulate_module, "simulate", error_inside_exudyn)
     row = evaluate(base, {})  # with no signal noted, the same error is a failed point
     assert row["status"] == "failed" and "AddObject failed" in row["error"]
+
+
+#: when the signal is sent after the command started [s]: during the package's imports (~0.3-2 s),
+#: while the pool starts and while it runs; SIGINT and SIGTERM alternate. A dozen runs, ~19 s of
+#: waiting plus each stop, well under a minute in all.
+DELAYS_S = [0.0, 0.02, 0.1, 0.25, 0.5, 0.8, 1.2, 1.7, 2.3, 3.0, 4.0, 5.0]
+STARTUP_S = 0.5
+"""The interpreter's own start-up (before the package's first line installs the program's
+signal actions; measured 0.26-0.36 s on the loaded 2-core machine) is no program's to handle: a
+signal sent within this much of the start waits until the process catches SIGTERM."""
+
+
+def _catches_sigterm(pid) -> bool:
+    try:
+        with open(f"/proc/{pid}/status") as status:
+            mask = next(int(line.split()[1], 16) for line in status if line.startswith("SigCgt:"))
+    except (OSError, StopIteration):
+        return True  # gone already, or no /proc: send now
+    return bool(mask & (1 << (signal.SIGTERM - 1)))
+
+
+def test_a_signal_at_any_moment_gives_the_exit_code_and_one_line(tmp_path):
+    """Before, a signal while the package was imported printed a traceback (SIGINT) or killed
+    the process without a word (SIGTERM, -15), and one while the interpreter shut down printed
+    "Exception ignored in: <module 'threading'>"."""
+    outcomes = []
+    for number, delay in enumerate(DELAYS_S):
+        sig = (signal.SIGINT, signal.SIGTERM)[number % 2]
+        out = tmp_path / f"run{number}"
+        started = time.monotonic()
+        process = subprocess.Popen(_command(out, 2), cwd=ROOT, stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, text=True)
+        time.sleep(delay)
+        while time.monotonic() - started < STARTUP_S and not _catches_sigterm(process.pid):
+            time.sleep(0.005)
+        workers = []
+        try:
+            workers = psutil.Process(process.pid).children()
+        except psutil.NoSuchProcess:
+            pass
+        sent = time.monotonic() - started
+        process.send_signal(sig)
+        try:
+            _, err = process.communicate(timeout=STOP_TIMEOUT_S)
+        finally:
+            if process.poll() is None:
+                process.kill()
+        word = "interrupted" if sig == signal.SIGINT else "terminated (SIGTERM)"
+        lines = err.splitlines()
+        outcomes.append((round(sent, 3), sig.name, process.returncode, lines))
+        assert process.returncode == (130 if sig == signal.SIGINT else 143), outcomes[-1]
+        assert len(lines) == 1 and lines[0].startswith(f"exu-bicycle: {word}"), outcomes[-1]
+        assert [w.pid for w in workers if not _gone(w)] == [], outcomes[-1]
+        assert not out.exists() or set(os.listdir(out)) <= {"baseline_sweep.csv"}, outcomes[-1]

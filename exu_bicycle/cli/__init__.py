@@ -169,7 +169,20 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``exu-bicycle`` console script."""
+    """Entry point of the ``exu-bicycle`` console script: the command's exit code (an
+    interrupted program exits at once, :func:`exu_bicycle.program.finish`)."""
+    from ..program import finish
+    try:
+        code = _main(argv)
+    except KeyboardInterrupt as interrupt:  # a signal just as the command's handlers changed
+        terminated = isinstance(interrupt, Terminated)
+        print(f"exu-bicycle: {'terminated (SIGTERM)' if terminated else 'interrupted'}",
+              file=sys.stderr)
+        code = EXIT_TERMINATED if terminated else EXIT_INTERRUPTED
+    return finish(code)
+
+
+def _main(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     import signal
     import threading
@@ -208,10 +221,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"exu-bicycle: error: {where}{error.strerror or error}", file=sys.stderr)
         return EXIT_FAILURE
     finally:
-        forget_interrupts()
-        if previous is not None:
+        if previous is not None:  # the program's: exit_at_once (exu_bicycle.program)
             signal.signal(signal.SIGTERM, previous[0])
             signal.signal(signal.SIGINT, previous[1])
+        forget_interrupts()
 
 
 def _silence_stdout() -> None:

@@ -6,30 +6,27 @@ import argparse
 import os
 import pathlib
 
-from ..errors import OptionError, ScenarioError, note_interrupt
+from ..errors import OptionError, ScenarioError, Terminated
+from ..program import EXIT_INTERRUPTED, EXIT_TERMINATED, raise_interrupt  # 130, 143
 from ..scenario import load_scenario
 
 EXIT_OK, EXIT_FAILURE, EXIT_INPUT = 0, 1, 2
-EXIT_INTERRUPTED, EXIT_BROKEN_PIPE = 130, 141  # 128 + SIGINT, 128 + SIGPIPE (shell convention)
-EXIT_TERMINATED = 143  # 128 + SIGTERM (kill, timeout, Slurm's scancel)
-
-
-class Terminated(KeyboardInterrupt):
-    """SIGTERM (``kill``, ``timeout``, Slurm's ``scancel``), raised in the main thread so that
-    it is handled like Ctrl-C: finished work kept, workers stopped; exit 143 (128 + 15)."""
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE (shell convention)
+__all__ = ["EXIT_BROKEN_PIPE", "EXIT_FAILURE", "EXIT_INPUT", "EXIT_INTERRUPTED", "EXIT_OK",
+           "EXIT_TERMINATED", "Terminated", "check_output_directory", "check_workers", "load_all",
+           "raise_interrupted", "raise_terminated", "scenario_arguments"]
 
 
 def raise_terminated(signum, frame):
-    """The SIGTERM handler: record it (:func:`exu_bicycle.errors.note_interrupt`) and raise
-    :class:`Terminated` in the main thread."""
-    note_interrupt(Terminated)
-    raise Terminated()
+    """The SIGTERM handler of a running command (:func:`exu_bicycle.program.raise_interrupt`):
+    note it and raise :class:`Terminated` in the main thread (the first signal only)."""
+    raise_interrupt(signum, frame)
 
 
 def raise_interrupted(signum, frame):
-    """The SIGINT handler (Ctrl-C): record it and raise KeyboardInterrupt, as Python's own."""
-    note_interrupt(KeyboardInterrupt)
-    raise KeyboardInterrupt()
+    """The SIGINT handler (Ctrl-C) of a running command: note it and raise KeyboardInterrupt,
+    as Python's own (the first signal only)."""
+    raise_interrupt(signum, frame)
 
 
 def scenario_arguments(command: argparse.ArgumentParser, many: bool = True) -> None:
