@@ -148,7 +148,7 @@ def test_the_limit_speed_by_bisection_brackets_pass_and_fail():
     assert all(row["status"] == "ok" for row in rows)
 
 
-@pytest.mark.parametrize("speed", ["80", "80 mph", "-3m/s", "1000km/h"])
+@pytest.mark.parametrize("speed", ["fast", "80 mph", "-3m/s", "1000km/h"])
 def test_a_speed_without_unit_or_out_of_range_exits_2(tmp_path, capsys, speed):
     code = main(["lane-change", str(SCENARIO), f"--speed={speed}", "--out", str(tmp_path / "o")])
     err = capsys.readouterr().err

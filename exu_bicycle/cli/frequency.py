@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .common import EXIT_OK, check_output_directory, check_workers, load_all
+from .common import EXIT_OK, check_output_directory, check_workers, derived_error, load_all
 
 
 def frequency_arguments(command: argparse.ArgumentParser) -> None:
@@ -20,6 +20,21 @@ def frequency_arguments(command: argparse.ArgumentParser) -> None:
     command.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
+def _check_stepped(scenario, frequencies, args) -> None:
+    """Every stepped-sine run validated before anything runs; a value the frequencies derived
+    (a run's length from the lowest one) names ``--frequencies``."""
+    from ..errors import ScenarioError
+    from ..study.frequency import stepped_base, stepped_frequencies, stepped_length
+    grid = stepped_frequencies(scenario, frequencies)
+    try:
+        for frequency in grid:
+            stepped_base(scenario, frequency, stepped_length(grid))
+    except ScenarioError as error:
+        if frequencies is None:
+            raise error.with_source(str(args.scenarios[0])) from None
+        raise derived_error(error, "--frequencies", args.frequencies) from None
+
+
 def frequency_command(args) -> int:
     from ..study.frequency import (check_method, parse_frequencies, run_frequency, summary_text,
                                    write_frequency)
@@ -27,6 +42,8 @@ def frequency_command(args) -> int:
     check_workers(args.workers)
     (scenario,) = load_all(args, make_out=False)
     check_method(scenario, args.method, frequencies)  # before anything runs
+    if args.method == "stepped":
+        _check_stepped(scenario, frequencies, args)
     check_output_directory(args.out)
     if scenario.speed.mode != "constant":
         print("exu-bicycle: note: speed.mode is drive: the theory runs at speed.initial, the "

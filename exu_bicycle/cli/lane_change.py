@@ -3,26 +3,25 @@ and with ``--find-limit`` the highest passing entry speed (bisection through the
 from __future__ import annotations
 
 import argparse
-import re
 import time
 
-from ..errors import OptionError
-from .common import EXIT_FAILURE, EXIT_OK, load_all
+from ..errors import OptionError, ScenarioError
+from .common import EXIT_FAILURE, EXIT_OK, derived_error, refuse_set_keys
+from .common import parse_speed as common_speed
 
-_SPEED = re.compile(r"\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(km/h|kmh|m/s)\s*")
+SET_BY = {"speed.mode": "constant: the entry speed is held", "speed.initial": "--speed",
+          "steer.shape": "the lane change", "simulation.end_time": "the course length / --speed"}
+"""The scenario keys the command sets itself: a ``--set`` of one is refused, not ignored."""
 
 
 def parse_speed(text: str) -> float:
-    """``"80km/h"``, ``"80 kmh"`` or ``"22.2m/s"`` -> m/s; OptionError (exit 2) otherwise.
+    """``"80km/h"``, ``"80 kmh"``, ``"22.2m/s"`` or ``"22.2"`` (m/s) -> m/s, 1 to 150 m/s;
+    OptionError (exit 2) otherwise (:func:`exu_bicycle.cli.common.parse_speed`).
 
     >>> round(parse_speed("72km/h"), 6)
     20.0
     """
-    match = _SPEED.fullmatch(text or "")
-    if not match:
-        raise OptionError("expected a speed with its unit, e.g. 80km/h or 22.2m/s", key="--speed",
-                          value=text)
-    value = float(match.group(1)) / (3.6 if match.group(2) != "m/s" else 1.0)
+    value = common_speed(text, "--speed")
     if not 1.0 <= value <= 150.0:
         raise OptionError("expected 1 to 150 m/s (3.6 to 540 km/h)", key="--speed", value=text)
     return value
@@ -30,7 +29,7 @@ def parse_speed(text: str) -> float:
 
 def lane_change_arguments(command: argparse.ArgumentParser) -> None:
     command.add_argument("--speed", required=True, metavar="SPEED",
-                         help="entry speed with its unit, e.g. 80km/h or 22.2m/s (held constant)")
+                         help="entry speed, e.g. 80km/h, 22.2m/s or 22.2 (m/s) (held constant)")
     command.add_argument("--find-limit", action="store_true",
                          help="also find the highest passing entry speed by bisection "
                               "(18-216 km/h, to 0.9 km/h)")
@@ -44,9 +43,21 @@ def lane_change_command(args) -> int:
     from ..result import SolverFailure
     from ..simulate import simulate
     from ..study.lane_change import find_limit, lane_change_scenario
+    from ..scenario import load_scenario, parse_overrides
     speed = parse_speed(args.speed)
-    (base,) = load_all(args, make_out=False)
-    scenario = lane_change_scenario(base, speed)  # validated before anything runs
+    overrides = parse_overrides(args.overrides)
+    refuse_set_keys(overrides, SET_BY, "lane-change")
+    steer = {key: value for key, value in overrides.items() if key.startswith("steer.")}
+    (path,) = args.scenarios
+    base = load_scenario(path, {k: v for k, v in overrides.items() if k not in steer})
+    try:  # validated before anything runs; the steer keys are the lane change's
+        scenario = lane_change_scenario(base, speed)
+        if steer:
+            scenario = lane_change_scenario(scenario.updated(steer), speed)
+    except ScenarioError as error:
+        if error.key in SET_BY:  # a value the entry speed derived
+            raise derived_error(error, "--speed", args.speed) from None
+        raise error.with_source(str(path)) from None
     from .common import check_output_directory
     check_output_directory(args.out)
     stem = args.out / f"{scenario.name}_lane_change"
@@ -74,7 +85,7 @@ def lane_change_command(args) -> int:
           + ", ".join(map(str, files)), flush=True)
     if args.find_limit:
         started = time.perf_counter()
-        limit, rows = find_limit(base)
+        limit, rows = find_limit(scenario)
         elapsed = time.perf_counter() - started
         if limit is None:
             text = f"fails already at {rows[0]['speed.initial'] * 3.6:.1f} km/h"

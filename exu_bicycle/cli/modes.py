@@ -23,8 +23,9 @@ second of the run: settled turns measured 5e-8 to 9e-7, a car still weaving or s
 
 
 def modes_arguments(command: argparse.ArgumentParser) -> None:
-    command.add_argument("--vary", default=None, metavar="speed.initial=START:STOP:COUNT|v1,v2,...",
-                         help="linearise at several speeds and draw the root locus")
+    command.add_argument("--vary", action="append", default=[],
+                         metavar="speed.initial=START:STOP:COUNT|v1,v2,...",
+                         help="linearise at several speeds and draw the root locus (once)")
     command.add_argument("--steady-steer", default=None, metavar="DEG,DEG,...|START:STOP:COUNT",
                          help="also linearise about the steady turns at these road-wheel steer "
                               "angles [deg]: modes against lateral acceleration")
@@ -35,12 +36,16 @@ def modes_arguments(command: argparse.ArgumentParser) -> None:
 
 
 def _speeds(args, scenario) -> list[float]:
-    if args.vary is None:
+    if not args.vary:
         return [scenario.speed.initial]
+    if len(args.vary) > 1:  # argparse would keep the last one silently
+        raise OptionError(f"varied twice (first {args.vary[0]!r}); modes varies speed.initial "
+                          "once", key="--vary", value=args.vary[1])
     from ..sweeps.grid import parse_vary
-    key, values = parse_vary(args.vary)
+    (vary,) = args.vary
+    key, values = parse_vary(vary)
     if key != "speed.initial":
-        raise OptionError("only speed.initial can be varied here", key="--vary", value=args.vary)
+        raise OptionError("only speed.initial can be varied here", key="--vary", value=vary)
     for value in values:
         scenario.updated({"speed.initial": value})  # each speed validated as a file would be
     return [float(v) for v in values]
@@ -107,6 +112,9 @@ def modes_command(args) -> int:
     scenario = load_all(args, make_out=False)[0]
     speeds = _speeds(args, scenario)
     angles = _angles(args)
+    if args.settle_time is not None and not angles:
+        raise OptionError("only with --steady-steer (the time before a steady turn is "
+                          "linearised)", key="--settle-time", value=args.settle_time)
     settle = SETTLE_TIME if args.settle_time is None else args.settle_time
     if not (math.isfinite(settle) and 10.0 <= settle <= 3600.0 and (2.0 * settle).is_integer()):
         raise OptionError("expected seconds between 10 and 3600, a multiple of 0.5",

@@ -7,7 +7,8 @@ import pathlib
 import sys
 
 from ..errors import OptionError
-from .common import EXIT_OK, check_output_directory, check_workers, load_all
+from .common import (EXIT_OK, check_output_directory, check_workers, derived_error, load_all,
+                     parse_speed)
 
 
 def compare_command(args) -> int:
@@ -44,22 +45,29 @@ def report_arguments(command: argparse.ArgumentParser) -> None:
 
 def sine_with_dwell_command(args) -> int:
     from ..sweeps.executors import open_engine
-    from ..study.fmvss126 import MAX_RUNS, run_procedure, summary_text, write_procedure
-    if not args.speed_kmh > 0.0:
-        raise OptionError("expected a positive speed", key="--speed-kmh", value=args.speed_kmh)
+    from ..errors import ScenarioError
+    from ..study.fmvss126 import (MAX_RUNS, procedure_scenarios, run_procedure, summary_text,
+                                  write_procedure)
+    speed_kmh = parse_speed(args.speed_kmh, "--speed-kmh", bare="km/h", to="km/h")
     check_workers(args.workers)
-    (scenario,) = load_all(args)
+    (scenario,) = load_all(args, make_out=False)
+    try:  # the procedure's runs at that speed, before anything runs
+        procedure_scenarios(scenario, speed_kmh)
+    except ScenarioError as error:
+        raise derived_error(error, "--speed-kmh", args.speed_kmh) from None
+    check_output_directory(args.out)
     with open_engine("local", args.workers, tasks=MAX_RUNS) as engine:
         procedure = run_procedure(scenario, args.out, engine.executor, engine.workers,
-                                  args.speed_kmh, progress=not args.quiet and sys.stderr.isatty())
+                                  speed_kmh, progress=not args.quiet and sys.stderr.isatty())
     paths = write_procedure(procedure, args.out)
-    print(f"{summary_text(procedure, args.speed_kmh)} -> " + ", ".join(map(str, paths)), flush=True)
+    print(f"{summary_text(procedure, speed_kmh)} -> " + ", ".join(map(str, paths)), flush=True)
     return EXIT_OK
 
 
 def sine_with_dwell_arguments(command: argparse.ArgumentParser) -> None:
-    command.add_argument("--speed-kmh", type=float, default=80.0, metavar="KMH",
-                         help="test speed (default: the standard's 80 km/h), held constant")
+    command.add_argument("--speed-kmh", default="80", metavar="SPEED",
+                         help="test speed, held constant: a bare number is km/h (default: the "
+                              "standard's 80), or with its unit, e.g. 22.2m/s")
     command.add_argument("--workers", type=int, default=None, metavar="N",
                          help="local worker processes for the series (default: all cores)")
     command.add_argument("--quiet", action="store_true", help="no progress bar")
