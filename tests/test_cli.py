@@ -145,8 +145,8 @@ def test_run_that_cannot_write_leaves_the_old_pair(tmp_path, disk_full_at_tab, c
 
 @pytest.mark.skipif(not pathlib.Path("/dev/zero").exists(), reason="no /dev/zero (Windows)")
 def test_endless_scenario_file_exits_2(tmp_path):
-    p = run("run", "/dev/zero", "--out", tmp_path / "out")
-    _one_line_error(p, 2, "/dev/zero", "larger than 1 MiB")
+    p = run("run", "/dev/zero", "--out", tmp_path / "out")  # a device: refused before reading
+    _one_line_error(p, 2, "/dev/zero", "is a character device, not a regular file")
     assert not (tmp_path / "out").exists()
 
 

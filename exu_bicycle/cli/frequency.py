@@ -50,15 +50,20 @@ def frequency_command(args) -> int:
               "multibody car at its drive speed; add --set speed.mode=constant to compare like "
               "with like", file=sys.stderr)
     progress = not args.quiet and sys.stderr.isatty()
-    if args.method == "stepped":
-        from ..study.frequency import stepped_frequencies
-        from ..sweeps.executors import open_engine
-        tasks = len(stepped_frequencies(scenario, frequencies))
-        with open_engine("local", args.workers, tasks=tasks) as engine:
-            study = run_frequency(scenario, "stepped", frequencies, engine.executor,
-                                  engine.workers, args.out, progress)
-    else:
-        study = run_frequency(scenario, args.method)
-    paths = write_frequency(study, args.out)
+    from ..export.atomic import OutputSet
+    name = scenario.name  # write_frequency's three files: checked now, in place together
+    targets = [args.out / f"{name}_{suffix}" for suffix in
+               ("frequency_response.csv", "frequency_metrics.csv", "bode.png")]
+    with OutputSet(targets):
+        if args.method == "stepped":
+            from ..study.frequency import stepped_frequencies
+            from ..sweeps.executors import open_engine
+            tasks = len(stepped_frequencies(scenario, frequencies))
+            with open_engine("local", args.workers, tasks=tasks) as engine:
+                study = run_frequency(scenario, "stepped", frequencies, engine.executor,
+                                      engine.workers, args.out, progress)
+        else:
+            study = run_frequency(scenario, args.method)
+        paths = write_frequency(study, args.out)
     print(f"{summary_text(study)} -> " + ", ".join(map(str, paths)), flush=True)
     return EXIT_OK

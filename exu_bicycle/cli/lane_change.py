@@ -36,7 +36,7 @@ def lane_change_arguments(command: argparse.ArgumentParser) -> None:
 
 
 def lane_change_command(args) -> int:
-    from ..export.atomic import check_target
+    from ..export.atomic import OutputSet
     from ..manoeuvres.path import write_path_csv
     from ..plotting import save
     from ..plotting.lane_change import lane_change_figure
@@ -61,23 +61,24 @@ def lane_change_command(args) -> int:
     from .common import check_output_directory
     check_output_directory(args.out)
     stem = args.out / f"{scenario.name}_lane_change"
-    targets = [check_target(stem.with_suffix(".csv")), check_target(stem.with_suffix(".png")),
-               check_target(args.out / f"{scenario.name}_lane_change_path.csv")]
+    targets = [stem.with_suffix(".csv"), stem.with_suffix(".png"),
+               args.out / f"{scenario.name}_lane_change_path.csv"]
     started = time.perf_counter()
     status = EXIT_OK
-    try:
-        result = simulate(scenario)
-    except SolverFailure as failure:
-        if failure.result is None:
-            raise
-        result, status = failure.result, EXIT_FAILURE
-    steer = scenario.steer
-    metrics = steer.metrics(result)
-    path = steer.reference_path(scenario)
-    files = [result.to_csv(targets[0]), save(lane_change_figure(result, metrics), targets[1]),
-             write_path_csv(targets[2], path.points(),
-                            f"ISO 3888-1 centre line the driver follows, vehicle.width = "
-                            f"{scenario.vehicle.width:g} m")]
+    with OutputSet(targets):  # checked now, in place together after the run
+        try:
+            result = simulate(scenario)
+        except SolverFailure as failure:
+            if failure.result is None:
+                raise
+            result, status = failure.result, EXIT_FAILURE
+        steer = scenario.steer
+        metrics = steer.metrics(result)
+        path = steer.reference_path(scenario)
+        files = [result.to_csv(targets[0]), save(lane_change_figure(result, metrics), targets[1]),
+                 write_path_csv(targets[2], path.points(),
+                                f"ISO 3888-1 centre line the driver follows, vehicle.width = "
+                                f"{scenario.vehicle.width:g} m")]
     elapsed = time.perf_counter() - started
     print(f"{scenario.name}: ISO 3888-1 double lane change at {speed * 3.6:.1f} km/h "
           f"({speed:.2f} m/s): {steer.summary_text(metrics)}, max lateral error "

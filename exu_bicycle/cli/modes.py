@@ -105,10 +105,8 @@ def _pair_text(modes) -> str:
 
 
 def modes_command(args) -> int:
-    from ..export.atomic import check_target
-    from ..export.tables import write_table
-    from ..linearisation import SETTLE_TIME, steady_turn, straight_running, theory_modes
-    from ..theory.bicycle import characteristic_speed
+    from ..export.atomic import OutputSet
+    from ..linearisation import SETTLE_TIME
     scenario = load_all(args, make_out=False)[0]
     speeds = _speeds(args, scenario)
     angles = _angles(args)
@@ -122,12 +120,24 @@ def modes_command(args) -> int:
     from .common import check_output_directory
     check_output_directory(args.out)
     name = scenario.name
-    targets = {"modes": check_target(args.out / f"{name}_modes.csv")}
+    targets = {"modes": args.out / f"{name}_modes.csv"}
     if len(speeds) > 1:
-        targets["locus"] = check_target(args.out / f"{name}_root_locus.png")
+        targets["locus"] = args.out / f"{name}_root_locus.png"
     if angles:
-        targets["steady"] = check_target(args.out / f"{name}_steady_turn_modes.csv")
-        targets["steady_png"] = check_target(args.out / f"{name}_steady_turn_modes.png")
+        targets["steady"] = args.out / f"{name}_steady_turn_modes.csv"
+        targets["steady_png"] = args.out / f"{name}_steady_turn_modes.png"
+    with OutputSet(targets.values()):  # checked now, in place together at the end
+        written = _modes(scenario, speeds, angles, settle, targets)
+    print(f"  -> {', '.join(map(str, written))}", flush=True)
+    return EXIT_OK
+
+
+def _modes(scenario, speeds, angles, settle, targets) -> list:
+    """The straight-running modes, root locus and steady turns: the files written."""
+    from ..export.tables import write_table
+    from ..linearisation import steady_turn, straight_running, theory_modes
+    from ..theory.bicycle import characteristic_speed
+    name = scenario.name
     rows, poles = [], set()
     for speed in speeds:
         linearised = straight_running(scenario, speed)
@@ -181,8 +191,7 @@ def modes_command(args) -> int:
                                     f"(constant speed {scenario.speed.initial:g} m/s if "
                                     "speed.mode = constant)"]))
         written.append(save(steady_turn_figure(steady, name), targets["steady_png"]))
-    print(f"  -> {', '.join(map(str, written))}", flush=True)
-    return EXIT_OK
+    return written
 
 
 def steady_turn_modes_of(row):

@@ -31,23 +31,28 @@ def solution_path(out: pathlib.Path, scenario) -> pathlib.Path:
     return check_target(out / f"{scenario.name}_exudyn_solution.txt")
 
 
-def write_exudyn_solution(scenario, target: pathlib.Path) -> pathlib.Path:
+def write_exudyn_solution(scenario, target: pathlib.Path, outputs=None) -> pathlib.Path:
     """Exudyn's solution file of a scenario (:func:`exu_bicycle.model.write_solution_file`),
-    written beside its target and renamed into place when complete; a solver failure leaves
-    nothing (it raises :class:`SolverFailure`)."""
-    import os
+    written beside its target and renamed into place when complete — with the run's other
+    files when ``outputs`` (an open :class:`~exu_bicycle.export.atomic.OutputSet` holding
+    ``target``) is given; a solver failure leaves nothing (it raises :class:`SolverFailure`)."""
     from ..errors import OutputError
+    from ..export.atomic import OutputSet
     from ..model import write_solution_file
-    temporary = target.with_name(f".{target.name}.{os.getpid()}.tmp")
+    own = outputs is None
+    outputs = OutputSet([target]) if own else outputs
+    temporary = outputs.temporary(target)
     try:
         write_solution_file(scenario, str(temporary))
         if not temporary.is_file():
             raise OutputError(target, "Exudyn wrote no solution file")
-        os.replace(temporary, target)
-    except OSError as error:
-        raise OutputError.from_os_error(error, target) from None
-    finally:
-        temporary.unlink(missing_ok=True)
+    except BaseException as error:
+        outputs.discard()
+        if isinstance(error, OSError):
+            raise OutputError.from_os_error(error, target) from None
+        raise
+    if own:
+        outputs.commit()
     return target
 
 
@@ -62,23 +67,32 @@ def run_command(args) -> int:
     targets = [result_paths(args.out, scenario) for scenario in scenarios]
     solutions = [solution_path(args.out, scenario) if getattr(args, "exudyn_solution", False)
                  else None for scenario in scenarios]
+    from ..export.atomic import OutputSet
     for scenario, (csv_target, tab_target), solution in zip(scenarios, targets, solutions):
-        try:
-            result = simulate(scenario)
-        except SolverFailure as failure:
-            written = ""
-            if failure.result is not None:  # keep what was computed
-                partial = failure.result
-                files = write_result_files(partial, csv_target, tab_target)
-                written = (f"; partial results to t = {partial.time[-1]:g} s written to "
-                           f"{files[0]}, {files[1]}")
-            print(f"exu-bicycle: error: {failure}{written}", file=sys.stderr, flush=True)
+        # a run's files (with --exudyn-solution its solution file too) in place together
+        with OutputSet([csv_target, tab_target, *([solution] if solution else [])]) as outputs:
+            try:
+                result = simulate(scenario)
+            except SolverFailure as failure:
+                written = ""
+                if failure.result is not None:  # keep what was computed
+                    partial = failure.result
+                    files = write_result_files(partial, csv_target, tab_target)
+                    if solution is not None:  # an earlier run's file would not match
+                        outputs.remove(solution)
+                    written = (f"; partial results to t = {partial.time[-1]:g} s written to "
+                               f"{files[0]}, {files[1]}")
+                failed = f"exu-bicycle: error: {failure}{written}"
+            else:
+                failed = None
+                csv_path, tab_path = write_result_files(result, csv_target, tab_target)
+                written = f"{csv_path}, {tab_path}"
+                if solution is not None:  # a second solve of the same model, with graphics
+                    written += f", {write_exudyn_solution(scenario, solution, outputs)}"
+        if failed is not None:
+            print(failed, file=sys.stderr, flush=True)
             status = EXIT_FAILURE
             continue
-        csv_path, tab_path = write_result_files(result, csv_target, tab_target)  # both or neither
-        written = f"{csv_path}, {tab_path}"
-        if solution is not None:  # a second solve of the same model, with graphics
-            written += f", {write_exudyn_solution(scenario, solution)}"
         print(f"{summary_line(result)} -> {written}", flush=True)
         note = drive_speed_note(result)
         if note:

@@ -57,8 +57,12 @@ def steady_state_command(args) -> int:
     except ScenarioError as error:  # a --set value, or an option the scenario refuses
         raise (error if error.source else error.with_source(str(path))) from None
     check_output_directory(args.out)
-    state, _ = run_method(scenario, args.method, options, overrides)
-    paths = write_steady_state(state, run, scenario.name, args.out)
+    from ..export.atomic import OutputSet
+    targets = [args.out / f"{scenario.name}_{suffix}" for suffix in
+               ("steady_state.csv", "steady_state_metrics.csv", "handling_diagram.png")]
+    with OutputSet(targets):  # write_steady_state's files, in place together after the run
+        state, _ = run_method(scenario, args.method, options, overrides)
+        paths = write_steady_state(state, run, scenario.name, args.out)
     print(f"{summary_text(scenario.name, state, run)} -> " + ", ".join(map(str, paths)), flush=True)
     return EXIT_OK
 

@@ -6,7 +6,6 @@ import argparse
 import pathlib
 import sys
 
-from ..errors import OptionError
 from .common import (EXIT_OK, check_output_directory, check_workers, derived_error, load_all,
                      parse_speed)
 
@@ -56,10 +55,13 @@ def sine_with_dwell_command(args) -> int:
     except ScenarioError as error:
         raise derived_error(error, "--speed-kmh", args.speed_kmh) from None
     check_output_directory(args.out)
-    with open_engine("local", args.workers, tasks=MAX_RUNS) as engine:
-        procedure = run_procedure(scenario, args.out, engine.executor, engine.workers,
-                                  speed_kmh, progress=not args.quiet and sys.stderr.isatty())
-    paths = write_procedure(procedure, args.out)
+    from ..export.atomic import OutputSet
+    targets = [args.out / f"{scenario.name}_sine_with_dwell.{suffix}" for suffix in ("csv", "png")]
+    with OutputSet(targets):  # checked before the 24 runs, in place together
+        with open_engine("local", args.workers, tasks=MAX_RUNS) as engine:
+            procedure = run_procedure(scenario, args.out, engine.executor, engine.workers,
+                                      speed_kmh, progress=not args.quiet and sys.stderr.isatty())
+        paths = write_procedure(procedure, args.out)
     print(f"{summary_text(procedure, speed_kmh)} -> " + ", ".join(map(str, paths)), flush=True)
     return EXIT_OK
 

@@ -1,0 +1,88 @@
+"""A command's files appear together or not at all, and every target is checked before the
+work (exu_bicycle.export.atomic.OutputSet). Before: a blocked figure was found after the runs
+(the CSVs written, then exit 2), and an interrupt between two files left the first ones.
+The interrupts here are raised where a Ctrl-C would land (deterministic, no timing)."""
+import os
+
+import pytest
+
+from exu_bicycle.cli import main
+from exu_bicycle.export.atomic import OutputSet, write_text
+
+from tests.conftest import SCENARIOS
+
+
+def _one_line_exit(capsys, code, expected_code, named):
+    err = capsys.readouterr().err.strip()
+    assert code == expected_code, err
+    assert len(err.splitlines()) == 1 and named in err and "Traceback" not in err, err
+
+
+@pytest.mark.parametrize("blocked", ["bode.png", "frequency_metrics.csv"])
+def test_frequency_checks_every_target_before_it_runs(tmp_path, capsys, blocked):
+    (tmp_path / f"swept_sine_{blocked}").mkdir()
+    code = main(["frequency", str(SCENARIOS / "swept_sine.toml"), "--out", str(tmp_path)])
+    _one_line_exit(capsys, code, 2, f"cannot write {tmp_path / f'swept_sine_{blocked}'}: Is a directory")
+    assert os.listdir(tmp_path) == [f"swept_sine_{blocked}"]  # no response CSV
+
+
+def test_sine_with_dwell_checks_its_figure_before_the_runs(tmp_path, capsys):
+    (tmp_path / "critical_sine_with_dwell.png").mkdir()
+    code = main(["sine-with-dwell", str(SCENARIOS / "critical.toml"), "--workers", "1",
+                 "--quiet", "--out", str(tmp_path)])
+    _one_line_exit(capsys, code, 2, "critical_sine_with_dwell.png: Is a directory")
+    assert os.listdir(tmp_path) == ["critical_sine_with_dwell.png"]  # no runs, no sweep file
+
+
+def test_steady_state_interrupted_at_its_figure_leaves_no_csv(tmp_path, capsys, monkeypatch):
+    import exu_bicycle.plotting.steady_state as figures
+
+    def ctrl_c(*_, **__):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(figures, "handling_diagram_figure", ctrl_c)
+    code = main(["steady-state", str(SCENARIOS / "critical.toml"), "--method", "constant-speed",
+                 "--steer-deg", "0.2", "--out", str(tmp_path)])
+    _one_line_exit(capsys, code, 130, "exu-bicycle: interrupted")
+    assert os.listdir(tmp_path) == []
+
+
+def test_modes_interrupted_in_a_steady_turn_leaves_no_modes_csv(tmp_path, capsys, monkeypatch):
+    import exu_bicycle.linearisation as linearisation
+
+    def ctrl_c(*_, **__):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(linearisation, "steady_turn", ctrl_c)
+    code = main(["modes", str(SCENARIOS / "over.toml"), "--steady-steer", "1", "--out", str(tmp_path)])
+    _one_line_exit(capsys, code, 130, "exu-bicycle: interrupted")
+    assert os.listdir(tmp_path) == []
+
+
+def test_run_exudyn_solution_interrupted_keeps_the_old_run_whole(tmp_path, capsys, monkeypatch):
+    import exu_bicycle.model as model
+    old = {name: f"old {name}\n" for name in ("critical.csv", "critical.tab",
+                                             "critical_exudyn_solution.txt")}
+    for name, text in old.items():
+        (tmp_path / name).write_text(text)
+
+    def ctrl_c(*_, **__):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(model, "write_solution_file", ctrl_c)
+    code = main(["run", str(SCENARIOS / "critical.toml"), "--exudyn-solution",
+                 "--set", "simulation.end_time=2.5", "--out", str(tmp_path)])
+    _one_line_exit(capsys, code, 130, "exu-bicycle: interrupted")
+    assert {p.name: p.read_text() for p in tmp_path.iterdir()} == old  # no new CSV beside it
+
+
+def test_an_output_set_puts_its_files_in_place_together_or_not_at_all(tmp_path):
+    a, b = tmp_path / "a.csv", tmp_path / "b.txt"
+    b.write_text("old b\n")
+    with pytest.raises(KeyboardInterrupt):
+        with OutputSet([a, b]):
+            write_text(a, "new a\n")
+            assert not a.exists()  # staged, not yet in place
+            raise KeyboardInterrupt
+    assert sorted(os.listdir(tmp_path)) == ["b.txt"] and b.read_text() == "old b\n"
+    with OutputSet([a, b]) as outputs:
+        write_text(a, "new a\n")
+        outputs.remove(b)
+    assert os.listdir(tmp_path) == ["a.csv"] and a.read_text() == "new a\n"
