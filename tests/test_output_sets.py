@@ -86,3 +86,15 @@ def test_an_output_set_puts_its_files_in_place_together_or_not_at_all(tmp_path):
         write_text(a, "new a\n")
         outputs.remove(b)
     assert os.listdir(tmp_path) == ["a.csv"] and a.read_text() == "new a\n"
+
+
+@pytest.mark.parametrize("command, scenario, blocked", [
+    ("tyre-curve", "tyre.toml", "tyre_tyre_curve.png"),
+    ("linear", "critical.toml", "critical_derivation.csv"),
+])
+def test_a_blocked_second_file_leaves_no_first_one(tmp_path, capsys, command, scenario, blocked):
+    (tmp_path / blocked).mkdir()
+    code = main([command, str(SCENARIOS / scenario), "--out", str(tmp_path)])
+    capsys.readouterr()
+    assert code == 2
+    assert os.listdir(tmp_path) == [blocked]

@@ -101,6 +101,7 @@ def run_command(args) -> int:
 
 
 def linear_command(args) -> int:
+    from ..export.atomic import OutputSet
     from ..study.compare import write_derivation
     from ..theory.derivation import derivation
     for scenario in load_all(args):
@@ -113,13 +114,15 @@ def linear_command(args) -> int:
                   + (f" ({row.note})" if row.note else ""))
         if not result.info["stable"]:
             print(f"  WARNING: {result.info['warning']}")
-        linear_csv = result.to_csv(args.out / f"{scenario.name}_linear.csv")
-        derivation_csv = write_derivation(scenario, args.out)
+        with OutputSet([args.out / f"{scenario.name}_{kind}.csv" for kind in ("linear", "derivation")]):
+            linear_csv = result.to_csv(args.out / f"{scenario.name}_linear.csv")
+            derivation_csv = write_derivation(scenario, args.out)  # both or neither
         print(f"  -> {linear_csv}, {derivation_csv}", flush=True)
     return EXIT_OK
 
 
 def tyre_curve_command(args) -> int:
+    from ..export.atomic import OutputSet
     from ..export.tables import write_columns
     from ..plotting import save
     from ..plotting.tyres import tyre_curve_figure
@@ -129,8 +132,9 @@ def tyre_curve_command(args) -> int:
     stem = args.out / f"{scenario.name}_tyre_curve"
     meta = {"scenario_name": scenario.name, "tyre_model": scenario.tyres.model,
             "slip_range_deg": TYRE_CURVE_RANGE_DEG, "scenario": scenario.to_mapping()}
-    csv_path = write_columns(stem.with_suffix(".csv"), columns, "exu_bicycle tyre curve", meta)
-    png_path = save(tyre_curve_figure(columns, scenario), stem.with_suffix(".png"))
+    with OutputSet([stem.with_suffix(".csv"), stem.with_suffix(".png")]):  # both or neither
+        csv_path = write_columns(stem.with_suffix(".csv"), columns, "exu_bicycle tyre curve", meta)
+        png_path = save(tyre_curve_figure(columns, scenario), stem.with_suffix(".png"))
     print(f"{scenario.name}: tyre model {scenario.tyres.model}, front and rear over "
           f"+-{TYRE_CURVE_RANGE_DEG:g} deg -> {csv_path}, {png_path}", flush=True)
     return EXIT_OK
