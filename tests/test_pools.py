@@ -23,6 +23,9 @@ class _Recorder:
     def __init__(self, max_workers, **_):
         self.sizes.append(max_workers)
 
+    def submit(self, fn, *args, **kwargs):
+        pass
+
     def shutdown(self, wait=True, cancel_futures=False):
         pass
 
@@ -84,3 +87,25 @@ def test_sweep_starts_no_more_workers_than_points(tmp_path):
                     "--out", tmp_path, timeout=300)
     assert p.returncode == 0, p.stderr
     assert "run on local: 2 worker processes" in p.stdout, p.stdout
+
+
+def _signal_masks(pid) -> dict:
+    with open(f"/proc/{pid}/status") as status:
+        return {line.split(":")[0]: int(line.split()[1], 16) for line in status
+                if line.startswith(("SigBlk", "SigIgn", "SigCgt"))}
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="reads /proc")
+def test_real_workers_take_sigterm_by_default_and_ignore_ctrl_c():
+    """Two real workers (forked while SIGINT and SIGTERM are held in the parent): neither
+    signal left blocked in them, SIGTERM not caught (terminate() kills), SIGINT ignored."""
+    import psutil
+    bit = {name: 1 << (number - 1) for name, number in (("INT", signal.SIGINT), ("TERM", signal.SIGTERM))}
+    with open_engine("local", 2, tasks=2) as engine:
+        children = psutil.Process().children()
+        assert engine.workers == 2 and len(children) == 2
+        for child in children:
+            masks = _signal_masks(child.pid)
+            assert not masks["SigBlk"] & (bit["INT"] | bit["TERM"]), masks
+            assert not masks["SigCgt"] & bit["TERM"] and masks["SigIgn"] & bit["INT"], masks
+    assert signal.pthread_sigmask(signal.SIG_BLOCK, []) == set()  # the parent's mask restored

@@ -197,5 +197,5 @@ def test_files_over_1_mib_are_refused(tmp_path):
 
 @pytest.mark.skipif(not pathlib.Path("/dev/zero").exists(), reason="no /dev/zero (Windows)")
 def test_endless_file_is_refused_after_1_mib():
-    with pytest.raises(ScenarioError, match="larger than 1 MiB"):
-        load_scenario("/dev/zero")
+    with pytest.raises(ScenarioError, match="is a character device, not a regular file"):
+        load_scenario("/dev/zero")  # refused before reading (a regular file is read to 1 MiB + 1)

@@ -96,6 +96,26 @@ def _worker_signals() -> None:
     if _FORKING_WORKERS:
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
         signal.signal(signal.SIGINT, signal.SIG_IGN)
+        if hasattr(signal, "pthread_sigmask"):  # held by _start_workers while it forks
+            signal.pthread_sigmask(signal.SIG_UNBLOCK, _HELD)
+
+
+_HELD = {signal.SIGINT, signal.SIGTERM}
+
+
+def _start_workers(pool) -> None:
+    """Fork the pool's workers now (the first submit does, under the fork start method) with
+    SIGINT and SIGTERM held: a signal that arrives meanwhile is raised just after, in this
+    thread's own code, not inside the fork's handlers (where Python only prints "Exception
+    ignored in _releaseLock" and goes on forking)."""
+    if not hasattr(signal, "pthread_sigmask"):
+        pool.submit(_probe)
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
+    try:
+        pool.submit(_probe)
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 if hasattr(os, "register_at_fork"):
@@ -182,6 +202,7 @@ def open_engine(kind: str = "local", workers: int | None = None,
                                    initargs=(os.getpid(),))
         _FORKING_WORKERS = True
         try:
+            _start_workers(pool)
             yield Engine(pool, count, f"local: {count} worker processes")
         except BaseException:
             _stop_workers(pool)
