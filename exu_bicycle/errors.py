@@ -135,6 +135,27 @@ def forget_interrupts() -> None:
     _NOTED.clear()
 
 
+_STOPPING: list[bool] = []
+
+
+class stopping:
+    """``with stopping(): ...`` marks a bounded stop under way (workers being terminated,
+    the finished points counted): the command's signal handler only notes a signal that
+    arrives meanwhile instead of raising it into the clean-up (:func:`is_stopping`)."""
+
+    def __enter__(self):
+        _STOPPING.append(True)
+        return self
+
+    def __exit__(self, *_):
+        _STOPPING.pop()
+
+
+def is_stopping() -> bool:
+    """True inside :class:`stopping`."""
+    return bool(_STOPPING)
+
+
 __all__ = ["InputError", "MissingExtraError", "OptionError", "OutputError", "ScenarioError",
-           "SweepDefinitionError", "SweepFileError", "Terminated", "cause_of", "forget_interrupts", "note_interrupt",
-           "noted_interrupt"]
+           "SweepDefinitionError", "SweepFileError", "Terminated", "cause_of", "forget_interrupts",
+           "is_stopping", "note_interrupt", "noted_interrupt", "stopping"]

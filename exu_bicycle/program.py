@@ -6,11 +6,11 @@ from the interpreter's start-up to its exit.
   (``exu-bicycle: interrupted`` / ``exu-bicycle: terminated (SIGTERM)``) and exit code 130 /
   143 (:func:`exit_at_once`). Without it a signal during the imports printed a traceback, and
   one during the interpreter's shut-down "Exception ignored in: <module 'threading'>".
-- **Running** a command (:func:`raise_interrupt`): the first signal raises
-  KeyboardInterrupt (SIGINT) or :class:`~exu_bicycle.errors.Terminated` (SIGTERM) in the main
-  thread, so finished work is kept, workers are stopped and temporaries removed; a further
-  signal while that stop runs (bounded: the workers get
-  :data:`exu_bicycle.sweeps.executors.STOP_TIMEOUT_S`) is noted, not raised again, so the
+- **Running** a command (:func:`raise_interrupt`): a signal raises KeyboardInterrupt
+  (SIGINT) or :class:`~exu_bicycle.errors.Terminated` (SIGTERM) in the main thread, so
+  finished work is kept, workers are stopped and temporaries removed; a signal while that
+  stop runs (:class:`exu_bicycle.errors.stopping`; bounded: the workers get
+  :data:`exu_bicycle.sweeps.executors.STOP_TIMEOUT_S`) is noted, not raised into it, so the
   clean-up is not broken off half-way (a second Ctrl-C gave a traceback from
   ``concurrent.futures``).
 - An **interrupted** command leaves through :func:`finish`: the streams flushed, then
@@ -27,7 +27,7 @@ import os
 import signal
 import sys
 
-from .errors import Terminated, note_interrupt, noted_interrupt
+from .errors import Terminated, is_stopping, note_interrupt
 
 EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143  # 128 + SIGINT, 128 + SIGTERM (shell convention)
 LINES = {signal.SIGINT: ("exu-bicycle: interrupted", EXIT_INTERRUPTED),
@@ -72,12 +72,11 @@ def exit_at_once(signum, frame) -> None:
 
 def raise_interrupt(signum, frame) -> None:
     """The signal action while a command runs: note the signal
-    (:func:`exu_bicycle.errors.note_interrupt`) and raise it in the main thread — the first
-    one only; a later one is noted while the first one's stop runs."""
+    (:func:`exu_bicycle.errors.note_interrupt`) and raise it in the main thread, unless a stop
+    is under way (:func:`exu_bicycle.errors.is_stopping`): then it is only noted."""
     kind = Terminated if signum == signal.SIGTERM else KeyboardInterrupt
-    first = noted_interrupt() is None
     note_interrupt(kind)
-    if first:
+    if not is_stopping():
         raise kind()
 
 

@@ -148,14 +148,13 @@ def test_a_signal_that_comes_back_from_exudyn_as_another_error_still_stops_the_s
     assert row["status"] == "failed" and "AddObject failed" in row["error"]
 
 
-#: when the signal is sent after the command started [s]: during the package's imports (~0.3-2 s),
-#: while the pool starts and while it runs; SIGINT and SIGTERM alternate. A dozen runs, ~19 s of
-#: waiting plus each stop, well under a minute in all.
+#: when the signal is sent after the program's first line ran [s]: during the package's imports
+#: (~1-2 s), while the pool starts and while it runs; SIGINT and SIGTERM alternate. A dozen runs,
+#: ~19 s of waiting plus each stop, well under a minute in all. The interpreter's own start-up
+#: before that line (site-packages, the editable install's finder: 0.26-0.36 s measured, over
+#: 0.5 s under load) is no program's to handle, so each delay counts from when the process
+#: catches SIGTERM (which Python itself never does).
 DELAYS_S = [0.0, 0.02, 0.1, 0.25, 0.5, 0.8, 1.2, 1.7, 2.3, 3.0, 4.0, 5.0]
-STARTUP_S = 0.5
-"""The interpreter's own start-up (before the package's first line installs the program's
-signal actions; measured 0.26-0.36 s on the loaded 2-core machine) is no program's to handle: a
-signal sent within this much of the start waits until the process catches SIGTERM."""
 
 
 def _catches_sigterm(pid) -> bool:
@@ -167,20 +166,46 @@ def _catches_sigterm(pid) -> bool:
     return bool(mask & (1 << (signal.SIGTERM - 1)))
 
 
+_HOOK = """
+import signal, sys
+class Report:  # at the first import of numpy (the package's heavy imports): SIGTERM's action
+    def find_spec(self, name, path=None, target=None):
+        if name == "numpy":
+            sys.meta_path.remove(self)
+            print(getattr(signal.getsignal(signal.SIGTERM), "__name__", "default"), flush=True)
+        return None
+sys.meta_path.insert(0, Report())
+sys.argv[0] = "exu-bicycle"  # as the console script
+import exu_bicycle
+"""
+
+
+def test_the_program_catches_signals_before_its_heavy_imports():
+    """Before, the handlers came with the command, after ~1-2 s of imports, during which a
+    signal printed a traceback (SIGINT) or killed the process without a word (SIGTERM)."""
+    p = subprocess.run([sys.executable, "-c", _HOOK], cwd=ROOT, capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.split() == ["exit_at_once"]
+
+
 def test_a_signal_at_any_moment_gives_the_exit_code_and_one_line(tmp_path):
-    """Before, a signal while the package was imported printed a traceback (SIGINT) or killed
-    the process without a word (SIGTERM, -15), and one while the interpreter shut down printed
-    "Exception ignored in: <module 'threading'>"."""
+    """A signal from the imports to the running pool: its code and one line. Before, one
+    during the imports printed a traceback (SIGINT) or ended the process without a word
+    (SIGTERM: -15), one while the interpreter shut down "Exception ignored in: <module
+    'threading'>"."""
     outcomes = []
     for number, delay in enumerate(DELAYS_S):
         sig = (signal.SIGINT, signal.SIGTERM)[number % 2]
         out = tmp_path / f"run{number}"
-        started = time.monotonic()
         process = subprocess.Popen(_command(out, 2), cwd=ROOT, stdout=subprocess.PIPE,
                                    stderr=subprocess.PIPE, text=True)
+        deadline = time.monotonic() + START_TIMEOUT_S
+        while not _catches_sigterm(process.pid):
+            assert time.monotonic() < deadline and process.poll() is None
+            time.sleep(0.002)
+        started = time.monotonic()
         time.sleep(delay)
-        while time.monotonic() - started < STARTUP_S and not _catches_sigterm(process.pid):
-            time.sleep(0.005)
         workers = []
         try:
             workers = psutil.Process(process.pid).children()
@@ -200,3 +225,23 @@ def test_a_signal_at_any_moment_gives_the_exit_code_and_one_line(tmp_path):
         assert len(lines) == 1 and lines[0].startswith(f"exu-bicycle: {word}"), outcomes[-1]
         assert [w.pid for w in workers if not _gone(w)] == [], outcomes[-1]
         assert not out.exists() or set(os.listdir(out)) <= {"baseline_sweep.csv"}, outcomes[-1]
+
+
+def test_a_second_signal_during_the_stop_is_noted_not_raised_into_it():
+    """A second Ctrl-C while the workers were being stopped raised into the clean-up (a
+    traceback from concurrent.futures); now it is noted, and a signal outside a stop raises."""
+    from exu_bicycle import errors
+    from exu_bicycle.program import raise_interrupt
+    previous = signal.signal(signal.SIGINT, raise_interrupt)
+    try:
+        errors.forget_interrupts()
+        with errors.stopping():
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)  # the handler runs here, in the main thread
+        assert errors.noted_interrupt() is KeyboardInterrupt
+        with pytest.raises(KeyboardInterrupt):
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        errors.forget_interrupts()

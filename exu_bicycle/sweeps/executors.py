@@ -36,7 +36,7 @@ from dataclasses import dataclass
 from typing import Any, Iterator
 
 from .._version import __version__
-from ..errors import MissingExtraError, OptionError
+from ..errors import MissingExtraError, OptionError, stopping
 
 PROBE_TIMEOUT_S = 60.0
 """How long a Dask cluster gets to run the probe task before the sweep gives up."""
@@ -155,6 +155,11 @@ def _stop_workers(pool) -> None:
     """Cancel what has not started and terminate the worker processes (running tasks are
     abandoned); wait for them to exit, killing any that do not within STOP_TIMEOUT_S.
     ``shutdown(cancel_futures=True)`` alone lets running tasks finish."""
+    with stopping():  # a further signal is noted, not raised into the clean-up
+        _terminate(pool)
+
+
+def _terminate(pool) -> None:
     processes = list((getattr(pool, "_processes", None) or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
