@@ -86,14 +86,11 @@ def sweep_command(args) -> int:
                     print(f"exu-bicycle: error: {error}; the finished points are in {path}", file=sys.stderr)
                     return EXIT_FAILURE
         except KeyboardInterrupt as interrupt:  # Ctrl-C or SIGTERM; open_engine stopped the workers
-            from ..errors import stopping
-            with stopping():  # a further signal does not break off this one line
-                warnings.simplefilter("ignore", SweepWarning)
-                kept = finished_points(path, points)
-                terminated = isinstance(interrupt, Terminated)
-                print(f"exu-bicycle: {'terminated (SIGTERM)' if terminated else 'interrupted'}; "
-                      f"{kept} finished points kept in {path} (the same command resumes)",
-                      file=sys.stderr)
+            warnings.simplefilter("ignore", SweepWarning)
+            kept = finished_points(path, points)
+            terminated = isinstance(interrupt, Terminated)
+            print(f"exu-bicycle: {'terminated (SIGTERM)' if terminated else 'interrupted'}; {kept} "
+                  f"finished points kept in {path} (the same command resumes)", file=sys.stderr)
             return EXIT_TERMINATED if terminated else EXIT_INTERRUPTED
     elapsed = time.perf_counter() - started
     failed = [row for row in rows if row["status"] != "ok"]
