@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .common import EXIT_OK, check_output_directory, check_workers, load_all
+from .common import EXIT_OK, check_output_directory, check_workers, derived_error, load_all
 
 
 def frequency_arguments(command: argparse.ArgumentParser) -> None:
@@ -20,6 +20,21 @@ def frequency_arguments(command: argparse.ArgumentParser) -> None:
     command.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
+def _check_stepped(scenario, frequencies, args) -> None:
+    """Every stepped-sine run validated before anything runs; a value the frequencies derived
+    (a run's length from the lowest one) names ``--frequencies``."""
+    from ..errors import ScenarioError
+    from ..study.frequency import stepped_base, stepped_frequencies, stepped_length
+    grid = stepped_frequencies(scenario, frequencies)
+    try:
+        for frequency in grid:
+            stepped_base(scenario, frequency, stepped_length(grid))
+    except ScenarioError as error:
+        if frequencies is None:
+            raise error.with_source(str(args.scenarios[0])) from None
+        raise derived_error(error, "--frequencies", args.frequencies) from None
+
+
 def frequency_command(args) -> int:
     from ..study.frequency import (check_method, parse_frequencies, run_frequency, summary_text,
                                    write_frequency)
@@ -27,19 +42,28 @@ def frequency_command(args) -> int:
     check_workers(args.workers)
     (scenario,) = load_all(args, make_out=False)
     check_method(scenario, args.method, frequencies)  # before anything runs
+    if args.method == "stepped":
+        _check_stepped(scenario, frequencies, args)
     check_output_directory(args.out)
     if scenario.speed.mode != "constant":
         print("exu-bicycle: note: speed.mode is drive: the theory runs at speed.initial, the "
               "multibody car at its drive speed; add --set speed.mode=constant to compare like "
               "with like", file=sys.stderr)
     progress = not args.quiet and sys.stderr.isatty()
-    if args.method == "stepped":
-        from ..sweeps.executors import open_engine
-        with open_engine("local", args.workers) as engine:
-            study = run_frequency(scenario, "stepped", frequencies, engine.executor,
-                                  engine.workers, args.out, progress)
-    else:
-        study = run_frequency(scenario, args.method)
-    paths = write_frequency(study, args.out)
+    from ..export.atomic import OutputSet
+    name = scenario.name  # write_frequency's three files: checked now, in place together
+    targets = [args.out / f"{name}_{suffix}" for suffix in
+               ("frequency_response.csv", "frequency_metrics.csv", "bode.png")]
+    with OutputSet(targets):
+        if args.method == "stepped":
+            from ..study.frequency import stepped_frequencies
+            from ..sweeps.executors import open_engine
+            tasks = len(stepped_frequencies(scenario, frequencies))
+            with open_engine("local", args.workers, tasks=tasks) as engine:
+                study = run_frequency(scenario, "stepped", frequencies, engine.executor,
+                                      engine.workers, args.out, progress)
+        else:
+            study = run_frequency(scenario, args.method)
+        paths = write_frequency(study, args.out)
     print(f"{summary_text(study)} -> " + ", ".join(map(str, paths)), flush=True)
     return EXIT_OK
