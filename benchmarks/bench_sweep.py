@@ -11,10 +11,17 @@ time of one point goes.
 from __future__ import annotations
 
 import argparse
+import functools
+import importlib
+import json
 import os
 import pathlib
 import platform
+import re
+import shutil
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 
@@ -52,13 +59,114 @@ def breakdown(scenario, repeat=21):
     return out
 
 
+PARTS = [  # (module, attribute, part): the functions a point's instructions are cut at
+    ("exu_bicycle.model", "build_model", "model build"),
+    ("exu_bicycle.model", "solve", "solve"),
+    ("exu_bicycle.simulate", "_result", "output grid + columns (Hermite)"),
+    ("exu_bicycle.sweeps.point", "mode_row", "mode row (linearisation)"),
+    ("exu_bicycle.sweeps.point", "car_row", "theory: car table"),
+    ("exu_bicycle.sweeps.point", "theory_frequency_row", "theory: frequency values"),
+    ("exu_bicycle.manoeuvres.step", "Step.theory", "theory: step response"),
+    ("exu_bicycle.manoeuvres.step", "Step.metrics", "metrics (run and theory)"),
+    ("exu_bicycle.sweeps.point", "frequency_row", "metrics (run and theory)"),
+    ("exu_bicycle.sweeps.point", "_steady_state_row", "metrics (run and theory)"),
+]
+"""Where :func:`instruction_parts` cuts a point; what is not in one of these is "rest"."""
+REST = "rest (scenario, hash, row)"
+
+
+def _cut_points(labels: list, measuring: list):
+    """Wrap each function of :data:`PARTS` so that entering and leaving it calls the marker;
+    ``labels`` gets, per marker, the part the instructions since the last marker belong to
+    (the outermost part running, :data:`REST` if none; None while not ``measuring``)."""
+    stack: list[str] = []
+
+    def marker():
+        labels.append((stack[0] if stack else REST) if measuring else None)
+        os.getpgrp()  # callgrind dumps its counters here (--dump-before=getpgrp)
+
+    def cut(function, part):
+        @functools.wraps(function)
+        def wrapped(*args, **kwargs):
+            marker()
+            stack.append(part)
+            try:
+                return function(*args, **kwargs)
+            finally:
+                marker()
+                stack.pop()
+        return wrapped
+    for module_name, attribute, part in PARTS:
+        owner = importlib.import_module(module_name)
+        *outer, name = attribute.split(".")
+        for step in outer:
+            owner = getattr(owner, step)
+        if hasattr(owner, name):  # a part an older version has not: skipped
+            setattr(owner, name, cut(getattr(owner, name), part))
+    return marker
+
+
+def _measured_process(points: int, labels_file: str) -> None:
+    """What valgrind runs: a warm-up point, then ``points`` points, cut by markers."""
+    from exu_bicycle.sweeps.point import evaluate
+    base = exu_bicycle.load_scenario(ROOT / "scenarios" / "baseline.toml").to_mapping()
+    labels: list = []
+    measuring: list = []
+    marker = _cut_points(labels, measuring)
+    evaluate(base, {"vehicle.cog_to_front_axle": 1.0})  # imports, caches
+    measuring.append(True)
+    marker()  # the measurement starts here
+    for a in np.linspace(0.70, 1.50, points):
+        evaluate(base, {"vehicle.cog_to_front_axle": float(a)})
+    marker()
+    pathlib.Path(labels_file).write_text(json.dumps(labels))
+
+
+def instruction_parts(points: int) -> dict[str, float]:
+    """Instructions of one sweep point [M], per part (:data:`PARTS`), averaged over ``points``
+    points of the CoG range, counted by callgrind in one run."""
+    with tempfile.TemporaryDirectory() as folder:
+        out, labels_file = pathlib.Path(folder) / "callgrind.out", pathlib.Path(folder) / "labels.json"
+        subprocess.run(["valgrind", "--tool=callgrind", "--dump-before=getpgrp",
+                        f"--callgrind-out-file={out}", sys.executable, "-m", "benchmarks.bench_sweep",
+                        "--measured-process", str(points), str(labels_file)],
+                       cwd=ROOT, check=True, capture_output=True)
+        labels = json.loads(labels_file.read_text())
+        parts: dict[str, float] = {}
+        for number, label in enumerate(labels, start=1):  # dump n: up to the n-th marker
+            if label is None:
+                continue
+            count = int(re.search(r"^summary: (\d+)", (out.parent / f"{out.name}.{number}").read_text(),
+                                  re.M).group(1))
+            parts[label] = parts.get(label, 0.0) + count / points / 1e6
+    return parts
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", type=int, default=1000)
     parser.add_argument("--workers", type=int, default=os.cpu_count())
     parser.add_argument("--repeat", type=int, default=3,
                         help="serial and parallel sweeps alternate this often; medians reported")
+    parser.add_argument("--instructions", action="store_true",
+                        help="count the instructions of one point by part (callgrind; --points "
+                             "points, default 8) instead of timing sweeps")
+    parser.add_argument("--measured-process", nargs=2, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.measured_process:
+        return _measured_process(int(args.measured_process[0]), args.measured_process[1])
+    if args.instructions:
+        if shutil.which("valgrind") is None:
+            sys.exit("bench_sweep: valgrind is not on the PATH")
+        points = args.points if "--points" in (argv or sys.argv) else 8
+        parts = instruction_parts(points)
+        total = sum(parts.values())
+        print(f"# instructions of one sweep point (callgrind, mean of {points} CoG points "
+              f"0.70-1.50 m after a warm-up point)")
+        for label, count in sorted(parts.items(), key=lambda item: -item[1]):
+            print(f"  {label:34s} {count:7.2f} M  {100 * count / total:5.1f} %")
+        print(f"  {'one point':34s} {total:7.2f} M")
+        return None
     base = exu_bicycle.load_scenario(ROOT / "scenarios" / "baseline.toml")
     positions = [float(x) for x in np.linspace(0.70, 1.50, args.points)]
     variations = {"vehicle.cog_to_front_axle": positions}
