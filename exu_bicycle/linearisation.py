@@ -1,7 +1,8 @@
 """The modes of the multibody car from Exudyn's linearisation, beside the linear theory's.
 
 - :func:`straight_running`: the car running straight at a speed, linearised by Exudyn at
-  t = 0 with the steer held at 0 (an equilibrium in any frame);
+  t = 0 with the steer held at 0 (an equilibrium in any frame); :func:`straight_running_of`
+  the same from the model of a scenario's own run (a sweep point: no second build);
 - :func:`steady_turn`: the car run at a constant steer angle until the turn is steady,
   then linearised at the end of the run (its state and time) and taken into the body
   frame, where a steady turn is an equilibrium (:func:`exu_bicycle.analysis.modes.body_frame_jacobian`);
@@ -85,6 +86,25 @@ def straight_running(scenario: Scenario, speed: float | None = None) -> Linearis
     return _modes(linearise(model, "initial", 0.0))
 
 
+def straight_running_of(model) -> Linearised | None:
+    """:func:`straight_running` of a scenario from the model of its own run, without a second
+    build: Exudyn's linearisation of ``model`` (:func:`exu_bicycle.model.build_model` of the
+    scenario, not yet solved) at its initial state and t = 0.
+
+    That state is the scenario's straight running at ``speed.initial`` (every block heading
+    along x at that speed), and at t = 0 the model is the straight-running one wherever its
+    steer is 0 there: the user functions (tyres, speed control) then see the same state, time
+    and steer, so the matrices are the same to the last bit (a test). Returns None where the
+    steer at t = 0 is not 0 (a table or path that starts turned): build the straight model
+    then (:func:`straight_running`).
+    """
+    from .model import linearise
+    steer = model.scenario.steer
+    if not steer.CLOSED_LOOP and float(steer.steer_angle(0.0)) != 0.0:
+        return None  # closed loop: the driver's command is 0 until its first step
+    return _modes(linearise(model, "initial", 0.0))
+
+
 def steady_turn(scenario: Scenario, steer_deg: float, settle_time: float = SETTLE_TIME) -> Linearised:
     """Exudyn's linearisation about the steady turn at a road-wheel steer angle [deg].
 
@@ -123,4 +143,4 @@ def theory_modes(scenario: Scenario, speed: float | None = None) -> Modes:
 
 
 __all__ = ["Linearised", "SETTLE_TIME", "STEER_RAMP", "steady_turn", "straight_running",
-           "theory_modes"]
+           "straight_running_of", "theory_modes"]

@@ -14,12 +14,15 @@ from .physics.tyres import axle_velocity, lateral_force, slip_angle
 from .result import Result, SolverFailure
 
 
-def simulate(scenario: Scenario) -> Result:
+def simulate(scenario: Scenario, built=None) -> Result:
     """Solve the three-block multibody bicycle for a scenario.
 
     Parameters
     ----------
     scenario : Scenario
+    built : exu_bicycle.model.Model, optional
+        The scenario's assembled model (:func:`exu_bicycle.model.build_model`), not yet
+        solved, e.g. one linearised first; default: built here.
 
     Returns
     -------
@@ -51,7 +54,7 @@ def simulate(scenario: Scenario) -> Result:
         message (None when it has no sample at all).
     """
     from . import model  # Exudyn: imported where the model is built
-    built = model.build_model(scenario)
+    built = model.build_model(scenario) if built is None else built
     try:
         histories, info = _solve_on_grid(built, model.solve)
     except SolverFailure as failure:

@@ -10,6 +10,7 @@ import sys
 import tempfile
 import time
 
+import numpy as np
 import pytest
 
 import exu_bicycle
@@ -515,3 +516,95 @@ def test_a_sweep_header_names_each_column_once_and_ramp_rows_keep_both_gradients
     assert len(names) == len(set(names)), sorted(n for n in names if names.count(n) > 1)
     if shape == "ramp":  # the measured fit and the closed form's K, one column each
         assert {"understeer_gradient_deg_g", "theory_understeer_gradient_deg_g"} <= set(names)
+
+
+# The mode row linearises the point's own model (no second build). Checked against a model
+# built for the linearisation alone (the straight-running car of exu_bicycle.linearisation),
+# to the last bit, and the run of a model linearised first against a fresh build's run, to
+# the last bit: the rows of a sweep are what they were with two builds.
+OWN_MODEL_POINTS = [{}, {"vehicle.mass": 1250.0}, {"vehicle.cog_to_front_axle": 1.35},
+                    {"vehicle.yaw_inertia": 1900.0, "vehicle.cog_to_front_axle": 0.95},
+                    {"speed.mode": "constant", "speed.initial": 21.5},
+                    {"tyres.model": "magic_formula"}, {"steer.shape": "sine"}]
+
+
+@pytest.mark.parametrize("overrides", OWN_MODEL_POINTS)
+def test_the_mode_row_of_the_runs_own_model_is_the_straight_models_to_the_last_bit(base, overrides):
+    from exu_bicycle.linearisation import straight_running, straight_running_of
+    from exu_bicycle.model import build_model
+    from exu_bicycle.sweeps.point import mode_row
+    scenario = base.updated(overrides)
+    model = build_model(scenario)
+    own, separate = straight_running_of(model), straight_running(scenario)
+    assert own is not None
+    for name in ("jacobian", "ground_eigenvalues"):
+        assert np.array_equal(getattr(own, name), getattr(separate, name)), name
+    assert mode_row(scenario, model) == mode_row(scenario)
+
+
+@pytest.mark.parametrize("overrides", OWN_MODEL_POINTS[:5])
+def test_a_run_of_a_model_linearised_first_is_a_fresh_builds_to_the_last_bit(base, overrides):
+    from exu_bicycle.linearisation import straight_running_of
+    from exu_bicycle.model import build_model
+    from exu_bicycle.simulate import simulate
+    scenario = base.updated(overrides)
+    model = build_model(scenario)
+    straight_running_of(model)
+    linearised_first, fresh = simulate(scenario, model), simulate(scenario)
+    for name, values in fresh.columns.items():
+        assert np.array_equal(linearised_first.columns[name], values, equal_nan=True), name
+
+
+def test_a_steer_not_0_at_the_start_linearises_a_straight_model_of_its_own(base, tmp_path):
+    from exu_bicycle.linearisation import straight_running_of
+    from exu_bicycle.model import build_model
+    from exu_bicycle.sweeps.point import mode_row
+    table = tmp_path / "turned.csv"
+    table.write_text("time_s,steer_deg\n0.0,1.0\n1.0,1.0\n")
+    scenario = base.updated({"steer.shape": "table", "steer.start": 0.0, "steer.file": str(table)})
+    model = build_model(scenario)
+    assert straight_running_of(model) is None  # its t = 0 is not straight running
+    assert mode_row(scenario, model) == mode_row(scenario)
+
+
+def test_a_sweep_of_the_shape_draws_the_metric_the_shapes_share(base, tmp_path, monkeypatch):
+    # `sweep --vary steer.shape=step,sine` warned "no sweep figure (KeyError:
+    # 'theory_yaw_gain_1_s')": the figure asked every row for the base manoeuvre's panels
+    from exu_bicycle.plotting import sweeps as sweep_plots
+    base = base.updated({"vehicle.cog_to_front_axle": 1.0})  # underdamped: the step has a peak
+    rows = run_sweep(base, {"steer.shape": ["step", "sine"]})
+    drawn, save = {}, sweep_plots.save
+    monkeypatch.setattr(sweep_plots, "save", lambda figure, path: drawn.setdefault(path, figure) and
+                        save(figure, path))
+    paths = sweep_plots.save_sweep_figures(rows, ["steer.shape"], tmp_path / "baseline", base.steer)
+    assert paths == [tmp_path / "baseline_sweep.png"] and paths[0].stat().st_size > 0
+    zeta, peak = [ax for ax in drawn[f"{tmp_path / 'baseline'}_sweep.png"].axes if ax.get_visible()]
+    assert peak.get_ylabel() == "peak yaw rate [deg/s]" and peak.get_xlabel() == "steer.shape [-]"
+    assert [label.get_text() for label in peak.get_xticklabels()] == ["step", "sine"]
+    lines = {line.get_label(): line for line in peak.get_lines()}
+    theory, multibody = lines["linear theory"], lines["multibody"]
+    assert list(theory.get_ydata()) == [row["theory_peak_yaw_rate_deg_s"] for row in rows]
+    assert list(multibody.get_ydata()) == [row["peak_yaw_rate_deg_s"] for row in rows]
+    assert np.isfinite(multibody.get_ydata()).all() and np.isfinite(theory.get_ydata()).all()
+    assert theory.get_linestyle() == "None"  # a dash per shape, no line from one to the other
+    assert list(zeta.get_lines()[0].get_ydata()) == [row["zeta"] for row in rows]
+
+
+def test_the_shape_with_another_key_draws_each_shapes_own_figure(base, tmp_path, monkeypatch):
+    from exu_bicycle.plotting import sweeps as sweep_plots
+    rows = run_sweep(base, {"steer.shape": ["step", "sine"],
+                            "vehicle.cog_to_front_axle": [1.0, 1.2]})
+    drawn = {}
+    monkeypatch.setattr(sweep_plots, "save", lambda figure, path: drawn.setdefault(path, figure) and path)
+    paths = sweep_plots.save_sweep_figures(rows, ["steer.shape", "vehicle.cog_to_front_axle"],
+                                           tmp_path / "baseline", base.steer)
+    assert paths == [f"{tmp_path / 'baseline'}_step_sweep.png", f"{tmp_path / 'baseline'}_sine_sweep.png"]
+    step, sine = (drawn[path] for path in paths)
+    assert [ax.get_ylabel() for ax in step.axes][1:] == ["steady yaw gain r/δ [1/s]", "overshoot [%]",
+                                                         "yaw-rate response time [s]"]
+    assert [ax.get_ylabel() for ax in sine.axes][1] == "yaw rate gain [deg/s/deg]"
+    for figure, shape in ((step, "step"), (sine, "sine")):
+        points = [line for line in figure.axes[1].get_lines() if line.get_label() == "multibody"][0]
+        assert list(points.get_xdata()) == [1.0, 1.2]
+        metric = {"step": "yaw_gain_1_s", "sine": "yaw_rate_gain_deg_s_per_deg"}[shape]
+        assert list(points.get_ydata()) == [r[metric] for r in rows if r["steer.shape"] == shape]

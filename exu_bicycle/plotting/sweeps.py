@@ -22,10 +22,11 @@ def _region(row) -> str:
     return "underdamped" if row["zeta"] < 1.0 else "overdamped"
 
 
-def _shade_regions(axes, x, rows) -> None:
-    """Shade the x ranges where the theory is under-/overdamped or unstable; ζ = 1 dashed."""
+def _shade_regions(axes, x, rows, pad: float = 0.0) -> None:
+    """Shade the x ranges where the theory is under-/overdamped or unstable (``pad`` beyond the
+    first and last x); ζ = 1 dashed."""
     kinds = [_region(r) for r in rows]
-    edges = np.concatenate([[x[0]], 0.5 * (x[1:] + x[:-1]), [x[-1]]])
+    edges = np.concatenate([[x[0] - pad], 0.5 * (x[1:] + x[:-1]), [x[-1] + pad]])
     start = 0
     for i in range(1, len(kinds) + 1):
         if i == len(kinds) or kinds[i] != kinds[start]:
@@ -67,7 +68,10 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
     Theory as lines, multibody as points; where the multibody car spun out it has no
     metrics, and a cross at the foot of the panel marks the point instead. The background is
     blue where the theory is underdamped, orange where overdamped, grey where unstable, with
-    ζ = 1 dashed. ``marks`` labels particular values of the key (e.g. the study's cars).
+    ζ = 1 dashed. ``marks`` labels particular values of the key (e.g. the study's cars). A key
+    of text values (``steer.shape``, ``speed.mode``) is drawn as categories in the rows' order,
+    the theory as a dash per category instead of a line. A row without a panel's column
+    (another manoeuvre's metric) has no value there.
     """
     numeric = all(isinstance(r[key], (int, float)) and not isinstance(r[key], bool) for r in rows)
     rows = sorted(rows, key=lambda r: r[key]) if numeric else list(rows)
@@ -75,18 +79,21 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
     x = np.array([r[key] for r in rows], dtype=float) if numeric else np.arange(len(rows), dtype=float)
 
     def column(name):
-        return np.array([np.nan if r[name] is None else r[name] for r in rows], dtype=float)
-    figure, axes = new_figure(5.2, nrows=2, ncols=2, sharex=True)
+        return np.array([np.nan if r.get(name) is None else r[name] for r in rows], dtype=float)
     if metrics is None:
         metrics = {"yaw_gain_1_s": "1/s", "overshoot_percent": "%", "response_time_s": "s"}
     panels = [("ζ [-]", "zeta", None)] + [(metric_label(name, unit), f"theory_{name}", name)
                                          for name, unit in list(metrics.items())[:3]]
+    rows_of_panels = 1 if len(panels) <= 2 else 2  # the bottom row carries the x labels
+    figure, axes = new_figure(2.9 * rows_of_panels - 0.6 * (rows_of_panels - 1), nrows=rows_of_panels,
+                              ncols=2, sharex=True, squeeze=False)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
     spun = np.array([bool(r["spun_out"]) for r in rows])
     for ax, (label, theory, multibody) in zip(axes.flat, panels):
-        _shade_regions(ax, x, rows)
-        ax.plot(x, column(theory), color="C0", label="linear theory", zorder=3)
+        _shade_regions(ax, x, rows, pad=0.0 if numeric else 0.5)  # categories: a cell each
+        ax.plot(x, column(theory), *(() if numeric else ("_",)), color="C0", markersize=14,
+                label="linear theory", zorder=3)
         if multibody:
             values = column(multibody)
             ax.plot(x[~spun], values[~spun], "o", color="C1", markersize=3, label="multibody", zorder=4)
@@ -104,16 +111,18 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
                 ax.set_ylim(min(0.0, np.nanmin(values) * 1.2), 1.5 * top)
         if not numeric:
             ax.set_xticks(x, labels)
+            ax.set_xlim(-0.5, len(rows) - 0.5)
         for name, value in (marks or {}).items():
             ax.axvline(value, color="k", linewidth=0.8, zorder=2)
             ax.annotate(name, (value, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
                         textcoords="offset points", fontsize=7)
-    for ax in axes[1]:
+    for ax in axes[-1]:
         ax.set_xlabel(f"{key} [{_unit_of(key)}]")
-    handles, labels = axes.flat[1].get_legend_handles_labels()
+    legend_axes = axes.flat[min(1, len(panels) - 1)]
+    handles, labels = legend_axes.get_legend_handles_labels()
     handles += [Patch(color=c, label=k) for k, c in _REGIONS.items()]
-    axes.flat[1].legend(handles=handles, loc="best", fontsize=7)
-    figure.suptitle(f"Sweep of {key}: theory (lines) and multibody (points)")
+    legend_axes.legend(handles=handles, loc="best", fontsize=7)
+    figure.suptitle(f"Sweep of {key}: theory ({'lines' if numeric else 'dashes'}) and multibody (points)")
     return figure
 
 
@@ -172,14 +181,58 @@ def panel_metrics(steer) -> dict[str, str]:
     return {name: steer.METRICS[name] for name in steer.SWEEP_PANELS}
 
 
+def shared_metrics(shapes) -> dict[str, str]:
+    """{name: unit} of the metrics every manoeuvre class of ``shapes`` has, at most three: the
+    first one's ``SWEEP_PANELS`` among them, then its other shared ``METRICS`` (step and sine:
+    the peak yaw rate only). Empty if they share none (the figure then shows ζ alone)."""
+    first, *others = shapes
+    shared = [name for name in first.METRICS if all(name in other.METRICS for other in others)]
+    ordered = [name for name in first.SWEEP_PANELS if name in shared]
+    ordered += [name for name in shared if name not in ordered]
+    return {name: first.METRICS[name] for name in ordered[:3]}
+
+
+def shape_groups(rows, steer) -> dict[type, list]:
+    """A sweep's rows by manoeuvre class, in first-seen order: a row's ``steer.shape`` where
+    the shape is varied, else the base scenario's manoeuvre ``steer``."""
+    from ..manoeuvres import SHAPES
+    groups: dict[type, list] = {}
+    for row in rows:
+        shape = SHAPES[row["steer.shape"]] if "steer.shape" in row else type(steer)
+        groups.setdefault(shape, []).append(row)
+    return groups
+
+
+def sweep_metrics(rows, steer) -> dict[str, str]:
+    """{name: unit} of the panels of a one-key sweep figure: the manoeuvre's panel metrics
+    (:func:`panel_metrics`), or, if the rows hold several manoeuvres (``steer.shape`` varied),
+    the metrics they share (:func:`shared_metrics`)."""
+    shapes = list(shape_groups(rows, steer))
+    return panel_metrics(shapes[0]) if len(shapes) == 1 else shared_metrics(shapes)
+
+
 def save_sweep_figures(rows, keys, stem, steer) -> list:
     """Draw and save the figure of a sweep's rows: the manoeuvre's panel metrics over the one key
     that varies (``<stem>_sweep.png``), or the damping-ratio map over two numeric keys
-    (``<stem>_sweep_map.png``); none for more. Returns the paths."""
+    (``<stem>_sweep_map.png``); none for more. ``steer`` is the base scenario's manoeuvre.
+
+    Where ``steer.shape`` is varied: alone, one figure over the shapes with the metrics they
+    share (:func:`sweep_metrics`); with other keys, the figure of each shape's rows over them
+    as above, named ``<stem>_<shape>_sweep.png`` (``_sweep_map.png``). Returns the paths."""
+    groups = shape_groups(rows, steer)
+    others = [k for k in keys if k != "steer.shape"]
+    if len(groups) > 1 and any(len({str(r[k]) for r in rows}) > 1 for k in others):
+        return [path for shape, group in groups.items()
+                for path in _save_figures(group, others, f"{stem}_{shape.SHAPE}", shape)]
+    return _save_figures(rows, keys, stem, steer)
+
+
+def _save_figures(rows, keys, stem, steer) -> list:
+    """:func:`save_sweep_figures` of rows of one manoeuvre, or of one key (the shape) alone."""
     varying = [k for k in keys if len({str(r[k]) for r in rows}) > 1]
     numeric = all(isinstance(r[k], (int, float)) for r in rows for k in varying)
     if len(varying) == 1:
-        return [save(sweep_figure(rows, varying[0], metrics=panel_metrics(steer)),
+        return [save(sweep_figure(rows, varying[0], metrics=sweep_metrics(rows, steer)),
                      f"{stem}_sweep.png")]
     if len(varying) == 2 and numeric:
         return [save(sweep_map_figure(rows, *varying), f"{stem}_sweep_map.png")]

@@ -53,7 +53,7 @@ def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int 
     ``exu-bicycle sweep`` at that path is never replaced (SweepFileError: use another --out).
     """
     from ..plotting import save
-    from ..plotting.sweeps import panel_metrics, sweep_figure
+    from ..plotting.sweeps import sweep_figure, sweep_metrics
     from ..sweeps.executors import open_engine
     from ..sweeps.run import run_sweep
     base, variations, marks = load_report_sweep(definition)
@@ -63,7 +63,7 @@ def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int 
     with open_engine("local", workers) as engine:
         rows = run_sweep(base, variations, executor=engine.executor, path=table, workers=engine.workers,
                          report=stem)
-    figure = save(sweep_figure(rows, key, marks, metrics=panel_metrics(base.steer)),
+    figure = save(sweep_figure(rows, key, marks, metrics=sweep_metrics(rows, base.steer)),
                   out / f"{stem}_sweep.png")
     return SweepSection(rows, key, marks, figure, table, base)
 

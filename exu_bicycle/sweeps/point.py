@@ -20,9 +20,10 @@ CAR_COLUMNS = ["zeta", "omega_n", "theory_understeer_gradient_deg_g", "character
 but K and the speeds empty past the critical speed (``stable`` false)."""
 MODE_COLUMNS = ["linearised_damping_ratio", "linearised_natural_frequency_rad_s"]
 """ζ and ω_n [rad/s] of the multibody car's lateral pair from Exudyn's linearisation at
-straight running at the point's speed (:func:`exu_bicycle.linearisation.straight_running`;
-a model build and one linearisation, ~6 ms against ~50 ms for the
-point's run); empty past the critical speed (no ω_n, ζ for a saddle)."""
+straight running at the point's speed: one linearisation of the point's own model before its
+run (:func:`exu_bicycle.linearisation.straight_running_of`; a model of its own only where the
+steer is not 0 at t = 0, :func:`exu_bicycle.linearisation.straight_running`); empty past the
+critical speed (no ω_n, ζ for a saddle)."""
 FREQUENCY_VALUES = ["yaw_rate_resonance_frequency_hz", "yaw_rate_resonance_gain_ratio",
                     "yaw_rate_bandwidth_hz", "yaw_rate_phase_lag_1hz_deg",
                     "lateral_acceleration_phase_lag_1hz_deg"]
@@ -92,10 +93,12 @@ def car_row(scenario: Scenario) -> dict[str, Any]:
     return row
 
 
-def mode_row(scenario: Scenario) -> dict[str, Any]:
-    """The :data:`MODE_COLUMNS` of a scenario: its linearised lateral pair's ζ and ω_n."""
-    from ..linearisation import straight_running
-    modes = straight_running(scenario).modes
+def mode_row(scenario: Scenario, model=None) -> dict[str, Any]:
+    """The :data:`MODE_COLUMNS` of a scenario: its linearised lateral pair's ζ and ω_n, from
+    ``model`` (the scenario's built model, not yet solved) where its steer is 0 at t = 0."""
+    from ..linearisation import straight_running, straight_running_of
+    linearised = straight_running_of(model) if model is not None else None
+    modes = (linearised or straight_running(scenario)).modes
     return {"linearised_damping_ratio": modes.damping_ratio,
             "linearised_natural_frequency_rad_s": modes.natural_frequency}
 
@@ -106,6 +109,7 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
     The point's manoeuvre gives the metrics, of the multibody run and of its theory. Never
     raises for a failing point: the row then has ``status = "failed"`` and the error.
     """
+    from ..model import build_model
     from ..result import SolverFailure
     from ..simulate import simulate
     scenario = scenario_from_mapping(merge_overrides(base_mapping, overrides))
@@ -115,13 +119,14 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
     row["input_hash"] = input_hash(scenario.to_mapping())
     try:
         row.update(car_row(scenario))
-        row.update(mode_row(scenario))
+        model = build_model(scenario)  # linearised at the start, then solved
+        row.update(mode_row(scenario, model))
         theory = steer.metrics(steer.theory(scenario)) if row["stable"] else {}
         row.update({f"theory_{name}": theory.get(name) for name in steer.METRICS
                     if f"theory_{name}" not in CAR_COLUMNS})  # the car's K: the closed form
         row.update(theory_frequency_row(scenario))
         try:
-            result = simulate(scenario)
+            result = simulate(scenario, model)
         except SolverFailure as failure:
             row.update(status="failed", error=str(failure))
             if failure.result is None:
