@@ -316,10 +316,10 @@ def test_a_failing_point_is_recorded_and_the_others_complete(base, monkeypatch):
     simulate_module = sys.modules["exu_bicycle.simulate"]  # the package exports the function
     real = simulate_module.simulate
 
-    def flaky(scenario):
+    def flaky(scenario, *built):  # built: the point's model, linearised for its mode row
         if scenario.vehicle.cog_to_front_axle == 1.1:
             raise RuntimeError("injected failure")
-        return real(scenario)
+        return real(scenario, *built)
     monkeypatch.setattr(simulate_module, "simulate", flaky)
     rows = run_sweep(base, VARY)
     failed = [row for row in rows if row["status"] != "ok"]
