@@ -129,7 +129,7 @@ def test_a_signal_that_comes_back_from_exudyn_as_another_error_still_stops_the_s
     interrupt = {"Terminated": Terminated, "KeyboardInterrupt": KeyboardInterrupt}[kind]
     simulate_module = sys.modules["exu_bicycle.simulate"]
 
-    def signal_inside_exudyn(scenario):
+    def signal_inside_exudyn(scenario, *built):  # built: the point's model
         errors.note_interrupt(interrupt)  # what the command's handler does first
         raise RuntimeError("Exudyn: AddObject failed")
     monkeypatch.setattr(simulate_module, "simulate", signal_inside_exudyn)
@@ -141,7 +141,7 @@ def test_a_signal_that_comes_back_from_exudyn_as_another_error_still_stops_the_s
     finally:
         errors.forget_interrupts()
 
-    def error_inside_exudyn(scenario):
+    def error_inside_exudyn(scenario, *built):  # built: the point's model
         raise RuntimeError("Exudyn: AddObject failed")
     monkeypatch.setattr(simulate_module, "simulate", error_inside_exudyn)
     row = evaluate(base, {})  # with no signal noted, the same error is a failed point
