@@ -542,6 +542,17 @@ def test_the_mode_row_of_the_runs_own_model_is_the_straight_models_to_the_last_b
     assert mode_row(scenario, model) == mode_row(scenario)
 
 
+@pytest.mark.parametrize("name", ["table", "double_lane_change", "iso4138_constant_radius", "tyre"])
+def test_the_own_models_linearisation_holds_for_tables_drivers_and_the_study_tyre(name):
+    # a table's steer at t = 0 is -0.0; a driver's command starts at 0; the study's tyre
+    from exu_bicycle.linearisation import straight_running, straight_running_of
+    from exu_bicycle.model import build_model
+    scenario = exu_bicycle.load_scenario(SCENARIOS / f"{name}.toml")
+    own, separate = straight_running_of(build_model(scenario)), straight_running(scenario)
+    assert np.array_equal(own.jacobian, separate.jacobian)
+    assert np.array_equal(own.ground_eigenvalues, separate.ground_eigenvalues)
+
+
 @pytest.mark.parametrize("overrides", OWN_MODEL_POINTS[:5])
 def test_a_run_of_a_model_linearised_first_is_a_fresh_builds_to_the_last_bit(base, overrides):
     from exu_bicycle.linearisation import straight_running_of
