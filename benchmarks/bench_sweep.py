@@ -144,7 +144,9 @@ def instruction_parts(points: int) -> dict[str, float]:
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--points", type=int, default=1000)
+    parser.add_argument("--points", type=int, default=None,
+                        help="sweep points (default 1000; with --instructions the points "
+                             "measured, default 8)")
     parser.add_argument("--workers", type=int, default=os.cpu_count())
     parser.add_argument("--repeat", type=int, default=3,
                         help="serial and parallel sweeps alternate this often; medians reported")
@@ -158,7 +160,7 @@ def main(argv=None):
     if args.instructions:
         if shutil.which("valgrind") is None:
             sys.exit("bench_sweep: valgrind is not on the PATH")
-        points = args.points if "--points" in (argv or sys.argv) else 8
+        points = args.points or 8
         parts = instruction_parts(points)
         total = sum(parts.values())
         print(f"# instructions of one sweep point (callgrind, mean of {points} CoG points "
@@ -167,6 +169,7 @@ def main(argv=None):
             print(f"  {label:34s} {count:7.2f} M  {100 * count / total:5.1f} %")
         print(f"  {'one point':34s} {total:7.2f} M")
         return None
+    args.points = args.points or 1000
     base = exu_bicycle.load_scenario(ROOT / "scenarios" / "baseline.toml")
     positions = [float(x) for x in np.linspace(0.70, 1.50, args.points)]
     variations = {"vehicle.cog_to_front_axle": positions}
