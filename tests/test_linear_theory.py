@@ -14,7 +14,8 @@ from exu_bicycle.theory.derivation import (branch_yaw_rate, derivation, derivati
 from exu_bicycle.theory.step import simulate_linear, step_response
 
 from tests.conftest import SCENARIOS
-from tests.references.state_space import exact_state
+from tests.references.state_space import (augmented_matrix, eigen_states, exact_state,
+                                          expm_states)
 
 V = 33.3
 
@@ -121,6 +122,30 @@ def test_closed_form_matches_matrix_exponential(target):
     assert yaw_equation(scenario).damping_ratio == pytest.approx(target, abs=2e-3 if target in (
         0.65, 0.988, 1.69) else 1e-9)
     _assert_closed_form_is_exact(scenario)
+
+
+@pytest.mark.parametrize("target", [0.65, 0.988, 1.69, 1 - 1e-6, 1 + 1e-6])
+def test_eigen_decomposition_reference_is_scipys_expm(target):
+    # the reference's fast route (one eigen-decomposition for all samples) against scipy's
+    # expm sample by sample, at 7 points over 6 s; measured <= 1e-14 of the largest state,
+    # bound ~ eps * cond(V) <= 7e-14 (cond(V) <= 310 for these cars), bar 1e-12
+    a = {0.65: 0.89, 0.988: 1.15, 1.69: 1.27}.get(target) or _cog_for_zeta(target)
+    M = augmented_matrix(car(a))
+    taus = np.array([0.0, 0.01, 0.3, 0.77, 1.5, 3.0, 6.0])
+    fast, slow = eigen_states(M, taus), expm_states(M, taus)
+    assert fast is not None
+    for column in (0, 1):  # beta, r
+        np.testing.assert_allclose(fast[:, column], slow[:, column], rtol=0,
+                                   atol=1e-12 * np.abs(slow[:, column]).max())
+
+
+def test_reference_falls_back_to_expm_for_a_defective_system():
+    # zeta = 1 to 1e-15: a double eigenvalue, parallel eigenvectors (cond(V) 2e7, where the
+    # decomposition would be off by 6e-10): the reference takes expm, sample by sample
+    M = augmented_matrix(car(_cog_for_zeta(1.0)))
+    taus = np.array([0.0, 0.5, 2.0])
+    assert eigen_states(M, taus) is None
+    np.testing.assert_array_equal(exact_state(car(_cog_for_zeta(1.0)), taus), expm_states(M, taus))
 
 
 @pytest.mark.parametrize("a", [0.89, 1.27])
