@@ -1,6 +1,7 @@
 """Shared fixtures: the study's scenario files, the project root, a solver made to fail, the
-command in a subprocess, the rows of a CSV with ``#`` metadata lines, a bad manoeuvre file's
-one-line error; the ``mpi`` and ``dask`` markers skip where those extras are missing."""
+command in a subprocess or in this process, the rows of a CSV with ``#`` metadata lines, a bad
+manoeuvre file's one-line error, the whole study's report; the ``mpi`` and ``dask`` markers skip
+where those extras are missing."""
 import csv
 import importlib
 import importlib.util
@@ -9,16 +10,53 @@ import pathlib
 import shutil
 import subprocess
 import sys
+import warnings
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
 
-def run_command(*args, cwd=ROOT):
-    """``python -m exu_bicycle ARGS`` in a subprocess (text output captured, 300 s timeout)."""
+def run_command(*args, cwd=ROOT, timeout=300):
+    """``python -m exu_bicycle ARGS`` in a subprocess (text output captured, ``timeout`` [s])."""
     return subprocess.run([sys.executable, "-m", "exu_bicycle", *map(str, args)], cwd=cwd,
-                          capture_output=True, text=True, timeout=300)
+                          capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.fixture
+def cli(capfd):
+    """The command in this process: ``cli(*ARGS, cwd=ROOT)`` is ``main(ARGS)`` run in ``cwd``,
+    returned as ``run_command`` returns it (a ``subprocess.CompletedProcess``: exit code,
+    stdout, stderr). Output is captured at the file descriptors (Exudyn's own output included),
+    warnings are printed to stderr under the interpreter's default filters, argparse's exit is
+    its exit code, an exception propagates (it would be a traceback in a subprocess). For the
+    tests that need no process of their own: no interpreter start, no imports again."""
+    from exu_bicycle.cli import main
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))
+
+    def call(*args, cwd=ROOT):
+        argv = [str(a) for a in args]
+        capfd.readouterr()  # what the test printed before
+        here = os.getcwd()
+        os.chdir(cwd)
+        try:
+            with warnings.catch_warnings():
+                warnings.resetwarnings()  # the interpreter's defaults (python -W not given)
+                for category in (DeprecationWarning, PendingDeprecationWarning, ImportWarning,
+                                 ResourceWarning):
+                    warnings.simplefilter("ignore", category)
+                warnings.showwarning = show
+                try:
+                    code = main(argv)
+                except SystemExit as exit:  # argparse: usage and message on stderr
+                    code = exit.code if isinstance(exit.code, int) else int(exit.code is not None)
+        finally:
+            os.chdir(here)
+        out, err = capfd.readouterr()
+        return subprocess.CompletedProcess(["exu-bicycle", *argv], code, out, err)
+    return call
 
 
 def csv_rows(path):
@@ -46,6 +84,28 @@ def assert_bad_manoeuvre_file(tmp_path, shape: str, name: str, text: str, where:
 
 #: the study's three CoG positions: file stem -> a [m]
 STUDY = {"critical": 1.15, "under": 0.89, "over": 1.27}
+
+
+@pytest.fixture(scope="session")
+def study_report(tmp_path_factory):
+    """The whole study as ``make study`` writes it: ``report`` of the three cars with the CoG
+    sweep, in a subprocess, once a session: (the finished process, its output directory). The
+    one report whose animations are drawn; the tests that read its files share it."""
+    out = tmp_path_factory.mktemp("study_report")
+    cars = [SCENARIOS / f"{name}.toml" for name in ("critical", "under", "over")]
+    process = run_command("report", *cars, "--sweep", SCENARIOS / "sweeps" / "cog.toml", "--out", out,
+                          timeout=1200)  # ~40 s of CPU; minutes on a loaded 2-core machine
+    return process, out
+
+
+@pytest.fixture
+def animations_not_drawn(monkeypatch):
+    """The report's animations named and linked but not drawn (the GIF renderer replaced by one
+    that returns the path it was given), for tests that read the report's text; the animations
+    themselves are drawn by :func:`study_report` and the tests of test_animation.py."""
+    from exu_bicycle.plotting import animation
+    monkeypatch.setattr(animation, "write_animation",
+                        lambda result, path, *args, **kwargs: ([pathlib.Path(path)], None))
 
 
 #: bad scenario files: case -> (TOML text, the key (or word) the one-line error must name)

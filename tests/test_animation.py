@@ -208,16 +208,20 @@ def test_path_figure_axes(short_run):
     assert y0 <= result["y_m"].min() and y1 >= result["y_m"].max()
 
 
-def test_compare_and_report_write_path_figures_and_the_report_links_the_animation(tmp_path):
-    """One of the study's cars (critical, 3 s): compare writes its path figure; the report
-    embeds it and links the car's animation."""
+def test_compare_and_report_write_path_figures_and_the_report_links_the_animation(tmp_path,
+                                                                                 study_report):
+    """One of the study's cars (critical, 3 s): compare writes its path figure; the study's
+    report (conftest.study_report: 7 s runs) embeds each car's and links its animation."""
     scenario = str(SCENARIOS / "critical.toml")
     assert main(["compare", scenario, "--out", str(tmp_path / "c"), *SHORT_ARGS]) == 0
     assert Image.open(tmp_path / "c" / "critical_path.png").format == "PNG"
-    assert main(["report", scenario, "--out", str(tmp_path / "r"), *SHORT_ARGS]) == 0
-    text = (tmp_path / "r" / "report.md").read_text()
-    assert "![critical path](critical_path.png)" in text and "[critical.gif](critical.gif)" in text
-    assert Image.open(tmp_path / "r" / "critical.gif").n_frames == 31  # 10 fps, real time, 3 s
+    process, out = study_report
+    assert process.returncode == 0, process.stderr
+    text = (out / "report.md").read_text()
+    for name in ("critical", "under", "over"):
+        assert f"![{name} path]({name}_path.png)" in text and f"[{name}.gif]({name}.gif)" in text
+        assert Image.open(out / f"{name}_path.png").format == "PNG"
+        assert Image.open(out / f"{name}.gif").n_frames == 71  # 10 fps, real time, 7 s
 
 
 # --- Exudyn's solution file -----------------------------------------------------------------------

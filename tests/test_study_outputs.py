@@ -12,13 +12,12 @@ from exu_bicycle.analysis.metrics import StepMetrics
 
 from tests.conftest import SCENARIOS
 from tests.conftest import csv_rows as rows
-from tests.conftest import run_command as run
 
 STUDY_FILES = [SCENARIOS / f"{n}.toml" for n in ("critical", "under", "over")]
 
 
-def test_linear_command_writes_derivation_and_response(tmp_path):
-    p = run("linear", *STUDY_FILES, "--out", tmp_path)
+def test_linear_command_writes_derivation_and_response(tmp_path, cli):
+    p = cli("linear", *STUDY_FILES, "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     assert "zeta" in p.stdout and "omega_n" in p.stdout
     derivation = {r["symbol"]: r for r in rows(tmp_path / "under_derivation.csv")}
@@ -31,8 +30,8 @@ def test_linear_command_writes_derivation_and_response(tmp_path):
     assert len(linear) == 701 and set(exu_bicycle.COLUMNS) == set(linear[0])
 
 
-def test_compare_command_writes_metrics_and_figures(tmp_path):
-    p = run("compare", *STUDY_FILES, "--out", tmp_path)
+def test_compare_command_writes_metrics_and_figures(tmp_path, cli):
+    p = cli("compare", *STUDY_FILES, "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     metrics = rows(tmp_path / "under_metrics.csv")
     assert [r["metric"] for r in metrics] == [*StepMetrics.UNITS, "spun_out", "spin_time_s"]
@@ -69,8 +68,8 @@ def _exact_overshoot(scenario):
     return 100.0 * (exact_state(scenario, peak_time)[1] - r_inf) / r_inf
 
 
-def test_report_command_writes_the_study(tmp_path):
-    p = run("report", *STUDY_FILES, "--out", tmp_path)
+def test_report_command_writes_the_study(study_report):
+    p, tmp_path = study_report  # the three cars and the CoG sweep, as `make study` runs it
     assert p.returncode == 0, p.stderr
     report = (tmp_path / "report.md").read_text()
     for name in ("fig2_speed.png", "fig3_yaw_rate_multibody.png", "fig4_yaw_rate_theory.png",
@@ -87,6 +86,7 @@ def test_report_command_writes_the_study(tmp_path):
     for name in ("critical", "under", "over"):
         for suffix in (".csv", ".tab", "_linear.csv", "_derivation.csv", "_compare.csv", "_metrics.csv"):
             assert (tmp_path / f"{name}{suffix}").exists(), name + suffix
+    assert not _forbidden(report), _forbidden(report)  # the whole study's text, as for one car
 
 
 @pytest.mark.parametrize("overrides, expected", [
@@ -94,25 +94,25 @@ def test_report_command_writes_the_study(tmp_path):
     (["steer.angle_deg=0"], "no steer, nothing to reconcile"),
     (["tyres.model=magic_formula"], "magic formula tyres"),
 ])
-def test_report_text_follows_the_numbers(tmp_path, overrides, expected):
+def test_report_text_follows_the_numbers(tmp_path, cli, animations_not_drawn, overrides,
+                                        expected):
     args = [a for o in overrides for a in ("--set", o)]
-    p = run("report", SCENARIOS / "over.toml", *args, "--out", tmp_path)
+    p = cli("report", SCENARIOS / "over.toml", *args, "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     assert expected in (tmp_path / "report.md").read_text()
 
 
-def test_report_with_the_cog_sweep(tmp_path):
-    p = run("report", SCENARIOS / "under.toml", "--sweep", SCENARIOS / "sweeps" / "cog.toml",
-            "--out", tmp_path)
+def test_report_with_the_cog_sweep(study_report):
+    p, tmp_path = study_report  # the three cars and the CoG sweep, as `make study` runs it
     assert p.returncode == 0, p.stderr
     report = (tmp_path / "report.md").read_text()
     assert "## The CoG curve" in report and "](cog_sweep.png)" in report
     assert "| under | 0.89 |" in report and len(exu_bicycle.read_sweep(tmp_path / "cog_sweep.csv")) == 81
 
 
-def test_bad_input_for_study_commands_exits_2(tmp_path):
+def test_bad_input_for_study_commands_exits_2(tmp_path, cli):
     for command in ("linear", "compare", "report"):
-        p = run(command, SCENARIOS / "critical.toml", "--set", "vehicle.mas=1", "--out", tmp_path / command)
+        p = cli(command, SCENARIOS / "critical.toml", "--set", "vehicle.mas=1", "--out", tmp_path / command)
         assert p.returncode == 2 and "vehicle.mas" in p.stderr and "Traceback" not in p.stderr
         assert not (tmp_path / command).exists()
 
@@ -183,8 +183,8 @@ def test_overlay_figure_marks_the_spin(spun):
     assert "spun out at 5.02 s" in top.get_title()
 
 
-def test_compare_of_a_spun_car_says_when_it_spun(tmp_path):
-    p = run("compare", SCENARIOS / "tyre_mf.toml", "--out", tmp_path)
+def test_compare_of_a_spun_car_says_when_it_spun(tmp_path, cli):
+    p = cli("compare", SCENARIOS / "tyre_mf.toml", "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     with open(tmp_path / "tyre_mf_metrics.csv") as stream:
         comments = [line for line in stream if line.startswith("#")]
@@ -205,7 +205,7 @@ def _forbidden(text):
     return re.findall(r"\b(nan|NaN|None|True|False|inf)\b", text)
 
 
-def test_no_nan_none_or_python_booleans_in_texts(tmp_path, monkeypatch, capsys):
+def test_no_nan_none_or_python_booleans_in_texts(tmp_path, monkeypatch, capsys, animations_not_drawn):
     # an unstable car (over.toml at 60 m/s, past its 41.4 m/s critical speed, spins) and a spun
     # one (tyre_mf.toml) through compare and report: every text a reader sees
     import matplotlib.text
@@ -269,9 +269,9 @@ def test_sweep_table_and_plot_of_spun_points():
         assert high < 10 * max(np.nanmax(np.abs(values)), 1.0)
 
 
-def test_compare_with_a_figure_in_the_way_is_one_line(tmp_path):
+def test_compare_with_a_figure_in_the_way_is_one_line(tmp_path, cli):
     (tmp_path / "under_overlay.png").mkdir()
-    p = run("compare", SCENARIOS / "under.toml", "--out", tmp_path, "--set", "simulation.end_time=2.5")
+    p = cli("compare", SCENARIOS / "under.toml", "--out", tmp_path, "--set", "simulation.end_time=2.5")
     assert p.returncode == 2 and "Traceback" not in p.stderr
     assert p.stderr.strip().splitlines() == [
         f"exu-bicycle: error: cannot write {tmp_path / 'under_overlay.png'}: Is a directory"]

@@ -15,6 +15,7 @@ import pytest
 import exu_bicycle
 from exu_bicycle import ScenarioError
 from exu_bicycle.sweeps import run as sweep_run, store as sweep_store
+from exu_bicycle.cli import main
 from exu_bicycle.errors import SweepDefinitionError, SweepFileError
 from exu_bicycle.sweeps.executors import open_engine
 from exu_bicycle.sweeps.grid import grid, load_sweep, parse_vary, prepare
@@ -454,18 +455,29 @@ def test_dask_scheduler_and_worker_processes_on_loopback(tmp_path, serial_csv):
 
 @pytest.mark.parametrize("engine", [("--executor", "mpi"), ("--executor", "dask", "--scheduler",
                                                                 "tcp://127.0.0.1:8786")])
-def test_workers_with_mpi_or_dask_is_an_error_not_ignored(tmp_path, engine):
-    p = _cli("sweep", *CLI_ARGS, *engine, "--workers", "3", "--out", tmp_path / "out")
-    assert p.returncode == 2 and "Traceback" not in p.stderr
-    assert p.stderr.splitlines() == [p.stderr.strip()] and "--workers = 3: only for --executor local" in p.stderr
+def test_workers_with_mpi_or_dask_is_an_error_not_ignored(tmp_path, engine, capsys):
+    # the command in this process (an exception would surface here instead of a traceback)
+    assert main(["sweep", *map(str, CLI_ARGS), *engine, "--workers", "3",
+                 "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert err.splitlines() == [err.strip()] and "--workers = 3: only for --executor local" in err
     assert not (tmp_path / "out").exists()
 
 
 @pytest.mark.dask
-def test_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
-    p = _cli("sweep", *CLI_ARGS, "--executor", "dask", "--scheduler", f"tcp://127.0.0.1:{_free_port()}",
-             "--out", tmp_path, timeout=120)
-    assert p.returncode == 2 and "--scheduler" in p.stderr and "Traceback" not in p.stderr
+def test_unreachable_dask_scheduler_is_a_clear_error(tmp_path, monkeypatch, capsys):
+    # the command in this process, the scheduler given 0.5 s to answer instead of the 10 s
+    # default: a closed port on loopback never answers, Dask retries until the timeout
+    import functools
+    from exu_bicycle.sweeps import executors
+    monkeypatch.setattr(executors, "open_engine",
+                        functools.partial(executors.open_engine, connect_timeout_s=0.5))
+    assert main(["sweep", *map(str, CLI_ARGS), "--executor", "dask", "--scheduler",
+                 f"tcp://127.0.0.1:{_free_port()}", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "--scheduler" in err and "Traceback" not in err and err.splitlines() == [err.strip()]
+    assert "after 0.5 s" in err  # Dask's words: the timeout given reached the client
 
 
 def test_sweep_figure_holds_theory_lines_and_multibody_points(serial):

@@ -104,9 +104,12 @@ def _probe() -> str:
 
 
 @contextlib.contextmanager
-def open_engine(kind: str = "local", workers: int | None = None,
-                scheduler: str | None = None) -> Iterator[Engine]:
+def open_engine(kind: str = "local", workers: int | None = None, scheduler: str | None = None,
+                connect_timeout_s: float | None = None) -> Iterator[Engine]:
     """Open the executor of ``kind`` ("local", "mpi", "dask") and close it afterwards.
+
+    ``connect_timeout_s``: how long a Dask scheduler gets to answer [s] (None:
+    :data:`CONNECT_TIMEOUT_S`).
 
     Raises
     ------
@@ -158,7 +161,8 @@ def open_engine(kind: str = "local", workers: int | None = None,
             raise MissingExtraError("needs dask distributed: pip install 'exu_bicycle[dask]'",
                                 key="--executor", value=kind) from None
         try:
-            client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT_S if connect_timeout_s is None
+                            else connect_timeout_s)
         except (OSError, TimeoutError) as error:
             raise OptionError(f"cannot reach the Dask scheduler ({error})", key="--scheduler",
                                 value=scheduler) from None

@@ -7,9 +7,9 @@ The exponential of the augmented matrix M = [[A, b], [0, 0]] is taken from its
 eigen-decomposition, M = V diag(w) V^-1, so that exp(M t) = V diag(exp(w t)) V^-1 for all
 samples at once (numpy's LAPACK ``eig``; milliseconds for thousands of samples). That is exact
 up to rounding of order eps * cond(V); where V is ill-conditioned (A nearly defective: a
-damping ratio within about 1e-9 of 1, where cond(V) ~ 0.3 / sqrt|1 - zeta|) scipy's ``expm`` (Pade approximation with scaling and
-squaring) is used per sample instead. test_linear_theory.py checks that both give the same
-state at a few points.
+damping ratio within about 1e-9 of 1, as cond(V) ~ 0.3 / sqrt|1 - zeta|) scipy's ``expm``
+(Pade approximation with scaling and squaring) is used per sample instead.
+test_linear_theory.py checks that both give the same state at a few points.
 """
 import numpy as np
 from scipy.linalg import expm
