@@ -21,9 +21,11 @@ study: $(VENV)/.installed
 	$(BIN)/exu-bicycle run scenarios/*.toml --out output
 	$(BIN)/exu-bicycle report $(STUDY) --sweep scenarios/sweeps/cog.toml --out output
 
-## test: set up and run the test suite
+## test: set up and run the test suite on TEST_WORKERS processes (pytest-xdist; the tests that
+## share the study's report run on one of them)
+TEST_WORKERS ?= 2
 test: $(VENV)/.installed
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadgroup
 
 ## bench: solve time, sweep throughput, the frequency methods, the driver, the animation
 ## (figures for the README and docs/performance.md)

@@ -208,6 +208,7 @@ def test_path_figure_axes(short_run):
     assert y0 <= result["y_m"].min() and y1 >= result["y_m"].max()
 
 
+@pytest.mark.xdist_group("study_report")  # one worker draws the study once
 def test_compare_and_report_write_path_figures_and_the_report_links_the_animation(tmp_path,
                                                                                  study_report):
     """One of the study's cars (critical, 3 s): compare writes its path figure; the study's

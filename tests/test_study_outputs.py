@@ -68,6 +68,7 @@ def _exact_overshoot(scenario):
     return 100.0 * (exact_state(scenario, peak_time)[1] - r_inf) / r_inf
 
 
+@pytest.mark.xdist_group("study_report")  # one worker draws the study once
 def test_report_command_writes_the_study(study_report):
     p, tmp_path = study_report  # the three cars and the CoG sweep, as `make study` runs it
     assert p.returncode == 0, p.stderr
@@ -102,6 +103,7 @@ def test_report_text_follows_the_numbers(tmp_path, cli, animations_not_drawn, ov
     assert expected in (tmp_path / "report.md").read_text()
 
 
+@pytest.mark.xdist_group("study_report")  # one worker draws the study once
 def test_report_with_the_cog_sweep(study_report):
     p, tmp_path = study_report  # the three cars and the CoG sweep, as `make study` runs it
     assert p.returncode == 0, p.stderr

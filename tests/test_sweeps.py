@@ -141,24 +141,24 @@ def test_another_grid_of_the_same_key_is_refused_not_mixed(base, tmp_path):
     assert path.read_text() == before
 
 
-def test_another_grid_is_refused_by_the_command_and_name_keeps_both(tmp_path):
-    p = _cli("sweep", *CLI_ARGS, "--workers", "1", "--out", tmp_path)
+def test_another_grid_is_refused_by_the_command_and_name_keeps_both(tmp_path, cli):
+    p = cli("sweep", *CLI_ARGS, "--workers", "1", "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     path = tmp_path / "baseline_sweep.csv"
     before = path.read_text()
     coarse = [CLI_ARGS[0], "--vary", "vehicle.cog_to_front_axle=0.9:1.4:3", *CLI_ARGS[3:]]
-    p = _cli("sweep", *coarse, "--workers", "1", "--out", tmp_path)
+    p = cli("sweep", *coarse, "--workers", "1", "--out", tmp_path)
     assert p.returncode == 2 and "Traceback" not in p.stderr
     assert len(p.stderr.strip().splitlines()) == 1
     assert "another sweep" in p.stderr and "use another --out or --name to keep both" in p.stderr
     assert "remove" not in p.stderr and path.read_text() == before
-    p = _cli("sweep", *coarse, "--workers", "1", "--name", "coarse", "--out", tmp_path)
+    p = cli("sweep", *coarse, "--workers", "1", "--name", "coarse", "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "coarse_sweep.png").exists()
     fine, coarse_rows = _rows(path), _rows(tmp_path / "coarse_sweep.csv")
     assert [float(r["vehicle.cog_to_front_axle"]) for r in fine] == [0.9, 1.0, 1.1, 1.2, 1.3, 1.4]
     assert [float(r["vehicle.cog_to_front_axle"]) for r in coarse_rows] == [0.9, 1.15, 1.4]
-    p = _cli("sweep", *coarse, "--name", "../coarse", "--out", tmp_path)
+    p = cli("sweep", *coarse, "--name", "../coarse", "--out", tmp_path)
     assert p.returncode == 2 and "--name = '../coarse'" in p.stderr and "Traceback" not in p.stderr
 
 
@@ -187,14 +187,14 @@ def test_a_row_that_does_not_parse_is_dropped_with_a_warning_and_its_point_runs_
     assert seen == [1]  # only the point whose row was dropped
 
 
-def test_a_row_that_does_not_parse_is_one_warning_line_in_the_command(tmp_path, serial_csv):
-    p = _cli("sweep", *CLI_ARGS, "--workers", "1", "--out", tmp_path)
+def test_a_row_that_does_not_parse_is_one_warning_line_in_the_command(tmp_path, serial_csv, cli):
+    p = cli("sweep", *CLI_ARGS, "--workers", "1", "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     path = tmp_path / "baseline_sweep.csv"
     lines = path.read_text().splitlines(keepends=True)
     lines.insert(3, "garbage,row\n")
     path.write_text("".join(lines))
-    p = _cli("sweep", *CLI_ARGS, "--workers", "1", "--out", tmp_path)
+    p = cli("sweep", *CLI_ARGS, "--workers", "1", "--out", tmp_path)
     assert p.returncode == 0 and "Traceback" not in p.stderr, p.stderr
     assert p.stderr.splitlines() == [
         f"exu-bicycle: warning: {path} line 4: dropped a row that does not parse (2 fields, the "
@@ -370,27 +370,26 @@ def _rows(path):
 @pytest.fixture(scope="module")
 def serial_csv(tmp_path_factory):
     out = tmp_path_factory.mktemp("serial")
-    p = _cli("sweep", *CLI_ARGS, "--workers", "1", "--out", out)
-    assert p.returncode == 0, p.stderr
+    assert main(["sweep", *map(str, CLI_ARGS), "--workers", "1", "--out", str(out)]) == 0
     return _rows(out / "baseline_sweep.csv")
 
 
-def test_sweep_command_files_and_bad_input(tmp_path, serial_csv):
+def test_sweep_command_files_and_bad_input(tmp_path, serial_csv, cli):
     assert len(serial_csv) == 6 and {r["status"] for r in serial_csv} == {"ok"}
-    p = _cli("sweep", *CLI_ARGS, "--out", tmp_path)
+    p = cli("sweep", *CLI_ARGS, "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     assert _rows(tmp_path / "baseline_sweep.csv") == serial_csv
     assert (tmp_path / "baseline_sweep.png").exists()
-    p = _cli("sweep", *CLI_ARGS, "--out", tmp_path)  # rerun: resumes, nothing to do
+    p = cli("sweep", *CLI_ARGS, "--out", tmp_path)  # rerun: resumes, nothing to do
     assert "(6 already in the file), 0 run" in p.stdout
-    p = _cli("sweep", SCENARIOS / "baseline.toml", "--vary", "vehicle.cog_to_front_axle=1.0,3.0",
+    p = cli("sweep", SCENARIOS / "baseline.toml", "--vary", "vehicle.cog_to_front_axle=1.0,3.0",
              "--out", tmp_path / "bad")
     assert p.returncode == 2 and "vehicle.cog_to_front_axle = 3.0" in p.stderr
     assert "Traceback" not in p.stderr and not (tmp_path / "bad").exists()
 
 
-def test_two_keys_draw_a_map(tmp_path):
-    p = _cli("sweep", SCENARIOS / "baseline.toml", "--vary", "vehicle.cog_to_front_axle=1.0:1.4:3",
+def test_two_keys_draw_a_map(tmp_path, cli):
+    p = cli("sweep", SCENARIOS / "baseline.toml", "--vary", "vehicle.cog_to_front_axle=1.0:1.4:3",
              "--vary", "speed.initial=20,40", "--set", "simulation.end_time=3.0", "--quiet",
              "--out", tmp_path)
     assert p.returncode == 0, p.stderr
@@ -495,24 +494,35 @@ def test_sweep_figure_holds_theory_lines_and_multibody_points(serial):
     assert "multibody" in points and "multibody, spun out" in points  # a = 1.4 m spins
 
 
-def test_the_cog_study_script_runs(tmp_path):
-    p = subprocess.run([sys.executable, str(ROOT / "examples" / "cog_study.py"), "--out", str(tmp_path),
-                        "--steer", "0.5", "--constant-speed"], capture_output=True, text=True,
+@pytest.fixture(scope="module")
+def cog_study(tmp_path_factory):
+    """examples/cog_study.py run once at 10 deg and constant speed (the over car spins):
+    (the finished process, its --out)."""
+    out = tmp_path_factory.mktemp("cog_study")
+    p = subprocess.run([sys.executable, str(ROOT / "examples" / "cog_study.py"), "--out", str(out),
+                        "--steer", "10", "--constant-speed"], capture_output=True, text=True,
                        timeout=240)
+    return p, out
+
+
+@pytest.mark.xdist_group("cog_study")  # its module fixture computed once
+def test_the_cog_study_script_runs(cog_study):
+    p, out = cog_study
     assert p.returncode == 0, p.stderr
-    assert "critical" in p.stdout and len(read_sweep(tmp_path / "cog_study.csv")) == 81
-    assert (tmp_path / "cog_study.png").exists()
-    again = subprocess.run([sys.executable, str(ROOT / "examples" / "cog_study.py"), "--out", str(tmp_path)],
+    assert "critical" in p.stdout and len(read_sweep(out / "cog_study.csv")) == 81
+    assert (out / "cog_study.png").exists()
+    before = (out / "cog_study.csv").read_text()
+    again = subprocess.run([sys.executable, str(ROOT / "examples" / "cog_study.py"), "--out", str(out)],
                            capture_output=True, text=True, timeout=240)
     assert again.returncode == 1 and "another sweep" in again.stderr and "Traceback" not in again.stderr
+    assert (out / "cog_study.csv").read_text() == before
 
 
-def test_the_cog_study_script_prints_a_spun_car_in_words(tmp_path):
+@pytest.mark.xdist_group("cog_study")  # its module fixture computed once
+def test_the_cog_study_script_prints_a_spun_car_in_words(cog_study):
     # at 10 deg the over car spins: no multibody gain or overshoot ("-"), spun "yes"; it used to
     # stop with a TypeError formatting None, and printed Python's True/False
-    p = subprocess.run([sys.executable, str(ROOT / "examples" / "cog_study.py"), "--out",
-                        str(tmp_path), "--steer", "10", "--constant-speed"], capture_output=True,
-                       text=True, timeout=240)
+    p, _ = cog_study
     assert p.returncode == 0, p.stderr
     over = [line.split() for line in p.stdout.splitlines() if line.startswith("over ")]
     assert over == [["over", "1.27", "1.689", "37.075", "-", "-", "yes"]]
