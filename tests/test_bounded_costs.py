@@ -1,0 +1,86 @@
+"""Costs that must not grow with the input (issue 19, item 3): Exudyn's ground graphics with
+the run's length, a steer table's symbolic form with its rows, ``modes --vary`` with its
+count; and the progress bars of long work.
+
+References: ``numpy.interp`` for the table's symbolic form (an independent implementation);
+the cost of one evaluation is compared as a ratio of times in one process (both sizes timed
+alike, best of several repeats), which load on the machine scales together.
+"""
+import math
+import time
+
+import numpy as np
+import pytest
+
+import exu_bicycle
+
+
+def _ground(end_time: float, speed: float = 33.3):
+    from exu_bicycle import model
+    scenario = exu_bicycle.Scenario().updated({"simulation.end_time": end_time,
+                                               "speed.initial": speed})
+    return model._part_graphics(scenario)["ground"][0]
+
+
+def test_ground_graphics_do_not_grow_with_the_run():
+    """A fixed tile count: 3 s and 3600 s runs draw as many triangles (the 5-m tiles grew to
+    800 x 800 and minutes of building); the ground still reaches as far as the car gets at its
+    initial speed (bounded at 2 km)."""
+    from exu_bicycle.model import GROUND_TILES
+    short, long_run = _ground(3.0), _ground(3600.0)
+    assert len(short["triangles"]) == len(long_run["triangles"])
+    assert len(long_run["points"]) // 3 <= 4 * (GROUND_TILES + 1) ** 2
+    for ground, reach in ((short, 3.0 * 33.3), (long_run, 2000.0)):
+        corners = np.asarray(ground["points"], dtype=float).reshape(-1, 3)
+        assert corners[:, 0].max() == pytest.approx(reach, rel=1e-9)
+        assert corners[:, 1].min() == pytest.approx(-reach, rel=1e-9)
+
+
+def _table(rows: int):
+    """A non-uniform table with flat parts and a jump in slope: (times, angles) [s, rad]."""
+    rng = np.random.default_rng(rows)
+    times = np.cumsum(rng.uniform(0.001, 0.01, rows))
+    angles = np.radians(3.0 * np.sin(7.0 * times))
+    angles[rows // 3: rows // 2] = angles[rows // 3]  # flat: zero slope
+    return times.tolist(), angles.tolist()
+
+
+@pytest.mark.parametrize("rows", [2, 3, 17, 1000])
+def test_symbolic_table_is_numpy_interp(rows):
+    """The symbolic interpolation equals numpy.interp inside, at every row, and clamped
+    beyond both ends (to 1e-15 rad: rounding of one segment's formula)."""
+    from exu_bicycle.model import SYMBOLIC
+    times, angles = _table(rows)
+    x = exu_bicycle.model.exu.symbolic.Real("table_test_t", 0.0)  # named: a variable
+    expression = SYMBOLIC.interp(x, times, angles)
+    probes = np.concatenate([[times[0] - 1.0, times[-1] + 1.0], times,
+                             np.linspace(times[0] - 0.01, times[-1] + 0.01, 501)])
+    got = []
+    for probe in probes:
+        x.SetValue(float(probe))
+        got.append(expression.Evaluate())
+    np.testing.assert_allclose(got, np.interp(probes, times, angles), rtol=0, atol=1e-15)
+
+
+def test_symbolic_table_cost_does_not_grow_per_row():
+    """One evaluation of a 4096-row table costs about what an 8-row one does (log2 n
+    comparisons and one segment); a form with one term per row costs ~500x. Bar: 10x (the
+    bisection's 12 against 3 comparisons plus the call's own cost, measured ~1.3x)."""
+    from exu_bicycle.model import SYMBOLIC
+    x = exu_bicycle.model.exu.symbolic.Real("table_test_t", 0.0)  # named: a variable
+
+    def cost(rows: int) -> float:
+        times, angles = _table(rows)
+        expression = SYMBOLIC.interp(x, times, angles)
+        probes = np.linspace(times[0], times[-1], 400).tolist()
+        best = math.inf
+        for _ in range(5):
+            started = time.perf_counter()
+            for probe in probes:
+                x.SetValue(probe)
+                expression.Evaluate()
+            best = min(best, time.perf_counter() - started)
+        return best
+
+    small, large = cost(8), cost(4096)
+    assert large < 10.0 * small, (small, large)
