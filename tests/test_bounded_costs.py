@@ -84,3 +84,43 @@ def test_symbolic_table_cost_does_not_grow_per_row():
 
     small, large = cost(8), cost(4096)
     assert large < 10.0 * small, (small, large)
+
+
+def _dense_table(tmp_path, rows: int):
+    """A scenario steering a 1.2-deg, 0.4-Hz sine sampled in ``rows`` rows over 2.5 s."""
+    t = np.linspace(0.0, 2.5, rows)
+    lines = "".join(f"{a:.9f},{b:.9f}\n" for a, b in zip(t, 1.2 * np.sin(2 * np.pi * 0.4 * t)))
+    (tmp_path / "dense.csv").write_text("time_s,steer_deg\n" + lines)
+    (tmp_path / "dense.toml").write_text(
+        '[speed]\nmode = "constant"\ninitial = 22.22\n[steer]\nshape = "table"\nstart = 1.0\n'
+        'file = "dense.csv"\n[simulation]\nend_time = 5.0\n')
+    return exu_bicycle.load_scenario(tmp_path / "dense.toml")
+
+
+def test_a_dense_table_takes_the_fixed_step(tmp_path):
+    """Up to MAX_SCHEDULED_ROWS rows the schedule has a knot at every row; beyond, the fixed
+    step (one segment), which it says in its description."""
+    from exu_bicycle.manoeuvres.table import MAX_SCHEDULED_ROWS
+    from exu_bicycle.schedule import fixed_schedule, step_schedule
+    coarse = _dense_table(tmp_path, MAX_SCHEDULED_ROWS)
+    assert sum(segment.knot for segment in step_schedule(coarse)) > 0.9 * MAX_SCHEDULED_ROWS
+    dense = _dense_table(tmp_path, MAX_SCHEDULED_ROWS + 1)
+    assert step_schedule(dense) == fixed_schedule(dense)
+    assert "fixed solver step" in dense.steer.describe()
+    assert dense.steer.input_end == pytest.approx(3.5)
+
+
+def test_a_dense_table_matches_the_ode(tmp_path):
+    """A 4000-row table at the fixed step against the independent ODE driven by the same
+    δ(t) (DOP853, 1e-10): within the manoeuvre suite's 0.05 deg/s bar (the solver's
+    discretisation error at h = 0.01 s is 0.001-0.014 deg/s on these inputs)."""
+    from scipy.integrate import solve_ivp
+    from exu_bicycle.mathops import MATH
+    from tests.references.bicycle_ode import right_hand_side
+    scenario = _dense_table(tmp_path, 4000)
+    result = exu_bicycle.simulate(scenario)
+    rhs = right_hand_side(scenario, lambda t: float(scenario.steer.steer_angle(t, MATH)))
+    reference = solve_ivp(rhs, (0.0, 5.0), [0.0, 0.0, 0.0, 22.22, 0.0, 0.0], method="DOP853",
+                          rtol=1e-10, atol=1e-10, t_eval=result.time, max_step=0.01)
+    error = np.abs(result["yaw_rate_deg_s"] - np.degrees(reference.y[5])).max()
+    assert np.abs(result["yaw_rate_deg_s"]).max() > 1.0 and error < 0.05, error

@@ -29,6 +29,11 @@ from .signals import before_spin, extremum
 
 MAX_ROWS = 100_000
 MAX_BYTES = 8 * 1024 * 1024
+MAX_SCHEDULED_ROWS = 1000
+"""A table of more rows is solved at the fixed step (:meth:`Table.breakpoints` is None): the
+step schedule ends a segment at every row and starts the solver afresh there, ~1 ms a row
+(a 4000-row table: 4.5 s against 0.9 s at the fixed step, measured), while rows that dense
+are closer than the solver's steps anyway."""
 
 
 class PathKey(Key):
@@ -104,8 +109,17 @@ class Table(Manoeuvre):
         tau = t - self.start
         return ops.where(tau < self.times[0], 0.0 * tau, ops.interp(tau, self.times, self.angles))
 
-    def breakpoints(self) -> tuple[float, ...]:
+    def breakpoints(self) -> tuple[float, ...] | None:
+        """Every row (a corner of δ(t)); None (the fixed step, :mod:`exu_bicycle.schedule`)
+        for more than :data:`MAX_SCHEDULED_ROWS` rows."""
+        if len(self.times) > MAX_SCHEDULED_ROWS:
+            return None
         return tuple(self.start + t for t in self.times)
+
+    @property
+    def input_end(self) -> float:
+        """The last row [s]."""
+        return self.start + self.times[-1]
 
     @property
     def amplitude(self) -> float:
@@ -123,8 +137,9 @@ class Table(Manoeuvre):
         return replace(self, angles=angles)
 
     def describe(self) -> str:
+        fixed = "; fixed solver step" if len(self.times) > MAX_SCHEDULED_ROWS else ""
         return (f"steer table {pathlib.Path(self.file).name} ({len(self.times)} rows, "
-                f"{self.times[-1] - self.times[0]:g} s) from {self.start:g} s")
+                f"{self.times[-1] - self.times[0]:g} s{fixed}) from {self.start:g} s")
 
     def metrics(self, result) -> dict[str, Any]:
         end = before_spin(result)
