@@ -58,7 +58,7 @@ import numpy as np
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.rigidBodyUtilities import RigidBodyInertia
 
-from .mathops import MATH, interp_clamped_sum
+from .mathops import MATH, interp_bisection
 from .parameters import Scenario
 from .result import SolverFailure
 from .schedule import fixed_schedule, step_schedule
@@ -70,7 +70,7 @@ SYMBOLIC = SimpleNamespace(sin=_symbolic.sin, cos=_symbolic.cos, atan=_symbolic.
                            atan2=_symbolic.atan2, abs=_symbolic.abs, exp=_symbolic.exp,
                            minimum=_symbolic.min, maximum=_symbolic.max,
                            where=_symbolic.IfThenElse)
-SYMBOLIC.interp = interp_clamped_sum(SYMBOLIC)
+SYMBOLIC.interp = interp_bisection(SYMBOLIC)
 """Exudyn's symbolic math in the :mod:`exu_bicycle.mathops` layout."""
 
 NEWTON_RELATIVE_TOLERANCE = 1e-5
@@ -211,15 +211,27 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
                  user_functions=kept, segments=segments, scheduled=scheduled)
 
 
-GROUND_GRID_M = 5.0
-"""Size of a ground tile in the Exudyn graphics [m]."""
+GROUND_TILES = 40
+"""Tiles along each side of the ground checkerboard in the Exudyn graphics: a fixed count
+(1600 tiles), each sized to the car's reach, so the graphics cost the same for any run
+length (a fixed 5-m tile grew to 800 x 800 tiles and minutes of building on long runs)."""
+GROUND_REACH_M = (50.0, 2000.0)
+"""Smallest and largest half-width of the ground checkerboard [m]."""
+
+
+def ground_reach(scenario: Scenario) -> float:
+    """Half-width of the ground checkerboard [m]: as far as the car gets at its initial speed
+    in the run, within :data:`GROUND_REACH_M`."""
+    low, high = GROUND_REACH_M
+    return min(max(scenario.speed.initial * scenario.simulation.end_time, low), high)
 
 
 def _part_graphics(scenario: Scenario) -> dict[str, list]:
     """Exudyn graphics of the parts, in each part's frame, from :mod:`exu_bicycle.geometry`
     (the same shapes as the matplotlib drawings): the body as a translucent box, each tyre
-    block as a dark box, and a ground checkerboard reaching as far as the car can get at its
-    initial speed (at most 2 km)."""
+    block as a dark box, and a ground checkerboard of :data:`GROUND_TILES` x
+    :data:`GROUND_TILES` tiles reaching as far as the car can get at its initial speed
+    (:func:`ground_reach`)."""
     from exudyn import graphics
     from .geometry import (DRAWING_BODY_HEIGHT_M, DRAWING_TYRE_LENGTH_M, DRAWING_TYRE_WIDTH_M,
                            CarGeometry)
@@ -230,10 +242,8 @@ def _part_graphics(scenario: Scenario) -> dict[str, list]:
     body = graphics.Brick(centerPoint=[car.body_centre, 0.0, 0.5 * DRAWING_BODY_HEIGHT_M],
                           size=[car.length, car.width, 0.6 * DRAWING_BODY_HEIGHT_M],
                           color=[0.29, 0.48, 0.71, 0.5])
-    reach = min(max(scenario.speed.initial * scenario.simulation.end_time, 50.0), 2000.0)
-    tiles = int(np.ceil(2.0 * reach / GROUND_GRID_M))
-    ground = graphics.CheckerBoard(point=[0.0, 0.0, -0.01], size=tiles * GROUND_GRID_M,
-                                   nTiles=tiles)
+    ground = graphics.CheckerBoard(point=[0.0, 0.0, -0.01], size=2.0 * ground_reach(scenario),
+                                   nTiles=GROUND_TILES)
     return {"body": [body], "front": [tyre], "rear": [tyre], "ground": [ground]}
 
 
