@@ -310,3 +310,90 @@ def test_report_frequency_section(chirps):
     cells = [c.strip() for c in row.strip("|").split("|")]
     assert len(cells) == 2 + 2 * len(CARS)
     assert float(cells[3]) == pytest.approx(chirps["critical"].theory_values["yaw_rate_phase_lag_1hz_deg"], rel=1e-3)
+
+
+# --- a spun car, a coarse grid, a sine's held angle (issue 19, items 6, 13, 7) ---------------
+
+from exu_bicycle.study.frequency import summary_text  # noqa: E402
+
+SPIN = ["--set", "steer.angle_deg=10", "--set", "tyres.model=magic_formula"]
+
+
+def test_frequency_of_a_spun_car_says_so_and_has_no_values(tmp_path, capsys):
+    """The chirp of a 10° swept sine on Magic Formula tyres spins the car (|β| past 30°, as
+    ``run`` reports it): the line says so, the multibody characteristic values are empty and
+    the theory's stay."""
+    args = ["frequency", str(ROOT / "scenarios" / "swept_sine.toml"), "--out", str(tmp_path),
+            "--quiet", *SPIN]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "SPUN OUT at" in out and "no characteristic values" in out
+    assert "lag at 1 Hz -" not in out and "yaw-rate resonance" not in out
+    metrics = _read(tmp_path / "swept_sine_frequency_metrics.csv")
+    assert all(m["multibody"] == "" for m in metrics)
+    assert float(next(m for m in metrics if m["metric"] == "yaw_rate_bandwidth_hz")["theory"]) > 0
+
+
+def test_stepped_sine_of_a_spun_car_has_no_values():
+    """The stepped sine reads the spin from its sweep rows (``spun_out``): at 0.2 Hz the 10°
+    sine spins the car (at 1 Hz it does not: its values stand)."""
+    scenario = exu_bicycle.load_scenario(ROOT / "scenarios" / "swept_sine.toml",
+                                         [SPIN[1], SPIN[3]])
+    slow = run_frequency(scenario, "stepped", [0.2])
+    assert "SPUN OUT at" in slow.spin and "1 of 1 stepped-sine runs" in slow.spin
+    assert all(math.isnan(v) for v in slow.multibody_values.values())
+    assert "no characteristic values" in summary_text(slow)
+
+
+def test_no_steady_gain_from_a_spun_step():
+    """tyre_mf's 5° step spins the car at 5.02 s (docs/model.md): its steady-gain run gives no
+    gain, and says why."""
+    from exu_bicycle.study.frequency import _steady_run, multibody_steady_gain
+    scenario = exu_bicycle.load_scenario(ROOT / "scenarios" / "tyre_mf.toml")
+    gain, spin = _steady_run(scenario)
+    assert math.isnan(gain) and "SPUN OUT at" in spin and "steady-gain step run" in spin
+    assert math.isnan(multibody_steady_gain(scenario))
+
+
+def _theory_study(frequencies):
+    """A FrequencyStudy whose 'multibody' is the critical car's linear theory on a grid."""
+    from exu_bicycle.analysis.frequency import bandwidth_bracket
+    from exu_bicycle.study.frequency import FrequencyStudy
+    from exu_bicycle.theory.frequency import characteristic_values as theory_values
+    scenario = _car("critical")
+    grid = np.asarray(frequencies, dtype=float)
+    response = frequency_response(scenario, grid)
+    steady = abs(steady_gains(scenario)["yaw_rate"])
+    values = characteristic_values(grid, response["yaw_rate"], response["lateral_acceleration"],
+                                   steady)
+    return FrequencyStudy(scenario, "stepped", grid, response, response,
+                          {q: np.ones(grid.size) for q in response}, values,
+                          theory_values(scenario), "", {}, "",
+                          bandwidth_bracket(grid, response["yaw_rate"], steady)), values
+
+
+def test_a_coarse_grid_says_it_cannot_bracket_the_bandwidth():
+    """0.3 and 1 Hz bracket the critical car's -3 dB point too widely (the interpolated value
+    is 9 % off the exact one): the line says so; a grid of ratio 1.2 around it does not, and
+    its value is within the 0.56 % measured for ratios up to 1.25."""
+    from exu_bicycle.theory.frequency import characteristic_values as theory_values
+    exact = theory_values(_car("critical"))["yaw_rate_bandwidth_hz"]
+    coarse, values = _theory_study([0.3, 1.0])
+    assert abs(values["yaw_rate_bandwidth_hz"] / exact - 1) > 0.05
+    assert "between 0.3 and 1 Hz: the grid is too coarse to bracket it" in summary_text(coarse)
+    fine, values = _theory_study(exact * 1.2 ** np.arange(-3, 4) * 1.07)
+    assert "too coarse" not in summary_text(fine)
+    assert values["yaw_rate_bandwidth_hz"] == pytest.approx(exact, rel=0.0056)
+
+
+def test_a_sine_that_returns_to_straight_has_no_r_inf():
+    """The stepped sine's runs (10000 periods, ending at a zero) hold no steer: r_inf_deg_s is
+    empty in their rows (it was sin(2π·10000)'s rounding residue, 1e-11 deg/s)."""
+    from exu_bicycle.study.frequency import stepped_base
+    from exu_bicycle.sweeps.point import car_row
+    base = stepped_base(_car("critical"), 0.7, 40.0)
+    assert base.steer.final_angle == 0.0
+    assert car_row(base)["r_inf_deg_s"] is None
+    step = car_row(_car("critical"))
+    assert step["r_inf_deg_s"] == pytest.approx(
+        math.degrees(step["steady_yaw_gain_1_s"] * _car("critical").steer.angle))

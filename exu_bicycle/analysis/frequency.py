@@ -205,6 +205,12 @@ CHARACTERISTIC_VALUES = {
 """The frequency characteristic values and their units, in the order of the metrics CSV."""
 HALF_POWER = 10.0 ** (-3.0 / 20.0)
 """-3 dB as a gain ratio (0.7079)."""
+BANDWIDTH_BRACKET_RATIO = 1.25
+"""Widest ratio of the two grid frequencies around the -3 dB crossing at which the bandwidth,
+interpolated linearly in log f between them, is taken as found: measured on the linear theory
+of the study's three cars, over every placement of the crossing in the bracket, the error is
+at most 0.56 % at 1.25, 1.8 % at 1.5, 5.3 % at 2 and 15.5 % at 3.33 (0.3 and 1 Hz). A wider
+bracket is reported as too coarse (:func:`bandwidth_bracket`)."""
 
 
 def phase_deg(response) -> np.ndarray:
@@ -218,6 +224,27 @@ def principal_branch(phase) -> np.ndarray:
     point in (-180, 180] (a choice of branch, not of value)."""
     phase = np.asarray(phase, dtype=float)
     return phase - 360.0 * np.ceil((phase[0] - 180.0) / 360.0) if phase.size else phase
+
+
+def bandwidth_bracket(frequency, yaw_rate, steady_yaw_gain: float) -> tuple[float, float] | None:
+    """The two grid frequencies [Hz] between which the yaw-rate gain falls below -3 dB of
+    ``steady_yaw_gain`` (where :func:`characteristic_values` interpolates the bandwidth), or
+    None if it does not cross on the grid. A bracket wider than
+    :data:`BANDWIDTH_BRACKET_RATIO` is too coarse to give the bandwidth closely."""
+    f = np.asarray(frequency, dtype=float)
+    gain = np.abs(np.asarray(yaw_rate, dtype=complex))
+    below = np.flatnonzero(gain < HALF_POWER * steady_yaw_gain)
+    if not below.size or below[0] == 0:
+        return None
+    return float(f[below[0] - 1]), float(f[below[0]])
+
+
+def coarse_bracket(bracket: tuple[float, float] | None) -> bool:
+    """Whether a :func:`bandwidth_bracket` is wider than :data:`BANDWIDTH_BRACKET_RATIO`."""
+    if bracket is None:
+        return False
+    low, high = bracket
+    return not (low > 0.0 and high / low <= BANDWIDTH_BRACKET_RATIO)
 
 
 def characteristic_values(frequency, yaw_rate, lateral_acceleration, steady_yaw_gain: float,
@@ -286,5 +313,5 @@ def characteristic_values(frequency, yaw_rate, lateral_acceleration, steady_yaw_
     return out
 
 
-__all__ = ["CHARACTERISTIC_VALUES", "CHIRP", "CHIRP_TOP", "Estimate", "PULSE", "WelchSettings",
-           "characteristic_values", "h1_estimate", "phase_deg", "principal_branch", "run_histories", "settled_window", "sine_fit", "stepped_point"]
+__all__ = ["BANDWIDTH_BRACKET_RATIO", "CHARACTERISTIC_VALUES", "CHIRP", "CHIRP_TOP", "Estimate",
+           "PULSE", "WelchSettings", "bandwidth_bracket", "characteristic_values", "coarse_bracket", "h1_estimate", "phase_deg", "principal_branch", "run_histories", "settled_window", "sine_fit", "stepped_point"]

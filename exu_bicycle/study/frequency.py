@@ -80,6 +80,12 @@ class FrequencyStudy:
     theory_values: dict
     settings: str
     curve: dict = field(default_factory=dict)
+    spin: str = ""
+    """How the multibody car spun out (empty: it did not). A spun car's response is not a
+    linear response to the steer: its characteristic values are left empty (NaN)."""
+    bracket: tuple | None = None
+    """The grid frequencies [Hz] around the multibody bandwidth
+    (:func:`exu_bicycle.analysis.frequency.bandwidth_bracket`; None: not on the grid)."""
 
     def phases_deg(self) -> tuple[dict, dict]:
         """(multibody, theory) phases [deg] per quantity, each unwrapped along the grid, the
@@ -172,28 +178,41 @@ def stepped_base(scenario: Scenario, frequency: float, length: float) -> Scenari
 
 def multibody_steady_gain(scenario: Scenario) -> float:
     """The multibody car's steady yaw gain r/δ [1/s]: a step of the scenario's amplitude (0.01-s
-    ramp at 1 s) held :data:`STEADY_RUN_S`, the yaw rate at the end over the steer."""
+    ramp at 1 s) held :data:`STEADY_RUN_S`, the yaw rate at the end over the steer; NaN if the
+    car spun out in it (no steady turn)."""
+    return _steady_run(scenario)[0]
+
+
+def _steady_run(scenario: Scenario) -> tuple[float, str]:
+    """(:func:`multibody_steady_gain`, how the step run spun out: empty if it did not)."""
     from ..simulate import simulate
     step = scenario.updated({"steer.shape": "step", "steer.start": STEPPED_START_S,
                              "steer.duration": 0.01,
                              "steer.angle_deg": math.degrees(scenario.steer.angle),
                              "simulation.end_time": STEPPED_START_S + STEADY_RUN_S})
     result = simulate(step)
-    return abs(math.radians(float(result["yaw_rate_deg_s"][-1])) / step.steer.angle)
+    if result.info.get("spun_out"):
+        return math.nan, (f"{spin_words(result.info['spin_time_s'], result.info['spin_sideslip_deg'])}"
+                          " in the steady-gain step run")
+    return abs(math.radians(float(result["yaw_rate_deg_s"][-1])) / step.steer.angle), ""
 
 
 def run_frequency(scenario: Scenario, method: str, frequencies: list[float] | None = None,
                   executor=None, workers: int = 1, out: pathlib.Path | None = None,
                   progress: bool = False) -> FrequencyStudy:
     """Estimate the multibody frequency response by ``method`` and put the theory beside it."""
-    from ..analysis.frequency import CHIRP, CHIRP_TOP, PULSE, h1_estimate, run_histories
+    from ..analysis.frequency import (CHIRP, CHIRP_TOP, PULSE, bandwidth_bracket, h1_estimate,
+                                      run_histories)
     from ..analysis.frequency import characteristic_values as values
     from ..simulate import simulate
     from ..theory import frequency as theory
     check_method(scenario, method, frequencies)
     steer = scenario.steer
+    spin = ""
     if method in ("chirp", "pulse"):
         result = simulate(scenario)
+        if result.info.get("spun_out"):
+            spin = spin_words(result.info["spin_time_s"], result.info["spin_sideslip_deg"])
         time, delta, outputs = run_histories(result)
         if method == "chirp":
             settings = CHIRP
@@ -207,24 +226,35 @@ def run_frequency(scenario: Scenario, method: str, frequencies: list[float] | No
                 f"({nperseg * (time[1] - time[0]):.4g} s), {settings.overlap:g} overlap, from "
                 f"{settings.lowest_periods:g} periods per segment; {steer.describe()}")
     else:
-        grid, multibody, coherence = _stepped(scenario, stepped_frequencies(scenario, frequencies),
-                                              executor, workers, out, progress)
+        grid, multibody, coherence, spin = _stepped(
+            scenario, stepped_frequencies(scenario, frequencies), executor, workers, out, progress)
         length = stepped_length(grid)
         text = (f"stepped sine: {len(grid)} sine runs of {length:g} s at "
                 f"{math.degrees(steer.angle):.3g} deg, least-squares fit of the whole periods "
                 f"of the second half of each run")
     predicted = theory.frequency_response(scenario, grid)
-    if grid.size:
+    bracket = None
+    if grid.size and not spin:
+        steady, spin = _steady_run(scenario)
+    if grid.size and not spin:
         yaw = multibody["yaw_rate"]
-        mb_values = values(grid, yaw, multibody["lateral_acceleration"],
-                           multibody_steady_gain(scenario))
-    else:
-        mb_values = values(grid, np.array([]), np.array([]), math.nan)
+        mb_values = values(grid, yaw, multibody["lateral_acceleration"], steady)
+        bracket = bandwidth_bracket(grid, yaw, steady)
+    else:  # nothing estimated, or a spun car: no characteristic values
+        mb_values = values(grid[:0], np.array([]), np.array([]), math.nan)
+    if spin:
+        text += f"; the multibody car {spin}: no characteristic values"
     low = min(grid[0] if grid.size else 0.1, 0.1)
     dense = np.geomspace(low / 2.0, max(grid[-1] if grid.size else 3.0, 3.0) * 1.2, 400)
     return FrequencyStudy(scenario, method, grid, multibody, predicted, coherence, mb_values,
                           theory.characteristic_values(scenario), text,
-                          {"frequency": dense, **theory.frequency_response(scenario, dense)})
+                          {"frequency": dense, **theory.frequency_response(scenario, dense)}, spin,
+                          bracket)
+
+
+def spin_words(spin_time_s: float, threshold_deg: float) -> str:
+    """``SPUN OUT at T s (|sideslip| > X deg)``, as ``run`` says it."""
+    return f"SPUN OUT at {spin_time_s:.2f} s (|sideslip| > {threshold_deg:g} deg)"
 
 
 def _stepped(scenario, frequencies, executor, workers, out, progress):
@@ -248,7 +278,14 @@ def _stepped(scenario, frequencies, executor, workers, out, progress):
         from ..result import SolverFailure
         raise SolverFailure(f"{len(failed)} of {len(rows)} stepped-sine runs failed "
                             f"(first: {failed[0].get('error')}); see {path}")
-    return grid, multibody, coherence
+    spun = [row for row in rows if row.get("spun_out")]
+    spin = ""
+    if spun:
+        first = spun[0]
+        spin = (f"{spin_words(first['spin_time_s'], math.degrees(base.simulation.spin_sideslip))} in "
+                f"{len(spun)} of {len(rows)} stepped-sine runs (first at "
+                f"{first['steer.frequency_hz']:g} Hz)")
+    return grid, multibody, coherence, spin
 
 
 # --- files ----------------------------------------------------------------------------------------
@@ -299,17 +336,27 @@ def write_frequency(study: FrequencyStudy, out: pathlib.Path) -> list[pathlib.Pa
 
 def summary_text(study: FrequencyStudy) -> str:
     """One line: the method, the band and the headline values, multibody (theory)."""
+    from ..analysis.frequency import BANDWIDTH_BRACKET_RATIO, coarse_bracket
     from ..manoeuvres.base import format_metric
     mb, th = study.multibody_values, study.theory_values
     band = (f"{study.frequency[0]:.3g}-{study.frequency[-1]:.3g} Hz, {study.frequency.size} "
             "frequencies" if study.frequency.size else "no frequencies")
     coherent = min((float(np.nanmin(c)) for c in study.coherence.values() if c.size), default=math.nan)
-    return (f"{study.scenario.name}: {study.method}, {band}, lowest coherence "
-            f"{format_metric(coherent, 3)}; yaw-rate resonance "
+    head = f"{study.scenario.name}: {study.method}, {band}, lowest coherence {format_metric(coherent, 3)}"
+    if study.spin:
+        return (f"{head}; the multibody car {study.spin}: no characteristic values (theory: "
+                f"bandwidth {format_metric(th['yaw_rate_bandwidth_hz'])} Hz, yaw-rate lag at 1 Hz "
+                f"{format_metric(th['yaw_rate_phase_lag_1hz_deg'])} deg)")
+    coarse = ""
+    if coarse_bracket(study.bracket):
+        low, high = study.bracket
+        coarse = (f", interpolated between {low:g} and {high:g} Hz: the grid is too coarse to "
+                  f"bracket it (more than x{BANDWIDTH_BRACKET_RATIO:g}; add frequencies there)")
+    return (f"{head}; yaw-rate resonance "
             f"{format_metric(mb['yaw_rate_resonance_frequency_hz'])} Hz "
             f"(theory {format_metric(th['yaw_rate_resonance_frequency_hz'])}), bandwidth "
             f"{format_metric(mb['yaw_rate_bandwidth_hz'])} Hz "
-            f"({format_metric(th['yaw_rate_bandwidth_hz'])}), yaw-rate lag at 1 Hz "
+            f"({format_metric(th['yaw_rate_bandwidth_hz'])}{coarse}), yaw-rate lag at 1 Hz "
             f"{format_metric(mb['yaw_rate_phase_lag_1hz_deg'])} deg "
             f"({format_metric(th['yaw_rate_phase_lag_1hz_deg'])})")
 
