@@ -275,3 +275,26 @@ def test_compare_with_a_figure_in_the_way_is_one_line(tmp_path):
     assert p.returncode == 2 and "Traceback" not in p.stderr
     assert p.stderr.strip().splitlines() == [
         f"exu-bicycle: error: cannot write {tmp_path / 'under_overlay.png'}: Is a directory"]
+
+
+def test_report_car_table_has_no_r_inf_for_inputs_that_return():
+    """r∞ = C2 δ / k at the held steer (the step car); empty (—) for the table, the lane
+    change and the path, which return to straight ahead (issue 19, item 7)."""
+    import math
+    from types import SimpleNamespace
+    from exu_bicycle.study.report import _cars_section
+    from exu_bicycle.theory.bicycle import yaw_equation
+    from tests.conftest import SCENARIOS
+    names = ["critical", "table", "sine", "double_lane_change"]
+    cars = [SimpleNamespace(scenario=exu_bicycle.load_scenario(SCENARIOS / f"{n}.toml"))
+            for n in names]
+    lines = _cars_section(cars)
+    cells = {line.split("|")[1].strip(): line.split("|")[9].strip()
+             for line in lines if line.startswith("| ") and not line.startswith("| car")}
+    critical = cars[0].scenario
+    eq = yaw_equation(critical)
+    assert float(cells["critical"]) == pytest.approx(
+        math.degrees(eq.C2 * critical.steer.angle / eq.stiffness), rel=1e-3)
+    for name in names[1:]:
+        assert cells[cars[names.index(name)].scenario.name] == "—", (name, cells)
+    assert any("returns to straight ahead" in line for line in lines)

@@ -70,6 +70,12 @@ class Sine(Manoeuvre):
     def breakpoints(self) -> tuple[float, ...]:
         return (self.start, self.start + self.duration)
 
+    @property
+    def final_angle(self) -> float:
+        """0: the sine ends at a zero (whole or half periods, validated) and stays there; its
+        computed end, sin(2πf·N/f), leaves a residue ~N·1e-15 of the amplitude, not a held angle."""
+        return 0.0
+
     def describe(self) -> str:
         return (f"{degrees(self.angle)} sine at {self.frequency:g} Hz, {self.cycles:g} "
                 f"period{'s' if self.cycles != 1 else ''} from {self.start:g} s")

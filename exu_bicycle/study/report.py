@@ -44,7 +44,8 @@ def write_outputs(scenarios: list[Scenario], out: pathlib.Path) -> tuple[list[Co
 # --- sections -----------------------------------------------------------------------------------
 
 def _cars_section(comparisons: list[Comparison]) -> list[str]:
-    angles = sorted({math.degrees(c.scenario.steer.final_angle) for c in comparisons})
+    angles = sorted({math.degrees(c.scenario.steer.final_angle) for c in comparisons
+                     if c.scenario.steer.final_angle})
     lines = ["## The cars and the linear theory", "",
              "| car | a [m] | F/R | V [m/s] | ζ (study) | ζ | class | ω_n [rad/s] | r∞ [°/s] | "
              "K [°/g] | characteristic / critical speed [m/s] |",
@@ -54,7 +55,8 @@ def _cars_section(comparisons: list[Comparison]) -> list[str]:
         table = derivation_values(s)
         label, speed = characteristic_speed(s)
         front = 100 * s.vehicle.cog_to_rear_axle / s.vehicle.wheelbase
-        r_inf = None if table["zeta"] is None else math.degrees(table["r_inf"])
+        held = s.steer.final_angle  # 0: the input returns to straight, no steady turn
+        r_inf = None if table["zeta"] is None or not held else math.degrees(table["r_inf"])
         lines.append(
             f"| {s.name} | {s.vehicle.cog_to_front_axle:.2f} | {front:.0f}/{100 - front:.0f} | "
             f"{s.speed.initial:g} | {number((study_numbers(s) or {}).get('zeta'))} | "
@@ -65,8 +67,11 @@ def _cars_section(comparisons: list[Comparison]) -> list[str]:
     unstable = [c.scenario.name for c in comparisons if printed_nr_stiffness(c.scenario) <= 0.0]
     printed = (f"with the printed minus, k ≤ 0 — an unstable car — for {', '.join(unstable)}"
                if unstable else "the printed minus gives other ζ values")
-    lines += ["", f"r∞ at the scenario's held steer angle ({', '.join(map(angle, angles))}); — where "
-              "the car is past its critical speed. The derivation tables are in "
+    returning = any(not c.scenario.steer.final_angle for c in comparisons)
+    lines += ["", f"r∞ at the scenario's held steer angle ({', '.join(map(angle, angles)) or 'none'}); "
+              "— where the car is past its critical speed"
+              + (" or its input returns to straight ahead (no held steer, no steady turn)"
+                 if returning else "") + ". The derivation tables are in "
               "`<car>_derivation.csv` (SI units). Corrections to the study's printed formulas: "
               f"N_r = +(a²Cf + b²Cr)/V ({printed}; the plus reproduces the study's ζ column), c "
               "carries a leading minus, the initial yaw acceleration is N_δ δ / I_z, and the "
