@@ -281,3 +281,88 @@ def test_the_command_states_the_drawing_modules_limits():
     from exu_bicycle.cli import animate
     from exu_bicycle.plotting import animation
     assert (animate.DEFAULT_FPS, animate.MAX_FPS) == (animation.DEFAULT_FPS, animation.MAX_FPS)
+
+
+def _edited(result, edit):
+    """The result CSV's text with ``edit(lines)`` applied to its lines."""
+    lines = csv_text(result).splitlines(keepends=True)
+    return "".join(edit(lines))
+
+
+def _data_start(lines):
+    return next(i for i, line in enumerate(lines) if not line.startswith("#")) + 1
+
+
+def _swap_rows(lines):
+    i = _data_start(lines) + 5
+    lines[i], lines[i + 1] = lines[i + 1], lines[i]
+    return lines
+
+
+def _nan_yaw_rate(lines):
+    i = _data_start(lines) + 3
+    header = lines[_data_start(lines) - 1].strip().split(",")
+    cells = lines[i].rstrip("\n").split(",")
+    cells[header.index("yaw_rate_deg_s")] = "nan"
+    lines[i] = ",".join(cells) + "\n"
+    return lines
+
+
+BROKEN_CSVS = {  # case -> (the file's text from the run's CSV, what the one line must say)
+    "empty": (lambda r: "", "the file is empty"),
+    "cut in a row": (lambda r: csv_text(r)[:-40], "fields, the header"),
+    "cut in the metadata": (lambda r: csv_text(r)[:csv_text(r).index("# scenario: ") + 60],
+                            "metadata 'scenario' is not valid JSON"),
+    "another CSV": (lambda r: "point,vehicle.mass\n0,900\n", "no '# scenario: {...}' metadata"),
+    "NaN": (lambda r: _edited(r, _nan_yaw_rate), "yaw_rate_deg_s is not a finite number in data row 4"),
+    "times out of order": (lambda r: _edited(r, _swap_rows), "time_s does not increase"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BROKEN_CSVS))
+def test_a_broken_result_csv_is_one_line_naming_it(short_run, tmp_path, capsys, case):
+    """Truncated, empty, foreign or edited CSVs: exit 2, one line naming the file and what is
+    wrong in words (no exception text), nothing written (issue 19, item 8)."""
+    _, result = short_run
+    text, said = BROKEN_CSVS[case]
+    source = tmp_path / "broken.csv"
+    source.write_text(text(result))
+    target = tmp_path / "out"
+    assert main(["animate", str(source), "--out", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert f"{source}: " in err and said in err, err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    for raw in ("StopIteration", "JSONDecodeError", "inhomogeneous", "ValueError"):
+        assert raw not in err
+    assert not target.exists() or not any(target.iterdir())
+
+
+def test_a_speed_up_too_slow_for_a_gif_is_refused(short_run, tmp_path, capsys):
+    """--speed-up 1e-6 would make frames longer than a GIF's 655.35 s (its frame delay is a
+    16-bit count of 1/100 s): refused before anything is drawn, naming the slowest speed-up
+    that fits; that one is accepted by the check."""
+    from exu_bicycle.cli.animate import GIF_MAX_FRAME_S
+    from exu_bicycle.plotting.animation import frame_plan
+    out, result = short_run
+    target = tmp_path / "out"
+    assert main(["animate", str(out / "critical.csv"), "--out", str(target),
+                 "--speed-up", "1e-6"]) == 2
+    err = capsys.readouterr().err
+    assert "--speed-up = 1e-06" in err and f"at most {GIF_MAX_FRAME_S:g} s" in err, err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert not target.exists() or not any(target.iterdir())
+    slowest = float(err.rsplit("use at least ", 1)[1])
+    assert frame_plan(result["time_s"], 20, slowest).frame_duration_s <= GIF_MAX_FRAME_S
+    assert frame_plan(result["time_s"], 20, 0.5 * slowest).frame_duration_s > GIF_MAX_FRAME_S
+
+
+def test_replay_with_a_display_that_does_not_open_fails_with_one_line(short_run):
+    """DISPLAY names a display no X server answers on: one line, exit 2, before Exudyn's
+    renderer could abort the process (exit 134)."""
+    out, _ = short_run
+    env = {**{k: v for k, v in os.environ.items() if k != "WAYLAND_DISPLAY"}, "DISPLAY": ":99"}
+    p = subprocess.run([sys.executable, "-m", "exu_bicycle", "replay", str(SCENARIOS / "critical.toml"),
+                        "--out", str(out), *SHORT_ARGS], cwd=ROOT, env=env, capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 2 and "cannot open the X display DISPLAY=':99'" in p.stderr, p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1 and "Traceback" not in p.stderr

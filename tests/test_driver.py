@@ -167,6 +167,8 @@ BAD_PATHS = {
     "not a number": ("x_m,y_m\n0,0\n1,abc\n", "line 3"),
     "no y column": ("x_m,z_m\n0,0\n1,1\n", "line 1"),
     "one point": ("x_m,y_m\n0,0\n", "at least two rows"),
+    "longer than 100 km": ("x_m,y_m\n0,0\n1e300,0\n", "the path is 1e+300 m long; at most 100000 m"),
+    "overflowing length": ("x_m,y_m\n-1.5e308,0\n1.5e308,0\n", "the path is inf m long"),
 }
 
 

@@ -27,24 +27,42 @@ def animate_arguments(command: argparse.ArgumentParser) -> None:
                               "exact at 10, 20, 25, 50)")
 
 
+MAX_RESULT_BYTES = 1024 * 1024 * 1024
+"""Largest result CSV ``animate`` reads [bytes] (1 GiB: a 3600-s run at 0.001 s, ~3.6 million
+rows; :data:`exu_bicycle.plotting.animation.MAX_FRAMES` of them are drawn)."""
+
+GIF_MAX_FRAME_S = 655.35
+"""Longest frame a GIF can hold [s]: its frame delay is a 16-bit count of 1/100 s."""
+
+
 def load_result_csv(path: pathlib.Path):
     """A result CSV written by ``run`` (or :meth:`Result.to_csv`), checked for what the
-    animation needs; raises :class:`InputError` (one line naming the file) if it is not one,
-    comes from an older version without those columns, or has fewer than two rows."""
+    animation needs; raises :class:`InputError` (one line naming the file and what is wrong)
+    if it is not one, is truncated, comes from an older version without those columns, has
+    fewer than two rows, non-finite values in the animated columns, or times that do not
+    run evenly from 0."""
+    import numpy as np
     from ..export.tables import read_csv
     from ..plotting.animation import NEEDED
     source = str(path)
     try:
+        size = path.stat().st_size
+        if size > MAX_RESULT_BYTES:
+            raise InputError(f"{size / 2 ** 20:.0f} MiB: larger than the "
+                             f"{MAX_RESULT_BYTES // 2 ** 30} GiB a result CSV may be here",
+                             source=source)
         result = read_csv(path)
     except OSError as error:
         raise InputError(f"cannot read the result CSV ({error.strerror or error})",
                          source=source) from None
     except InputError as error:  # its scenario metadata no longer validates
+        if error.source == source:
+            raise
         raise InputError(f"the scenario in its metadata is not valid for this version "
                          f"({error}); run the scenario again", source=source) from None
-    except (KeyError, ValueError, StopIteration, UnicodeDecodeError) as error:
-        raise InputError("not a result CSV of exu-bicycle run (expected '# scenario: ...' "
-                         f"metadata, a header and numeric rows; {type(error).__name__}: {error})",
+    except (KeyError, ValueError, StopIteration, UnicodeDecodeError, TypeError,
+            AttributeError):
+        raise InputError(f"not a result CSV of exu-bicycle run: {_what_is_wrong(path)}",
                          source=source) from None
     missing = [name for name in NEEDED if name not in result.columns]
     if missing:
@@ -53,7 +71,77 @@ def load_result_csv(path: pathlib.Path):
     if len(result) < 2:
         raise InputError(f"{len(result)} row(s): an animation needs at least two samples",
                          source=source)
+    for name in NEEDED:
+        bad = np.flatnonzero(~np.isfinite(np.asarray(result[name], dtype=float)))
+        if bad.size:
+            raise InputError(f"{name} is not a finite number in data row {bad[0] + 1} "
+                             f"({result[name][bad[0]]!r}; {bad.size} such rows)", source=source)
+    problem = _time_problem(np.asarray(result["time_s"], dtype=float))
+    if problem:
+        raise InputError(problem, source=source)
     return result
+
+
+def _time_problem(time) -> str | None:
+    """Why ``time_s`` is not the even grid from 0 a run writes (None: it is)."""
+    import numpy as np
+    if abs(time[0]) > 1e-9:
+        return f"time_s starts at {time[0]:g} s, not 0"
+    steps = np.diff(time)
+    back = np.flatnonzero(~(steps > 0.0))
+    if back.size:
+        i = int(back[0])
+        return f"time_s does not increase (data rows {i + 1}-{i + 2}: {time[i]:g}, {time[i + 1]:g} s)"
+    step = steps[0]
+    uneven = np.flatnonzero(np.abs(steps - step) > 1e-6 * step)
+    if uneven.size:
+        i = int(uneven[0])
+        return (f"time_s is not evenly spaced (data rows {i + 1}-{i + 2}: {time[i]:g}, "
+                f"{time[i + 1]:g} s; the step is {step:g} s)")
+    return None
+
+
+def _what_is_wrong(path: pathlib.Path) -> str:
+    """What in a file that :func:`exu_bicycle.export.tables.read_csv` refused is not a result
+    CSV, in words (the first problem found)."""
+    import csv
+    import json
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        return "it is not UTF-8 text"
+    if not text.strip():
+        return "the file is empty"
+    scenario, header, width = False, None, 0
+    for number, line in enumerate(text.splitlines(), start=1):
+        if line.startswith("#"):
+            key, sep, value = line[1:].strip().partition(": ")
+            if sep:
+                try:
+                    parsed = json.loads(value)
+                except ValueError:
+                    return f"line {number}: metadata '{key}' is not valid JSON (cut short or edited)"
+                scenario = scenario or (key == "scenario" and isinstance(parsed, dict))
+            continue
+        if not scenario:
+            return f"no '# scenario: {{...}}' metadata line before the data (line {number})"
+        cells = next(csv.reader([line]), [])
+        if header is None:
+            header, width = cells, len(cells)
+            continue
+        if len(cells) != width:
+            return (f"line {number} has {len(cells)} fields, the header {width} (the file is "
+                    "cut short or edited)")
+        for name, cell in zip(header, cells):
+            try:
+                float(cell)
+            except ValueError:
+                return f"line {number}: {name} = {cell!r} is not a number"
+    if not scenario:
+        return "no '# scenario: {...}' metadata line"
+    if header is None:
+        return "no header line after the metadata"
+    return "its metadata do not describe a scenario"
 
 
 def _inputs(args) -> list[tuple[str, object]]:
@@ -91,8 +179,9 @@ def animate_command(args) -> int:
     from ..export.atomic import check_target
     from ..plotting.animation import MAX_FRAMES, ffmpeg_available, write_animation
     from ..simulate import simulate
-    for name, _ in inputs:
+    for name, item in inputs:
         check_target(args.out / f"{name}.gif")
+        _check_frame_length(name, item, args.fps, args.speed_up)
     if not ffmpeg_available():
         print("exu-bicycle: note: ffmpeg is not on the PATH: GIF only, no MP4", file=sys.stderr,
               flush=True)
@@ -115,15 +204,68 @@ def animate_command(args) -> int:
     return status
 
 
+def _check_frame_length(name: str, item, fps: int, speed_up: float) -> None:
+    """Refuse a speed-up so slow that a frame would last longer than a GIF can hold
+    (:data:`GIF_MAX_FRAME_S`): OptionError naming ``--speed-up`` and the slowest it allows."""
+    import math
+    import numpy as np
+    from ..plotting.animation import MAX_FRAMES, frame_plan
+    end = (float(item["time_s"][-1]) if hasattr(item, "columns")
+           else item.simulation.end_time)
+    plan = frame_plan(np.array([0.0, end]), fps, speed_up)
+    if plan.frame_duration_s <= GIF_MAX_FRAME_S:
+        return
+    slowest = end / ((MAX_FRAMES - 1) * math.floor(GIF_MAX_FRAME_S * fps) / fps)
+    digits = 10.0 ** (math.floor(math.log10(slowest)) - 1)
+    raise OptionError(f"frames of {plan.frame_duration_s:.4g} s for the {end:g}-s run of {name}; "
+                      f"a GIF frame lasts at most {GIF_MAX_FRAME_S:g} s: use at least "
+                      f"{math.ceil(slowest / digits) * digits:.2g}", key="--speed-up",
+                      value=speed_up)
+
+
 def display_problem() -> str | None:
-    """Why no window can open here (None: it can). On Linux and the BSDs a window needs
-    ``DISPLAY`` (X11) or ``WAYLAND_DISPLAY``; without them Exudyn's renderer aborts the whole
-    process, so the command refuses first. Other systems have a desktop."""
+    """Why no window can open here (None: it can). On Linux and the BSDs a window needs an X
+    display (``DISPLAY``, opened here with Xlib's ``XOpenDisplay`` through ctypes, as Exudyn's
+    GLFW renderer will) or a Wayland socket (``WAYLAND_DISPLAY`` in ``XDG_RUNTIME_DIR``);
+    without one Exudyn's renderer aborts the whole process (exit 134), so the command refuses
+    first. Other systems have a desktop."""
     import os
-    if sys.platform.startswith(("linux", "freebsd", "openbsd", "netbsd")) and not (
-            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        return ("no display (DISPLAY and WAYLAND_DISPLAY are not set): Exudyn's SolutionViewer "
-                "needs a window; use `exu-bicycle animate` for a GIF instead")
+    if not sys.platform.startswith(("linux", "freebsd", "openbsd", "netbsd")):
+        return None
+    hint = "Exudyn's SolutionViewer needs a window; use `exu-bicycle animate` for a GIF instead"
+    display, wayland = os.environ.get("DISPLAY"), os.environ.get("WAYLAND_DISPLAY")
+    if not (display or wayland):
+        return f"no display (DISPLAY and WAYLAND_DISPLAY are not set): {hint}"
+    if display:
+        problem = _x_display_problem(display)
+        if problem is None:
+            return None
+        if not wayland:
+            return f"{problem}: {hint}"
+    socket = pathlib.Path(os.environ.get("XDG_RUNTIME_DIR", "")) / wayland
+    if socket.is_socket():
+        return None
+    return f"cannot open the Wayland display {wayland!r} (no socket {socket}): {hint}"
+
+
+def _x_display_problem(display: str) -> str | None:
+    """Why the X display cannot be opened (None: it opens; it is closed again)."""
+    import ctypes
+    import ctypes.util
+    name = ctypes.util.find_library("X11")
+    if name is None:
+        return f"cannot open the X display DISPLAY={display!r} (no libX11 on this system)"
+    try:
+        xlib = ctypes.CDLL(name)
+    except OSError as error:
+        return f"cannot open the X display DISPLAY={display!r} ({error})"
+    xlib.XOpenDisplay.restype = ctypes.c_void_p
+    xlib.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    xlib.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    connection = xlib.XOpenDisplay(display.encode())
+    if not connection:
+        return f"cannot open the X display DISPLAY={display!r} (no X server answers there)"
+    xlib.XCloseDisplay(connection)
     return None
 
 

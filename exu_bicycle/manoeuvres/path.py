@@ -53,6 +53,9 @@ its curvature is the heading change between neighbouring samples over their spac
 
 MAX_PATH_POINTS = 100_000
 MAX_PATH_BYTES = 8 * 1024 * 1024
+MAX_PATH_LENGTH_M = 100_000.0
+"""[m] longest path a file may give (100 km: 200 001 samples at :data:`RESAMPLE_SPACING_M`,
+~13 MB of arrays; a car at 50 m/s covers it in 2000 s)."""
 
 SMOOTHING_M = 2.0
 """[m] a polyline's heading at a sample is that of the chord from SMOOTHING_M behind to
@@ -220,8 +223,16 @@ PATH_FILE = PairsFile("the path file", ("x_m", "y_m"), MAX_PATH_BYTES, MAX_PATH_
 
 def read_path_file(path: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """(x, y) [m] of a path CSV; ScenarioError naming the file and line
-    (:func:`exu_bicycle.manoeuvres.pairs_file.read_pairs`: read once per file version)."""
-    return read_pairs(path, PATH_FILE)
+    (:func:`exu_bicycle.manoeuvres.pairs_file.read_pairs`: read once per file version), or
+    the file if the path is longer than :data:`MAX_PATH_LENGTH_M`."""
+    x, y = read_pairs(path, PATH_FILE)
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is a length of inf
+        length = float(np.sum(np.hypot(np.diff(x), np.diff(y))))
+    if not length <= MAX_PATH_LENGTH_M:  # also an overflow to inf
+        raise ScenarioError(f"the path is {length:.4g} m long; at most {MAX_PATH_LENGTH_M:g} m "
+                            f"(it is resampled every {RESAMPLE_SPACING_M:g} m)",
+                            key="steer.file", value=str(path))
+    return x, y
 
 
 def write_path_csv(target, points: np.ndarray, comment: str = "") -> pathlib.Path:
