@@ -247,7 +247,7 @@ def _part_graphics(scenario: Scenario) -> dict[str, list]:
     return {"body": [body], "front": [tyre], "rear": [tyre], "ground": [ground]}
 
 
-def write_solution_file(scenario: Scenario, path: str) -> dict:
+def write_solution_file(scenario: Scenario, path: str, progress: bool = False) -> dict:
     """Solve the scenario with graphics (``build_model(scenario, graphics=True)``) and let
     Exudyn write its own solution file (``settings.solution.file``: every coordinate of the
     three nodes, one row per output step from t = 0, as the sensors: the write period of
@@ -257,6 +257,15 @@ def write_solution_file(scenario: Scenario, path: str) -> dict:
     solve of its own: the default run's model has no graphics and writes no file. It takes
     fixed steps (``simulation.step_schedule = "fixed"``), so that Exudyn writes a row at every
     output step; a scheduled run's steps may be longer than the output step.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    path : str
+        The solution file.
+    progress : bool
+        Show a tqdm bar of the simulated time on stderr (a pre-step function that only reads
+        the time and then runs the driver's, if any: the solve is the same).
 
     Returns
     -------
@@ -273,7 +282,24 @@ def write_solution_file(scenario: Scenario, path: str) -> dict:
     file.write, file.name = True, str(path)
     file.writePeriod = sensor_write_period(scenario.simulation)
     file.writeInitialValues = True
-    return solve(model)[1]
+    if not progress:
+        return solve(model)[1]
+    from tqdm import tqdm
+    end = scenario.simulation.end_time
+    driver = next((f for f in model.user_functions if hasattr(f, "reset")), None)
+    with tqdm(total=end, unit="s", desc=f"{scenario.name} (Exudyn solution file)", leave=True,
+              dynamic_ncols=True, file=sys.stderr,
+              bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3g}/{total:g} s [{elapsed}<{remaining}]") as bar:
+        def pre_step(mbs, t):
+            ok = driver(mbs, t) if driver is not None else True
+            if t - bar.n >= 0.01 * end or t >= end:
+                bar.update(min(t, end) - bar.n)
+            return ok
+        model.mbs.SetPreStepUserFunction(pre_step)
+        model.user_functions.append(pre_step)
+        info = solve(model)[1]
+        bar.update(end - bar.n)  # reached the end (a failure raised above)
+        return info
 
 
 def replay_solution(scenario: Scenario, path: str) -> int:

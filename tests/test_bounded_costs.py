@@ -124,3 +124,101 @@ def test_a_dense_table_matches_the_ode(tmp_path):
                           rtol=1e-10, atol=1e-10, t_eval=result.time, max_step=0.01)
     error = np.abs(result["yaw_rate_deg_s"] - np.degrees(reference.y[5])).max()
     assert np.abs(result["yaw_rate_deg_s"]).max() > 1.0 and error < 0.05, error
+
+
+# --- modes --vary: bounded, with a progress bar; progress bars on a terminal ----------------
+
+def _on_a_terminal(tmp_path, *args):
+    """``python -m exu_bicycle ARGS`` with stderr on a pseudo-terminal (as a user's shell
+    has it; stdout to a file): (exit code, stdout, what the terminal showed)."""
+    import os
+    import pty
+    import subprocess
+    import sys
+    from tests.conftest import ROOT
+    import fcntl
+    import struct
+    import termios
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 120, 0, 0))  # 120 columns
+    with open(tmp_path / "stdout.txt", "w") as stdout:
+        process = subprocess.Popen([sys.executable, "-m", "exu_bicycle", *map(str, args)],
+                                   cwd=ROOT, stdin=subprocess.DEVNULL, stdout=stdout,
+                                   stderr=slave)
+    os.close(slave)
+    shown = b""
+    while True:
+        try:
+            chunk = os.read(master, 65536)
+        except OSError:  # the other end closed (EIO)
+            break
+        if not chunk:
+            break
+        shown += chunk
+    os.close(master)
+    code = process.wait(timeout=600)
+    return code, (tmp_path / "stdout.txt").read_text(), shown.decode(errors="replace")
+
+
+def test_modes_vary_is_bounded(tmp_path, capsys):
+    from exu_bicycle.cli import main
+    from exu_bicycle.cli.modes import MAX_SPEEDS
+    from tests.conftest import SCENARIOS
+    code = main(["modes", str(SCENARIOS / "over.toml"), "--out", str(tmp_path / "out"),
+                 "--vary", f"speed.initial=10:50:{MAX_SPEEDS + 1}"])
+    err = capsys.readouterr().err
+    assert code == 2 and f"at most {MAX_SPEEDS}" in err and "--vary" in err
+    assert len(err.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
+
+
+def test_modes_vary_shows_progress_on_a_terminal(tmp_path):
+    from tests.conftest import SCENARIOS
+    args = ["modes", SCENARIOS / "over.toml", "--out", tmp_path / "out",
+            "--vary", "speed.initial=10:50:3"]
+    code, out, shown = _on_a_terminal(tmp_path, *args)
+    assert code == 0 and "3/3" in shown and "speed" in shown, shown
+    assert out.count("V = ") == 3 and "3/3" not in out
+    code, out, shown = _on_a_terminal(tmp_path, *args, "--quiet")
+    assert code == 0 and "3/3" not in shown and out.count("V = ") == 3
+
+
+SHORT = ["--set", "simulation.end_time=3"]
+
+
+def test_exudyn_solution_shows_progress_and_solves_the_same(tmp_path):
+    """The bar's pre-step function only reads the time: the file is the one written without
+    it (every row equal)."""
+    from tests.conftest import SCENARIOS, run_command
+    args = ["run", SCENARIOS / "critical.toml", "--set", "simulation.end_time=3",
+            "--exudyn-solution"]
+    code, _, shown = _on_a_terminal(tmp_path, *args, "--out", tmp_path / "tty")
+    assert code == 0 and "Exudyn solution file): 100%" in shown, shown
+    assert run_command(*args, "--out", tmp_path / "plain").returncode == 0
+    rows = [[line for line in (tmp_path / d / "critical_exudyn_solution.txt").read_text().splitlines()
+             if not line.startswith("#")] for d in ("tty", "plain")]
+    assert len(rows[0]) == 301 and rows[0] == rows[1]
+
+
+def test_animate_shows_progress_on_a_terminal(tmp_path):
+    from tests.conftest import SCENARIOS
+    code, _, shown = _on_a_terminal(tmp_path, "animate", SCENARIOS / "critical.toml", "--out",
+                                    tmp_path, *SHORT, "--fps", "10")
+    assert code == 0 and "critical: 100%" in shown and "31/31" in shown, shown
+
+
+def test_report_shows_its_stages(monkeypatch, capsys, tmp_path):
+    """write_report's bar names each stage and ends at all of them (the stages themselves are
+    replaced by stubs: the report's files are tested in test_study_outputs)."""
+    from exu_bicycle.study import report
+    monkeypatch.setattr(report, "write_animations", lambda c, o: {})
+    monkeypatch.setattr(report, "write_frequency_outputs", lambda s, o: ([], []))
+    monkeypatch.setattr(report, "steady_state_section", lambda s, o: ([], []))
+    monkeypatch.setattr(report, "write_outputs", lambda s, o: ([], []))
+    monkeypatch.setattr(report, "render", lambda c, r: "")
+    monkeypatch.setattr(report, "frequency_section", lambda s: [])
+    monkeypatch.setattr(report, "motion_lines", lambda c, a: [])
+    report.write_report([], tmp_path, progress=True)
+    err = capsys.readouterr().err
+    assert "report: steady states" in err and "5/5" in err, err
+    report.write_report([], tmp_path, progress=False)
+    assert capsys.readouterr().err == ""

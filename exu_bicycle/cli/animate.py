@@ -25,6 +25,7 @@ def animate_arguments(command: argparse.ArgumentParser) -> None:
     command.add_argument("--fps", type=int, default=DEFAULT_FPS, metavar="N",
                          help=f"frames per second, 1-{MAX_FPS} (default: {DEFAULT_FPS}; a GIF is "
                               "exact at 10, 20, 25, 50)")
+    command.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 MAX_RESULT_BYTES = 1024 * 1024 * 1024
@@ -194,7 +195,7 @@ def animate_command(args) -> int:
                 print(f"exu-bicycle: error: {failure}; nothing animated", file=sys.stderr, flush=True)
                 status = EXIT_FAILURE
                 continue
-        paths, plan = write_animation(item, args.out / f"{name}.gif", args.fps, args.speed_up)
+        paths, plan = _animate_one(item, args.out / f"{name}.gif", args, name)
         rate = 1.0 / plan.frame_duration_s
         skipped = (f", frame skipping: 1 frame in {plan.skip} kept (at most {MAX_FRAMES})"
                    if plan.skip > 1 else "")
@@ -202,6 +203,19 @@ def animate_command(args) -> int:
               f"({len(plan) * plan.frame_duration_s:.1f} s){skipped} -> "
               + ", ".join(map(str, paths)), flush=True)
     return status
+
+
+def _animate_one(result, gif: pathlib.Path, args, name: str):
+    """:func:`exu_bicycle.plotting.animation.write_animation` with a tqdm bar of the frames on
+    stderr (on a terminal, without ``--quiet``)."""
+    from tqdm import tqdm
+    from ..plotting.animation import ffmpeg_available, frame_plan, write_animation
+    frames = len(frame_plan(result["time_s"], args.fps, args.speed_up))
+    files = 2 if ffmpeg_available() else 1
+    show = not getattr(args, "quiet", False) and sys.stderr.isatty()
+    with tqdm(total=frames * files, unit="frame", desc=name, disable=not show, leave=True,
+              dynamic_ncols=True, file=sys.stderr) as bar:
+        return write_animation(result, gif, args.fps, args.speed_up, progress=bar.update)
 
 
 def _check_frame_length(name: str, item, fps: int, speed_up: float) -> None:

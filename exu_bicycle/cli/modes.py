@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 from ..errors import InputError, OptionError
 from .common import EXIT_OK, load_all
@@ -17,6 +18,9 @@ STEADY_COLUMNS = ["steer_deg", "lateral_acceleration_m_s2", "yaw_rate_deg_s", "s
                   "lateral_1_real_1_s", "lateral_1_imag_rad_s", "lateral_2_real_1_s",
                   "lateral_2_imag_rad_s", "speed_pole_1_s", "settling_rad_s2"]
 """``<name>_steady_turn_modes.csv``: one row per held steer angle (docs/results.md)."""
+MAX_SPEEDS = 1000
+"""Most speeds of ``--vary`` (each is one Exudyn linearisation, ~30 ms: 1000 take ~30 s; a root
+locus needs far fewer)."""
 SETTLED_RAD_S2 = 1e-5
 """A turn counts as steady when its yaw rate changed by less than this [rad/s²] over the last
 second of the run: settled turns measured 5e-8 to 9e-7, a car still weaving or spinning 3e-2."""
@@ -32,6 +36,7 @@ def modes_arguments(command: argparse.ArgumentParser) -> None:
                          help="run time from straight ahead (the 5 s steer rise included) before a "
                               "steady turn is linearised "
                               "(default 60)")
+    command.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def _speeds(args, scenario) -> list[float]:
@@ -41,6 +46,9 @@ def _speeds(args, scenario) -> list[float]:
     key, values = parse_vary(args.vary)
     if key != "speed.initial":
         raise OptionError("only speed.initial can be varied here", key="--vary", value=args.vary)
+    if len(values) > MAX_SPEEDS:
+        raise OptionError(f"{len(values)} speeds; at most {MAX_SPEEDS} (one linearisation each)",
+                          key="--vary", value=args.vary)
     for value in values:
         scenario.updated({"speed.initial": value})  # each speed validated as a file would be
     return [float(v) for v in values]
@@ -121,13 +129,19 @@ def modes_command(args) -> int:
         targets["steady"] = check_target(args.out / f"{name}_steady_turn_modes.csv")
         targets["steady_png"] = check_target(args.out / f"{name}_steady_turn_modes.png")
     rows, poles = [], set()
-    for speed in speeds:
-        linearised = straight_running(scenario, speed)
-        theory = theory_modes(scenario, speed)
-        rows += _mode_rows(speed, linearised.modes, theory)
-        poles.add(round(linearised.modes.speed_pole.real, 6))
-        print(f"{name}: V = {speed:g} m/s: multibody {_pair_text(linearised.modes)}; "
-              f"theory {_pair_text(theory)}", flush=True)
+    from tqdm import tqdm
+    progress = len(speeds) > 1 and not getattr(args, "quiet", False) and sys.stderr.isatty()
+    with tqdm(total=len(speeds), unit="speed", disable=not progress, dynamic_ncols=True,
+              file=sys.stderr) as bar:
+        for speed in speeds:
+            linearised = straight_running(scenario, speed)
+            theory = theory_modes(scenario, speed)
+            rows += _mode_rows(speed, linearised.modes, theory)
+            poles.add(round(linearised.modes.speed_pole.real, 6))
+            bar.write(f"{name}: V = {speed:g} m/s: multibody {_pair_text(linearised.modes)}; "
+                      f"theory {_pair_text(theory)}", file=sys.stdout)
+            bar.update()
+    sys.stdout.flush()
     kind, limit = characteristic_speed(scenario)
     comments = [f"exu_bicycle modes of {name}: Exudyn's linearisation at straight running "
                 "(body frame) beside the linear theory's state matrix",

@@ -31,7 +31,7 @@ def solution_path(out: pathlib.Path, scenario) -> pathlib.Path:
     return check_target(out / f"{scenario.name}_exudyn_solution.txt")
 
 
-def write_exudyn_solution(scenario, target: pathlib.Path) -> pathlib.Path:
+def write_exudyn_solution(scenario, target: pathlib.Path, progress: bool = False) -> pathlib.Path:
     """Exudyn's solution file of a scenario (:func:`exu_bicycle.model.write_solution_file`),
     written beside its target and renamed into place when complete; a solver failure leaves
     nothing (it raises :class:`SolverFailure`)."""
@@ -40,7 +40,7 @@ def write_exudyn_solution(scenario, target: pathlib.Path) -> pathlib.Path:
     from ..model import write_solution_file
     temporary = target.with_name(f".{target.name}.{os.getpid()}.tmp")
     try:
-        write_solution_file(scenario, str(temporary))
+        write_solution_file(scenario, str(temporary), progress)
         if not temporary.is_file():
             raise OutputError(target, "Exudyn wrote no solution file")
         os.replace(temporary, target)
@@ -78,7 +78,7 @@ def run_command(args) -> int:
         csv_path, tab_path = write_result_files(result, csv_target, tab_target)  # both or neither
         written = f"{csv_path}, {tab_path}"
         if solution is not None:  # a second solve of the same model, with graphics
-            written += f", {write_exudyn_solution(scenario, solution)}"
+            written += f", {write_exudyn_solution(scenario, solution, sys.stderr.isatty())}"
         print(f"{summary_line(result)} -> {written}", flush=True)
         note = drive_speed_note(result)
         if note:

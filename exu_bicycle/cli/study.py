@@ -31,7 +31,8 @@ def report_command(args) -> int:
     if args.sweep is not None:
         load_report_sweep(args.sweep)  # validate it before anything runs
     check_output_directory(args.out)
-    report, paths = write_report(scenarios, args.out, args.sweep)
+    report, paths = write_report(scenarios, args.out, args.sweep,
+                                 progress=not args.quiet and sys.stderr.isatty())
     print(f"{len(paths)} files and {report} written to {args.out}/")
     return EXIT_OK
 
@@ -40,6 +41,7 @@ def report_arguments(command: argparse.ArgumentParser) -> None:
     command.add_argument("--sweep", type=pathlib.Path, default=None, metavar="SWEEP.toml",
                          help="also run this sweep definition and show its curve "
                               "(e.g. scenarios/sweeps/cog.toml)")
+    command.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def sine_with_dwell_command(args) -> int:

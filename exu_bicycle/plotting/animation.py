@@ -295,7 +295,7 @@ def ffmpeg_available() -> bool:
 
 def write_animation(result, path: str | pathlib.Path, fps: float = DEFAULT_FPS,
                     speed_up: float = 1.0, max_frames: int = MAX_FRAMES,
-                    mp4: bool | None = None) -> tuple[list[pathlib.Path], FramePlan]:
+                    mp4: bool | None = None, progress=None) -> tuple[list[pathlib.Path], FramePlan]:
     """Write the animation of a run as a GIF (and an MP4 beside it with ffmpeg).
 
     Parameters
@@ -308,6 +308,8 @@ def write_animation(result, path: str | pathlib.Path, fps: float = DEFAULT_FPS,
         As for :func:`frame_plan`.
     mp4 : bool, optional
         Write the MP4 too; default: if ffmpeg is on the PATH (:func:`ffmpeg_available`).
+    progress : callable, optional
+        Called with no arguments after each frame of each file is written.
 
     Returns
     -------
@@ -332,6 +334,7 @@ def write_animation(result, path: str | pathlib.Path, fps: float = DEFAULT_FPS,
                                       repeat=False, cache_frame_data=False)
             writer = _blitting_writer(target.suffix.lstrip("."), scene, rate)
             temporary = pathlib.Path(scratch) / f"frames{target.suffix}"
-            animation.save(temporary, writer=writer, dpi=DPI)
+            animation.save(temporary, writer=writer, dpi=DPI, progress_callback=(
+                None if progress is None else lambda frame, total: progress()))
             written.append((target, temporary.read_bytes()))
     return [write_bytes(target, data) for target, data in written], plan

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import pathlib
+import sys
 
 from .._version import __version__
 from ..parameters import Scenario
@@ -179,22 +180,40 @@ def render(comparisons: list[Comparison], reconciliations: list[Reconciliation])
 
 
 def write_report(scenarios: list[Scenario], out: pathlib.Path,
-                 sweep: pathlib.Path | None = None) -> tuple[pathlib.Path, list]:
+                 sweep: pathlib.Path | None = None, progress: bool = False) -> tuple[pathlib.Path, list]:
     """Run the study (and a sweep definition, if given) and write ``out/report.md`` with all
-    the files it refers to."""
+    the files it refers to; ``progress`` shows a tqdm bar of its stages on stderr."""
+    from tqdm import tqdm
     from ..export.atomic import write_text
-    comparisons, paths = write_outputs(scenarios, out)
-    animations = write_animations(comparisons, out)
-    text = render(comparisons, [reconcile(s) for s in scenarios if s.steer.RECONCILE])
-    studies, frequency_paths = write_frequency_outputs(scenarios, out)
-    steady_lines, steady_paths = steady_state_section(scenarios, out)
-    sections = [frequency_section(studies), steady_lines, motion_lines(comparisons, animations)]
-    paths += [*animations.values(), *frequency_paths, *steady_paths]
-    text += "".join("\n" + "\n".join(lines) + "\n" for lines in sections if lines)
-    if sweep is not None:
-        section = run_sweep_section(sweep, out)
-        paths += [section.table, section.figure]
-        text += "\n" + "\n".join(sweep_lines(section))
+    stages = ["runs and figures", "animations", "reconciliation", "frequency responses",
+              "steady states"] + (["sweep"] if sweep is not None else [])
+    with tqdm(total=len(stages), unit="stage", disable=not progress, leave=True,
+              dynamic_ncols=True, file=sys.stderr) as bar:
+        def stage(name: str):
+            bar.set_description(f"report: {name}")
+
+        def done():
+            bar.update()
+        stage(stages[0])
+        comparisons, paths = write_outputs(scenarios, out)
+        done(), stage(stages[1])
+        animations = write_animations(comparisons, out)
+        done(), stage(stages[2])
+        text = render(comparisons, [reconcile(s) for s in scenarios if s.steer.RECONCILE])
+        done(), stage(stages[3])
+        studies, frequency_paths = write_frequency_outputs(scenarios, out)
+        done(), stage(stages[4])
+        steady_lines, steady_paths = steady_state_section(scenarios, out)
+        done()
+        sections = [frequency_section(studies), steady_lines, motion_lines(comparisons, animations)]
+        paths += [*animations.values(), *frequency_paths, *steady_paths]
+        text += "".join("\n" + "\n".join(lines) + "\n" for lines in sections if lines)
+        if sweep is not None:
+            stage(stages[5])
+            section = run_sweep_section(sweep, out)
+            paths += [section.table, section.figure]
+            text += "\n" + "\n".join(sweep_lines(section))
+            done()
     return write_text(out / "report.md", text), paths
 
 
