@@ -391,7 +391,8 @@ def test_a_sine_that_returns_to_straight_has_no_r_inf():
     empty in their rows (it was sin(2π·10000)'s rounding residue, 1e-11 deg/s)."""
     from exu_bicycle.study.frequency import stepped_base
     from exu_bicycle.sweeps.point import car_row
-    base = stepped_base(_car("critical"), 0.7, 40.0)
+    swept = exu_bicycle.load_scenario(ROOT / "scenarios" / "swept_sine.toml")
+    base = stepped_base(swept, 0.304, 40.0)  # a default stepped frequency of swept_sine.toml
     assert base.steer.final_angle == 0.0
     assert car_row(base)["r_inf_deg_s"] is None
     step = car_row(_car("critical"))

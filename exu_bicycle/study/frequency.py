@@ -350,8 +350,9 @@ def summary_text(study: FrequencyStudy) -> str:
     coarse = ""
     if coarse_bracket(study.bracket):
         low, high = study.bracket
-        coarse = (f", interpolated between {low:g} and {high:g} Hz: the grid is too coarse to "
-                  f"bracket it (more than x{BANDWIDTH_BRACKET_RATIO:g}; add frequencies there)")
+        coarse = (f"; the multibody's interpolated between {low:g} and {high:g} Hz: the grid is "
+                  f"too coarse to bracket it (more than x{BANDWIDTH_BRACKET_RATIO:g} apart; add "
+                  "frequencies there)")
     return (f"{head}; yaw-rate resonance "
             f"{format_metric(mb['yaw_rate_resonance_frequency_hz'])} Hz "
             f"(theory {format_metric(th['yaw_rate_resonance_frequency_hz'])}), bandwidth "
