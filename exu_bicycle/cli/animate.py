@@ -178,7 +178,7 @@ def animate_command(args) -> int:
     inputs = _inputs(args)
     check_output_directory(args.out)
     from ..export.atomic import check_target
-    from ..plotting.animation import MAX_FRAMES, ffmpeg_available, write_animation
+    from ..plotting.animation import MAX_FRAMES, ffmpeg_available
     from ..simulate import simulate
     for name, item in inputs:
         check_target(args.out / f"{name}.gif")
