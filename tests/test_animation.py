@@ -352,6 +352,11 @@ def test_a_speed_up_too_slow_for_a_gif_is_refused(short_run, tmp_path, capsys):
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert not target.exists() or not any(target.iterdir())
     slowest = float(err.rsplit("use at least ", 1)[1])
+    for tiny in ("1e-300", "1e-320"):  # frames past any float: still one line
+        assert main(["animate", str(out / "critical.csv"), "--out", str(target),
+                     "--speed-up", tiny]) == 2
+        err = capsys.readouterr().err
+        assert f"--speed-up = {float(tiny)!r}" in err and "Traceback" not in err, err
     assert frame_plan(result["time_s"], 20, slowest).frame_duration_s <= GIF_MAX_FRAME_S
     assert frame_plan(result["time_s"], 20, 0.5 * slowest).frame_duration_s > GIF_MAX_FRAME_S
 

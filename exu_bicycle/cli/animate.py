@@ -226,12 +226,17 @@ def _check_frame_length(name: str, item, fps: int, speed_up: float) -> None:
     from ..plotting.animation import MAX_FRAMES, frame_plan
     end = (float(item["time_s"][-1]) if hasattr(item, "columns")
            else item.simulation.end_time)
-    plan = frame_plan(np.array([0.0, end]), fps, speed_up)
-    if plan.frame_duration_s <= GIF_MAX_FRAME_S:
-        return
+    shortest = end / (speed_up * (MAX_FRAMES - 1))  # a frame lasts at least this [s]
+    if shortest <= GIF_MAX_FRAME_S:  # then the plan is finite: its own frame length decides
+        length = frame_plan(np.array([0.0, end]), fps, speed_up).frame_duration_s
+        if length <= GIF_MAX_FRAME_S:
+            return
+    else:
+        length = shortest
     slowest = end / ((MAX_FRAMES - 1) * math.floor(GIF_MAX_FRAME_S * fps) / fps)
     digits = 10.0 ** (math.floor(math.log10(slowest)) - 1)
-    raise OptionError(f"frames of {plan.frame_duration_s:.4g} s for the {end:g}-s run of {name}; "
+    frames = f"frames of {length:.4g} s" if math.isfinite(length) else "frames beyond 1e308 s"
+    raise OptionError(f"{frames} for the {end:g}-s run of {name}; "
                       f"a GIF frame lasts at most {GIF_MAX_FRAME_S:g} s: use at least "
                       f"{math.ceil(slowest / digits) * digits:.2g}", key="--speed-up",
                       value=speed_up)
