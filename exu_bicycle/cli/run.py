@@ -31,7 +31,8 @@ def solution_path(out: pathlib.Path, scenario) -> pathlib.Path:
     return check_target(out / f"{scenario.name}_exudyn_solution.txt")
 
 
-def write_exudyn_solution(scenario, target: pathlib.Path, outputs=None) -> pathlib.Path:
+def write_exudyn_solution(scenario, target: pathlib.Path, outputs=None,
+                          progress: bool = False) -> pathlib.Path:
     """Exudyn's solution file of a scenario (:func:`exu_bicycle.model.write_solution_file`),
     written beside its target and renamed into place when complete — with the run's other
     files when ``outputs`` (an open :class:`~exu_bicycle.export.atomic.OutputSet` holding
@@ -43,7 +44,7 @@ def write_exudyn_solution(scenario, target: pathlib.Path, outputs=None) -> pathl
     outputs = OutputSet([target]) if own else outputs
     temporary = outputs.temporary(target)
     try:
-        write_solution_file(scenario, str(temporary))
+        write_solution_file(scenario, str(temporary), progress)
         if not temporary.is_file():
             raise OutputError(target, "Exudyn wrote no solution file")
     except BaseException as error:
@@ -88,7 +89,9 @@ def run_command(args) -> int:
                 csv_path, tab_path = write_result_files(result, csv_target, tab_target)
                 written = f"{csv_path}, {tab_path}"
                 if solution is not None:  # a second solve of the same model, with graphics
-                    written += f", {write_exudyn_solution(scenario, solution, outputs)}"
+                    solution_file = write_exudyn_solution(scenario, solution, outputs,
+                                                          progress=sys.stderr.isatty())
+                    written += f", {solution_file}"
         if failed is not None:
             print(failed, file=sys.stderr, flush=True)
             status = EXIT_FAILURE

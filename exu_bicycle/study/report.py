@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import pathlib
+import sys
 
 from .._version import __version__
 from ..parameters import Scenario
@@ -44,7 +45,8 @@ def write_outputs(scenarios: list[Scenario], out: pathlib.Path) -> tuple[list[Co
 # --- sections -----------------------------------------------------------------------------------
 
 def _cars_section(comparisons: list[Comparison]) -> list[str]:
-    angles = sorted({math.degrees(c.scenario.steer.final_angle) for c in comparisons})
+    angles = sorted({math.degrees(c.scenario.steer.final_angle) for c in comparisons
+                     if c.scenario.steer.final_angle})
     lines = ["## The cars and the linear theory", "",
              "| car | a [m] | F/R | V [m/s] | ζ (study) | ζ | class | ω_n [rad/s] | r∞ [°/s] | "
              "K [°/g] | characteristic / critical speed [m/s] |",
@@ -54,7 +56,8 @@ def _cars_section(comparisons: list[Comparison]) -> list[str]:
         table = derivation_values(s)
         label, speed = characteristic_speed(s)
         front = 100 * s.vehicle.cog_to_rear_axle / s.vehicle.wheelbase
-        r_inf = None if table["zeta"] is None else math.degrees(table["r_inf"])
+        held = s.steer.final_angle  # 0: the input returns to straight, no steady turn
+        r_inf = None if table["zeta"] is None or not held else math.degrees(table["r_inf"])
         lines.append(
             f"| {s.name} | {s.vehicle.cog_to_front_axle:.2f} | {front:.0f}/{100 - front:.0f} | "
             f"{s.speed.initial:g} | {number((study_numbers(s) or {}).get('zeta'))} | "
@@ -65,8 +68,11 @@ def _cars_section(comparisons: list[Comparison]) -> list[str]:
     unstable = [c.scenario.name for c in comparisons if printed_nr_stiffness(c.scenario) <= 0.0]
     printed = (f"with the printed minus, k ≤ 0 — an unstable car — for {', '.join(unstable)}"
                if unstable else "the printed minus gives other ζ values")
-    lines += ["", f"r∞ at the scenario's held steer angle ({', '.join(map(angle, angles))}); — where "
-              "the car is past its critical speed. The derivation tables are in "
+    returning = any(not c.scenario.steer.final_angle for c in comparisons)
+    lines += ["", f"r∞ at the scenario's held steer angle ({', '.join(map(angle, angles)) or 'none'}); "
+              "— where the car is past its critical speed"
+              + (" or its input returns to straight ahead (no held steer, no steady turn)"
+                 if returning else "") + ". The derivation tables are in "
               "`<car>_derivation.csv` (SI units). Corrections to the study's printed formulas: "
               f"N_r = +(a²Cf + b²Cr)/V ({printed}; the plus reproduces the study's ζ column), c "
               "carries a leading minus, the initial yaw acceleration is N_δ δ / I_z, and the "
@@ -174,22 +180,40 @@ def render(comparisons: list[Comparison], reconciliations: list[Reconciliation])
 
 
 def write_report(scenarios: list[Scenario], out: pathlib.Path,
-                 sweep: pathlib.Path | None = None) -> tuple[pathlib.Path, list]:
+                 sweep: pathlib.Path | None = None, progress: bool = False) -> tuple[pathlib.Path, list]:
     """Run the study (and a sweep definition, if given) and write ``out/report.md`` with all
-    the files it refers to."""
+    the files it refers to; ``progress`` shows a tqdm bar of its stages on stderr."""
+    from tqdm import tqdm
     from ..export.atomic import write_text
-    comparisons, paths = write_outputs(scenarios, out)
-    animations = write_animations(comparisons, out)
-    text = render(comparisons, [reconcile(s) for s in scenarios if s.steer.RECONCILE])
-    studies, frequency_paths = write_frequency_outputs(scenarios, out)
-    steady_lines, steady_paths = steady_state_section(scenarios, out)
-    sections = [frequency_section(studies), steady_lines, motion_lines(comparisons, animations)]
-    paths += [*animations.values(), *frequency_paths, *steady_paths]
-    text += "".join("\n" + "\n".join(lines) + "\n" for lines in sections if lines)
-    if sweep is not None:
-        section = run_sweep_section(sweep, out)
-        paths += [section.table, section.figure]
-        text += "\n" + "\n".join(sweep_lines(section))
+    stages = ["runs and figures", "animations", "reconciliation", "frequency responses",
+              "steady states"] + (["sweep"] if sweep is not None else [])
+    with tqdm(total=len(stages), unit="stage", disable=not progress, leave=True,
+              dynamic_ncols=True, file=sys.stderr) as bar:
+        def stage(name: str):
+            bar.set_description(f"report: {name}")
+
+        def done():
+            bar.update()
+        stage(stages[0])
+        comparisons, paths = write_outputs(scenarios, out)
+        done(), stage(stages[1])
+        animations = write_animations(comparisons, out)
+        done(), stage(stages[2])
+        text = render(comparisons, [reconcile(s) for s in scenarios if s.steer.RECONCILE])
+        done(), stage(stages[3])
+        studies, frequency_paths = write_frequency_outputs(scenarios, out)
+        done(), stage(stages[4])
+        steady_lines, steady_paths = steady_state_section(scenarios, out)
+        done()
+        sections = [frequency_section(studies), steady_lines, motion_lines(comparisons, animations)]
+        paths += [*animations.values(), *frequency_paths, *steady_paths]
+        text += "".join("\n" + "\n".join(lines) + "\n" for lines in sections if lines)
+        if sweep is not None:
+            stage(stages[5])
+            section = run_sweep_section(sweep, out)
+            paths += [section.table, section.figure]
+            text += "\n" + "\n".join(sweep_lines(section))
+            done()
     return write_text(out / "report.md", text), paths
 
 
