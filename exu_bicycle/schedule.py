@@ -29,7 +29,9 @@ The rules (every step is also at most ``simulation.max_solver_step``):
 4. **The modes.** After each breakpoint a transient of the car's modes λ_i (the linear
    bicycle's (β, r) eigenvalues at the straight-running speed at the breakpoint,
    :func:`straight_speed`, tyres' slope at zero slip, and the drive-mode speed mode −σ_u)
-   follows. A second-order method's error per step goes as
+   follows; after a corner of a speed ramp (``speed_breakpoints``: the fed-forward
+   acceleration jumps) the speed controller's mode −k_u does too, decaying on its own whatever
+   the tyres. A second-order method's error per step goes as
    h³ |x'''|, and x''' of the transient as Σ|λ_i|³ e^{Re λ_i τ}, τ the time since the
    breakpoint; so h(τ) = :data:`CAR_STEP` / (Σ|λ_i|³ e^{Re λ_i τ})^{1/3} keeps the error
    per step of the start (≈ CAR_STEP / max|λ_i|) while the transient decays. h(τ) is used
@@ -61,7 +63,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .physics.speed_control import speed_breakpoints
+from .physics.speed_control import SPEED_GAIN, speed_breakpoints
 
 CAR_STEP = 0.1
 """h·max|λ| just after a breakpoint (rule 4)."""
@@ -144,6 +146,7 @@ def step_schedule(scenario) -> tuple[Segment, ...]:
         if knots[-1] + tolerance < t < end - tolerance:
             knots.append(t)
     knots.append(end)
+    speed_knots = [float(t) for t in speed_breakpoints(scenario.speed)]
     scales = time_scales(scenario)
     largest = simulation.max_solver_step
     first = float(min(breakpoints)) if breakpoints else end
@@ -160,6 +163,9 @@ def step_schedule(scenario) -> tuple[Segment, ...]:
             if abs(speed - modes_speed) > 0.01 * modes_speed:  # the modes at the speed then
                 modes, modes_speed = time_scales(scenario, left)["modes"], speed
             pieces = _mode_steps(modes, left, left, right, largest, grow=scales["decaying"])
+        if any(abs(left - t) <= tolerance for t in speed_knots):  # the controller's transient
+            pieces = _finest(pieces, _mode_steps(scales["controller_modes"], left, left, right,
+                                                 largest, grow=True))
         for a, b, h in pieces:
             h = min(h, input_step, largest)
             cuts = max(1, math.ceil((b - a) / span - 1e-9))
@@ -264,6 +270,17 @@ def _mode_steps(modes: np.ndarray, origin: float, left: float, right: float, lar
     return pieces
 
 
+def _finest(first: list[tuple[float, float, float]],
+            second: list[tuple[float, float, float]]) -> list[tuple[float, float, float]]:
+    """Two (a, b, h) piece lists over the same stretch as one: the smaller h everywhere."""
+    cuts = sorted({a for a, _, _ in first} | {a for a, _, _ in second} | {first[-1][1]})
+
+    def at(pieces, t):
+        return next(h for a, b, h in pieces if a <= t < b)
+
+    return [(a, b, min(at(first, a), at(second, a))) for a, b in zip(cuts[:-1], cuts[1:])]
+
+
 def _input_steps(steer, knots) -> list[float]:
     """Rule 3's bound on each stretch between knots, from δ sampled inside each: 64 points
     and one every 5 ms, the largest second difference over the stretch (all stretches in one
@@ -325,12 +342,16 @@ def time_scales(scenario, at: float = 0.0) -> dict:
         speed_modes = speed_modes[speed_modes.real < 0.0]
     else:  # the controller starts at its target
         speed_modes = np.zeros(0, dtype=complex)
+    # the speed controller's own mode, du/dt = -k_u (u - u_0): a ramp's corner (its fed-forward
+    # acceleration jumps) starts a transient of it (rule 4 after a speed breakpoint)
+    controller_modes = np.array([-SPEED_GAIN] if speed.mode == "ramp" else [], dtype=complex)
     modes = np.concatenate([car, speed_modes])
     stable = bool(np.all(car.real < 0.0))
     offset = 0.0
     if speed.mode == "drive" and speed.drag_coefficient > 0.0:
         offset = abs(math.sqrt(speed.drive_force / speed.drag_coefficient) - speed.initial) / speed.initial
-    return {"modes": modes, "speed_modes": speed_modes, "speed_offset": offset,
+    return {"modes": modes, "speed_modes": speed_modes, "controller_modes": controller_modes,
+            "speed_offset": offset,
             "decaying": stable and scenario.tyres.model == "linear"}
 
 

@@ -17,6 +17,7 @@ import pytest
 import exu_bicycle
 from exu_bicycle import schedule
 from exu_bicycle.manoeuvres import SHAPES, Step
+from exu_bicycle.physics import speed_control
 from exu_bicycle.result import COLUMNS, SolverFailure
 
 from tests.conftest import ROOT, SCENARIOS
@@ -196,6 +197,32 @@ def test_the_step_ramp_is_taken_in_fine_steps_and_the_input_sets_the_sine_step()
     inside = [s for s in schedule.step_schedule(sine) if 1.0 <= s.start < 3.0]
     assert max(s.step for s in inside) <= schedule.INPUT_STEP / (2 * math.pi * 0.5) * (1 + 1e-9)
 
+
+
+def test_a_speed_ramp_corner_before_the_steer_starts_the_controllers_transient():
+    # issue 19 item 10: a ramp from 10 m/s at 1 s, before the critical car's 2 deg step at 2 s.
+    # The ramp's corners (1 s and its end, 6 s here) jump the fed-forward acceleration by
+    # 0.2 m/s^2; the controller's mode (-k_u = -20 1/s) rings from them and takes rule 4's
+    # steps. The reference speed is the closed form the controller holds (u = u_0: the
+    # feed-forward and the cancelled r v and front pull leave du/dt = k_u (u_0 - u)). Before
+    # the fix the corner at 1 s lay inside a 0.1 s segment: 0.0066 m/s off at 1.07 s. Measured
+    # after: 4.3e-4 m/s at the corners, 3e-6 m/s elsewhere; the fixed 0.01 s step gives
+    # 0.0009 m/s at the corners, so the bar is that figure.
+    scenario = exu_bicycle.load_scenario(SCENARIOS / "critical.toml", {
+        "speed.mode": "ramp", "speed.initial": 10.0, "speed.ramp_rate": 0.2,
+        "speed.ramp_start": 1.0, "speed.ramp_end_speed": 11.0, "steer.angle_deg": 2.0,
+        "simulation.end_time": 8.0})
+    result = exu_bicycle.simulate(scenario)
+    reference = 10.0 + np.clip(0.2 * (result.time - 1.0), 0.0, 1.0)
+    error = np.abs(result["forward_speed_m_s"] - reference)
+    assert error.max() < 9e-4, (error.max(), result.time[error.argmax()])
+    corners = (np.abs(result.time - 1.0) < 0.3) | (np.abs(result.time - 6.0) < 0.3)
+    assert error[~corners].max() < 1e-5, error[~corners].max()
+    segments = schedule.step_schedule(scenario)
+    for corner in (1.0, 6.0):  # a segment starts there, in the controller's first step
+        after = [s for s in segments if abs(s.start - corner) < 1e-9]
+        assert after and after[0].knot, (corner, segments[:3])
+        assert after[0].step <= schedule.CAR_STEP / speed_control.SPEED_GAIN * (1 + 1e-9), after
 
 def test_fixed_mode_and_closed_loop_inputs_get_one_fixed_segment():
     fixed = exu_bicycle.Scenario().updated({"simulation.step_schedule": "fixed"})
