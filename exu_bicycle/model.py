@@ -61,7 +61,7 @@ from exudyn.rigidBodyUtilities import RigidBodyInertia
 from .mathops import MATH, interp_clamped_sum
 from .parameters import Scenario
 from .result import SolverFailure
-from .schedule import fixed_schedule, step_schedule
+from . import schedule as _schedule
 from .physics.speed_control import longitudinal_force, traction_limit
 from .physics.tyres import axle_velocity, lateral_force, slip_angle
 
@@ -127,6 +127,8 @@ class Model:
     """The solver's schedule (:func:`exu_bicycle.schedule.step_schedule`)."""
     scheduled: bool = False
     """Whether the schedule is not the fixed step (then the sensors are :data:`KINEMATICS`)."""
+    bounds: Any = None
+    """What a scheduled solve checks after each segment (:func:`exu_bicycle.schedule.response_bounds`)."""
 
 
 def build_model(scenario: Scenario, graphics: bool = False) -> Model:
@@ -195,8 +197,11 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
             markerNumbers=[frame, ground_frame], stiffness=zero, damping=zero))
         kept.append(_attach(mbs, item, "springForceTorqueUserFunction", functions[name], symbolic))
 
-    segments = step_schedule(scenario)
-    scheduled = segments != fixed_schedule(scenario)
+    planned = scenario.simulation.step_schedule != "fixed" and not closed_loop
+    scales = _schedule.time_scales(scenario) if planned else None  # computed once for both
+    segments = _schedule.step_schedule(scenario, scales)
+    scheduled = segments != _schedule.fixed_schedule(scenario)
+    bounds = _schedule.response_bounds(scenario, scales) if scheduled else None
     sensors = {name: mbs.AddSensor(items.SensorBody(bodyNumber=parts[p], storeInternal=True,
                                                     writeToFile=False, outputVariableType=kind))
                for name, (p, kind) in (KINEMATICS if scheduled else SENSORS).items()}
@@ -208,7 +213,7 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
     mbs.Assemble()
     return Model(scenario=scenario, system=system, mbs=mbs, settings=_settings(scenario),
                  parts=parts, sensors=sensors, build_time_s=time.perf_counter() - started,
-                 user_functions=kept, segments=segments, scheduled=scheduled)
+                 user_functions=kept, segments=segments, scheduled=scheduled, bounds=bounds)
 
 
 GROUND_GRID_M = 5.0
@@ -659,21 +664,29 @@ def _solve_segments(model: Model) -> tuple[dict[str, np.ndarray], dict]:
     mbs, settings = model.mbs, model.settings
     integration = settings.timeIntegration
     settings.solution.sensors.writePeriod = 0.0
-    bounds = response_bounds(scenario)
+    bounds = model.bounds if model.bounds is not None else response_bounds(scenario)
     current, initial = exu.ConfigurationType.Current, exu.ConfigurationType.Initial
     late = 1e-12 * max(1.0, scenario.simulation.end_time)  # a segment ends within this of its end
     accepted = {name: [] for name in model.sensors}
     totals = {"newton": 0, "jacobians": 0, "redone": 0}
     solver = None
+    rate_sensor = model.sensors["body_angular_velocity"]
+    rate_rate_sensor = model.sensors["body_angular_acceleration"]
+    rows = []  # the current solver's accepted rows (indices into its stored sensor data)
 
-    def stored():
-        return {name: np.asarray(mbs.GetSensorStoredData(sensor), dtype=float)
-                for name, sensor in model.sensors.items()}
+    def keep_rows():
+        """Every sensor's accepted rows of the current solver, read once (a restart clears them)."""
+        if rows:
+            index = np.concatenate(rows)
+            for name, sensor in model.sensors.items():
+                accepted[name].append(np.asarray(mbs.GetSensorStoredData(sensor), dtype=float)[index])
+            rows.clear()
 
     def restart(segment, state):
         """A fresh solver at the segment's start, from ``state`` (system state, accelerations)."""
         nonlocal solver
         if solver is not None:
+            keep_rows()
             totals["newton"] += int(solver.it.newtonStepsCount)
             totals["jacobians"] += int(solver.it.newtonJacobiCount)
             solver.FinalizeSolver(mbs, settings)
@@ -711,17 +724,18 @@ def _solve_segments(model: Model) -> tuple[dict[str, np.ndarray], dict]:
                     ok = bool(solver.SolveSteps(mbs, settings))
                 except exu.SolverError:
                     ok = False
-                data = stored()
-                if data["body_angular_velocity"].ndim != 2:
+                rate = np.asarray(mbs.GetSensorStoredData(rate_sensor), dtype=float)  # what the checks need
+                if rate.ndim != 2:
                     break
                 first = taken - 1 if taken else 0  # the segment's rows, its start included
-                times = data["body_angular_velocity"][first:, 0]
-                once = np.concatenate([[True], np.diff(times) > late])  # SolveSteps repeats its start
-                new = {name: values[first:][once] for name, values in data.items()}
+                once = np.concatenate([[True], np.diff(rate[first:, 0]) > late])  # SolveSteps repeats its start
+                new = np.arange(first, len(rate))[once]
                 if not ok:
                     break
-                rotation, response = step_excess(segment, bounds, new["body_angular_velocity"][:, 3],
-                                                 new["body_angular_acceleration"][:, 3])
+                yaw_rate = rate[new, 3]
+                rotation, response = step_excess(
+                    segment, bounds, yaw_rate,
+                    np.asarray(mbs.GetSensorStoredData(rate_rate_sensor), dtype=float)[new, 3])
                 excess = max(rotation, response)
                 if excess <= 1.0 or attempt == 3:
                     break
@@ -730,18 +744,18 @@ def _solve_segments(model: Model) -> tuple[dict[str, np.ndarray], dict]:
                 fresh = True
             used.append(segment)
             skip = 0 if index == 0 else 1  # its start row is the last segment's end
-            if data["body_angular_velocity"].ndim == 2:
-                for name, values in new.items():
-                    if len(values) > skip:
-                        accepted[name].append(values[skip:])
-                taken = len(data["body_angular_velocity"])
+            if rate.ndim == 2:
+                if len(new) > skip:
+                    rows.append(new[skip:])
+                taken = len(rate)
             if not ok:
                 stopped = float(solver.it.currentTime)
                 break
-            turning = turning_step(new["body_angular_velocity"][:, 3], bounds)
+            turning = turning_step(yaw_rate, bounds)
             if response > 0.0 and (segment.count > planned.count or math.isfinite(response_step)):
                 response_step = segment.step * min(RESPONSE_GROWTH, 0.9 / max(response, 1e-12))
         if solver is not None:
+            keep_rows()
             totals["newton"] += int(solver.it.newtonStepsCount)
             totals["jacobians"] += int(solver.it.newtonJacobiCount)
             solver.FinalizeSolver(mbs, settings)

@@ -121,12 +121,14 @@ def fixed_schedule(scenario) -> tuple[Segment, ...]:
                     (simulation.sample_count - 1) * simulation.solver_substeps),)
 
 
-def step_schedule(scenario) -> tuple[Segment, ...]:
+def step_schedule(scenario, scales: dict | None = None) -> tuple[Segment, ...]:
     """The solver's segments for a scenario (module docstring).
 
     Parameters
     ----------
     scenario : exu_bicycle.parameters.Scenario
+    scales : dict, optional
+        ``time_scales(scenario)``, if the caller has it (computed here otherwise).
 
     Returns
     -------
@@ -147,7 +149,7 @@ def step_schedule(scenario) -> tuple[Segment, ...]:
             knots.append(t)
     knots.append(end)
     speed_knots = [float(t) for t in speed_breakpoints(scenario.speed)]
-    scales = time_scales(scenario)
+    scales = time_scales(scenario) if scales is None else scales
     largest = simulation.max_solver_step
     first = float(min(breakpoints)) if breakpoints else end
     inputs = _input_steps(scenario.steer, knots)
@@ -176,10 +178,11 @@ def step_schedule(scenario) -> tuple[Segment, ...]:
     return tuple(_merged(segments, span))
 
 
-def response_bounds(scenario) -> Bounds:
+def response_bounds(scenario, scales: dict | None = None) -> Bounds:
     """Rules 5 and 6 as the solve checks them: the response check for nonlinear tyres or a
-    car with a mode that does not decay."""
-    scales = time_scales(scenario)
+    car with a mode that does not decay (``scales``: ``time_scales(scenario)`` if the caller
+    has it)."""
+    scales = time_scales(scenario) if scales is None else scales
     return Bounds(response=None if scales["decaying"] else RESPONSE_TOLERANCE)
 
 
