@@ -78,6 +78,16 @@ NEWTON_RELATIVE_TOLERANCE = 1e-5
 accuracy at h = 0.01 s (the step's discretisation error dominates); 1e-4 already costs
 accuracy on the overdamped car (0.029 deg/s from the converged ODE), 1e-5 does not."""
 
+NEWTON_ABSOLUTE_TOLERANCE = 2.0
+"""Newton absolute tolerance of a scheduled solve (Exudyn's ``newton.absoluteTolerance`` on its
+residual norm; default 1e-10), so that a step whose residual is already that small after its
+first update stops there. Measured on the study's cars with the schedule: 18-28 % fewer Newton
+iterations, the yaw rate's error from the independent ODE within the schedule's budget
+(docs/performance.md); 10 costs accuracy (0.04-0.05 deg/s). A 0.05 deg steer (a linear
+response: the Jacobian makes the first update exact) is unchanged. Only with linear tyres and
+decaying modes: the study's tyre function doubled its error with it (0.059 -> 0.118 deg/s).
+The fixed schedule keeps Exudyn's default (bit for bit as before the schedule)."""
+
 JACOBIAN_CONTRACTIVITY = 0.2
 JACOBIAN_AFTER_ITERATIONS = 2
 """Modified Newton keeps its Jacobian across steps; the tyre forces' Jacobian turns with
@@ -211,7 +221,7 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
             outputVariableType=exu.OutputVariableType.Displacement))
         kept.append(_attach_driver(mbs, scenario, parts["body"], command))
     mbs.Assemble()
-    return Model(scenario=scenario, system=system, mbs=mbs, settings=_settings(scenario),
+    return Model(scenario=scenario, system=system, mbs=mbs, settings=_settings(scenario, scheduled and bounds.response is None),
                  parts=parts, sensors=sensors, build_time_s=time.perf_counter() - started,
                  user_functions=kept, segments=segments, scheduled=scheduled, bounds=bounds)
 
@@ -424,10 +434,12 @@ def _user_functions(scenario: Scenario, ops, command: DriverCommand | None = Non
     return {"steer": steer_offset, "front": tyre("front"), "rear": tyre("rear"), "drive": drive}
 
 
-def _settings(scenario: Scenario):
+def _settings(scenario: Scenario, absolute: bool = False):
     """Generalized-alpha (index 3) with modified Newton, ``solver_substeps`` steps per output
     sample (steps of ``simulation.solver_step`` <= ``max_solver_step``); the sensors write
-    every output step (:func:`sensor_write_period`).
+    every output step (:func:`sensor_write_period`). ``absolute``: Newton also stops at
+    :data:`NEWTON_ABSOLUTE_TOLERANCE` (a scheduled solve of a car whose modes decay, linear
+    tyres).
 
     Modified Newton is Exudyn's default and is kept on purpose: on the first, 3D-node version
     of this model (Exudyn 1.13), full Newton or a Jacobian update every step gave wrong yaw
@@ -443,6 +455,8 @@ def _settings(scenario: Scenario):
     integration.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
     integration.newton.modifiedNewtonContractivity = JACOBIAN_CONTRACTIVITY
     integration.newton.maxModifiedNewtonIterations = JACOBIAN_AFTER_ITERATIONS
+    if absolute:
+        integration.newton.absoluteTolerance = NEWTON_ABSOLUTE_TOLERANCE
     settings.solution.file.write = False
     settings.solution.sensors.writePeriod = sensor_write_period(simulation)
     settings.show.statistics = False
