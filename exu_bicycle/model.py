@@ -78,15 +78,15 @@ NEWTON_RELATIVE_TOLERANCE = 1e-5
 accuracy at h = 0.01 s (the step's discretisation error dominates); 1e-4 already costs
 accuracy on the overdamped car (0.029 deg/s from the converged ODE), 1e-5 does not."""
 
-NEWTON_ABSOLUTE_TOLERANCE = 2.0
-"""Newton absolute tolerance of a scheduled solve (Exudyn's ``newton.absoluteTolerance`` on its
-residual norm; default 1e-10), so that a step whose residual is already that small after its
-first update stops there. Measured on the study's cars with the schedule: 18-28 % fewer Newton
-iterations, the yaw rate's error from the independent ODE within the schedule's budget
-(docs/performance.md); 10 costs accuracy (0.04-0.05 deg/s). A 0.05 deg steer (a linear
-response: the Jacobian makes the first update exact) is unchanged. Only with linear tyres and
-decaying modes: the study's tyre function doubled its error with it (0.059 -> 0.118 deg/s).
-The fixed schedule keeps Exudyn's default (bit for bit as before the schedule)."""
+NEWTON_ABSOLUTE_TOLERANCE = 0.01
+"""Newton absolute tolerance of a scheduled solve of a linear-tyre car (Exudyn's
+``newton.absoluteTolerance`` on its residual norm; default 1e-10): a step whose residual is that
+small after an update stops there. Measured: 3-9 % fewer Newton iterations on the study's cars
+at the same error from the independent ODE; a constant-speed car at 0.05 deg steer keeps its
+speed within 2.7e-7 m/s (0.1: 2.8e-6; 1: 1.8e-5, the residual left is a force the speed
+controller has to hold). 1-2 saves 20-28 % but leaves the constant speed drifting and moved
+the study's tyre function from 0.059 to 0.118 deg/s. The fixed schedule and nonlinear tyres
+keep Exudyn's default (the fixed step bit for bit as before the schedule)."""
 
 JACOBIAN_CONTRACTIVITY = 0.2
 JACOBIAN_AFTER_ITERATIONS = 2

@@ -69,11 +69,11 @@ CAR_STEP = 0.1
 """h·max|λ| just after a breakpoint (rule 4)."""
 INPUT_STEP = 0.15
 """h·ω_δ inside a stretch of the input (rule 3)."""
-ROTATION_STEP = 0.065
-"""h·|r|^(3/2) [s (rad/s)^(3/2)] (rule 5): the heading turned per step, h·|r|, at most 0.065 rad
-at 1 rad/s, less at higher yaw rates (the error the rotation leaves grows as h²|r|³; the
-study's cars at 62-121 °/s are 0.010-0.017 °/s from the independent ODE with it, 0.02 the
-budget; 0.07 takes them to 0.022)."""
+ROTATION_STEP = 0.055
+"""h·|r|^(3/2) [s (rad/s)^(3/2)] (rule 5): the heading turned per step, h·|r|, at most 0.055 rad
+at 1 rad/s, less at higher yaw rates (the error the rotation leaves grows as h²|r|³). The
+study's cars (62-121 °/s) are 0.008-0.016 °/s from the independent ODE with it, the budget
+0.02; 0.06 takes the over car to 0.0197, 0.065 to 0.023 (measured)."""
 RESPONSE_TOLERANCE = 1e-4
 """[rad/s] h·|Δ²ṙ| per step (rule 6)."""
 RESPONSE_SPAN = 0.5
