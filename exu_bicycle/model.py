@@ -81,9 +81,10 @@ accuracy on the overdamped car (0.029 deg/s from the converged ODE), 1e-5 does n
 NEWTON_ABSOLUTE_TOLERANCE = 0.01
 """Newton absolute tolerance of a scheduled solve of a linear-tyre car (Exudyn's
 ``newton.absoluteTolerance`` on its residual norm; default 1e-10): a step whose residual is that
-small after an update stops there. Measured: 3-9 % fewer Newton iterations on the study's cars
-at the same error from the independent ODE; a constant-speed car at 0.05 deg steer keeps its
-speed within 2.7e-7 m/s (0.1: 2.8e-6; 1: 1.8e-5, the residual left is a force the speed
+small after an update stops there. Measured: 1.4-3.4 % fewer Newton iterations on the study's
+cars (critical 537 -> 523, over 1001 -> 987, under 412 -> 398) at the same error from the
+independent ODE (to 1e-4 deg/s); a constant-speed car at 0.05 deg steer keeps its speed within
+2.7e-7 m/s (default 5.4e-9; 0.1: 2.8e-6; 1: 1.8e-5: the residual left is a force the speed
 controller has to hold). 1-2 saves 20-28 % but leaves the constant speed drifting and moved
 the study's tyre function from 0.059 to 0.118 deg/s. The fixed schedule and nonlinear tyres
 keep Exudyn's default (the fixed step bit for bit as before the schedule)."""

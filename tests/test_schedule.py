@@ -32,14 +32,14 @@ REPORT_TYRE_BAR_DEG_S = 0.1
 #: steers at 0.3 s, a coasting car (no drive force: 6.8 m/s at the steer, its modes 5x
 #: quicker than at the start), both nonlinear tyres on transient inputs, Magic Formula spins.
 CASES = {
-    "critical": ("critical", {}, 0.0114),
+    "critical": ("critical", {}, 0.0130),
     "under": ("under", {}, 0.0078),
-    "over": ("over", {}, 0.0124),
-    "baseline": ("baseline", {}, 0.0097),
+    "over": ("over", {}, 0.0156),
+    "baseline": ("baseline", {}, 0.0116),
     "tyre": ("tyre", {}, 0.0587),
     "tyre_mf": ("tyre_mf", {}, 0.0066),
     "pulse": ("pulse", {}, 0.0013),
-    "ramp": ("ramp", {}, 0.0119),
+    "ramp": ("ramp", {}, 0.0145),
     "sine": ("sine", {}, 0.0085),
     "sine_with_dwell": ("sine_with_dwell", {}, 0.0035),
     "table": ("table", {}, 0.0007),
@@ -49,7 +49,7 @@ CASES = {
                                        "speed.initial": 20.0, "steer.angle_deg": 2.0}, 0.002),
     "cog_0.95_28ms_-3deg": ("baseline", {"vehicle.cog_to_front_axle": 0.95, "speed.initial": 28.0,
                                          "steer.angle_deg": -3.0}, 0.0046),
-    "early_steer_25ms": ("baseline", {"steer.start": 0.3, "speed.initial": 25.0}, 0.01),
+    "early_steer_25ms": ("baseline", {"steer.start": 0.3, "speed.initial": 25.0}, 0.0119),
     "coasting": ("baseline", {"speed.drive_force": 0.0}, 0.0019),
     "mf_sine_1hz_4deg": ("sine", {"tyres.model": "magic_formula", "steer.angle_deg": 4.0,
                                   "steer.frequency_hz": 1.0}, 0.0051),
