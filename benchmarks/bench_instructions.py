@@ -10,6 +10,12 @@ interpreter's instructions and Exudyn's C++ do not run at the same rate (see the
 performance page for both). Needs valgrind (on this machine's image); ~1 min a case.
 
     python -m benchmarks.bench_instructions [--car critical] [--runs 5]
+    python -m benchmarks.bench_instructions --phases [--car critical]
+
+``--phases``: one process under callgrind, one run after the warm-up, cut into parts at marker
+calls (``os.getppid``, ``--dump-before=getppid``): the schedule alone, the model's build (the
+schedule included), the solve, the post-processing (the output grid, columns, spin and force
+records: ``simulate``'s own steps), the RK45 peer, and ``simulate`` end to end.
 """
 from __future__ import annotations
 
@@ -43,6 +49,53 @@ def one_case(what: str, car: str, runs: int) -> None:
         once()
 
 
+PHASES = ("schedule", "build", "solve", "post", "rk45", "simulate")
+
+
+def phase_case(car: str) -> None:
+    """The process ``--phases`` measures: a warm-up, then each phase between two markers."""
+    import importlib
+    import os
+    sys.path.insert(0, str(ROOT))
+    import exu_bicycle
+    from exu_bicycle import model, schedule
+    from tests.references.bicycle_ode import solve_reference
+    simulate = importlib.import_module("exu_bicycle.simulate")
+    scenario = exu_bicycle.load_scenario(ROOT / "scenarios" / f"{car}.toml")
+
+    def peer():
+        solve_reference(scenario, method="RK45", rtol=1e-6, atol=1e-8, break_points=False)
+    exu_bicycle.simulate(scenario)
+    peer()
+    os.getppid()
+    schedule.response_bounds(scenario, schedule.time_scales(scenario))
+    schedule.step_schedule(scenario)
+    os.getppid()
+    built = model.build_model(scenario)
+    os.getppid()
+    histories, info = model.solve(built)
+    os.getppid()
+    simulate._result(scenario, histories, {**info, "solver_failure": None})
+    os.getppid()
+    peer()
+    os.getppid()
+    exu_bicycle.simulate(scenario)
+    os.getppid()
+    print(f"steps {info['solver_steps']} segments {info['segments']} newton {info['newton_iterations']} "
+          f"jacobians {info['jacobian_updates']}")
+
+
+def phases(car: str, folder: pathlib.Path) -> dict:
+    out = folder / "phases.out"
+    done = subprocess.run(["valgrind", "--tool=callgrind", "--dump-before=getppid",
+                           f"--callgrind-out-file={out}", sys.executable, "-m",
+                           "benchmarks.bench_instructions", "--case", "phases", "--car", car],
+                          cwd=ROOT, check=True, capture_output=True, text=True)
+    parts = sorted(folder.glob("phases.out.*"), key=lambda f: int(f.suffix[1:]))
+    counts = [int(re.search(r"^(?:summary|totals): (\d+)", f.read_text(), re.M).group(1)) for f in parts]
+    return dict(zip(PHASES, counts[1:1 + len(PHASES)])), done.stdout.strip()
+
+
 def instructions(what: str, car: str, runs: int, folder: pathlib.Path) -> int:
     out = folder / f"{what}.{runs}.out"
     subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", sys.executable,
@@ -55,12 +108,26 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--car", default="critical")
     parser.add_argument("--runs", type=int, default=5)
-    parser.add_argument("--case", choices=("manoeuvre", "fixed", "rk45"), help=argparse.SUPPRESS)
+    parser.add_argument("--phases", action="store_true",
+                        help="instructions of each phase of one run (module docstring)")
+    parser.add_argument("--case", choices=("manoeuvre", "fixed", "rk45", "phases"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.case == "phases":
+        return phase_case(args.car)
     if args.case:
         return one_case(args.case, args.car, args.runs)
     if shutil.which("valgrind") is None:
         sys.exit("bench_instructions: valgrind is not on the PATH")
+    if args.phases:
+        with tempfile.TemporaryDirectory() as folder:
+            counts, solver = phases(args.car, pathlib.Path(folder))
+        print(f"# {args.car}: instructions of each phase of one run (callgrind, after a warm-up); {solver}")
+        for name, count in counts.items():
+            print(f"{name:9s} {count / 1e6:7.2f} M")
+        run = counts["build"] + counts["solve"] + counts["post"]
+        print(f"build + solve + post {run / 1e6:.2f} M, ratio to RK45 {run / counts['rk45']:.2f}; "
+              f"simulate / RK45 {counts['simulate'] / counts['rk45']:.2f}")
+        return None
     per_run = {}
     with tempfile.TemporaryDirectory() as folder:
         for what in ("manoeuvre", "fixed", "rk45"):
