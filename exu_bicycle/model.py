@@ -61,7 +61,7 @@ from exudyn.rigidBodyUtilities import RigidBodyInertia
 from .mathops import MATH, interp_clamped_sum
 from .parameters import Scenario
 from .result import SolverFailure
-from . import schedule as _schedule
+from .schedule import fixed_schedule, step_schedule, time_scales
 from .physics.speed_control import longitudinal_force, traction_limit
 from .physics.tyres import axle_velocity, lateral_force, slip_angle
 
@@ -208,11 +208,12 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
             markerNumbers=[frame, ground_frame], stiffness=zero, damping=zero))
         kept.append(_attach(mbs, item, "springForceTorqueUserFunction", functions[name], symbolic))
 
+    from .schedule import response_bounds  # looked up at each build (a test replaces it)
     planned = scenario.simulation.step_schedule != "fixed" and not closed_loop
-    scales = _schedule.time_scales(scenario) if planned else None  # computed once for both
-    segments = _schedule.step_schedule(scenario, scales)
-    scheduled = segments != _schedule.fixed_schedule(scenario)
-    bounds = _schedule.response_bounds(scenario, scales) if scheduled else None
+    scales = time_scales(scenario) if planned else None  # computed once for both
+    segments = step_schedule(scenario, scales)
+    scheduled = segments != fixed_schedule(scenario)
+    bounds = response_bounds(scenario, scales) if scheduled else None
     sensors = {name: mbs.AddSensor(items.SensorBody(bodyNumber=parts[p], storeInternal=True,
                                                     writeToFile=False, outputVariableType=kind))
                for name, (p, kind) in (KINEMATICS if scheduled else SENSORS).items()}
