@@ -61,7 +61,7 @@ from exudyn.rigidBodyUtilities import RigidBodyInertia
 from .mathops import MATH, interp_bisection
 from .parameters import Scenario
 from .result import SolverFailure
-from .schedule import fixed_schedule, step_schedule
+from .schedule import fixed_schedule, step_schedule, time_scales
 from .physics.speed_control import longitudinal_force, traction_limit
 from .physics.tyres import axle_velocity, lateral_force, slip_angle
 
@@ -77,6 +77,17 @@ NEWTON_RELATIVE_TOLERANCE = 1e-5
 """Newton relative tolerance. Exudyn's default 1e-8 costs ~1.7x the iterations for no
 accuracy at h = 0.01 s (the step's discretisation error dominates); 1e-4 already costs
 accuracy on the overdamped car (0.029 deg/s from the converged ODE), 1e-5 does not."""
+
+NEWTON_ABSOLUTE_TOLERANCE = 0.01
+"""Newton absolute tolerance of a scheduled solve of a linear-tyre car (Exudyn's
+``newton.absoluteTolerance`` on its residual norm; default 1e-10): a step whose residual is that
+small after an update stops there. Measured: 1.4-3.4 % fewer Newton iterations on the study's
+cars (critical 537 -> 523, over 1001 -> 987, under 412 -> 398) at the same error from the
+independent ODE (to 1e-4 deg/s); a constant-speed car at 0.05 deg steer keeps its speed within
+2.7e-7 m/s (default 5.4e-9; 0.1: 2.8e-6; 1: 1.8e-5: the residual left is a force the speed
+controller has to hold). 1-2 saves 20-28 % but leaves the constant speed drifting and moved
+the study's tyre function from 0.059 to 0.118 deg/s. The fixed schedule and nonlinear tyres
+keep Exudyn's default (the fixed step bit for bit as before the schedule)."""
 
 JACOBIAN_CONTRACTIVITY = 0.2
 JACOBIAN_AFTER_ITERATIONS = 2
@@ -127,6 +138,8 @@ class Model:
     """The solver's schedule (:func:`exu_bicycle.schedule.step_schedule`)."""
     scheduled: bool = False
     """Whether the schedule is not the fixed step (then the sensors are :data:`KINEMATICS`)."""
+    bounds: Any = None
+    """What a scheduled solve checks after each segment (:func:`exu_bicycle.schedule.response_bounds`)."""
 
 
 def build_model(scenario: Scenario, graphics: bool = False) -> Model:
@@ -195,8 +208,12 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
             markerNumbers=[frame, ground_frame], stiffness=zero, damping=zero))
         kept.append(_attach(mbs, item, "springForceTorqueUserFunction", functions[name], symbolic))
 
-    segments = step_schedule(scenario)
+    from .schedule import response_bounds  # looked up at each build (a test replaces it)
+    planned = scenario.simulation.step_schedule != "fixed" and not closed_loop
+    scales = time_scales(scenario) if planned else None  # computed once for both
+    segments = step_schedule(scenario, scales)
     scheduled = segments != fixed_schedule(scenario)
+    bounds = response_bounds(scenario, scales) if scheduled else None
     sensors = {name: mbs.AddSensor(items.SensorBody(bodyNumber=parts[p], storeInternal=True,
                                                     writeToFile=False, outputVariableType=kind))
                for name, (p, kind) in (KINEMATICS if scheduled else SENSORS).items()}
@@ -206,9 +223,9 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
             outputVariableType=exu.OutputVariableType.Displacement))
         kept.append(_attach_driver(mbs, scenario, parts["body"], command))
     mbs.Assemble()
-    return Model(scenario=scenario, system=system, mbs=mbs, settings=_settings(scenario),
+    return Model(scenario=scenario, system=system, mbs=mbs, settings=_settings(scenario, scheduled and bounds.response is None),
                  parts=parts, sensors=sensors, build_time_s=time.perf_counter() - started,
-                 user_functions=kept, segments=segments, scheduled=scheduled)
+                 user_functions=kept, segments=segments, scheduled=scheduled, bounds=bounds)
 
 
 GROUND_TILES = 40
@@ -455,10 +472,12 @@ def _user_functions(scenario: Scenario, ops, command: DriverCommand | None = Non
     return {"steer": steer_offset, "front": tyre("front"), "rear": tyre("rear"), "drive": drive}
 
 
-def _settings(scenario: Scenario):
+def _settings(scenario: Scenario, absolute: bool = False):
     """Generalized-alpha (index 3) with modified Newton, ``solver_substeps`` steps per output
     sample (steps of ``simulation.solver_step`` <= ``max_solver_step``); the sensors write
-    every output step (:func:`sensor_write_period`).
+    every output step (:func:`sensor_write_period`). ``absolute``: Newton also stops at
+    :data:`NEWTON_ABSOLUTE_TOLERANCE` (a scheduled solve of a car whose modes decay, linear
+    tyres).
 
     Modified Newton is Exudyn's default and is kept on purpose: on the first, 3D-node version
     of this model (Exudyn 1.13), full Newton or a Jacobian update every step gave wrong yaw
@@ -474,6 +493,8 @@ def _settings(scenario: Scenario):
     integration.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
     integration.newton.modifiedNewtonContractivity = JACOBIAN_CONTRACTIVITY
     integration.newton.maxModifiedNewtonIterations = JACOBIAN_AFTER_ITERATIONS
+    if absolute:
+        integration.newton.absoluteTolerance = NEWTON_ABSOLUTE_TOLERANCE
     settings.solution.file.write = False
     settings.solution.sensors.writePeriod = sensor_write_period(simulation)
     settings.show.statistics = False
@@ -695,21 +716,29 @@ def _solve_segments(model: Model) -> tuple[dict[str, np.ndarray], dict]:
     mbs, settings = model.mbs, model.settings
     integration = settings.timeIntegration
     settings.solution.sensors.writePeriod = 0.0
-    bounds = response_bounds(scenario)
+    bounds = model.bounds if model.bounds is not None else response_bounds(scenario)
     current, initial = exu.ConfigurationType.Current, exu.ConfigurationType.Initial
     late = 1e-12 * max(1.0, scenario.simulation.end_time)  # a segment ends within this of its end
     accepted = {name: [] for name in model.sensors}
     totals = {"newton": 0, "jacobians": 0, "redone": 0}
     solver = None
+    rate_sensor = model.sensors["body_angular_velocity"]
+    rate_rate_sensor = model.sensors["body_angular_acceleration"]
+    rows = []  # the current solver's accepted rows (indices into its stored sensor data)
 
-    def stored():
-        return {name: np.asarray(mbs.GetSensorStoredData(sensor), dtype=float)
-                for name, sensor in model.sensors.items()}
+    def keep_rows():
+        """Every sensor's accepted rows of the current solver, read once (a restart clears them)."""
+        if rows:
+            index = np.concatenate(rows)
+            for name, sensor in model.sensors.items():
+                accepted[name].append(np.asarray(mbs.GetSensorStoredData(sensor), dtype=float)[index])
+            rows.clear()
 
     def restart(segment, state):
         """A fresh solver at the segment's start, from ``state`` (system state, accelerations)."""
         nonlocal solver
         if solver is not None:
+            keep_rows()
             totals["newton"] += int(solver.it.newtonStepsCount)
             totals["jacobians"] += int(solver.it.newtonJacobiCount)
             solver.FinalizeSolver(mbs, settings)
@@ -747,17 +776,18 @@ def _solve_segments(model: Model) -> tuple[dict[str, np.ndarray], dict]:
                     ok = bool(solver.SolveSteps(mbs, settings))
                 except exu.SolverError:
                     ok = False
-                data = stored()
-                if data["body_angular_velocity"].ndim != 2:
+                rate = np.asarray(mbs.GetSensorStoredData(rate_sensor), dtype=float)  # what the checks need
+                if rate.ndim != 2:
                     break
                 first = taken - 1 if taken else 0  # the segment's rows, its start included
-                times = data["body_angular_velocity"][first:, 0]
-                once = np.concatenate([[True], np.diff(times) > late])  # SolveSteps repeats its start
-                new = {name: values[first:][once] for name, values in data.items()}
+                once = np.concatenate([[True], np.diff(rate[first:, 0]) > late])  # SolveSteps repeats its start
+                new = np.arange(first, len(rate))[once]
                 if not ok:
                     break
-                rotation, response = step_excess(segment, bounds, new["body_angular_velocity"][:, 3],
-                                                 new["body_angular_acceleration"][:, 3])
+                yaw_rate = rate[new, 3]
+                rotation, response = step_excess(
+                    segment, bounds, yaw_rate,
+                    np.asarray(mbs.GetSensorStoredData(rate_rate_sensor), dtype=float)[new, 3])
                 excess = max(rotation, response)
                 if excess <= 1.0 or attempt == 3:
                     break
@@ -766,18 +796,18 @@ def _solve_segments(model: Model) -> tuple[dict[str, np.ndarray], dict]:
                 fresh = True
             used.append(segment)
             skip = 0 if index == 0 else 1  # its start row is the last segment's end
-            if data["body_angular_velocity"].ndim == 2:
-                for name, values in new.items():
-                    if len(values) > skip:
-                        accepted[name].append(values[skip:])
-                taken = len(data["body_angular_velocity"])
+            if rate.ndim == 2:
+                if len(new) > skip:
+                    rows.append(new[skip:])
+                taken = len(rate)
             if not ok:
                 stopped = float(solver.it.currentTime)
                 break
-            turning = turning_step(new["body_angular_velocity"][:, 3], bounds)
+            turning = turning_step(yaw_rate, bounds)
             if response > 0.0 and (segment.count > planned.count or math.isfinite(response_step)):
                 response_step = segment.step * min(RESPONSE_GROWTH, 0.9 / max(response, 1e-12))
         if solver is not None:
+            keep_rows()
             totals["newton"] += int(solver.it.newtonStepsCount)
             totals["jacobians"] += int(solver.it.newtonJacobiCount)
             solver.FinalizeSolver(mbs, settings)
