@@ -54,4 +54,18 @@ def read_regular(path: str | os.PathLike, max_bytes: int) -> bytes:
             os.close(descriptor)
 
 
-__all__ = ["NotRegularFile", "read_regular"]
+def check_regular(path: str | os.PathLike) -> None:
+    """Raise :class:`NotRegularFile` if ``path`` exists and is not a regular file (for a reader
+    that opens the file itself, e.g. the csv module's, after this check; ``stat`` does not
+    block on a FIFO). A missing file is left to the reader's own error."""
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        return
+    if not stat.S_ISREG(mode):
+        kind = _kind(mode)
+        raise NotRegularFile(0, f"is {kind}, not a regular file" if kind[0] == "a" else kind,
+                             str(path))
+
+
+__all__ = ["NotRegularFile", "check_regular", "read_regular"]

@@ -98,3 +98,42 @@ def test_a_blocked_second_file_leaves_no_first_one(tmp_path, capsys, command, sc
     capsys.readouterr()
     assert code == 2
     assert os.listdir(tmp_path) == [blocked]
+
+
+def test_compare_blocked_at_its_last_figure_leaves_nothing(tmp_path, capsys):
+    """compare's file names follow from its runs (a set open on the directory): a figure that
+    cannot be written, found after both scenarios' CSVs, leaves none of them."""
+    (tmp_path / "under_path.png").mkdir()  # the last figure compare writes
+    code = main(["compare", str(SCENARIOS / "critical.toml"), str(SCENARIOS / "under.toml"),
+                 "--out", str(tmp_path)])
+    _one_line_exit(capsys, code, 2, "under_path.png: Is a directory")
+    assert os.listdir(tmp_path) == ["under_path.png"]
+
+
+def test_report_interrupted_after_its_sections_leaves_no_figure_nor_csv(tmp_path, capsys, monkeypatch,
+                                                                 animations_not_drawn):
+    import exu_bicycle.study.report as report
+
+    def ctrl_c(*_, **__):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(report, "motion_lines", ctrl_c)  # after every figure and table is written
+    code = main(["report", str(SCENARIOS / "critical.toml"), "--quiet", "--out", str(tmp_path)])
+    _one_line_exit(capsys, code, 130, "exu-bicycle: interrupted")
+    assert [p for p in os.listdir(tmp_path) if not p.startswith(".")] == []
+    assert os.listdir(tmp_path) == []  # no staged temporaries left either
+
+
+def test_a_set_on_a_directory_stages_every_file_below_it(tmp_path):
+    (tmp_path / "old.csv").write_text("old\n")
+    with pytest.raises(KeyboardInterrupt):
+        with OutputSet([], directory=tmp_path):
+            write_text(tmp_path / "old.csv", "new\n")
+            write_text(tmp_path / "sub" / "figure.png", "x")
+            raise KeyboardInterrupt
+    assert (tmp_path / "old.csv").read_text() == "old\n"
+    assert sorted(p.name for p in tmp_path.rglob("*") if p.is_file()) == ["old.csv"]
+    outside = tmp_path.parent / f"{tmp_path.name}_outside.txt"
+    with OutputSet([], directory=tmp_path / "sub"):
+        write_text(outside, "placed at once")  # not in the set's directory
+        assert outside.read_text() == "placed at once"
+    outside.unlink()

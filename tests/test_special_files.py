@@ -40,3 +40,24 @@ def test_a_directory_as_the_scenario_file_is_refused(tmp_path):
     _refused_text = run_command("run", SCENARIOS, "--out", tmp_path / "out", timeout=TIMEOUT_S)
     assert _refused_text.returncode == 2
     assert "is a directory, not a regular file" in _refused_text.stderr
+
+
+def _refused_by(tmp_path, argv, where):
+    p = run_command(*argv, "--out", tmp_path / "out", timeout=TIMEOUT_S)
+    assert p.returncode == 2, p.stderr
+    assert p.stderr.splitlines() == [p.stderr.strip()] and where in p.stderr, p.stderr
+    assert "FIFO" in p.stderr and "Traceback" not in p.stderr
+    assert not (tmp_path / "out").exists() or os.listdir(tmp_path / "out") == []
+
+
+def test_a_fifo_as_the_reports_sweep_definition_is_refused(tmp_path):
+    fifo = tmp_path / "cog.toml"
+    os.mkfifo(fifo)
+    _refused_by(tmp_path, ["report", SCENARIOS / "critical.toml", "--sweep", fifo, "--quiet"],
+                f"{fifo}: not a sweep file: it is a FIFO")
+
+
+def test_a_fifo_as_the_result_csv_to_animate_is_refused(tmp_path):
+    fifo = tmp_path / "critical.csv"
+    os.mkfifo(fifo)
+    _refused_by(tmp_path, ["animate", fifo], f"{fifo}: not a result CSV: it is a FIFO")

@@ -133,8 +133,9 @@ def test_drive_mode_is_not_bounded():
 # `run` in drive mode notes when speed.initial is not the speed at the steer (> 1 % off)
 @pytest.mark.parametrize("overrides, noted", [
     (["speed.initial=20"], "33.64 m/s, not speed.initial = 20 m/s"),
-    # the study's own 33.3 m/s: the car is at 33.65 m/s at the steer, 1.05 % faster
-    ([], "33.65 m/s, not speed.initial = 33.3 m/s"),
+    # the study's own drive (33.3 m/s, 1.05 % below the 33.65 m/s at the steer): no note on
+    # every study file, docs/cli.md says it once (a value equal to the default is the default)
+    ([], None),
     (["speed.initial=33.65"], None),                       # within 1 %
     (["speed.initial=20", "speed.mode=constant"], None),  # held by the controller
 ])

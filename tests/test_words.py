@@ -101,3 +101,20 @@ def test_the_drive_note_is_not_repeated_for_every_study_file(tmp_path, capsys):
     assert main(["run", str(SCENARIOS / "baseline.toml"), "--set", "speed.initial=20",
                  "--out", str(tmp_path)]) == 0
     assert capsys.readouterr().err.startswith("exu-bicycle: note: baseline: in drive mode")
+
+
+def test_a_timed_out_sweep_claims_no_file_it_did_not_write(tmp_path, monkeypatch, capsys):
+    """A sweep that times out (Dask, MPI: ``--timeout``) before any point finished says so,
+    instead of "the finished points are in FILE" for a file that does not exist."""
+    import exu_bicycle.sweeps.run as sweeps_run
+
+    def timed_out(*args, **kwargs):
+        raise TimeoutError("no point finished within --timeout = 1 s")
+    monkeypatch.setattr(sweeps_run, "run_sweep", timed_out)
+    code = main(["sweep", str(SCENARIOS / "baseline.toml"), "--vary", "vehicle.mass=900",
+                 "--workers", "1", "--quiet", "--out", str(tmp_path)])
+    path = tmp_path / "baseline_sweep.csv"
+    assert code == 1 and not path.exists()
+    assert capsys.readouterr().err.splitlines() == [
+        "exu-bicycle: error: no point finished within --timeout = 1 s; "
+        f"no point had finished, nothing written to {path}"]

@@ -45,14 +45,18 @@ def load_result_csv(path: pathlib.Path):
     import numpy as np
     from ..export.tables import read_csv
     from ..plotting.animation import NEEDED
+    from ..files import NotRegularFile, check_regular
     source = str(path)
     try:
+        check_regular(path)  # a FIFO would block the reader
         size = path.stat().st_size
         if size > MAX_RESULT_BYTES:
             raise InputError(f"{size / 2 ** 20:.0f} MiB: larger than the "
                              f"{MAX_RESULT_BYTES // 2 ** 30} GiB a result CSV may be here",
                              source=source)
         result = read_csv(path)
+    except NotRegularFile as error:
+        raise InputError(f"not a result CSV: it {error.strerror}", source=source) from None
     except OSError as error:
         raise InputError(f"cannot read the result CSV ({error.strerror or error})",
                          source=source) from None

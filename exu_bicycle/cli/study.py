@@ -11,15 +11,18 @@ from .common import (EXIT_OK, check_output_directory, check_workers, derived_err
 
 
 def compare_command(args) -> int:
+    from ..export.atomic import OutputSet
     from ..study.compare import compare, comparison_lines, write_comparison, write_figures
-    comparisons = []
-    for scenario in load_all(args):
-        comparison = compare(scenario)
-        comparisons.append(comparison)
-        paths = write_comparison(comparison, args.out)
-        print("\n".join(comparison_lines(comparison)))
-        print("  -> " + ", ".join(map(str, paths)), flush=True)
-    figures = write_figures(comparisons, args.out)
+    comparisons, written = [], []
+    scenarios = load_all(args)
+    with OutputSet([], directory=args.out):  # every file in place together at the end, or none
+        for scenario in scenarios:
+            comparison = compare(scenario)
+            comparisons.append(comparison)
+            written.append("  -> " + ", ".join(map(str, write_comparison(comparison, args.out))))
+            print("\n".join(comparison_lines(comparison)), flush=True)
+        figures = write_figures(comparisons, args.out)
+    print("\n".join(written))
     print("figures -> " + ", ".join(map(str, figures.values())))
     return EXIT_OK
 
@@ -31,8 +34,11 @@ def report_command(args) -> int:
     if args.sweep is not None:
         load_report_sweep(args.sweep)  # validate it before anything runs
     check_output_directory(args.out)
-    report, paths = write_report(scenarios, args.out, args.sweep,
-                                 progress=not args.quiet and sys.stderr.isatty())
+    from ..export.atomic import OutputSet
+    # every file in place together at the end, or none (a sweep's own file aside: it resumes)
+    with OutputSet([args.out / "report.md"], directory=args.out):
+        report, paths = write_report(scenarios, args.out, args.sweep,
+                                     progress=not args.quiet and sys.stderr.isatty())
     print(f"{len(paths)} files and {report} written to {args.out}/")
     return EXIT_OK
 

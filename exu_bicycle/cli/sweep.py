@@ -84,7 +84,9 @@ def sweep_command(args) -> int:
                                      progress=progress, workers=engine.workers,
                                      timeout=None if args.executor == "local" else args.timeout)
                 except TimeoutError as error:
-                    print(f"exu-bicycle: error: {error}; the finished points are in {path}", file=sys.stderr)
+                    kept = (f"the finished points are in {path}" if path.is_file()
+                            else f"no point had finished, nothing written to {path}")
+                    print(f"exu-bicycle: error: {error}; {kept}", file=sys.stderr)
                     return EXIT_FAILURE
         except KeyboardInterrupt as interrupt:  # Ctrl-C or SIGTERM; open_engine stopped the workers
             warnings.simplefilter("ignore", SweepWarning)

@@ -152,16 +152,26 @@ class OutputSet:
     targets : iterable of path
         Every file the command may write (each checked now, its directory made:
         :class:`OutputError` before any work if one cannot be written).
+    directory : path, optional
+        For a command whose file names follow from its results (``compare``, ``report``: a
+        figure per run, per section): every file written in this directory (or below it)
+        while the set is open is one of its files too, checked when written. A file that
+        cannot be written then stops the command with nothing of it in place.
     """
 
-    def __init__(self, targets: Iterable[str | os.PathLike]):
+    def __init__(self, targets: Iterable[str | os.PathLike],
+                 directory: str | os.PathLike | None = None):
         self.targets = [pathlib.Path(t) for t in targets]
         for path in self.targets:
             _prepare(path)
+        self.directory = None if directory is None else pathlib.Path(directory).resolve()
         self._staged: dict[pathlib.Path, pathlib.Path | None] = {}
 
     def __contains__(self, path) -> bool:
-        return pathlib.Path(path) in self.targets
+        path = pathlib.Path(path)
+        if path in self.targets:
+            return True
+        return self.directory is not None and self.directory in path.resolve().parents
 
     def stage(self, temporaries: Mapping[pathlib.Path, pathlib.Path]) -> None:
         """Keep complete temporaries (target -> temporary) for :meth:`commit`; a target staged

@@ -125,12 +125,19 @@ def load_sweep(path: str | pathlib.Path) -> tuple[Scenario, dict[str, list], dic
     list of values or ``{start, stop, count}``), optional ``[set]`` (overrides of the base)
     and ``[marks]`` (labelled values of the first varied key, drawn on the curves).
     """
-    from ..scenario import load_scenario, tomllib
+    from ..files import NotRegularFile, read_regular
+    from ..scenario import MAX_SCENARIO_BYTES, load_scenario, tomllib
     path = pathlib.Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    try:  # a regular file only, bounded (a FIFO would block the command)
+        raw = read_regular(path, MAX_SCENARIO_BYTES)
+        if len(raw) > MAX_SCENARIO_BYTES:
+            raise SweepDefinitionError("larger than 1 MiB: not a sweep definition",
+                                       source=str(path))
+        data = tomllib.loads(raw.decode("utf-8-sig"))
     except FileNotFoundError:
         raise SweepDefinitionError("no such sweep file", source=str(path)) from None
+    except NotRegularFile as error:
+        raise SweepDefinitionError(f"not a sweep file: it {error.strerror}", source=str(path)) from None
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
         raise SweepDefinitionError(f"cannot read the sweep file ({error})", source=str(path)) from None
     unknown = set(data) - {"scenario", "vary", "set", "marks"}
