@@ -43,19 +43,26 @@ def test_theory_yaw_rate_response_is_the_yaw_equation(name):
 
 
 def test_theory_is_scipys_state_space_response():
-    """C (jωI - A)⁻¹ B + D as the module evaluates it equals ``scipy.signal.freqresp`` of each
-    output's ``StateSpace`` (scipy's own route through zeros and poles; 1e-12 relative: the
-    measured difference is ~1e-15, rounding in two exact evaluations)."""
+    """The module's transfer functions (numpy's poly and polyval) equal ``scipy.signal.freqresp``
+    of each output's ``StateSpace`` (scipy's own route through zeros and poles; 1e-12 relative:
+    rounding in two exact evaluations, measured ~1e-15), and equal ``ss2tf`` + ``freqs`` (what
+    they stand in for, to keep scipy.signal's import out of every sweep point) to the last bit."""
     import warnings
-    from scipy.signal import BadCoefficients, freqresp
-    from exu_bicycle.theory.frequency import systems
-    scenario = _car("over")
-    f = np.geomspace(0.01, 10.0, 25)
-    got = frequency_response(scenario, f)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", BadCoefficients)  # the numerators' leading zeros
-        for q, system in systems(scenario).items():
-            np.testing.assert_allclose(got[q], freqresp(system, 2 * np.pi * f)[1], rtol=1e-12)
+    from scipy.signal import BadCoefficients, freqresp, freqs, ss2tf
+    from exu_bicycle.theory.bicycle import state_space
+    from exu_bicycle.theory.frequency import OUTPUT_ROW, systems
+    for name in ("over", "under"):
+        scenario = _car(name)
+        f = np.concatenate([[0.0], np.geomspace(0.01, 10.0, 25)])
+        got = frequency_response(scenario, f)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", BadCoefficients)  # the numerators' leading zeros
+            for q, system in systems(scenario).items():
+                np.testing.assert_allclose(got[q], freqresp(system, 2 * np.pi * f)[1], rtol=1e-12)
+        numerators, denominator = ss2tf(*state_space(scenario, scenario.speed.initial))
+        for q, row in OUTPUT_ROW.items():
+            np.testing.assert_array_equal(got[q], freqs(numerators[row], denominator,
+                                                        worN=2 * np.pi * f)[1])
 
 
 def test_theory_lateral_acceleration_is_v_times_sideslip_rate_plus_yaw_rate():

@@ -1,17 +1,19 @@
 """Frequency response of the linear bicycle: road-wheel steer δ to yaw rate r, sideslip β and
-lateral acceleration a_y, from its state space (no polynomial algebra here).
+lateral acceleration a_y, from its state space.
 
 With the state space of :func:`exu_bicycle.theory.bicycle.state_space` (x = (β, r), input δ,
 outputs (β, r, a_y))
 
-.. math:: H_q(jω) = C_q (jω I - A)^{-1} B + D_q, \\qquad q ∈ \\{β, r, a_y\\}
+.. math:: H_q(s) = C_q (s I - A)^{-1} B + D_q
+          = \\frac{\\det(sI - A + B C_q) + (D_q - 1)\\det(sI - A)}{\\det(sI - A)},
+          \\qquad q ∈ \\{β, r, a_y\\}
 
-evaluated as written, one 2×2 complex solve per frequency for the three outputs at once
-(``numpy.linalg.solve`` on the stacked matrices jωI - A: 1-2 ms for a 2000-point grid). It
-agrees with ``scipy.signal.freqresp`` of each output's ``StateSpace`` to 1e-12 and with the
-closed-form yaw equation to 1e-9 (tests/test_frequency.py); it spares every sweep point the
-1.5-2 s import of ``scipy.signal`` (``ss2tf`` + ``freqs`` before 0.4,
-whose numbers differ from these by at most 3.4e-15 relative on the study's cars). Gains are per radian of road-wheel
+(the single-input determinant identity det(M + B C) = det M (1 + C M⁻¹ B)), the polynomials
+from numpy's characteristic polynomial ``numpy.poly`` and evaluated at s = jω by
+``numpy.polyval``: what ``scipy.signal.ss2tf`` + ``freqs`` compute, the same numbers to the last
+bit (tests/test_frequency.py), without their 1.5-2 s import in every sweep point. It agrees
+with ``scipy.signal.freqresp`` of each output's ``StateSpace`` to 1e-12 and with the closed-form
+yaw equation to 1e-9. Gains are per radian of road-wheel
 steer: r in (rad/s)/rad = 1/s, β in rad/rad, a_y in (m/s²)/rad; phases in degrees, unwrapped
 along the grid, 0 at 0 Hz for a positive steady gain. The 0-Hz (steady-state) gains are the DC
 gains -C A⁻¹ B + D (the responses at s = 0).
@@ -63,10 +65,14 @@ def frequency_response(scenario: Scenario, frequency_hz, speed: float | None = N
     """
     omega = 2.0 * np.pi * np.atleast_1d(np.asarray(frequency_hz, dtype=float))
     A, B, C, D = state_space(scenario, scenario.speed.initial if speed is None else speed)
-    resolvent = 1j * omega[:, None, None] * np.eye(2) - A  # jωI - A, one per frequency
-    state = np.linalg.solve(resolvent, np.broadcast_to(B, (omega.size, 2, 1)))
-    outputs = (C @ state)[..., 0] + D[:, 0]  # (frequencies, 3): β, r, a_y
-    return {q: outputs[:, OUTPUT_ROW[q]] for q in QUANTITIES}
+    s = 1j * omega
+    denominator = np.poly(A)  # det(sI - A)
+    response = {}
+    for q in QUANTITIES:  # N_q(s) = det(sI - A + B C_q) + (D_q - 1) det(sI - A)
+        row = OUTPUT_ROW[q]
+        numerator = np.poly(A - B @ C[row:row + 1]) + (D[row] - 1.0) * denominator
+        response[q] = np.polyval(numerator, s) / np.polyval(denominator, s)
+    return response
 
 
 def steady_gains(scenario: Scenario, speed: float | None = None) -> dict:
