@@ -116,6 +116,13 @@ class Bounds:
     """[rad/s] largest h·|Δ²ṙ|, or None where rule 6's response check does not apply."""
 
 
+MAX_KNOTS = 1000
+"""An input with more breakpoints (a steer table of more rows) is solved at the fixed step: the
+schedule ends a segment at every breakpoint and starts the solver afresh there, ~1 ms each (a
+4000-row table: 4.5 s against 0.9 s at the fixed step, measured), while breakpoints that dense
+are closer than the solver's steps anyway."""
+
+
 def fixed_schedule(scenario) -> tuple[Segment, ...]:
     """One segment of ``simulation.solver_step`` from 0 to the end time."""
     simulation = scenario.simulation
@@ -142,7 +149,8 @@ def step_schedule(scenario, scales: dict | None = None) -> tuple[Segment, ...]:
     if simulation.step_schedule == "fixed":
         return fixed_schedule(scenario)
     breakpoints = scenario.steer.breakpoints()
-    if breakpoints is None:  # closed loop: the input is decided during the run
+    # a closed loop (the input is decided during the run), or corners as dense as the steps
+    if breakpoints is None or len(breakpoints) > MAX_KNOTS:
         return fixed_schedule(scenario)
     tolerance = KNOT_TOLERANCE * max(1.0, end)
     knots = [0.0]

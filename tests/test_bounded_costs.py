@@ -98,15 +98,15 @@ def _dense_table(tmp_path, rows: int):
 
 
 def test_a_dense_table_takes_the_fixed_step(tmp_path):
-    """Up to MAX_SCHEDULED_ROWS rows the schedule has a knot at every row; beyond, the fixed
-    step (one segment), which it says in its description."""
-    from exu_bicycle.manoeuvres.table import MAX_SCHEDULED_ROWS
-    from exu_bicycle.schedule import fixed_schedule, step_schedule
-    coarse = _dense_table(tmp_path, MAX_SCHEDULED_ROWS)
-    assert sum(segment.knot for segment in step_schedule(coarse)) > 0.9 * MAX_SCHEDULED_ROWS
-    dense = _dense_table(tmp_path, MAX_SCHEDULED_ROWS + 1)
+    """Up to MAX_KNOTS rows the schedule has a knot at every row; beyond, the fixed step (one
+    segment); the table's breakpoints are its rows either way (the manoeuvre is the input, the
+    schedule decides)."""
+    from exu_bicycle.schedule import MAX_KNOTS, fixed_schedule, step_schedule
+    coarse = _dense_table(tmp_path, MAX_KNOTS)
+    assert sum(segment.knot for segment in step_schedule(coarse)) > 0.9 * MAX_KNOTS
+    dense = _dense_table(tmp_path, MAX_KNOTS + 1)
     assert step_schedule(dense) == fixed_schedule(dense)
-    assert "fixed solver step" in dense.steer.describe()
+    assert len(dense.steer.breakpoints()) == MAX_KNOTS + 1
     assert dense.steer.input_end == pytest.approx(3.5)
 
 

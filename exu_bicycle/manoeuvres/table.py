@@ -29,11 +29,6 @@ from .signals import before_spin, extremum
 
 MAX_ROWS = 100_000
 MAX_BYTES = 8 * 1024 * 1024
-MAX_SCHEDULED_ROWS = 1000
-"""A table of more rows is solved at the fixed step (:meth:`Table.breakpoints` is None): the
-step schedule ends a segment at every row and starts the solver afresh there, ~1 ms a row
-(a 4000-row table: 4.5 s against 0.9 s at the fixed step, measured), while rows that dense
-are closer than the solver's steps anyway."""
 
 
 class PathKey(Key):
@@ -106,11 +101,9 @@ class Table(Manoeuvre):
         tau = t - self.start
         return ops.where(tau < self.times[0], 0.0 * tau, ops.interp(tau, self.times, self.angles))
 
-    def breakpoints(self) -> tuple[float, ...] | None:
-        """Every row (a corner of δ(t)); None (the fixed step, :mod:`exu_bicycle.schedule`)
-        for more than :data:`MAX_SCHEDULED_ROWS` rows."""
-        if len(self.times) > MAX_SCHEDULED_ROWS:
-            return None
+    def breakpoints(self) -> tuple[float, ...]:
+        """Every row (a corner of δ(t)); the schedule takes the fixed step for a table of more
+        rows than :data:`exu_bicycle.schedule.MAX_KNOTS`."""
         return tuple(self.start + t for t in self.times)
 
     @property
@@ -134,9 +127,8 @@ class Table(Manoeuvre):
         return replace(self, angles=angles)
 
     def describe(self) -> str:
-        fixed = "; fixed solver step" if len(self.times) > MAX_SCHEDULED_ROWS else ""
         return (f"steer table {pathlib.Path(self.file).name} ({len(self.times)} rows, "
-                f"{self.times[-1] - self.times[0]:g} s{fixed}) from {self.start:g} s")
+                f"{self.times[-1] - self.times[0]:g} s) from {self.start:g} s")
 
     def metrics(self, result) -> dict[str, Any]:
         end = before_spin(result)
