@@ -5,6 +5,7 @@ here forks more than two workers: the sizes are read from a stand-in executor.""
 import concurrent.futures
 import os
 import signal
+import time
 
 import pytest
 
@@ -105,7 +106,13 @@ def test_real_workers_take_sigterm_by_default_and_ignore_ctrl_c():
         children = psutil.Process().children()
         assert engine.workers == 2 and len(children) == 2
         for child in children:
+            # glibc's fork holds every signal in the child until the fork returns there: read
+            # the worker once it is running (within 10 s), not in that instant
+            deadline = time.monotonic() + 10.0
             masks = _signal_masks(child.pid)
+            while masks["SigBlk"] & (bit["INT"] | bit["TERM"]) and time.monotonic() < deadline:
+                time.sleep(0.01)
+                masks = _signal_masks(child.pid)
             assert not masks["SigBlk"] & (bit["INT"] | bit["TERM"]), masks
             assert not masks["SigCgt"] & bit["TERM"] and masks["SigIgn"] & bit["INT"], masks
     assert signal.pthread_sigmask(signal.SIG_BLOCK, []) == set()  # the parent's mask restored
