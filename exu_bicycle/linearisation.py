@@ -142,5 +142,17 @@ def theory_modes(scenario: Scenario, speed: float | None = None) -> Modes:
     return pair_modes(np.linalg.eigvals(A))
 
 
-__all__ = ["Linearised", "SETTLE_TIME", "STEER_RAMP", "steady_turn", "straight_running",
-           "straight_running_of", "theory_modes"]
+THEORY_LOCUS_SAMPLES = 400
+"""Speeds at which the root locus draws the theory's poles (closed form, microseconds each)."""
+
+
+def theory_locus(scenario, low: float, high: float, samples: int = THEORY_LOCUS_SAMPLES) -> dict:
+    """The linear theory's lateral poles at ``samples`` speeds from ``low`` to ``high`` [m/s]:
+    ``speed_m_s`` and ``lateral_1``, ``lateral_2`` (complex arrays, [1/s]) for the root locus."""
+    speeds = np.linspace(low, high, samples)
+    poles = np.array([theory_modes(scenario, float(v)).lateral for v in speeds])
+    return {"speed_m_s": speeds, "lateral_1": poles[:, 0], "lateral_2": poles[:, 1]}
+
+
+__all__ = ["Linearised", "SETTLE_TIME", "STEER_RAMP", "THEORY_LOCUS_SAMPLES", "steady_turn",
+           "straight_running", "straight_running_of", "theory_locus", "theory_modes"]

@@ -79,7 +79,7 @@ def test_the_root_locus_theory_follows_the_poles_between_the_sampled_speeds(name
     """The theory line follows the poles (the exact 2x2 eigenvalues of tests/references) between
     the few linearised speeds, across the breakaway too, instead of a chord between them."""
     from exu_bicycle import load_scenario
-    from exu_bicycle.cli.modes import theory_locus
+    from exu_bicycle.linearisation import theory_locus
     from exu_bicycle.linearisation import theory_modes
     from exu_bicycle.plotting.modes import root_locus_figure
     from tests.conftest import SCENARIOS

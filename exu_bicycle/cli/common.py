@@ -20,16 +20,10 @@ __all__ = ["EXIT_BROKEN_PIPE", "EXIT_FAILURE", "EXIT_INPUT", "EXIT_INTERRUPTED",
            "refuse_set_keys", "scenario_arguments"]
 
 
-def raise_terminated(signum, frame):
-    """The SIGTERM handler of a running command (:func:`exu_bicycle.program.raise_interrupt`):
-    note it and raise :class:`Terminated` in the main thread (the first signal only)."""
-    raise_interrupt(signum, frame)
-
-
-def raise_interrupted(signum, frame):
-    """The SIGINT handler (Ctrl-C) of a running command: note it and raise KeyboardInterrupt,
-    as Python's own (the first signal only)."""
-    raise_interrupt(signum, frame)
+raise_terminated = raise_interrupted = raise_interrupt
+"""The SIGTERM and SIGINT handlers of a running command
+(:func:`exu_bicycle.program.raise_interrupt`): note the signal and raise
+:class:`Terminated` / KeyboardInterrupt in the main thread (the first signal only)."""
 
 
 def scenario_arguments(command: argparse.ArgumentParser, many: bool = True) -> None:

@@ -18,8 +18,6 @@ STEADY_COLUMNS = ["steer_deg", "lateral_acceleration_m_s2", "yaw_rate_deg_s", "s
                   "lateral_1_real_1_s", "lateral_1_imag_rad_s", "lateral_2_real_1_s",
                   "lateral_2_imag_rad_s", "speed_pole_1_s", "settling_rad_s2"]
 """``<name>_steady_turn_modes.csv``: one row per held steer angle (docs/results.md)."""
-THEORY_LOCUS_SAMPLES = 400
-"""Speeds at which the root locus draws the theory's poles (closed form, microseconds each)."""
 MAX_SPEEDS = 1000
 """Most speeds of ``--vary`` (each is one Exudyn linearisation, ~30 ms: 1000 take ~30 s; a root
 locus needs far fewer)."""
@@ -146,7 +144,7 @@ def _modes(scenario, speeds, angles, settle, targets, quiet: bool = False) -> li
     """The straight-running modes, root locus and steady turns: the files written (a progress
     bar over the speeds on a terminal unless ``quiet``)."""
     from ..export.tables import write_table
-    from ..linearisation import steady_turn, straight_running, theory_modes
+    from ..linearisation import steady_turn, straight_running, theory_locus, theory_modes
     from ..theory.bicycle import characteristic_speed
     name = scenario.name
     rows, poles = [], set()
@@ -211,16 +209,6 @@ def _modes(scenario, speeds, angles, settle, targets, quiet: bool = False) -> li
                                     "speed.mode = constant)"]))
         written.append(save(steady_turn_figure(steady, name), targets["steady_png"]))
     return written
-
-
-def theory_locus(scenario, low: float, high: float, samples: int = THEORY_LOCUS_SAMPLES) -> dict:
-    """The linear theory's lateral poles at ``samples`` speeds from ``low`` to ``high`` [m/s]:
-    ``speed_m_s`` and ``lateral_1``, ``lateral_2`` (complex arrays, [1/s]) for the root locus."""
-    import numpy as np
-    from ..linearisation import theory_modes
-    speeds = np.linspace(low, high, samples)
-    poles = np.array([theory_modes(scenario, float(v)).lateral for v in speeds])
-    return {"speed_m_s": speeds, "lateral_1": poles[:, 0], "lateral_2": poles[:, 1]}
 
 
 def steady_turn_modes_of(row):

@@ -31,6 +31,16 @@ def sweep_arguments(command: argparse.ArgumentParser) -> None:
     command.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
+def _kept(path, count: int | None = None) -> str:
+    """What a stopped sweep leaves: its ``count`` finished points (None: not counted) in the
+    file, or no file at all."""
+    if not path.is_file():
+        return f"no point had finished, nothing written to {path}"
+    if count is None:
+        return f"the finished points are in {path}"
+    return f"{count} finished point{'' if count == 1 else 's'} kept in {path} (the same command resumes)"
+
+
 def sweep_command(args) -> int:
     import time
     import warnings
@@ -84,19 +94,14 @@ def sweep_command(args) -> int:
                                      progress=progress, workers=engine.workers,
                                      timeout=None if args.executor == "local" else args.timeout)
                 except TimeoutError as error:
-                    kept = (f"the finished points are in {path}" if path.is_file()
-                            else f"no point had finished, nothing written to {path}")
-                    print(f"exu-bicycle: error: {error}; {kept}", file=sys.stderr)
+                    print(f"exu-bicycle: error: {error}; {_kept(path)}", file=sys.stderr)
                     return EXIT_FAILURE
         except KeyboardInterrupt as interrupt:  # Ctrl-C or SIGTERM; open_engine stopped the workers
             warnings.simplefilter("ignore", SweepWarning)
             kept = finished_points(path, points)
             terminated = isinstance(interrupt, Terminated)
-            kept_text = (f"{kept} finished point{'' if kept == 1 else 's'} kept in {path}"
-                         " (the same command resumes)" if path.is_file()
-                         else f"no point had finished, nothing written to {path}")
             print(f"exu-bicycle: {'terminated (SIGTERM)' if terminated else 'interrupted'}; "
-                  f"{kept_text}", file=sys.stderr)
+                  f"{_kept(path, kept)}", file=sys.stderr)
             return EXIT_TERMINATED if terminated else EXIT_INTERRUPTED
     elapsed = time.perf_counter() - started
     failed = [row for row in rows if row["status"] != "ok"]
