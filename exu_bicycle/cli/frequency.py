@@ -36,8 +36,8 @@ def _check_stepped(scenario, frequencies, args) -> None:
 
 
 def frequency_command(args) -> int:
-    from ..study.frequency import (check_method, parse_frequencies, run_frequency, summary_text,
-                                   write_frequency)
+    from ..study.frequency import (check_method, frequency_files, parse_frequencies,
+                                   run_frequency, summary_text, write_frequency)
     frequencies = parse_frequencies(args.frequencies)
     check_workers(args.workers)
     (scenario,) = load_all(args, make_out=False)
@@ -51,10 +51,7 @@ def frequency_command(args) -> int:
               "with like", file=sys.stderr)
     progress = not args.quiet and sys.stderr.isatty()
     from ..export.atomic import OutputSet
-    name = scenario.name  # write_frequency's three files: checked now, in place together
-    targets = [args.out / f"{name}_{suffix}" for suffix in
-               ("frequency_response.csv", "frequency_metrics.csv", "bode.png")]
-    with OutputSet(targets):
+    with OutputSet(frequency_files(scenario.name, args.out)):  # checked now, in place together
         if args.method == "stepped":
             from ..study.frequency import stepped_frequencies
             from ..sweeps.executors import open_engine

@@ -34,7 +34,7 @@ def steady_state_command(args) -> int:
     from ..errors import OptionError, ScenarioError
     from ..scenario import load_scenario, parse_overrides
     from ..study.steady_state import (OPTION_NAMES, MethodOptions, method_scenario, run_method,
-                                      summary_text, write_steady_state)
+                                      steady_state_files, summary_text, write_steady_state)
     if args.method not in METHODS:
         raise OptionError("expected one of " + ", ".join(METHODS), key="--method", value=args.method)
     (path,) = args.scenarios
@@ -58,9 +58,8 @@ def steady_state_command(args) -> int:
         raise (error if error.source else error.with_source(str(path))) from None
     check_output_directory(args.out)
     from ..export.atomic import OutputSet
-    targets = [args.out / f"{scenario.name}_{suffix}" for suffix in
-               ("steady_state.csv", "steady_state_metrics.csv", "handling_diagram.png")]
-    with OutputSet(targets):  # write_steady_state's files, in place together after the run
+    # write_steady_state's files: checked now, in place together after the run
+    with OutputSet(steady_state_files(scenario.name, args.out)):
         state, _ = run_method(scenario, args.method, options, overrides)
         paths = write_steady_state(state, run, scenario.name, args.out)
     print(f"{summary_text(scenario.name, state, run)} -> " + ", ".join(map(str, paths)), flush=True)

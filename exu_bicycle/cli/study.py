@@ -53,8 +53,8 @@ def report_arguments(command: argparse.ArgumentParser) -> None:
 def sine_with_dwell_command(args) -> int:
     from ..sweeps.executors import open_engine
     from ..errors import ScenarioError
-    from ..study.fmvss126 import (MAX_RUNS, procedure_scenarios, run_procedure, summary_text,
-                                  write_procedure)
+    from ..study.fmvss126 import (MAX_RUNS, procedure_files, procedure_scenarios, run_procedure,
+                                  summary_text, write_procedure)
     speed_kmh = parse_speed(args.speed_kmh, "--speed-kmh", bare="km/h", to="km/h")
     check_workers(args.workers)
     (scenario,) = load_all(args, make_out=False)
@@ -64,8 +64,7 @@ def sine_with_dwell_command(args) -> int:
         raise derived_error(error, "--speed-kmh", args.speed_kmh) from None
     check_output_directory(args.out)
     from ..export.atomic import OutputSet
-    targets = [args.out / f"{scenario.name}_sine_with_dwell.{suffix}" for suffix in ("csv", "png")]
-    with OutputSet(targets):  # checked before the 24 runs, in place together
+    with OutputSet(procedure_files(scenario.name, args.out)):  # checked before the 24 runs
         with open_engine("local", args.workers, tasks=MAX_RUNS) as engine:
             procedure = run_procedure(scenario, args.out, engine.executor, engine.workers,
                                       speed_kmh, progress=not args.quiet and sys.stderr.isatty())

@@ -174,6 +174,11 @@ def _run_row(row: dict, reference_sw: float, ratio: float) -> dict:
     return out
 
 
+def procedure_files(name: str, out: pathlib.Path) -> list[pathlib.Path]:
+    """The files :func:`write_procedure` writes for ``name``: the table and the figure."""
+    return [out / f"{name}_sine_with_dwell.{suffix}" for suffix in ("csv", "png")]
+
+
 def write_procedure(procedure: Procedure, out: pathlib.Path) -> list[pathlib.Path]:
     """``<name>_sine_with_dwell.csv`` (one row per run) and ``<name>_sine_with_dwell.png``."""
     from ..plotting import save
@@ -187,9 +192,10 @@ def write_procedure(procedure: Procedure, out: pathlib.Path) -> list[pathlib.Pat
                 f"{RATIO_LIMITS['yaw_rate_ratio_1_75_s'][1]:g} at 1.75 s after completion of steer, "
                 f"lateral displacement >= {DISPLACEMENT_LIMIT_M:g} m at 1.07 s from 5A; "
                 f"overall: {'pass' if procedure.passes else 'FAIL'}"]
-    table = write_table(out / f"{name}_sine_with_dwell.csv", COLUMNS,
-                        [[run[c] for c in COLUMNS] for run in procedure.runs], comments)
-    figure = save(sine_with_dwell_figure(procedure), out / f"{name}_sine_with_dwell.png")
+    table_file, figure_file = procedure_files(name, out)
+    table = write_table(table_file, COLUMNS, [[run[c] for c in COLUMNS] for run in procedure.runs],
+                        comments)
+    figure = save(sine_with_dwell_figure(procedure), figure_file)
     return [table, figure]
 
 

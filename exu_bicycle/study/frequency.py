@@ -305,6 +305,13 @@ def response_columns(study: FrequencyStudy) -> dict:
     return columns
 
 
+def frequency_files(name: str, out: pathlib.Path) -> list[pathlib.Path]:
+    """The files :func:`write_frequency` writes for scenario ``name``: the response CSV, the
+    metrics CSV and the Bode figure (the command checks them before the work)."""
+    return [out / f"{name}_{suffix}" for suffix in
+            ("frequency_response.csv", "frequency_metrics.csv", "bode.png")]
+
+
 def write_frequency(study: FrequencyStudy, out: pathlib.Path) -> list[pathlib.Path]:
     """``<name>_frequency_response.csv``, ``<name>_frequency_metrics.csv`` and
     ``<name>_bode.png``."""
@@ -313,12 +320,13 @@ def write_frequency(study: FrequencyStudy, out: pathlib.Path) -> list[pathlib.Pa
     from ..plotting import save
     from ..plotting.frequency import bode_figure
     name = study.scenario.name
+    response_file, metrics_file, figure_file = frequency_files(name, out)
     meta = {"scenario_name": name, "method": study.method, "settings": study.settings,
             "units": {"yaw_rate_gain": "1/s (rad/s per rad of road-wheel steer)",
                       "sideslip_gain": "rad/rad", "lateral_acceleration_gain": "m/s^2 per rad",
                       "phase": "deg", "coherence": "-"},
             "scenario": study.scenario.to_mapping()}
-    response = write_columns(out / f"{name}_frequency_response.csv", response_columns(study),
+    response = write_columns(response_file, response_columns(study),
                              "exu_bicycle frequency response", meta)
     rows = [[metric, study.multibody_values[metric], study.theory_values[metric], unit]
             for metric, unit in CHARACTERISTIC_VALUES.items()]
@@ -328,9 +336,8 @@ def write_frequency(study: FrequencyStudy, out: pathlib.Path) -> list[pathlib.Pa
                 "0-Hz gain; empty: does not "
                 "exist (no resonance when the gain only falls; a bandwidth beyond the grid)"] \
         if study.frequency.size else [f"no multibody estimate of {name}"]
-    metrics = write_table(out / f"{name}_frequency_metrics.csv",
-                          ["metric", "multibody", "theory", "unit"], rows, comments)
-    figure = save(bode_figure(study), out / f"{name}_bode.png")
+    metrics = write_table(metrics_file, ["metric", "multibody", "theory", "unit"], rows, comments)
+    figure = save(bode_figure(study), figure_file)
     return [response, metrics, figure]
 
 

@@ -197,6 +197,13 @@ def summary_text(name: str, state: SteadyState, run: Scenario) -> str:
     return f"{name}: ISO 4138 {state.method} ({describe(run, state.method)}): {gradient}; {end}{timing}"
 
 
+def steady_state_files(name: str, out: pathlib.Path) -> list[pathlib.Path]:
+    """The files :func:`write_steady_state` writes for ``name``: the samples CSV, the metrics CSV
+    and the handling diagram (the command checks them before the work)."""
+    return [out / f"{name}_{suffix}" for suffix in
+            ("steady_state.csv", "steady_state_metrics.csv", "handling_diagram.png")]
+
+
 def write_steady_state(state: SteadyState, run: Scenario, name: str,
                        out: pathlib.Path) -> list[pathlib.Path]:
     """``<name>_steady_state.csv`` (the quasi-steady samples, :data:`COLUMNS`),
@@ -206,8 +213,7 @@ def write_steady_state(state: SteadyState, run: Scenario, name: str,
     from ..export.tables import write_columns, write_table
     from ..plotting import save
     from ..plotting.steady_state import handling_diagram_figure
-    targets = [check_target(out / f"{name}_{suffix}") for suffix in
-               ("steady_state.csv", "steady_state_metrics.csv", "handling_diagram.png")]
+    targets = [check_target(path) for path in steady_state_files(name, out)]
     comments = [f"{name}: ISO 4138 {state.method}, {describe(run, state.method)}; K fitted over "
                 f"{FIT_M_S2[0]:g} <= |a_y| <= {FIT_M_S2[1]:g} m/s^2; theory: the linear bicycle's "
                 "K = W_f/C_af - W_r/C_ar"]
@@ -225,7 +231,7 @@ def write_steady_state(state: SteadyState, run: Scenario, name: str,
 
 
 __all__ = ["DEFAULTS", "MethodOptions", "OPTION_NAMES", "method_scenario", "metric_rows",
-           "resolved_options", "run_method", "summary_text", "write_steady_state"]
+           "resolved_options", "run_method", "steady_state_files", "summary_text", "write_steady_state"]
 
 
 def magic_formula_diagrams(scenarios: list[Scenario]) -> dict[str, dict[str, SteadyState]]:
