@@ -249,7 +249,8 @@ class SweepFile:
         """Append rows (one write, flushed), writing the header first if the file is new."""
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
-        if not self.path.exists() or self.path.stat().st_size == 0:
+        new = not self.path.exists() or self.path.stat().st_size == 0
+        if new:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             buffer.write(f"{_MARKER}{json.dumps(self.sweep)}\n")
             writer.writerow(self.columns)
@@ -257,10 +258,14 @@ class SweepFile:
             writer.writerow([cell_text(row.get(name)) for name in self.columns])
             if row.get("status") == "ok":
                 self.done.add(row["input_hash"])
-        with open(self.path, "a", encoding="utf-8", newline="") as stream:
+        # a new file appears whole (header and first rows): a reader never sees it empty
+        target = self.path.with_name(f".{self.path.name}.{os.getpid()}.tmp") if new else self.path
+        with open(target, "w" if new else "a", encoding="utf-8", newline="") as stream:
             stream.write(buffer.getvalue())
             stream.flush()
             os.fsync(stream.fileno())
+        if new:
+            os.replace(target, self.path)
 
     @contextlib.contextmanager
     def locked(self):
