@@ -87,11 +87,13 @@ class Result:
         return self.columns["time_s"]
 
     def summary(self) -> dict[str, Any]:
-        """Headline numbers: the manoeuvre's metrics (``scenario.steer.metrics``; NaN where
+        """Headline numbers: the manoeuvre's metrics
+        (:func:`exu_bicycle.analysis.manoeuvre_metrics.measure`; NaN where
         they do not exist: no peak, or a spin), whether and when it spun out (``spun_out``,
         ``spin_time_s`` [s] or NaN), final speed [m/s] and solve time [s]."""
+        from .analysis.manoeuvre_metrics import measure  # a facade: the metrics are downstream
         spin = self.info.get("spin_time_s")
-        return {**self.scenario.steer.metrics(self), "spun_out": bool(self.info.get("spun_out")),
+        return {**measure(self.scenario.steer, self), "spun_out": bool(self.info.get("spun_out")),
                 "spin_time_s": float("nan") if spin is None else float(spin),
                 "final_speed_m_s": float(self["speed_m_s"][-1]),
                 "solve_time_s": float(self.info.get("solve_time_s", float("nan")))}

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..manoeuvres.signals import refine_extremum
+from .signals import refine_extremum
 
 
 @dataclass(frozen=True)

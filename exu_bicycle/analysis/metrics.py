@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..manoeuvres.signals import refine_extremum
+from .signals import refine_extremum
 
 STEADY_WINDOW_S = 0.5
 """Length of the end-of-run window that defines a steady value [s]."""

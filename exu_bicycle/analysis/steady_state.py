@@ -20,7 +20,7 @@ From the run, every method gives the same quantities (ISO 4138's, in road-wheel 
     K = \\frac{dU}{da_y}
 
 (u forward speed, r yaw rate, l wheelbase, a_y lateral acceleration;
-:func:`exu_bicycle.manoeuvres.ramp.understeer_curve`). For the linear bicycle at steady state
+:func:`exu_bicycle.analysis.input_metrics.understeer_curve`). For the linear bicycle at steady state
 U = K a_y exactly, with K = W_f/C_αf − W_r/C_αr (Milliken & Milliken, *Race Car Vehicle
 Dynamics*, 1995, ch. 5; :func:`exu_bicycle.theory.bicycle.understeer_gradient`).
 
@@ -34,7 +34,7 @@ Dynamics*, 1995, ch. 5; :func:`exu_bicycle.theory.bicycle.understeer_gradient`).
   measured size against the ramp rate).
 - **Understeer gradient** (:func:`understeer_gradient_fit`): the least-squares slope of U against
   |a_y| over :data:`FIT_M_S2` (0.5–3 m/s², the ramp manoeuvre's
-  :data:`~exu_bicycle.manoeuvres.ramp.GRADIENT_FIT_M_S2`: the linear range of a passenger car),
+  :data:`~exu_bicycle.analysis.input_metrics.GRADIENT_FIT_M_S2`: the linear range of a passenger car),
   in degrees per g (g = 9.81 m/s²); NaN if the samples do not reach 95 % of its top.
 - **The limit** (:func:`limit_of`): the largest |a_y| of the samples. It is *reached* if the run
   went on after it (the input kept rising: u, or |δ| at constant speed) without |a_y| rising
@@ -58,9 +58,11 @@ from typing import Any
 
 import numpy as np
 
-from ..manoeuvres.ramp import GRADIENT_FIT_M_S2, understeer_curve
-from ..manoeuvres.signals import before_spin, slope
+from ..manoeuvres import Path, Ramp
 from ..schema import GRAVITY
+from ..theory.bicycle import understeer_gradient
+from .input_metrics import GRADIENT_FIT_M_S2, understeer_curve
+from .signals import before_spin, slope
 
 METHODS = ("constant-radius", "constant-steer", "constant-speed")
 """The ISO 4138 methods, as the ``--method`` words."""
@@ -92,16 +94,19 @@ COLUMNS: dict[str, tuple[str, str]] = {
 }
 
 
+INPUT_METHODS = {("ramp", Path): "constant-radius", ("constant", Ramp): "constant-speed"}
+"""(speed.mode, manoeuvre class) -> the ISO 4138 method it runs; any other held steer under a
+speed ramp runs constant steer. The class itself, not a subclass: a lane change is not driven
+on a circle."""
+
+
 def method_of(scenario) -> str | None:
     """The ISO 4138 method a scenario runs, or None: a speed ramp under the path driver is
     constant radius, under any other held steer constant steer; the ramp steer at constant speed
-    is constant speed."""
-    speed, shape = scenario.speed.mode, scenario.steer.SHAPE
-    if speed == "ramp":
-        return "constant-radius" if shape == "path" else "constant-steer"
-    if speed == "constant" and shape == "ramp":
-        return "constant-speed"
-    return None
+    is constant speed (:data:`INPUT_METHODS`, by the manoeuvre's own class)."""
+    speed = scenario.speed.mode
+    method = INPUT_METHODS.get((speed, type(scenario.steer)))
+    return method or ("constant-steer" if speed == "ramp" else None)
 
 
 def input_start(scenario) -> float:
@@ -299,7 +304,6 @@ METRICS: dict[str, str] = {
 def steady_state(result, method: str | None = None) -> SteadyState:
     """The handling diagram of a steady-state run (a Result of one of :data:`METHODS`; the
     method is read from the scenario unless given)."""
-    from ..theory.bicycle import understeer_gradient  # the theory's K, for comparison only
     scenario = result.scenario
     method = method or method_of(scenario)
     if method not in METHODS:

@@ -6,11 +6,13 @@ import math
 
 import numpy as np
 
+from .manoeuvre_metrics import summary_text
+
 
 def summary_line(result) -> str:
     """One line of headline numbers for a multibody Result (the manoeuvre's own words)."""
     s = result.summary()
-    headline = result.scenario.steer.summary_text(s)
+    headline = summary_text(result.scenario.steer, s)
     return (f"{result.scenario.name}: {headline}, final speed "
             f"{s['final_speed_m_s']:.3f} m/s, {_spin_words(result.info)}"
             f"{_force_limit_words(result.info)}, solve {1e3 * s['solve_time_s']:.0f} ms")

@@ -37,7 +37,8 @@ def lane_change_arguments(command: argparse.ArgumentParser) -> None:
 
 def lane_change_command(args) -> int:
     from ..export.atomic import OutputSet
-    from ..manoeuvres.path import write_path_csv
+    from ..analysis.manoeuvre_metrics import measure, summary_text
+    from ..export.tables import write_path_csv
     from ..plotting import save
     from ..plotting.lane_change import lane_change_figure
     from ..result import SolverFailure
@@ -73,7 +74,7 @@ def lane_change_command(args) -> int:
                 raise
             result, status = failure.result, EXIT_FAILURE
         steer = scenario.steer
-        metrics = steer.metrics(result)
+        metrics = measure(steer, result)
         path = steer.reference_path(scenario)
         files = [result.to_csv(targets[0]), save(lane_change_figure(result, metrics), targets[1]),
                  write_path_csv(targets[2], path.points(),
@@ -81,7 +82,7 @@ def lane_change_command(args) -> int:
                                 f"{scenario.vehicle.width:g} m")]
     elapsed = time.perf_counter() - started
     print(f"{scenario.name}: ISO 3888-1 double lane change at {speed * 3.6:.1f} km/h "
-          f"({speed:.2f} m/s): {steer.summary_text(metrics)}, max lateral error "
+          f"({speed:.2f} m/s): {summary_text(steer, metrics)}, max lateral error "
           f"{abs(metrics['max_lateral_error_m']):.3f} m; {elapsed:.2f} s -> "
           + ", ".join(map(str, files)), flush=True)
     if args.find_limit:

@@ -107,8 +107,9 @@ def linear_command(args) -> int:
     from ..export.atomic import OutputSet
     from ..study.compare import write_derivation
     from ..theory.derivation import derivation
+    from ..theory.manoeuvres import theory_of
     for scenario in load_all(args):
-        result = scenario.steer.theory(scenario)
+        result = theory_of(scenario)
         print(f"{scenario.name}: linear bicycle at V = {scenario.speed.initial:g} m/s, "
               f"{scenario.steer.describe()} ({result.info['model']})")
         for row in derivation(scenario):

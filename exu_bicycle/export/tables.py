@@ -1,6 +1,7 @@
 """CSV files: a Result's columns with its metadata (:func:`write_csv`, :func:`read_csv`), any
 equal-length numeric columns (:func:`write_columns`) and small tables of text and numbers
-(:func:`write_table`), each written atomically (:mod:`.atomic`).
+(:func:`write_table`), and a path the driver follows (:func:`write_path_csv`), each written
+atomically (:mod:`.atomic`).
 
 Layout::
 
@@ -105,3 +106,11 @@ def write_table(path: str | pathlib.Path, header: list[str], rows, comments=()) 
     writer.writerow(header)
     writer.writerows([[cell_text(v) for v in row] for row in rows])
     return write_text(path, buffer.getvalue())
+
+
+def write_path_csv(target, points: np.ndarray, comment: str = "") -> pathlib.Path:
+    """Write (n, 2) points as a path CSV (``x_m, y_m``) that ``steer.file`` reads back
+    (:func:`exu_bicycle.manoeuvres.path.read_path_file`)."""
+    lines = ([f"# {comment}"] if comment else []) + ["x_m,y_m"]
+    lines += [f"{x:.6f},{y:.6f}" for x, y in np.asarray(points, dtype=float)]
+    return write_text(pathlib.Path(target), "\n".join(lines) + "\n")

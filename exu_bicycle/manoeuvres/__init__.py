@@ -14,16 +14,22 @@ shape                   input (module)
 ``lane_change``         closed loop: ISO 3888-1 double lane change (:mod:`.lane_change`)
 ======================  =================================================================
 
-A new manoeuvre is a subclass of :class:`Manoeuvre` passed to :func:`register`; no other
-module changes (the CLI, the sweep engine and the exporters only ask the scenario's
-manoeuvre).
+Each class is an input only (:mod:`.base`): its keys, δ(t) and breakpoints (an
+:class:`OpenLoop` input) or a driver's target (a :class:`ClosedLoop` one), its reference
+instant. A new manoeuvre is a subclass of one of the two passed to :func:`register`, plus its
+registrations in the layers downstream, keyed by its class: its metrics
+(:func:`exu_bicycle.analysis.manoeuvre_metrics.register`, required), and where the defaults do
+not fit its theory (:func:`exu_bicycle.theory.manoeuvres.linear_response`), figures
+(:data:`exu_bicycle.plotting.manoeuvres.FIGURES`, :data:`exu_bicycle.plotting.sweeps.PANELS`)
+and sweep columns (:data:`exu_bicycle.sweeps.columns.SWEEP_COLUMNS`); docs/manoeuvres.md has
+the recipe. No other module changes.
 """
 from __future__ import annotations
 
 from typing import Any, Mapping
 
 from ..errors import ScenarioError
-from .base import Manoeuvre
+from .base import ClosedLoop, Manoeuvre, OpenLoop
 from .lane_change import LaneChange
 from .path import Path
 from .pulse import Pulse
@@ -109,6 +115,7 @@ class Steer:
         return [(shape, key) for shape, cls in SHAPES.items() for key in cls.KEYS]
 
 
-__all__ = ["Steer", "DEFAULT_SHAPE", "LaneChange", "Manoeuvre", "Path", "Pulse", "Ramp", "SHAPES", "Sine", "SineWithDwell",
-           "Step", "SweptSine", "Table", "allowed_keys", "manoeuvre_class", "register",
-           "steer_from_file_values", "unregister"]
+__all__ = ["Steer", "DEFAULT_SHAPE", "ClosedLoop", "LaneChange", "Manoeuvre", "OpenLoop", "Path",
+           "Pulse", "Ramp", "SHAPES", "Sine", "SineWithDwell", "Step", "SweptSine", "Table",
+           "allowed_keys", "manoeuvre_class", "register", "steer_from_file_values",
+           "unregister"]

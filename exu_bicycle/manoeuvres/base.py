@@ -1,22 +1,32 @@
-"""The manoeuvre seam: everything about one steer input lives in one class.
+"""The manoeuvre seam: a manoeuvre is the steer input of a scenario and nothing more.
 
 A manoeuvre is the ``[steer]`` table of a scenario. Its class says
 
 - which keys it has: its fields, each written once with :func:`exu_bicycle.schema.key_field`
   and collected into :attr:`Manoeuvre.KEYS` by :func:`exu_bicycle.schema.keys_from_fields`
   (validated like every scenario key; ``shape`` and ``start`` are common to all but the paths),
-- the road-wheel steer angle δ(t) (:meth:`Manoeuvre.steer_angle`), written once against a
-  math namespace (:mod:`exu_bicycle.mathops`) so the same formula runs vectorised in numpy,
-  as a plain-Python Exudyn user function and as an Exudyn symbolic (C++) function,
-- where the input has corners (:meth:`Manoeuvre.breakpoints`: δ or its slope jumps; the
-  solver's step schedule is built from them, ``None`` for a closed-loop input),
 - its reference instant (:attr:`Manoeuvre.reference_time`, where the metrics' times start),
-- its metrics (:meth:`Manoeuvre.metrics`, with units in :attr:`Manoeuvre.METRICS`),
-- its linear theory (:meth:`Manoeuvre.theory`; by default the exact response of the linear
-  bicycle to the sampled input, :func:`exu_bicycle.theory.forced.forced_response`).
+- one line about it (:meth:`Manoeuvre.describe`) and whether it fits the run
+  (:meth:`Manoeuvre.check_timing`),
 
-Every command (``run``, ``compare``, ``report``, ``sweep``) asks the scenario's manoeuvre
-and never which one it is; :mod:`exu_bicycle.manoeuvres` keeps the registry of shapes.
+and, by which of the two protocols it is,
+
+- :class:`OpenLoop`: the road-wheel steer angle δ(t) known before the run
+  (:meth:`OpenLoop.steer_angle`), written once against a math namespace
+  (:mod:`exu_bicycle.mathops`) so the same formula runs vectorised in numpy, as a plain-Python
+  Exudyn user function and as an Exudyn symbolic (C++) function, and where it has corners
+  (:meth:`OpenLoop.breakpoints`: δ or its slope jumps; the solver's step schedule is built
+  from them);
+- :class:`ClosedLoop`: a driver's target (:meth:`ClosedLoop.reference_path`), the steer decided
+  from the state during the run.
+
+The model is built for one or the other once, by type (``isinstance(steer, ClosedLoop)``).
+What each manoeuvre means downstream is registered in the layer that knows it, keyed by its
+class (:class:`exu_bicycle.manoeuvres.registry.ByManoeuvre` or
+:func:`functools.singledispatch`): its linear theory in :mod:`exu_bicycle.theory.manoeuvres`,
+its metrics in :mod:`exu_bicycle.analysis.manoeuvre_metrics`, its figures in
+:mod:`exu_bicycle.plotting.manoeuvres`, its sweep-row columns in
+:mod:`exu_bicycle.sweeps.columns`. :mod:`exu_bicycle.manoeuvres` keeps the registry of shapes.
 Angles are road-wheel angles, positive turns left (ISO 8855); SI inside (rad, s).
 """
 from __future__ import annotations
@@ -25,8 +35,8 @@ import math
 from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
-from ..mathops import NUMPY
 from ..errors import ScenarioError
+from ..mathops import NUMPY
 from ..schema import DEG, KeyTable, key_field, tidy
 
 
@@ -43,7 +53,8 @@ def angle_field(meaning: str, default: float = 5.0) -> Any:
 
 @dataclass(frozen=True)
 class Manoeuvre(KeyTable):
-    """Base of the steer inputs (one subclass per ``steer.shape``).
+    """Base of the steer inputs (one subclass per ``steer.shape``, through :class:`OpenLoop` or
+    :class:`ClosedLoop`).
 
     Attributes
     ----------
@@ -56,29 +67,46 @@ class Manoeuvre(KeyTable):
     TABLE: ClassVar[str] = "steer"
     SHAPE: ClassVar[str] = ""
     CLOSED_LOOP: ClassVar[bool] = False
-    """True where the steer is decided from the state during the run (a driver): then there is
-    no δ(t) before the run and :meth:`breakpoints` is None."""
-    METRICS: ClassVar[dict[str, str]] = {}
-    """The manoeuvre's metrics and their units, in the order of the metrics CSV."""
-    SWEEP_FLAGS: ClassVar[tuple[str, ...]] = ()
-    """Flags of :meth:`metrics` that sweep rows carry besides :attr:`METRICS` (multibody only)."""
-    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ()
-    """Up to three metrics drawn against a swept key (theory as lines, multibody as points)."""
-    HEADLINE: ClassVar[str] = ""
-    """The metric the sweep's ``difference_percent`` column compares (multibody vs theory)."""
-    FIGURES: ClassVar[dict[str, str]] = {}
-    """The manoeuvre's own figures: name -> the function of :mod:`exu_bicycle.plotting.manoeuvres`
-    that draws it from (multibody, theory); ``compare`` and ``report`` write
-    ``<scenario>_<name>.png``."""
-    RECONCILE: ClassVar[bool] = False
-    """Whether the report's reconciliation of steady states applies (a held input)."""
-
-    # --- the input -----------------------------------------------------------------------------
+    """Which protocol the class is (True for :class:`ClosedLoop`), set by the two protocols
+    from their type; ``isinstance(steer, ClosedLoop)`` says the same."""
 
     @property
     def shape(self) -> str:
         """The ``steer.shape`` word of this manoeuvre."""
         return self.SHAPE
+
+    @property
+    def final_angle(self) -> float:
+        """δ held after the input ends [rad], known before the run; 0 where there is none (an
+        input that returns to straight ahead, or a driver's)."""
+        return 0.0
+
+    @property
+    def reference_time(self) -> float:
+        """The instant the metrics' times are measured from [s] (``start`` unless the shape
+        says otherwise)."""
+        return self.start
+
+    def describe(self) -> str:
+        """One line for titles and printouts, e.g. ``5° step at 2 s (0.01 s ramp)``."""
+        return f"{self.SHAPE} from {self.start:g} s"
+
+    def check_timing(self, end_time: float) -> None:
+        """Raise :class:`ScenarioError` if the input does not begin before ``end_time``."""
+        if self.start >= end_time:
+            raise ScenarioError(f"the steer input must begin before simulation.end_time = "
+                                f"{end_time:g} s", key="steer.start", value=tidy(self.start))
+
+    def file_values(self) -> dict[str, Any]:
+        """The table as file keys and file-unit values, ``shape`` first."""
+        return {"shape": self.SHAPE, **super().file_values()}
+
+
+@dataclass(frozen=True)
+class OpenLoop(Manoeuvre):
+    """An open-loop input: δ(t) known before the run, with its corners."""
+
+    CLOSED_LOOP: ClassVar[bool] = False
 
     def steer_angle(self, t, ops=NUMPY):
         """Road-wheel steer angle δ(t) [rad], positive turns left.
@@ -93,13 +121,11 @@ class Manoeuvre(KeyTable):
         """
         raise NotImplementedError
 
-    def breakpoints(self) -> tuple[float, ...] | None:
+    def breakpoints(self) -> tuple[float, ...]:
         """Times [s] where δ(t) or its slope jumps (sorted, ``start`` included).
 
         The solver's step schedule lands on each and takes its steps from them
-        (:mod:`exu_bicycle.schedule`). ``None`` says the input is not known before the run (a
-        closed-loop input, decided from the state during it): such a manoeuvre is solved at the
-        fixed step.
+        (:mod:`exu_bicycle.schedule`).
         """
         raise NotImplementedError
 
@@ -120,84 +146,29 @@ class Manoeuvre(KeyTable):
         """Size of the input [rad]: its largest |δ| (gains are per unit of it)."""
         return abs(self.angle)
 
-    @property
-    def reference_time(self) -> float:
-        """The instant the metrics' times are measured from [s] (``start`` unless the shape
-        says otherwise)."""
-        return self.start
-
-    def scaled(self, factor: float) -> Manoeuvre:
+    def scaled(self, factor: float) -> OpenLoop:
         """The same input with every angle multiplied by ``factor`` (validated)."""
         return replace(self, angle=self.angle * factor)
 
-    def describe(self) -> str:
-        """One line for titles and printouts, e.g. ``5° step at 2 s (0.01 s ramp)``."""
-        return f"{self.SHAPE} from {self.start:g} s"
 
-    def check_timing(self, end_time: float) -> None:
-        """Raise :class:`ScenarioError` if the input does not begin before ``end_time``."""
-        if self.start >= end_time:
-            raise ScenarioError(f"the steer input must begin before simulation.end_time = "
-                                f"{end_time:g} s", key="steer.start", value=tidy(self.start))
+@dataclass(frozen=True)
+class ClosedLoop(Manoeuvre):
+    """A closed-loop input: a driver's target; the steer comes from the driver during the run
+    (:mod:`exu_bicycle.physics.driver`), so there is no δ(t) before it and the solver takes the
+    fixed step."""
 
-    # --- what it measures ----------------------------------------------------------------------
+    CLOSED_LOOP: ClassVar[bool] = True
 
-    def metrics(self, result) -> dict[str, Any]:
-        """The manoeuvre's metrics of a Result (multibody or theory), keyed as :attr:`METRICS`.
-
-        NaN means "does not exist in this run" (no peak, a spin before the instant a metric
-        needs); the CSV writes it empty.
-        """
+    def reference_path(self, scenario=None):
+        """The path the driver follows: ``locate(x, y, hint)``, ``curvature(s)``,
+        ``lateral_error(x, y)`` and ``points()`` (:mod:`exu_bicycle.manoeuvres.path`)."""
         raise NotImplementedError
 
-    def reference_text(self) -> str:
-        """Where the metrics' times start, for file comments and the report."""
-        return f"times from the start of the input ({self.start:g} s)"
-
-    def summary_text(self, metrics: dict[str, Any]) -> str:
-        """The run's headline numbers in words (the ``run`` line): the first two metrics."""
-        names = list(self.METRICS)[:2]
-        return ", ".join(f"{name} {format_metric(metrics.get(name))}"
-                         + ("" if self.METRICS[name] == "-" else f" {self.METRICS[name]}")
-                         for name in names)
-
-    def notes(self, metrics: dict[str, Any], kind: str) -> list[str]:
-        """Lines explaining empty metrics of a ``kind`` ("multibody"/"theory") run."""
-        empty = [name for name in self.METRICS if _missing(metrics.get(name))]
-        if not empty:
-            return []
-        return [f"{kind}: {', '.join(empty)} empty: the run does not have them (window past a "
-                "spin or the end of the run, or no such peak)"]
-
-    def figure(self, name: str, multibody, theory):
-        """The manoeuvre's figure ``name`` (one of :attr:`FIGURES`) of a comparison."""
-        from ..plotting import manoeuvres as figures
-        return getattr(figures, self.FIGURES[name])(multibody, theory)
-
-    def theory(self, scenario):
-        """The linear theory's Result for this input (default: the exact response of the
-        linear bicycle to the sampled, linearly interpolated δ(t))."""
-        from ..theory.forced import forced_response
-        return forced_response(scenario)
-
-    # --- file values ---------------------------------------------------------------------------
-
-    def file_values(self) -> dict[str, Any]:
-        """The table as file keys and file-unit values, ``shape`` first."""
-        return {"shape": self.SHAPE, **super().file_values()}
-
-
-def _missing(value) -> bool:
-    return value is None or (isinstance(value, float) and math.isnan(value))
-
-
-def format_metric(value, digits: int = 4) -> str:
-    """A metric for a reader: ``-`` where it does not exist, yes/no for a flag."""
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if _missing(value):
-        return "-"
-    return f"{value:.{digits}g}"
+    def breakpoints(self) -> None:
+        """None: no corners known before the run. Kept only for
+        :func:`exu_bicycle.schedule.step_schedule`, which asks it of every input; it is not part
+        of the closed-loop protocol (to go once the schedule asks the type)."""
+        return None
 
 
 def degrees(value: float) -> str:

@@ -28,9 +28,8 @@ lane) and the cone spacing are not in either implementation: they are this proje
 
 Cones: :data:`CONES_PER_LIMIT` cones, evenly spaced along each lane limit of each gate (1, 3
 and 5 + 6), base radius :data:`CONE_RADIUS_M`, the limit tangent to their bases (as ISO 3888-2
-places them). Pass: the course completed (the rear of the body past the last cones) with no
-cone touched by the body's rectangle (``vehicle.width`` × front_overhang + wheelbase +
-rear_overhang, at the CoG's position and yaw of each output sample).
+places them). The pass test (the course completed with no cone touched by the body) and the
+other metrics are registered in :mod:`exu_bicycle.analysis.path_metrics`.
 
 The centre line the driver follows: straight through the gates at each lane's centre, and
 y_a + (y_b - y_a)(1 - cos πξ)/2 over sections 2 and 4 (ξ from 0 to 1 along the section) — the
@@ -43,13 +42,12 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
 from ..schema import key_field, keys_from_fields, not_a_key
 from .path import Path, PolylinePath
-from .signals import before_spin, extremum
 
 SECTION_LENGTHS_M = (15.0, 30.0, 25.0, 25.0, 15.0, 15.0)
 """Lengths of sections 1-6 [m]."""
@@ -115,37 +113,6 @@ def centre_line(gates, exit_length: float) -> np.ndarray:
     return np.column_stack([x, y])
 
 
-def body_corners(vehicle, x, y, heading) -> np.ndarray:
-    """(n, 4, 2) corners [m] of the body's rectangle at CoG positions and yaw angles [rad]:
-    front left, front right, rear right, rear left."""
-    front = vehicle.cog_to_front_axle + vehicle.front_overhang
-    rear = -(vehicle.cog_to_rear_axle + vehicle.rear_overhang)
-    half = 0.5 * vehicle.width
-    local = np.array([(front, half), (front, -half), (rear, -half), (rear, half)])
-    c, s = np.cos(heading)[:, None], np.sin(heading)[:, None]
-    gx = np.asarray(x, dtype=float)[:, None] + c * local[:, 0] - s * local[:, 1]
-    gy = np.asarray(y, dtype=float)[:, None] + s * local[:, 0] + c * local[:, 1]
-    return np.stack([gx, gy], axis=-1)
-
-
-def cones_touched(vehicle, x, y, heading, cone_xy, radius: float = CONE_RADIUS_M) -> np.ndarray:
-    """Which cones the body's rectangle touches at any of the samples: a cone is touched when
-    the distance from its centre to the rectangle is below its base radius.
-
-    Returns a boolean array, one per cone."""
-    x, y, heading = (np.asarray(v, dtype=float) for v in (x, y, heading))
-    front = vehicle.cog_to_front_axle + vehicle.front_overhang
-    rear = vehicle.cog_to_rear_axle + vehicle.rear_overhang
-    centre, half_length, half_width = 0.5 * (front - rear), 0.5 * (front + rear), 0.5 * vehicle.width
-    dx = cone_xy[None, :, 0] - x[:, None]
-    dy = cone_xy[None, :, 1] - y[:, None]
-    c, s = np.cos(heading)[:, None], np.sin(heading)[:, None]
-    along, across = c * dx + s * dy - centre, -s * dx + c * dy
-    gap = np.hypot(np.maximum(np.abs(along) - half_length, 0.0),
-                   np.maximum(np.abs(across) - half_width, 0.0))
-    return (gap < radius).any(axis=0)
-
-
 @functools.lru_cache(maxsize=64)
 def _path(width: float, lateral_offset: float, approach: float, exit_length: float):
     points = centre_line(layout(width, lateral_offset, approach), exit_length)
@@ -177,14 +144,6 @@ class LaneChange(Path):
                                    minimum=0.0, maximum=1000.0)
 
     SHAPE: ClassVar[str] = "lane_change"
-    METRICS: ClassVar[dict[str, str]] = {
-        "cones_hit": "-", "max_lateral_error_m": "m", "peak_steer_deg": "deg",
-        "peak_lateral_acceleration_m_s2": "m/s^2", "peak_yaw_rate_deg_s": "deg/s",
-        "course_end_time_s": "s"}
-    SWEEP_FLAGS: ClassVar[tuple[str, ...]] = ("passed", "completed")
-    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("cones_hit", "max_lateral_error_m",
-                                               "peak_lateral_acceleration_m_s2")
-    HEADLINE: ClassVar[str] = "peak_lateral_acceleration_m_s2"
 
     def _check_together(self) -> None:
         """Nothing to read: the path is built from the car's width."""
@@ -207,43 +166,3 @@ class LaneChange(Path):
     def describe(self) -> str:
         return (f"ISO 3888-1 double lane change ({self.lateral_offset:g} m offset, "
                 f"{self.approach:g} m approach), driver closed loop")
-
-    def reference_text(self) -> str:
-        return ("ISO 3888-1 double lane change: pass = course completed with no cone touched by "
-                "the body's rectangle; lateral error of the CoG from the centre line, + left")
-
-    def summary_text(self, metrics: dict[str, Any]) -> str:
-        verdict = "PASSED" if metrics.get("passed") else "FAILED"
-        why = "" if metrics.get("completed") else " (course not completed)"
-        cones = metrics.get('cones_hit', 0)
-        return (f"{verdict}{why}: {cones:g} cone{'' if cones == 1 else 's'} hit, peak lateral "
-                f"acceleration {metrics.get('peak_lateral_acceleration_m_s2', math.nan):.3g} m/s^2")
-
-    def metrics(self, result) -> dict[str, Any]:
-        scenario = result.scenario
-        vehicle = scenario.vehicle
-        end = before_spin(result)
-        time = result.time
-        keep = time <= end
-        gates = self.gates(vehicle)
-        x, y = result["x_m"], result["y_m"]
-        heading = np.radians(result["heading_deg"])
-        finite = keep & np.isfinite(x) & np.isfinite(y) & np.isfinite(heading)
-        touched = cones_touched(vehicle, x[finite], y[finite], heading[finite], cones(gates))
-        rear = x - (vehicle.cog_to_rear_axle + vehicle.rear_overhang) * np.cos(heading)
-        past = np.flatnonzero(finite & (rear > gates[-1].x_end))
-        completed = past.size > 0
-        hits = int(touched.sum())
-        error = self.reference_path(scenario).lateral_error(x[finite], y[finite])
-        stop = float(time[past[0]]) if completed else end
-        return {
-            "cones_hit": hits,
-            "max_lateral_error_m": extremum(time[finite], error, 0.0, stop)[1],
-            "peak_steer_deg": extremum(time, result["steer_deg"], 0.0, stop)[1],
-            "peak_lateral_acceleration_m_s2": extremum(time, result["lateral_acceleration_m_s2"],
-                                                       0.0, stop)[1],
-            "peak_yaw_rate_deg_s": extremum(time, result["yaw_rate_deg_s"], 0.0, stop)[1],
-            "course_end_time_s": stop if completed else math.nan,
-            "passed": bool(completed and hits == 0),
-            "completed": bool(completed),
-        }

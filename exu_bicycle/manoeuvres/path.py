@@ -17,13 +17,10 @@ The geometry (:class:`CirclePath`, :class:`PolylinePath`) answers one question f
 arc length at the nearest point, and the curvature κ(s) ahead — in plain Python floats for the
 once-per-step driver and vectorised in numpy for the metrics.
 
-Metrics (:class:`Path`): the lateral error of the CoG over the run and over the last
-:data:`SETTLED_WINDOW_S`, the steer held there, peak steer and lateral acceleration. Theory:
-a path has no open-loop input, so there is no "response to δ(t)" to compare with. The theory
-Result is the linear 2-DOF bicycle driven by the same driver law in closed loop
-(:func:`exu_bicycle.theory.closed_loop.closed_loop_response`); on a circle its settled steer
-is the steady-state steer of the linear theory, δ = l/R + K·a_y (Milliken & Milliken 1995,
-ch. 5), which is what a comparison on a circle checks.
+What it measures and its theory are registered downstream: the lateral error, settled
+steer and peaks in :mod:`exu_bicycle.analysis.path_metrics`; the linear 2-DOF bicycle driven
+by the same driver law in closed loop in :mod:`exu_bicycle.theory.manoeuvres`
+(:func:`exu_bicycle.theory.closed_loop.closed_loop_response`).
 """
 from __future__ import annotations
 
@@ -38,14 +35,8 @@ import numpy as np
 
 from ..errors import ScenarioError
 from ..schema import Key, key_field, keys_from_fields, not_a_key, tidy
-from .base import Manoeuvre
+from .base import ClosedLoop
 from .pairs_file import PairsFile, read_pairs
-from .signals import before_spin, extremum
-
-SETTLED_WINDOW_S = 2.0
-"""[s] the settled metrics are taken over the last 2 s of the run (the driver's slowest mode,
-its integral action, decays with a time constant of about 2 preview times: 2 s at the default
-1 s; a run on a circle should be long enough for that, e.g. 20 s)."""
 
 RESAMPLE_SPACING_M = 0.5
 """[m] a polyline is resampled at this arc-length spacing (linear between the file's points);
@@ -235,17 +226,9 @@ def read_path_file(path: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
     return x, y
 
 
-def write_path_csv(target, points: np.ndarray, comment: str = "") -> pathlib.Path:
-    """Write (n, 2) points as a path CSV (``x_m, y_m``) that ``steer.file`` reads back."""
-    from ..export.atomic import write_text
-    lines = ([f"# {comment}"] if comment else []) + ["x_m,y_m"]
-    lines += [f"{x:.6f},{y:.6f}" for x, y in np.asarray(points, dtype=float)]
-    return write_text(pathlib.Path(target), "\n".join(lines) + "\n")
-
-
 @keys_from_fields
 @dataclass(frozen=True)
-class Path(Manoeuvre):
+class Path(ClosedLoop):
     """Closed-loop path following (module docstring).
 
     Attributes
@@ -266,15 +249,6 @@ class Path(Manoeuvre):
     points: tuple = not_a_key((), compare=False, repr=False)
 
     SHAPE: ClassVar[str] = "path"
-    CLOSED_LOOP: ClassVar[bool] = True
-    """The steer comes from the driver (:mod:`exu_bicycle.physics.driver`), not δ(t)."""
-    METRICS: ClassVar[dict[str, str]] = {
-        "settled_lateral_error_m": "m", "settled_steer_deg": "deg",
-        "max_lateral_error_m": "m", "peak_steer_deg": "deg",
-        "peak_lateral_acceleration_m_s2": "m/s^2", "settled_lateral_acceleration_m_s2": "m/s^2"}
-    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("settled_steer_deg", "settled_lateral_error_m",
-                                               "peak_lateral_acceleration_m_s2")
-    HEADLINE: ClassVar[str] = "settled_steer_deg"
 
     def _check_together(self) -> None:
         has_radius, has_file = self.radius != 0.0, bool(self.file.strip())
@@ -300,65 +274,9 @@ class Path(Manoeuvre):
         """The path the driver follows (a scenario's; the lane change's depends on the car)."""
         return self.geometry
 
-    def steer_angle(self, t, ops=None):
-        raise TypeError(f'steer.shape = "{self.SHAPE}" is closed loop: the steer comes from '
-                        "the driver during the run (the steer_deg column), not from δ(t)")
-
-    def breakpoints(self) -> None:
-        """None: the input is decided during the run (closed loop), so the solver takes the
-        fixed step (:mod:`exu_bicycle.schedule`)."""
-        return None
-
-    @property
-    def input_end(self) -> float:
-        """The driver steers to the end of the run: no time after which δ stops changing."""
-        return math.inf
-
-    @property
-    def final_angle(self) -> float:
-        """No held input angle (the driver sets it): 0."""
-        return 0.0
-
-    @property
-    def amplitude(self) -> float:
-        return math.nan
-
-    def scaled(self, factor: float):
-        raise TypeError(f'steer.shape = "{self.SHAPE}" has no input amplitude to scale')
-
     def describe(self) -> str:
         if self.radius != 0.0:
             return (f"path: circle R = {abs(self.radius):g} m "
                     f"({'left' if self.radius > 0 else 'right'} turn), driver closed loop")
         return (f"path: {pathlib.Path(self.file).name} ({len(self.points[0])} points, "
                 f"{self.geometry.length:.4g} m), driver closed loop")
-
-    def reference_text(self) -> str:
-        return (f"settled values over the last {SETTLED_WINDOW_S:g} s of the run; lateral error "
-                "of the CoG from the path, + left")
-
-    def lateral_error(self, result) -> np.ndarray:
-        """e [m] of a Result's CoG track from the reference path, + left."""
-        return self.reference_path(result.scenario).lateral_error(result["x_m"], result["y_m"])
-
-    def metrics(self, result) -> dict[str, Any]:
-        end = before_spin(result)
-        time = result.time
-        error = self.lateral_error(result)
-        window = (time >= time[-1] - SETTLED_WINDOW_S) & (time <= end)
-        settled = window.any() and end >= time[-1]
-        return {
-            "settled_lateral_error_m": float(np.max(np.abs(error[window]))) if settled else math.nan,
-            "settled_steer_deg": float(np.mean(result["steer_deg"][window])) if settled else math.nan,
-            "max_lateral_error_m": extremum(time, error, 0.0, end)[1],
-            "peak_steer_deg": extremum(time, result["steer_deg"], 0.0, end)[1],
-            "peak_lateral_acceleration_m_s2": extremum(time, result["lateral_acceleration_m_s2"],
-                                                       0.0, end)[1],
-            "settled_lateral_acceleration_m_s2": float(np.mean(
-                result["lateral_acceleration_m_s2"][window])) if settled else math.nan,
-        }
-
-    def theory(self, scenario):
-        """The linear bicycle with the same driver, in closed loop (module docstring)."""
-        from ..theory.closed_loop import closed_loop_response
-        return closed_loop_response(scenario)

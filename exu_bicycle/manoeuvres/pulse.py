@@ -2,24 +2,23 @@
 
 .. math:: δ(t) = A \\max\\left(0,\\ 1 - \\left|\\frac{2 (t - t_s)}{T} - 1\\right|\\right)
 
-δ rises linearly from ``start`` to A at t_s + T/2 and falls back to 0 at t_s + T. Metrics:
-:mod:`.transient`, with the steer peak at t_s + T/2; the answering lobe is looked for from
-the start to the end of the run (a pulse is answered once).
+δ rises linearly from ``start`` to A at t_s + T/2 and falls back to 0 at t_s + T. Its metrics
+(ISO 7401's peak response from the steer peak at t_s + T/2) are registered in
+:mod:`exu_bicycle.analysis.input_metrics`.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 from ..mathops import NUMPY
 from ..schema import key_field, keys_from_fields
-from .base import Manoeuvre, angle_field, degrees
-from .transient import PEAK_METRICS, peak_response
+from .base import OpenLoop, angle_field, degrees
 
 
 @keys_from_fields
 @dataclass(frozen=True)
-class Pulse(Manoeuvre):
+class Pulse(OpenLoop):
     """Triangular steer pulse.
 
     Attributes
@@ -35,12 +34,6 @@ class Pulse(Manoeuvre):
     angle: float = angle_field("peak road-wheel angle, + turns left", default=1.0)
 
     SHAPE: ClassVar[str] = "pulse"
-    METRICS: ClassVar[dict[str, str]] = dict(PEAK_METRICS)
-    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("yaw_rate_gain_deg_s_per_deg",
-                                               "lateral_acceleration_gain_m_s2_per_deg",
-                                               "yaw_rate_lag_s")
-    HEADLINE: ClassVar[str] = "peak_yaw_rate_deg_s"
-
     def steer_angle(self, t, ops=NUMPY):
         phase = (t - self.start) * (2.0 / self.duration) - 1.0
         return self.angle * ops.maximum(1.0 - ops.abs(phase), 0.0)
@@ -55,6 +48,3 @@ class Pulse(Manoeuvre):
 
     def describe(self) -> str:
         return f"{degrees(self.angle)} pulse of {self.duration:g} s from {self.start:g} s"
-
-    def metrics(self, result) -> dict[str, Any]:
-        return peak_response(result, self.reference_time, self.angle, float(result.time[-1]))

@@ -3,24 +3,24 @@
 .. math:: δ(t) = A \\sin(2π f\\,τ), \\quad τ = \\min(\\max(t - t_s, 0), N/f)
 
 for ``cycles`` = N periods from ``start``, then 0 (the clamp ends the input at a zero of the
-sine, so δ is continuous; its slope jumps at both ends). Metrics: :mod:`.transient`, with the
-first steer peak at t_s + 1/(4f) and the answering lobe looked for up to one period later.
+sine, so δ is continuous; its slope jumps at both ends). Its metrics (ISO 7401's peak
+response) are registered in :mod:`exu_bicycle.analysis.input_metrics`.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
+from ..errors import ScenarioError
 from ..mathops import NUMPY
-from ..schema import key_field, keys_from_fields
-from .base import Manoeuvre, angle_field, degrees
-from .transient import PEAK_METRICS, peak_response
+from ..schema import key_field, keys_from_fields, tidy
+from .base import OpenLoop, angle_field, degrees
 
 
 @keys_from_fields
 @dataclass(frozen=True)
-class Sine(Manoeuvre):
+class Sine(OpenLoop):
     """Sine steer of ``cycles`` periods.
 
     Attributes
@@ -40,15 +40,7 @@ class Sine(Manoeuvre):
                               minimum=0.5, maximum=10000.0)
 
     SHAPE: ClassVar[str] = "sine"
-    METRICS: ClassVar[dict[str, str]] = dict(PEAK_METRICS)
-    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("yaw_rate_gain_deg_s_per_deg",
-                                               "lateral_acceleration_gain_m_s2_per_deg",
-                                               "yaw_rate_lag_s")
-    HEADLINE: ClassVar[str] = "peak_yaw_rate_deg_s"
-
     def _check_together(self) -> None:
-        from ..errors import ScenarioError
-        from ..schema import tidy
         if abs(2.0 * self.cycles - round(2.0 * self.cycles)) > 1e-9:
             raise ScenarioError("expected a whole number of half periods (0.5, 1, 1.5, ...) so "
                                 "the sine ends at a zero", key="steer.cycles", value=tidy(self.cycles))
@@ -74,8 +66,3 @@ class Sine(Manoeuvre):
     def describe(self) -> str:
         return (f"{degrees(self.angle)} sine at {self.frequency:g} Hz, {self.cycles:g} "
                 f"period{'s' if self.cycles != 1 else ''} from {self.start:g} s")
-
-    def metrics(self, result) -> dict[str, Any]:
-        period = 1.0 / self.frequency
-        peak_time = self.start + 0.25 * period
-        return peak_response(result, peak_time, self.angle, peak_time + period)

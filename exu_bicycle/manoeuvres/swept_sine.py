@@ -13,25 +13,25 @@ With τ = t - t_s clamped to [0, T], the phase is
 zero of the sine at or before T, τ_e with φ(τ_e) = π·floor(φ(T)/π) (at most half a period
 early), and δ is 0 after it: so δ stays continuous, as a steering robot's input does — a
 sweep cut off at T itself would step back to 0 there, an infinite steer rate that neither
-a car nor an implicit solver follows. Metrics: the peak yaw rate and lateral acceleration;
-the frequency analysis is a separate step.
+a car nor an implicit solver follows. Its metrics (peak yaw rate and
+lateral acceleration) are registered in :mod:`exu_bicycle.analysis.input_metrics`; the
+frequency analysis is a separate step.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
-from ..mathops import NUMPY
 from ..errors import ScenarioError
+from ..mathops import NUMPY
 from ..schema import key_field, keys_from_fields, tidy
-from .base import Manoeuvre, angle_field, degrees
-from .signals import before_spin, extremum
+from .base import OpenLoop, angle_field, degrees
 
 
 @keys_from_fields
 @dataclass(frozen=True)
-class SweptSine(Manoeuvre):
+class SweptSine(OpenLoop):
     """Constant-amplitude chirp.
 
     Attributes
@@ -58,12 +58,6 @@ class SweptSine(Manoeuvre):
                              choices=("linear", "logarithmic"))
 
     SHAPE: ClassVar[str] = "swept_sine"
-    METRICS: ClassVar[dict[str, str]] = {"peak_yaw_rate_deg_s": "deg/s",
-                                         "peak_lateral_acceleration_m_s2": "m/s^2"}
-    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("peak_yaw_rate_deg_s",
-                                               "peak_lateral_acceleration_m_s2")
-    HEADLINE: ClassVar[str] = "peak_yaw_rate_deg_s"
-
     def _check_together(self) -> None:
         if self.frequency_end == self.frequency_start:
             raise ScenarioError("equals frequency_start_hz: a sweep needs two frequencies "
@@ -100,9 +94,3 @@ class SweptSine(Manoeuvre):
     def describe(self) -> str:
         return (f"{degrees(self.angle)} {self.spacing} sweep {self.frequency_start:g}-"
                 f"{self.frequency_end:g} Hz over {self.duration:g} s from {self.start:g} s")
-
-    def metrics(self, result) -> dict[str, Any]:
-        end = before_spin(result)
-        return {"peak_yaw_rate_deg_s": extremum(result.time, result["yaw_rate_deg_s"], self.start, end)[1],
-                "peak_lateral_acceleration_m_s2":
-                    extremum(result.time, result["lateral_acceleration_m_s2"], self.start, end)[1]}

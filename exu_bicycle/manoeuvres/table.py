@@ -10,7 +10,8 @@ first row and holds the last row's value after the last:
 
 The file is validated like any input: readable, at most :data:`MAX_ROWS` rows, both columns,
 finite numbers, strictly increasing times from 0, angles within ±45°. A relative path is
-relative to the scenario file. Metrics: peak yaw rate, lateral acceleration and sideslip.
+relative to the scenario file. Its metrics (peaks) are registered in
+:mod:`exu_bicycle.analysis.input_metrics`.
 """
 from __future__ import annotations
 
@@ -19,13 +20,11 @@ import pathlib
 from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
-
-from ..mathops import NUMPY
 from ..errors import ScenarioError
+from ..mathops import NUMPY
 from ..schema import Key, key_field, keys_from_fields, not_a_key
-from .base import Manoeuvre
+from .base import OpenLoop
 from .pairs_file import PairsFile, read_pairs
-from .signals import before_spin, extremum
 
 MAX_ROWS = 100_000
 MAX_BYTES = 8 * 1024 * 1024
@@ -66,7 +65,7 @@ def read_steer_table(path: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
 
 @keys_from_fields
 @dataclass(frozen=True)
-class Table(Manoeuvre):
+class Table(OpenLoop):
     """Steer from a table of (time, angle) rows.
 
     Attributes
@@ -84,13 +83,6 @@ class Table(Manoeuvre):
     angles: tuple = not_a_key((), compare=False, repr=False)
 
     SHAPE: ClassVar[str] = "table"
-    METRICS: ClassVar[dict[str, str]] = {"peak_yaw_rate_deg_s": "deg/s",
-                                         "peak_lateral_acceleration_m_s2": "m/s^2",
-                                         "peak_sideslip_deg": "deg"}
-    SWEEP_PANELS: ClassVar[tuple[str, ...]] = ("peak_yaw_rate_deg_s",
-                                               "peak_lateral_acceleration_m_s2", "peak_sideslip_deg")
-    HEADLINE: ClassVar[str] = "peak_yaw_rate_deg_s"
-
     def _check_together(self) -> None:
         if not self.times:
             times, angles = read_steer_table(self.file)
@@ -129,11 +121,3 @@ class Table(Manoeuvre):
     def describe(self) -> str:
         return (f"steer table {pathlib.Path(self.file).name} ({len(self.times)} rows, "
                 f"{self.times[-1] - self.times[0]:g} s) from {self.start:g} s")
-
-    def metrics(self, result) -> dict[str, Any]:
-        end = before_spin(result)
-        start = self.reference_time
-        return {name: extremum(result.time, result[column], start, end)[1]
-                for name, column in (("peak_yaw_rate_deg_s", "yaw_rate_deg_s"),
-                                     ("peak_lateral_acceleration_m_s2", "lateral_acceleration_m_s2"),
-                                     ("peak_sideslip_deg", "sideslip_deg"))}

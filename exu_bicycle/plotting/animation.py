@@ -37,6 +37,8 @@ from matplotlib.patches import Rectangle
 from matplotlib.ticker import MaxNLocator
 
 from ..export.atomic import check_target, write_bytes
+from ..manoeuvres import ClosedLoop, LaneChange
+from ..manoeuvres.lane_change import cones
 from ..physics.spin import spin_index
 from . import STYLE
 from .car import CarDrawing, CarGeometry
@@ -283,10 +285,9 @@ def _draw_course(scenario, axes) -> list:
     lane limits (``gates``), a path-following manoeuvre's centre line (``reference_path``,
     dashed). Returns the artists (none for an open-loop input)."""
     steer, artists = scenario.steer, []
-    gates = steer.gates(scenario.vehicle) if hasattr(steer, "gates") else ()
-    path = steer.reference_path(scenario).points() if hasattr(steer, "reference_path") else None
+    gates = steer.gates(scenario.vehicle) if isinstance(steer, LaneChange) else ()
+    path = steer.reference_path(scenario).points() if isinstance(steer, ClosedLoop) else None
     if gates:
-        from ..manoeuvres.lane_change import cones
         cone_xy = cones(gates)
     for ax, size in zip(axes, (6, 2)):
         if path is not None:

@@ -2,7 +2,7 @@
 steering-wheel amplitude, both steer directions, with the standard's limits."""
 from __future__ import annotations
 
-from ..manoeuvres.sine_with_dwell import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
+from ..analysis.dwell_metrics import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
 from . import new_figure
 
 

@@ -4,11 +4,43 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..manoeuvres.lane_change import body_corners, cones, cones_touched
+from ..analysis.path_metrics import cones_touched
+from ..manoeuvres.lane_change import cones
 from . import new_figure
 
 OUTLINE_INTERVAL_S = 0.25
 """[s] the body's outline is drawn every 0.25 s while the car is on the course."""
+
+
+def body_corners(vehicle, x, y, heading) -> np.ndarray:
+    """(n, 4, 2) corners [m] of the body's rectangle at CoG positions and yaw angles [rad]:
+    front left, front right, rear right, rear left."""
+    front = vehicle.cog_to_front_axle + vehicle.front_overhang
+    rear = -(vehicle.cog_to_rear_axle + vehicle.rear_overhang)
+    half = 0.5 * vehicle.width
+    local = np.array([(front, half), (front, -half), (rear, -half), (rear, half)])
+    c, s = np.cos(heading)[:, None], np.sin(heading)[:, None]
+    gx = np.asarray(x, dtype=float)[:, None] + c * local[:, 0] - s * local[:, 1]
+    gy = np.asarray(y, dtype=float)[:, None] + s * local[:, 0] + c * local[:, 1]
+    return np.stack([gx, gy], axis=-1)
+
+
+def cones_touched(vehicle, x, y, heading, cone_xy, radius: float = CONE_RADIUS_M) -> np.ndarray:
+    """Which cones the body's rectangle touches at any of the samples: a cone is touched when
+    the distance from its centre to the rectangle is below its base radius.
+
+    Returns a boolean array, one per cone."""
+    x, y, heading = (np.asarray(v, dtype=float) for v in (x, y, heading))
+    front = vehicle.cog_to_front_axle + vehicle.front_overhang
+    rear = vehicle.cog_to_rear_axle + vehicle.rear_overhang
+    centre, half_length, half_width = 0.5 * (front - rear), 0.5 * (front + rear), 0.5 * vehicle.width
+    dx = cone_xy[None, :, 0] - x[:, None]
+    dy = cone_xy[None, :, 1] - y[:, None]
+    c, s = np.cos(heading)[:, None], np.sin(heading)[:, None]
+    along, across = c * dx + s * dy - centre, -s * dx + c * dy
+    gap = np.hypot(np.maximum(np.abs(along) - half_length, 0.0),
+                   np.maximum(np.abs(across) - half_width, 0.0))
+    return (gap < radius).any(axis=0)
 
 
 def lane_change_figure(result, metrics: dict):

@@ -8,7 +8,8 @@
   instant.
 
 Each function takes the multibody and theory Results of one scenario and returns a Figure;
-the numbers are the manoeuvre's own metrics (no physics here).
+the numbers are the manoeuvre's own metrics (no physics here). :data:`FIGURES` registers them by
+manoeuvre class; ``compare`` and ``report`` write ``<scenario>_<name>.png`` of each.
 """
 from __future__ import annotations
 
@@ -16,25 +17,30 @@ import math
 
 import numpy as np
 
+from ..analysis.dwell_metrics import DISPLACEMENT_LIMIT_M, DISPLACEMENT_TIME_S, lateral_offset
+from ..analysis.input_metrics import GRADIENT_FIT_M_S2, REFERENCE_FIT_G, understeer_curve
+from ..analysis.manoeuvre_metrics import measure
+from ..manoeuvres import Ramp, SineWithDwell
+from ..manoeuvres.registry import ByManoeuvre
+from ..schema import GRAVITY
+from ..theory.bicycle import understeer_gradient
 from . import new_figure
 
 
 def _understeer(result):
     """The ramp's handling-diagram data of a Result in degrees: (a_y [m/s^2], δ [deg],
-    δ − l/R [deg]) (:meth:`exu_bicycle.manoeuvres.ramp.Ramp.understeer_curve`)."""
-    ay, delta, understeer = result.scenario.steer.understeer_curve(result)
+    δ − l/R [deg]) (:func:`exu_bicycle.analysis.input_metrics.understeer_curve` from the
+    ramp's start)."""
+    ay, delta, understeer = understeer_curve(result, result.scenario.steer.start)
     return ay, np.degrees(delta), np.degrees(understeer)
 
 
 def ramp_figure(multibody, theory):
     """Handling diagram of a slowly increasing steer: understeer and steer against a_y."""
-    from ..theory.bicycle import understeer_gradient
-    from ..manoeuvres.ramp import GRADIENT_FIT_M_S2, REFERENCE_FIT_G
-    from ..schema import GRAVITY
     steer = multibody.scenario.steer
     sign = 1.0 if steer.angle >= 0 else -1.0
     figure, (left, right) = new_figure(3.4, ncols=2)
-    metrics = {"multibody": steer.metrics(multibody), "theory": steer.metrics(theory)}
+    metrics = {"multibody": measure(steer, multibody), "theory": measure(steer, theory)}
     curves = {"multibody": _understeer(multibody), "theory": _understeer(theory)}
     for kind, style in (("multibody", "-"), ("theory", "--")):
         ay, delta, understeer = curves[kind]
@@ -66,8 +72,6 @@ def ramp_figure(multibody, theory):
 def _intercept(curve, sign: float, k_deg_g: float) -> float:
     """Offset [deg] of the line of slope K through the multibody data at the fit range's middle
     (``curve``: :func:`_understeer`'s)."""
-    from ..manoeuvres.ramp import GRADIENT_FIT_M_S2
-    from ..schema import GRAVITY
     ay, _, understeer = curve
     middle = 0.5 * sum(GRADIENT_FIT_M_S2)
     order = np.argsort(sign * ay)
@@ -79,7 +83,7 @@ def sine_with_dwell_run_figure(multibody, theory):
     """One sine-with-dwell run: steer and yaw rate with the standard's instants, and the
     lateral displacement from the initial path with the 1.07 s instant."""
     steer = multibody.scenario.steer
-    metrics = steer.metrics(multibody)
+    metrics = measure(steer, multibody)
     figure, (top, bottom) = new_figure(4.6, nrows=2, sharex=True)
     top.plot(multibody.time, multibody["yaw_rate_deg_s"], label="yaw rate, multibody")
     top.plot(theory.time, theory["yaw_rate_deg_s"], "--", label="yaw rate, linear theory")
@@ -104,14 +108,32 @@ def sine_with_dwell_run_figure(multibody, theory):
     steer_handles, steer_labels = twin.get_legend_handles_labels()
     figure.legend(handles + steer_handles, labels + steer_labels, loc="outside lower center",
                   fontsize=7, ncols=2)  # below the panels: the curves fill the yaw-rate panel
-    lateral = steer.lateral_offset(multibody)
+    lateral = lateral_offset(steer, multibody)
     bottom.plot(multibody.time, lateral, color="C2", label="from the path")
-    bottom.axvline(steer.start + 1.07, color="C2", linestyle="--", linewidth=0.8)
-    bottom.axhline(1.83, color="C2", linestyle=":", linewidth=0.8, label="1.83 m (from 5A)")
-    bottom.plot([steer.start + 1.07], [metrics["lateral_displacement_1_07_s_m"]], "o", color="C2",
+    bottom.axvline(steer.start + DISPLACEMENT_TIME_S, color="C2", linestyle="--", linewidth=0.8)
+    bottom.axhline(DISPLACEMENT_LIMIT_M, color="C2", linestyle=":", linewidth=0.8,
+                   label=f"{DISPLACEMENT_LIMIT_M:g} m (from 5A)")
+    bottom.plot([steer.start + DISPLACEMENT_TIME_S], [metrics["lateral_displacement_1_07_s_m"]], "o", color="C2",
                 label=f"{metrics['lateral_displacement_1_07_s_m']:.2f} m at BOS + 1.07 s")
     bottom.set_ylabel("lateral displacement [m]")
     bottom.set_xlabel("time [s]")
     bottom.legend(loc="best", fontsize=7)
     top.set_title(f"{multibody.scenario.name}: {steer.describe()}")
     return figure
+
+
+FIGURES: ByManoeuvre[dict] = ByManoeuvre("figures", default={})
+"""Manoeuvre class -> its own figures, name -> function(multibody, theory) -> Figure (none by
+default)."""
+FIGURES.register(Ramp, {"handling": ramp_figure})
+FIGURES.register(SineWithDwell, {"instants": sine_with_dwell_run_figure})
+
+
+def figure_names(steer) -> list[str]:
+    """The names of a manoeuvre's own figures (:data:`FIGURES`)."""
+    return list(FIGURES[steer])
+
+
+def manoeuvre_figure(name: str, multibody, theory):
+    """The figure ``name`` of the manoeuvre of ``multibody``'s scenario, of a comparison."""
+    return FIGURES[multibody.scenario.steer][name](multibody, theory)

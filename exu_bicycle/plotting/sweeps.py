@@ -7,6 +7,10 @@ from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 from matplotlib.patches import Patch
 
+from ..analysis.manoeuvre_metrics import metric_units
+from ..manoeuvres import (SHAPES, LaneChange, Path, Pulse, Ramp, Sine, SineWithDwell, Step,
+                          SweptSine, Table)
+from ..manoeuvres.registry import ByManoeuvre
 from ..parameters import Scenario
 from . import new_figure, save
 
@@ -70,7 +74,7 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
                  metrics: dict[str, str] | None = None):
     """ζ and up to three manoeuvre metrics against one varied key.
 
-    ``metrics``: {name: unit} of the panels (a manoeuvre's ``SWEEP_PANELS`` with their units;
+    ``metrics``: {name: unit} of the panels (a manoeuvre's :func:`panels` with their units;
     default the step's steady yaw gain, overshoot and response time); the theory's values are
     the rows' ``theory_<name>``.
 
@@ -202,26 +206,51 @@ def _unit_of(key: str) -> str:
     return "-"
 
 
+PANELS: ByManoeuvre[tuple] = ByManoeuvre("sweep panels", default=None)
+"""Manoeuvre class -> up to three of its metrics drawn against a swept key (theory as lines,
+multibody as points); by default its first three metrics."""
+PANELS.register(Step, ("yaw_gain_1_s", "overshoot_percent", "response_time_s"))
+PANELS.register(Ramp, ("understeer_gradient_deg_g", "steer_at_0_3g_deg",
+                       "max_lateral_acceleration_m_s2"))
+for _cls in (Sine, Pulse):
+    PANELS.register(_cls, ("yaw_rate_gain_deg_s_per_deg", "lateral_acceleration_gain_m_s2_per_deg",
+                           "yaw_rate_lag_s"))
+PANELS.register(SweptSine, ("peak_yaw_rate_deg_s", "peak_lateral_acceleration_m_s2"))
+PANELS.register(SineWithDwell, ("yaw_rate_ratio_1_00_s", "yaw_rate_ratio_1_75_s",
+                                "lateral_displacement_1_07_s_m"))
+PANELS.register(Table, ("peak_yaw_rate_deg_s", "peak_lateral_acceleration_m_s2", "peak_sideslip_deg"))
+PANELS.register(Path, ("settled_steer_deg", "settled_lateral_error_m",
+                       "peak_lateral_acceleration_m_s2"))
+PANELS.register(LaneChange, ("cones_hit", "max_lateral_error_m", "peak_lateral_acceleration_m_s2"))
+
+
+def panels(steer) -> tuple[str, ...]:
+    """The names of a manoeuvre's sweep panels (:data:`PANELS`)."""
+    names = PANELS[steer]
+    return tuple(metric_units(steer))[:3] if names is None else names
+
+
 def panel_metrics(steer) -> dict[str, str]:
-    """{name: unit} of a manoeuvre's ``SWEEP_PANELS`` (the metrics :func:`sweep_figure` draws)."""
-    return {name: steer.METRICS[name] for name in steer.SWEEP_PANELS}
+    """{name: unit} of a manoeuvre's panels (the metrics :func:`sweep_figure` draws)."""
+    units = metric_units(steer)
+    return {name: units[name] for name in panels(steer)}
 
 
 def shared_metrics(shapes) -> dict[str, str]:
     """{name: unit} of the metrics every manoeuvre class of ``shapes`` has, at most three: the
-    first one's ``SWEEP_PANELS`` among them, then its other shared ``METRICS`` (step and sine:
-    the peak yaw rate only). Empty if they share none (the figure then shows ζ alone)."""
+    first one's panels among them, then its other shared metrics (step and sine: the peak yaw
+    rate only). Empty if they share none (the figure then shows ζ alone)."""
     first, *others = shapes
-    shared = [name for name in first.METRICS if all(name in other.METRICS for other in others)]
-    ordered = [name for name in first.SWEEP_PANELS if name in shared]
+    units, other_units = metric_units(first), [metric_units(other) for other in others]
+    shared = [name for name in units if all(name in other for other in other_units)]
+    ordered = [name for name in panels(first) if name in shared]
     ordered += [name for name in shared if name not in ordered]
-    return {name: first.METRICS[name] for name in ordered[:3]}
+    return {name: units[name] for name in ordered[:3]}
 
 
 def shape_groups(rows, steer) -> dict[type, list]:
     """A sweep's rows by manoeuvre class, in first-seen order: a row's ``steer.shape`` where
     the shape is varied, else the base scenario's manoeuvre ``steer``."""
-    from ..manoeuvres import SHAPES
     groups: dict[type, list] = {}
     for row in rows:
         shape = SHAPES[row["steer.shape"]] if "steer.shape" in row else type(steer)

@@ -11,19 +11,22 @@ import math
 import pathlib
 from dataclasses import dataclass
 
+from ..analysis.manoeuvre_metrics import format_metric, measure, metric_units, reference_text
+from ..analysis.manoeuvre_metrics import notes as metric_notes
 from ..export.tables import write_table
-from ..manoeuvres.base import format_metric
 from ..theory.bicycle import characteristic_speed, yaw_equation
 from ..theory.derivation import damping_class, derivation
 from ..parameters import Scenario
 from ..result import Result
 from ..simulate import simulate
+from ..theory.manoeuvres import theory_of
 
 
 @dataclass(frozen=True)
 class Comparison:
     """Multibody and theory runs of one scenario and their manoeuvre's metrics (dicts keyed
-    as ``scenario.steer.METRICS``)."""
+    as the manoeuvre's metric units,
+    :func:`exu_bicycle.analysis.manoeuvre_metrics.metric_units`)."""
 
     scenario: Scenario
     multibody: Result
@@ -41,21 +44,21 @@ class Comparison:
         """(metric, multibody, theory, unit) rows of the metrics table."""
         mb, th = self.multibody_metrics, self.theory_metrics
         return [(name, mb.get(name), th.get(name), unit)
-                for name, unit in self.scenario.steer.METRICS.items()]
+                for name, unit in metric_units(self.scenario.steer).items()]
 
     def notes(self) -> list[str]:
         """The manoeuvre's explanations of empty metrics, multibody then theory."""
         steer = self.scenario.steer
-        return (steer.notes(self.multibody_metrics, "multibody")
-                + steer.notes(self.theory_metrics, "theory"))
+        return (metric_notes(steer, self.multibody_metrics, "multibody")
+                + metric_notes(steer, self.theory_metrics, "theory"))
 
 
 def compare(scenario: Scenario) -> Comparison:
     """Run the multibody model and the linear theory of a scenario's manoeuvre."""
     multibody = simulate(scenario)
-    theory = scenario.steer.theory(scenario)
+    theory = theory_of(scenario)
     steer = scenario.steer
-    return Comparison(scenario, multibody, theory, steer.metrics(multibody), steer.metrics(theory))
+    return Comparison(scenario, multibody, theory, measure(steer, multibody), measure(steer, theory))
 
 
 def write_derivation(scenario: Scenario, out: pathlib.Path) -> pathlib.Path:
@@ -82,7 +85,7 @@ def spin_note(result: Result) -> str | None:
 def write_comparison(comparison: Comparison, out: pathlib.Path) -> list[pathlib.Path]:
     """``<name>_compare.csv`` (time, both yaw rates, difference) and ``<name>_metrics.csv``.
 
-    The metrics file has one row per metric of the manoeuvre (``steer.METRICS``), then ``spun_out``
+    The metrics file has one row per metric of the manoeuvre (its metric units), then ``spun_out``
     (True/False, as in the sweep CSV; empty for the theory, which has no spin criterion) and
     ``spin_time_s`` (empty if none); an empty metric does not exist (no peak; no steady state
     after a spin or past the critical speed), and the comment lines say which."""
@@ -105,7 +108,7 @@ def write_comparison(comparison: Comparison, out: pathlib.Path) -> list[pathlib.
                  ("spin_time_s", info.get("spin_time_s"), None, "s")]
     metrics_csv = write_table(out / f"{name}_metrics.csv", ["metric", "multibody", "theory", "unit"],
                               comparison.metric_rows() + spin_rows,
-                              comments + [scenario.steer.reference_text()] + notes
+                              comments + [reference_text(scenario.steer)] + notes
                               + comparison.notes())
     return [compare_csv, metrics_csv]
 
@@ -115,6 +118,7 @@ def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str,
     of all runs, one overlay per scenario (Figs. 5-7) and each multibody run's path
     (``<name>_path``: :func:`exu_bicycle.plotting.path.path_figure`). Keyed by figure name."""
     from ..plotting import save
+    from ..plotting.manoeuvres import figure_names, manoeuvre_figure
     from ..plotting.path import path_figure
     from ..plotting.time import overlay_figure, speed_figure, yaw_rate_figure
     zetas = {c.scenario.name: c.damping_ratio for c in comparisons}
@@ -130,8 +134,8 @@ def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str,
         zeta = c.damping_ratio
         figures[f"{c.scenario.name}_overlay"] = overlay_figure(
             c.multibody, c.theory, zeta, damping_class(zeta))
-        for name in c.scenario.steer.FIGURES:  # the manoeuvre's own
-            figures[f"{c.scenario.name}_{name}"] = c.scenario.steer.figure(name, c.multibody, c.theory)
+        for name in figure_names(c.scenario.steer):  # the manoeuvre's own
+            figures[f"{c.scenario.name}_{name}"] = manoeuvre_figure(name, c.multibody, c.theory)
         figures[f"{c.scenario.name}_path"] = path_figure(c.multibody)
     return {name: save(figure, out / f"{name}.png") for name, figure in figures.items()}
 

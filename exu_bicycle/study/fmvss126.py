@@ -28,7 +28,8 @@ import math
 import pathlib
 from dataclasses import dataclass
 
-from ..manoeuvres.sine_with_dwell import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
+from ..analysis.dwell_metrics import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
+from ..analysis.manoeuvre_metrics import measure
 from ..errors import OptionError, ScenarioError
 from ..parameters import Scenario
 from ..schema import GRAVITY
@@ -134,7 +135,7 @@ def run_procedure(scenario: Scenario, out: pathlib.Path, executor=None, workers:
     from ..sweeps.run import run_sweep
     from ..simulate import simulate
     ramp, dwell = procedure_scenarios(scenario, speed_kmh)
-    reference = ramp.steer.metrics(simulate(ramp))["steer_at_0_3g_deg"]
+    reference = measure(ramp.steer, simulate(ramp))["steer_at_0_3g_deg"]
     if not math.isfinite(reference) or reference <= 0.0:
         raise ScenarioError("the slowly increasing steer did not reach 0.375 g before the end of "
                             "its ramp (or the car spun): no reference angle A", key="scenario",

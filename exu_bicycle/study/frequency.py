@@ -13,7 +13,7 @@ Methods (``exu-bicycle frequency SCENARIO --method ...``):
   resumable: ``<name>_frequency_sweep.csv``), each 2 max(:data:`STEPPED_SETTLE_S`, 1/f_min)
   long from 1 s (f_min: the lowest frequency; every run as long, one sweep), the gain and
   phase fitted over the whole periods of the settled second half
-  (:data:`exu_bicycle.sweeps.point.SINE_FIT_COLUMNS`). Exact: no leakage, no window.
+  (:data:`exu_bicycle.sweeps.columns.SINE_FIT_COLUMNS`). Exact: no leakage, no window.
   Amplitude: the scenario's steer amplitude; frequencies: ``--frequencies`` or
   :data:`STEPPED_POINTS` logarithmically spaced over the swept sine's band.
 
@@ -33,7 +33,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..analysis.frequency import phase_deg, principal_branch
+from ..analysis.manoeuvre_metrics import format_metric
 from ..errors import OptionError, ScenarioError
+from ..manoeuvres import Pulse, SweptSine
 from ..parameters import Scenario
 
 METHODS = ("chirp", "stepped", "pulse")
@@ -133,14 +135,14 @@ def parse_frequencies(text: str | None) -> list[float] | None:
 
 def check_method(scenario: Scenario, method: str, frequencies: list[float] | None) -> None:
     """Refuse a method the scenario cannot give (ScenarioError/OptionError, exit 2)."""
-    shape = scenario.steer.SHAPE
-    if method == "chirp" and shape != "swept_sine":
+    steer, shape = scenario.steer, scenario.steer.SHAPE
+    if method == "chirp" and not isinstance(steer, SweptSine):
         raise ScenarioError('--method chirp needs a swept sine (steer.shape = "swept_sine")',
                             key="steer.shape", value=shape)
-    if method == "pulse" and shape != "pulse":
+    if method == "pulse" and not isinstance(steer, Pulse):
         raise ScenarioError('--method pulse needs a pulse (steer.shape = "pulse")',
                             key="steer.shape", value=shape)
-    if method == "stepped" and frequencies is None and shape != "swept_sine":
+    if method == "stepped" and frequencies is None and not isinstance(steer, SweptSine):
         raise OptionError(f"--method stepped takes its frequencies from a swept sine; "
                           f"steer.shape is {shape!r}: give --frequencies F1,F2,...",
                           key="--frequencies", value=None)
@@ -258,7 +260,7 @@ def spin_words(spin_time_s: float, threshold_deg: float) -> str:
 
 
 def _stepped(scenario, frequencies, executor, workers, out, progress):
-    from ..sweeps.point import SINE_FIT_COLUMNS
+    from ..sweeps.columns import SINE_FIT_COLUMNS
     from ..sweeps.run import run_sweep
     from ..theory.frequency import QUANTITIES
     base = stepped_base(scenario, frequencies[0], stepped_length(frequencies))
@@ -344,7 +346,6 @@ def write_frequency(study: FrequencyStudy, out: pathlib.Path) -> list[pathlib.Pa
 def summary_text(study: FrequencyStudy) -> str:
     """One line: the method, the band and the headline values, multibody (theory)."""
     from ..analysis.frequency import BANDWIDTH_BRACKET_RATIO, coarse_bracket
-    from ..manoeuvres.base import format_metric
     mb, th = study.multibody_values, study.theory_values
     band = (f"{study.frequency[0]:.3g}-{study.frequency[-1]:.3g} Hz, {study.frequency.size} "
             "frequencies" if study.frequency.size else "no frequencies")

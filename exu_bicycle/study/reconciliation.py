@@ -26,9 +26,14 @@ from ..theory.bicycle import characteristic_speed, steady_yaw_gain, yaw_equation
 from ..theory.derivation import derivation_values
 from ..theory.step import yaw_rate_step_response
 from ..analysis.metrics import has_settled, steady_value
+from ..manoeuvres import Step
 from ..parameters import Scenario
 from ..schema import GRAVITY
 from ..simulate import simulate
+
+RECONCILED: tuple[type, ...] = (Step,)
+"""The manoeuvre classes the reconciliation applies to: a held input (steady states, steer
+size, speed, ramp); a new held input adds its class here."""
 
 SMALL_STEER_DEG = (0.05, 0.5)
 RAMPS_S = (0.01, 0.2)
@@ -79,6 +84,11 @@ def _theory(scenario: Scenario, speed: float) -> float | None:
     if not yaw_equation(scenario, speed).stable:
         return None
     return math.degrees(steady_yaw_gain(scenario, speed) * scenario.steer.angle)
+
+
+def reconciles(steer) -> bool:
+    """Whether the report's reconciliation applies to a manoeuvre (:data:`RECONCILED`)."""
+    return isinstance(steer, RECONCILED)
 
 
 def reconcile(scenario: Scenario) -> Reconciliation:

@@ -21,7 +21,8 @@ from ..theory.derivation import damping_class, derivation_values, printed_nr_sti
 from .compare import Comparison, compare, write_comparison, write_derivation, write_figures
 from .markdown import angle, number
 from .printed import STUDY_PRINTED, study_numbers
-from .reconciliation import Reconciliation, reconcile
+from ..analysis.manoeuvre_metrics import reference_text
+from .reconciliation import Reconciliation, reconcile, reconciles
 from .report_reconciliation import reconciliation_section
 from .report_frequency import frequency_section, write_frequency_outputs
 from .report_motion import motion_lines, write_animations
@@ -109,6 +110,7 @@ def modes_section(scenarios: list[Scenario]) -> list[str]:
 
 
 def _figures_section(comparisons: list[Comparison]) -> list[str]:
+    from ..plotting.manoeuvres import figure_names  # matplotlib: only where figures are
     modes = sorted({(c.scenario.speed.mode, c.scenario.speed.drive_force, c.scenario.speed.drag_coefficient,
                      c.scenario.speed.initial) for c in comparisons})
     speed_text = "; ".join(
@@ -127,7 +129,7 @@ def _figures_section(comparisons: list[Comparison]) -> list[str]:
         lines += [f"![{c.scenario.name}]({c.scenario.name}_overlay.png)", "",
                   f"*Fig. {figure_number} — {c.scenario.name}: multibody and theory, and multibody − theory.*",
                   ""]
-        lines += [line for name in c.scenario.steer.FIGURES
+        lines += [line for name in figure_names(c.scenario.steer)
                   for line in (f"![{c.scenario.name} {name}]({c.scenario.name}_{name}.png)", "",
                                f"*{c.scenario.name}: the {c.scenario.steer.SHAPE.replace('_', ' ')}'s "
                                f"{name} figure.*", "")]
@@ -142,7 +144,7 @@ def _metrics_section(comparisons: list[Comparison]) -> list[str]:
              "a metric that needs the car after a spin; theory past its critical speed).", ""]
     for c in comparisons:
         lines += [f"**{c.scenario.name}** — {c.scenario.steer.describe()}; "
-                  f"{c.scenario.steer.reference_text()}", "",
+                  f"{reference_text(c.scenario.steer)}", "",
                   "| metric | multibody | theory | unit |", "|---|---|---|---|"]
         stable = c.theory.info["stable"]
         lines += [f"| {name} | {number(mb, 4)} | {number(th if stable else None, 4)} | {unit} |"
@@ -172,7 +174,7 @@ def render(comparisons: list[Comparison], reconciliations: list[Reconciliation])
     lines += _figures_section(comparisons) + _metrics_section(comparisons)
     study = {c.scenario.name: study_numbers(c.scenario) for c in comparisons}
     lines += reconciliation_section(reconciliations, {n: v for n, v in study.items() if v})
-    held = [c.scenario.name for c in comparisons if not c.scenario.steer.RECONCILE]
+    held = [c.scenario.name for c in comparisons if not reconciles(c.scenario.steer)]
     if held and reconciliations:
         lines += [f"*Not reconciled: {', '.join(held)} — their inputs return to straight ahead, "
                   "so there is no steady state to reconcile; compare their metrics above.*", ""]
@@ -199,7 +201,7 @@ def write_report(scenarios: list[Scenario], out: pathlib.Path,
         done(), stage(stages[1])
         animations = write_animations(comparisons, out)
         done(), stage(stages[2])
-        text = render(comparisons, [reconcile(s) for s in scenarios if s.steer.RECONCILE])
+        text = render(comparisons, [reconcile(s) for s in scenarios if reconciles(s.steer)])
         done(), stage(stages[3])
         studies, frequency_paths = write_frequency_outputs(scenarios, out)
         done(), stage(stages[4])

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from ..errors import ScenarioError, SweepDefinitionError
 from ..parameters import Scenario
-from ..manoeuvres.base import format_metric
+from ..analysis.manoeuvre_metrics import format_metric, metric_units
 from .markdown import number
 
 @dataclass(frozen=True)
@@ -70,6 +70,7 @@ def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int 
 
 def sweep_lines(section: SweepSection) -> list[str]:
     """The section's Markdown lines."""
+    from ..plotting.sweeps import panels  # matplotlib: only where the sweep's figure is
     rows = sorted(section.rows, key=lambda r: r[section.key])
     unstable = [r[section.key] for r in rows if r["stable"] is False]
     spun = [r[section.key] for r in rows if r["spun_out"]]
@@ -92,9 +93,10 @@ def sweep_lines(section: SweepSection) -> list[str]:
     if spun:
         lines.append(f"- The multibody car spins from {min(spun):g}.")
     steer = base.steer
-    shown = list(steer.SWEEP_PANELS[:2])
+    units = metric_units(steer)
+    shown = list(panels(steer)[:2])
     lines += ["", f"| mark | {section.key} | ζ | "
-              + " | ".join(f"{name} theory / multibody [{steer.METRICS[name]}]" for name in shown)
+              + " | ".join(f"{name} theory / multibody [{units[name]}]" for name in shown)
               + " | spun out |", "|---|---|---|" + "---|" * len(shown) + "---|"]
     for name, value in section.marks.items():
         row = min(rows, key=lambda r: abs(r[section.key] - value))

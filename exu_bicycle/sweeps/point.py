@@ -8,8 +8,11 @@ from __future__ import annotations
 import math
 from typing import Any, Iterable, Mapping, Sequence
 
+from ..analysis.manoeuvre_metrics import measure, metric_units
 from ..errors import cause_of, noted_interrupt
 from ..parameters import Scenario, merge_overrides, scenario_from_mapping
+from ..theory.manoeuvres import linear_response
+from .columns import FREQUENCY_VALUES, extra_columns, extra_row, flags, headline
 from .grid import input_hash
 
 CAR_COLUMNS = ["zeta", "omega_n", "theory_understeer_gradient_deg_g", "characteristic_speed_m_s",
@@ -24,20 +27,6 @@ straight running at the point's speed: one linearisation of the point's own mode
 run (:func:`exu_bicycle.linearisation.straight_running_of`; a model of its own only where the
 steer is not 0 at t = 0, :func:`exu_bicycle.linearisation.straight_running`); empty past the
 critical speed (no ω_n, ζ for a saddle)."""
-FREQUENCY_VALUES = ["yaw_rate_resonance_frequency_hz", "yaw_rate_resonance_gain_ratio",
-                    "yaw_rate_bandwidth_hz", "yaw_rate_phase_lag_1hz_deg",
-                    "lateral_acceleration_phase_lag_1hz_deg"]
-"""The ISO 7401 frequency characteristic values in sweep rows
-(:func:`exu_bicycle.analysis.frequency.characteristic_values`): the theory's as
-``theory_<name>`` in every row; the multibody's, from the H1 estimate of the run
-(:data:`exu_bicycle.analysis.frequency.CHIRP`), under their own names at ``swept_sine``
-points."""
-SINE_FIT_COLUMNS = [f"{q}_{part}" for q, unit in (("yaw_rate", "_1_s"), ("sideslip", "_rad_rad"),
-                                                  ("lateral_acceleration", "_m_s2_rad"))
-                    for part in (f"gain_fit{unit}", "phase_fit_deg", "fit_r2")]
-"""At ``sine`` points: gain (per radian of steer), phase [deg] and R² of the least-squares fit
-of the settled periods of the multibody run (the second half of the input within the run,
-:func:`exu_bicycle.analysis.frequency.settled_window`): one stepped-sine point."""
 RUN_COLUMNS = ["final_speed_m_s", "spun_out", "spin_time_s", "speed_force_limited"]
 STEADY_STATE_COLUMNS = ["steady_state_understeer_gradient_deg_g",
                         "steady_state_limit_lateral_acceleration_m_s2", "steady_state_limit_understeer"]
@@ -53,23 +42,24 @@ TAIL_COLUMNS = ["difference_percent", "status", "error", "input_hash"]
 def columns(shapes: Iterable[type]) -> list[str]:
     """Row columns after ``point`` and the varied keys, for the manoeuvre classes of a sweep.
 
-    :data:`CAR_COLUMNS`; :data:`MODE_COLUMNS`; each manoeuvre metric (``METRICS``, then its ``SWEEP_FLAGS``) of the
-    multibody run under its own name, then the theory's as ``theory_<name>`` (empty past the
-    critical speed); :data:`RUN_COLUMNS`; :data:`STEADY_STATE_COLUMNS`; ``difference_percent`` = 100 (multibody - theory) /
-    theory of the manoeuvre's ``HEADLINE`` metric (step: the steady yaw rate), ``status``,
-    ``error``, ``input_hash``. Units are in the names."""
+    :data:`CAR_COLUMNS`; :data:`MODE_COLUMNS`; each manoeuvre metric
+    (:func:`exu_bicycle.analysis.manoeuvre_metrics.metric_units`, then its flags,
+    :func:`.columns.flags`) of the multibody run under its own name, then the theory's as
+    ``theory_<name>`` (empty past the critical speed); the theory's frequency values, then the
+    manoeuvres' own columns (:func:`.columns.extra_columns`); :data:`RUN_COLUMNS`;
+    :data:`STEADY_STATE_COLUMNS`; ``difference_percent`` = 100 (multibody - theory) / theory of
+    the manoeuvre's headline metric (:func:`.columns.headline`; step: the steady yaw rate),
+    ``status``, ``error``, ``input_hash``. Units are in the names."""
+    shapes = list(shapes)
     measured, theory = [], []
     for cls in shapes:
-        for name in [*cls.METRICS, *cls.SWEEP_FLAGS]:
+        for name in [*metric_units(cls), *flags(cls)]:
             if name not in measured:
                 measured.append(name)
-        for name in cls.METRICS:
+        for name in metric_units(cls):
             if f"theory_{name}" not in theory and f"theory_{name}" not in CAR_COLUMNS:
                 theory.append(f"theory_{name}")
-    shapes = [getattr(cls, "SHAPE", "") for cls in shapes]
-    frequency = [f"theory_{name}" for name in FREQUENCY_VALUES]
-    frequency += FREQUENCY_VALUES if "swept_sine" in shapes else []
-    frequency += SINE_FIT_COLUMNS if "sine" in shapes else []
+    frequency = [f"theory_{name}" for name in FREQUENCY_VALUES] + extra_columns(shapes)
     return [*CAR_COLUMNS, *MODE_COLUMNS, *measured, *theory, *frequency, *RUN_COLUMNS,
             *STEADY_STATE_COLUMNS, *TAIL_COLUMNS]
 
@@ -121,8 +111,8 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
         row.update(car_row(scenario))
         model = build_model(scenario)  # linearised at the start, then solved
         row.update(mode_row(scenario, model))
-        theory = steer.metrics(steer.theory(scenario)) if row["stable"] else {}
-        row.update({f"theory_{name}": theory.get(name) for name in steer.METRICS
+        theory = measure(steer, linear_response(steer, scenario)) if row["stable"] else {}
+        row.update({f"theory_{name}": theory.get(name) for name in metric_units(steer)
                     if f"theory_{name}" not in CAR_COLUMNS})  # the car's K: the closed form
         row.update(theory_frequency_row(scenario))
         try:
@@ -132,14 +122,14 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
             if failure.result is None:
                 return row
             result = failure.result
-        measured = steer.metrics(result)
-        row.update({name: measured.get(name) for name in [*steer.METRICS, *steer.SWEEP_FLAGS]})
+        measured = measure(steer, result)
+        row.update({name: measured.get(name) for name in [*metric_units(steer), *flags(steer)]})
         row.update(frequency_row(steer, result))
         row.update(final_speed_m_s=float(result["speed_m_s"][-1]),
                    spun_out=bool(result.info["spun_out"]), spin_time_s=result.info["spin_time_s"],
                    speed_force_limited=bool(result.info.get("speed_force_limited", False)))
         row.update(_steady_state_row(result))
-        mine, theirs = measured.get(steer.HEADLINE), theory.get(steer.HEADLINE)
+        mine, theirs = measured.get(headline(steer)), theory.get(headline(steer))
         if _number(mine) and _number(theirs):
             row["difference_percent"] = 100.0 * (mine - theirs) / theirs
         row["status"] = row["status"] or "ok"
@@ -163,35 +153,12 @@ def theory_frequency_row(scenario: Scenario) -> dict[str, Any]:
 
 
 def frequency_row(steer, result) -> dict[str, Any]:
-    """The multibody frequency columns of a run: :data:`FREQUENCY_VALUES` of a swept sine (H1
-    over the sweep's band, the gain at its lowest estimated frequency as the steady one),
-    :data:`SINE_FIT_COLUMNS` of a sine; {} for the other shapes."""
-    from ..analysis.frequency import (CHIRP, CHIRP_TOP, characteristic_values, h1_estimate, run_histories,
-                                      settled_window, stepped_point)
-    time, delta, outputs = run_histories(result)
-    if steer.SHAPE == "swept_sine":
-        estimate = h1_estimate(time, delta, outputs, CHIRP,
-                               (steer.frequency_start, CHIRP_TOP * steer.frequency_end))
-        if estimate.frequency.size == 0:
-            return {}
-        yaw = estimate.response["yaw_rate"]
-        values = characteristic_values(estimate.frequency, yaw,
-                                       estimate.response["lateral_acceleration"], abs(yaw[0]))
-        return {name: values[name] for name in FREQUENCY_VALUES}
-    if steer.SHAPE == "sine":
-        end = min(float(result.time[-1]), steer.input_end)
-        try:
-            window = settled_window(steer.start, end, steer.frequency)
-        except ValueError:  # the run holds less than two periods of the input
-            return {}
-        fitted = stepped_point(time, delta, outputs, steer.frequency, window)
-        row = {}
-        for q, (response, r2) in fitted.items():
-            gain, phase = [c for c in SINE_FIT_COLUMNS if c.startswith(q)][:2]
-            row.update({gain: abs(response), phase: math.degrees(math.atan2(response.imag, response.real)),
-                        f"{q}_fit_r2": r2})
-        return row
-    return {}
+    """The multibody frequency columns of a run: the manoeuvre's own
+    (:func:`.columns.extra_row`: the swept sine's :data:`FREQUENCY_VALUES`, the sine's
+    :data:`SINE_FIT_COLUMNS`); {} for the other shapes."""
+    return extra_row(steer, result)
+
+
 def _steady_state_row(result) -> dict[str, Any]:
     """The :data:`STEADY_STATE_COLUMNS` of a run (empty unless it runs an ISO 4138 method)."""
     from ..analysis.steady_state import method_of, steady_state
