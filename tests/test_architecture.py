@@ -2,9 +2,10 @@
 come in, and that data flows one way between the parts.
 
 The parts in :data:`LAYERS` are ordered from upstream (the scenario schema) to downstream (the
-command line): a module may import, at import time, only modules of its own part or of a part
-before it. Imports inside functions (a manoeuvre asking for its theory, the CLI loading a
-command's modules) are not import-time dependencies and are not checked here.
+command line): a module may import only modules of its own part or of a part before it. Every
+import is checked, inside functions too (a lazy import is still a dependency: a cycle hidden in a
+function is still a cycle), except type-only imports under ``if TYPE_CHECKING:`` and the short
+list of facades in :data:`FACADES`, each with its reason.
 """
 import ast
 import json
@@ -33,6 +34,10 @@ LAYERS = [
     "exu_bicycle.geometry",
     "exu_bicycle.scenario",
     "exu_bicycle.physics",
+    # the pure linear bicycle (stability derivatives, state matrices, K): a model of the car,
+    # not a response; the metrics (the theory's K beside the fitted one) and the step schedule
+    # (the car's time scales) build on it, so it sits upstream of them and of the rest of theory
+    "exu_bicycle.theory.bicycle",
     "exu_bicycle.result",
     "exu_bicycle.analysis",
     "exu_bicycle.schedule",
@@ -48,6 +53,19 @@ LAYERS = [
     "exu_bicycle.__main__",
     "exu_bicycle",  # the public API gathers the parts
 ]
+
+FACADES = {
+    ("exu_bicycle.result", "exu_bicycle.export.tables"):
+        "Result.to_csv: the data object's convenience method, the writer is downstream",
+    ("exu_bicycle.result", "exu_bicycle.export.adams"):
+        "Result.to_adams: as to_csv",
+    ("exu_bicycle.result", "exu_bicycle.analysis.manoeuvre_metrics"):
+        "Result.summary: the public API's headline numbers, the metrics are downstream",
+}
+"""(importer, imported) pairs that run against :data:`LAYERS` on purpose, inside a function:
+a method of an upstream data object that hands its work to the downstream part that does it.
+(The CLI's lazy command imports, for a fast ``--help``, and ``exu_bicycle.sweep`` /
+``read_sweep`` in the package's ``__init__`` import upstream: no facade needed.)"""
 
 SUBPACKAGES = ["manoeuvres", "physics", "theory", "analysis", "sweeps", "study", "export",
                "plotting"]
@@ -117,16 +135,32 @@ def _module_name(path: pathlib.Path) -> str:
     return ".".join(parts)
 
 
-def _import_time_imports(path: pathlib.Path) -> list[tuple[int, str]]:
-    """(line, absolute module) of the package imports a module runs when it is imported:
-    statements outside functions (those in classes, ifs and trys run too)."""
+def _is_type_checking(node) -> bool:
+    """``if TYPE_CHECKING:`` (or ``typing.TYPE_CHECKING``): imports for annotations only."""
+    test = node.test
+    return isinstance(node, ast.If) and (
+        (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING")
+        or (isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"))
+
+
+def _package_imports(path: pathlib.Path, inside_functions: bool = True,
+                     source: str | None = None) -> list[tuple[int, str]]:
+    """(line, absolute module) of the package imports of a module: every import statement
+    (inside functions too unless ``inside_functions`` is false), not those under
+    ``if TYPE_CHECKING:``. ``from . import x`` of a module x counts as importing x (its parent
+    package is imported first whatever the statement says). ``source``: the text (default: the
+    file's)."""
     name = _module_name(path)
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found = []
 
     def visit(nodes):
         for node in nodes:
-            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
+            if isinstance(node, ast.If) and _is_type_checking(node):
+                visit(node.orelse)
+                continue
+            if not inside_functions and isinstance(
+                    node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
                 continue
             if isinstance(node, ast.Import):
                 found.extend((node.lineno, alias.name) for alias in node.names)
@@ -137,14 +171,16 @@ def _import_time_imports(path: pathlib.Path) -> list[tuple[int, str]]:
                     module = ".".join(base + ([node.module] if node.module else []))
                 else:
                     module = node.module or ""
-                found.append((node.lineno, module))
-                # "from . import x" imports the module x (a file or a folder)
-                for alias in node.names:
+                submodules = []
+                for alias in node.names:  # "from . import x" imports the module x
                     target = PACKAGE.parent / f"{module}.{alias.name}".replace(".", "/")
                     if target.is_dir() or target.with_suffix(".py").exists():
-                        found.append((node.lineno, f"{module}.{alias.name}"))
+                        submodules.append(f"{module}.{alias.name}")
+                if len(submodules) < len(node.names):  # a name of the module itself
+                    found.append((node.lineno, module))
+                found.extend((node.lineno, sub) for sub in submodules)
             visit(ast.iter_child_nodes(node))
-    visit(ast.parse(path.read_text(encoding="utf-8")).body)
+    visit(ast.parse(path.read_text(encoding="utf-8") if source is None else source).body)
     return [(line, module) for line, module in found
             if module == "exu_bicycle" or module.startswith("exu_bicycle.")]
 
@@ -157,14 +193,37 @@ def _layer(module: str) -> int:
     return LAYERS.index(best)
 
 
-def test_data_flows_one_way_between_the_parts():
+def _upstream_imports(inside_functions: bool = True) -> list[str]:
     upstream = []
     for path in _python_files():
         importer = _module_name(path)
-        for line, module in _import_time_imports(path):
-            if _layer(module) > _layer(importer):
+        for line, module in _package_imports(path, inside_functions):
+            if _layer(module) > _layer(importer) and (importer, module) not in FACADES:
                 upstream.append(f"{path.relative_to(ROOT)}:{line} imports {module}")
-    assert upstream == []
+    return upstream
+
+
+def test_data_flows_one_way_between_the_parts():
+    """No module imports one downstream of it, at import time or inside a function (the
+    facades aside)."""
+    assert _upstream_imports() == []
+
+
+def test_each_facade_is_one_still():
+    """Every allowed facade is an import the tree still has (the list does not go stale)."""
+    present = {(_module_name(path), module) for path in _python_files()
+               for _, module in _package_imports(path)}
+    assert set(FACADES) <= present
+
+
+def test_the_check_reads_imports_inside_functions_and_skips_type_checking():
+    """The checker itself: a function-level upward import is found, a type-only one is not, and
+    ``from . import x`` is the module x."""
+    source = ("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from ..cli import main\n"
+              "from . import base\n\ndef f():\n    from ..plotting import save\n")
+    found = [module for _, module in _package_imports(PACKAGE / "manoeuvres" / "probe.py",
+                                                      source=source)]
+    assert found == ["exu_bicycle.manoeuvres.base", "exu_bicycle.plotting"]
 
 
 def test_every_module_is_in_a_part():

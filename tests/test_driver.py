@@ -8,6 +8,8 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle.cli import main
+from exu_bicycle.analysis.manoeuvre_metrics import measure
+from exu_bicycle.theory.manoeuvres import theory_of
 from tests.conftest import ROOT, assert_bad_manoeuvre_file
 
 RADIUS, SPEED, G = 100.0, 20.0, 9.81
@@ -43,7 +45,7 @@ def test_the_driver_holds_a_100_m_circle_at_20_m_s(circles, car):
     0.0001 / 0.012 / 0.000 m: the understeering car's integral mode is the slowest)."""
     result = circles[car]
     assert result.scenario.tyres.model == "linear"
-    metrics = result.scenario.steer.metrics(result)
+    metrics = measure(result.scenario.steer, result)
     assert metrics["settled_lateral_error_m"] < 0.05
     # the error is the distance from the circle, measured here from the track itself
     window = result.time >= result.time[-1] - 2.0
@@ -57,7 +59,7 @@ def test_the_settled_steer_is_the_steady_state_steer_of_the_linear_theory(circle
     0.02 / 0.09 / 0.02 %: what is left of the transient)."""
     result = circles[car]
     expected = _steady_steer_deg(result.scenario)
-    settled = result.scenario.steer.metrics(result)["settled_steer_deg"]
+    settled = measure(result.scenario.steer, result)["settled_steer_deg"]
     assert settled == pytest.approx(expected, rel=0.02)
     # the three cars differ by far more than the tolerance: the test can tell them apart
     assert abs(_steady_steer_deg(_scenario("under")) - _steady_steer_deg(_scenario("over"))) > 0.5
@@ -66,8 +68,8 @@ def test_the_settled_steer_is_the_steady_state_steer_of_the_linear_theory(circle
 def test_the_theory_of_a_circle_is_the_same_driver_on_the_linear_bicycle(circles):
     """The theory Result (linear bicycle + the same driver) settles to l/R + K a_y as well."""
     scenario = circles["under"].scenario
-    theory = scenario.steer.theory(scenario)
-    metrics = scenario.steer.metrics(theory)
+    theory = theory_of(scenario)
+    metrics = measure(scenario.steer, theory)
     assert metrics["settled_steer_deg"] == pytest.approx(_steady_steer_deg(scenario), rel=0.02)
     assert metrics["settled_lateral_error_m"] < 0.05
 
@@ -107,7 +109,7 @@ def test_a_polyline_of_the_circle_is_followed_like_the_circle(tmp_path):
     scenario = exu_bicycle.load_scenario(tmp_path / "s.toml", {
         k: v for k, v in CIRCLE.items() if not k.startswith("steer.")})
     result = exu_bicycle.simulate(scenario)
-    metrics = scenario.steer.metrics(result)
+    metrics = measure(scenario.steer, result)
     assert metrics["settled_lateral_error_m"] < 0.05
     assert metrics["settled_steer_deg"] == pytest.approx(_steady_steer_deg(scenario), rel=0.005)
 

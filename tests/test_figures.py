@@ -3,6 +3,9 @@ entries, what is drawn where), on small hand-made rows where the drawing is the 
 import numpy as np
 import pytest
 from matplotlib.contour import ContourSet
+from exu_bicycle.analysis.manoeuvre_metrics import measure
+from exu_bicycle.plotting.manoeuvres import manoeuvre_figure
+from exu_bicycle.theory.manoeuvres import theory_of
 
 LANE_CHANGE_PANELS = {"cones_hit": "-", "max_lateral_error_m": "m",
                       "peak_lateral_acceleration_m_s2": "m/s^2"}
@@ -144,7 +147,7 @@ def lane_change_run():
 
 def test_the_lane_change_top_view_shows_every_outline_whole(lane_change_run):
     from exu_bicycle.plotting.lane_change import lane_change_figure
-    metrics = lane_change_run.scenario.steer.metrics(lane_change_run)
+    metrics = measure(lane_change_run.scenario.steer, lane_change_run)
     (axes,) = lane_change_figure(lane_change_run, metrics).axes
     outlines = [line for line in axes.lines if len(line.get_xdata()) == 5
                 and line.get_xdata()[0] == line.get_xdata()[-1]]
@@ -198,7 +201,7 @@ def test_the_overlay_labels_stay_in_their_panels_and_the_title_in_the_figure(lan
     lower panel's y label does not reach into the upper panel."""
     from exu_bicycle.plotting.time import overlay_figure
     scenario = lane_change_run.scenario
-    figure = overlay_figure(lane_change_run, scenario.steer.theory(scenario), 0.99, "underdamped")
+    figure = overlay_figure(lane_change_run, theory_of(scenario), 0.99, "underdamped")
     renderer = _drawn(figure)
     top, bottom = figure.axes
     title = top.title.get_window_extent(renderer)
@@ -214,8 +217,7 @@ def test_the_sine_with_dwell_instants_stay_inside_the_panel():
     import exu_bicycle
     from tests.conftest import SCENARIOS
     scenario = exu_bicycle.load_scenario(SCENARIOS / "sine_with_dwell.toml")
-    figure = scenario.steer.figure("instants", exu_bicycle.simulate(scenario),
-                                   scenario.steer.theory(scenario))
+    figure = manoeuvre_figure("instants", exu_bicycle.simulate(scenario), theory_of(scenario))
     renderer = _drawn(figure)
     top = figure.axes[0]
     panel = top.get_window_extent(renderer)
@@ -247,7 +249,7 @@ def _procedure():
 
 def test_the_fmvss126_figure_labels_its_limits_and_keeps_its_note_off_the_points():
     from exu_bicycle.plotting.fmvss126 import sine_with_dwell_figure
-    from exu_bicycle.manoeuvres.sine_with_dwell import DISPLACEMENT_LIMIT_M
+    from exu_bicycle.analysis.dwell_metrics import DISPLACEMENT_LIMIT_M
     figure = sine_with_dwell_figure(_procedure())
     renderer = _drawn(figure)
     top, bottom = figure.axes

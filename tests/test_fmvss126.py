@@ -8,6 +8,7 @@ import exu_bicycle
 from exu_bicycle.cli import main
 from exu_bicycle.study.fmvss126 import COLUMNS, amplitude_series, procedure_scenarios
 from exu_bicycle.theory.forced import forced_response
+from exu_bicycle.analysis.manoeuvre_metrics import measure
 
 from tests.conftest import SCENARIOS
 from tests.conftest import csv_rows as _rows
@@ -42,8 +43,8 @@ def test_reference_angle_against_the_theory(stem):
     ramp (lsim), linear tyres: they differ by the model's nonlinearity at 0.375 g (kinematics,
     atan slip), measured under 0.3 %; bar 1 %."""
     ramp, _ = procedure_scenarios(exu_bicycle.load_scenario(SCENARIOS / f"{stem}.toml"))
-    measured = ramp.steer.metrics(exu_bicycle.simulate(ramp))["steer_at_0_3g_deg"]
-    theory = ramp.steer.metrics(forced_response(ramp))["steer_at_0_3g_deg"]
+    measured = measure(ramp.steer, exu_bicycle.simulate(ramp))["steer_at_0_3g_deg"]
+    theory = measure(ramp.steer, forced_response(ramp))["steer_at_0_3g_deg"]
     assert measured == pytest.approx(theory, rel=0.01)
 
 

@@ -6,8 +6,9 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle.cli import main
-from exu_bicycle.manoeuvres.lane_change import (CONE_RADIUS_M, CONES_PER_LIMIT, cones,
-                                                cones_touched, layout)
+from exu_bicycle.analysis.manoeuvre_metrics import measure
+from exu_bicycle.analysis.path_metrics import cones_touched
+from exu_bicycle.manoeuvres.lane_change import CONE_RADIUS_M, CONES_PER_LIMIT, cones, layout
 from exu_bicycle.result import Result
 from tests.conftest import ROOT
 
@@ -74,16 +75,16 @@ def test_pass_and_fail_of_the_manoeuvre_on_constructed_tracks():
     before the last gate has not completed the course and fails."""
     scenario = exu_bicycle.load_scenario(SCENARIO)
     steer = scenario.steer
-    on_line = steer.metrics(_kinematic_result(scenario))
+    on_line = measure(steer, _kinematic_result(scenario))
     assert on_line["passed"] and on_line["completed"] and on_line["cones_hit"] == 0
     assert abs(on_line["max_lateral_error_m"]) < 0.01
-    clipped = steer.metrics(_kinematic_result(scenario, shift=0.35))
+    clipped = measure(steer, _kinematic_result(scenario, shift=0.35))
     assert not clipped["passed"] and clipped["completed"] and clipped["cones_hit"] > 0
     short = _kinematic_result(scenario)
     keep = short["x_m"] < 130.0
     short = Result({k: v[keep] for k, v in short.columns.items()}, scenario, short.info)
     assert short["x_m"][-1] < 145.0
-    metrics = steer.metrics(short)
+    metrics = measure(steer, short)
     assert not metrics["completed"] and not metrics["passed"]
 
 
@@ -116,7 +117,7 @@ def test_the_figure_shows_cones_lane_limits_and_outlines():
     from exu_bicycle.study.lane_change import lane_change_scenario
     scenario = lane_change_scenario(scenario, 80 / 3.6)
     result = exu_bicycle.simulate(scenario)
-    metrics = scenario.steer.metrics(result)
+    metrics = measure(scenario.steer, result)
     figure = lane_change_figure(result, metrics)
     (axes,) = figure.axes
     assert axes.get_xlabel() == "x [m]" and axes.get_ylabel() == "y [m]"

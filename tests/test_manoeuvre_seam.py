@@ -1,5 +1,6 @@
-"""The proof that the manoeuvre seam holds: a manoeuvre defined here, in the test, runs through
-the loader, ``run``, ``compare``, ``report`` and ``sweep`` with no change anywhere else."""
+"""The proof that the manoeuvre seam holds: a manoeuvre defined here, in the test (one class
+plus the registration of its metrics), runs through the loader, ``run``, ``compare``,
+``report`` and ``sweep`` with no change anywhere else."""
 import math
 from dataclasses import dataclass
 from typing import ClassVar
@@ -9,8 +10,10 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle.cli import main
-from exu_bicycle.manoeuvres import Manoeuvre, register, unregister
-from exu_bicycle.manoeuvres.signals import extremum
+from exu_bicycle.analysis.manoeuvre_metrics import METRIC_SETS
+from exu_bicycle.analysis.manoeuvre_metrics import register as register_metrics
+from exu_bicycle.analysis.signals import extremum
+from exu_bicycle.manoeuvres import OpenLoop, register, unregister
 from exu_bicycle.mathops import NUMPY
 from exu_bicycle.schema import DEG, key_field, keys_from_fields
 
@@ -20,7 +23,7 @@ from tests.references.bicycle_ode import solve_reference
 
 @keys_from_fields
 @dataclass(frozen=True)
-class Doublet(Manoeuvre):
+class Doublet(OpenLoop):
     """A square-cornered doublet made of two linear ramps: up to +A, down through to -A over
     ``width``, back to 0 (a trapezoid-free 'lane change' of three straight segments)."""
 
@@ -30,9 +33,6 @@ class Doublet(Manoeuvre):
                              minimum=-45.0, maximum=45.0)
 
     SHAPE: ClassVar[str] = "doublet_test"
-    METRICS: ClassVar[dict] = {"largest_yaw_rate_deg_s": "deg/s"}
-    SWEEP_PANELS: ClassVar[tuple] = ("largest_yaw_rate_deg_s",)
-    HEADLINE: ClassVar[str] = "largest_yaw_rate_deg_s"
 
     def steer_angle(self, t, ops=NUMPY):
         quarter = 0.25 * self.width
@@ -46,15 +46,21 @@ class Doublet(Manoeuvre):
         q = 0.25 * self.width
         return (self.start, self.start + q, self.start + 3 * q, self.start + self.width)
 
-    def metrics(self, result):
-        return {"largest_yaw_rate_deg_s": extremum(result.time, result["yaw_rate_deg_s"], self.start)[1]}
+
+
+def _largest_yaw_rate(steer, result):
+    return {"largest_yaw_rate_deg_s": extremum(result.time, result["yaw_rate_deg_s"], steer.start)[1]}
 
 
 @pytest.fixture
 def doublet():
     register(Doublet)
+    # its metrics, registered in the analysis layer (theory: the forced response by default;
+    # sweep panels and headline: its first metrics by default)
+    register_metrics(Doublet, {"largest_yaw_rate_deg_s": "deg/s"})(_largest_yaw_rate)
     yield Doublet
     unregister(Doublet.SHAPE)
+    METRIC_SETS.unregister(Doublet)
 
 
 SCENARIO = ('[steer]\nshape = "doublet_test"\nstart = 1.0\nwidth = 1.2\nangle_deg = 1.5\n'

@@ -17,9 +17,11 @@ import exu_bicycle
 from exu_bicycle.theory.forced import forced_response
 from exu_bicycle.theory.bicycle import understeer_gradient
 from exu_bicycle.theory.step import simulate_linear
-from exu_bicycle.manoeuvres import SHAPES, SineWithDwell, SweptSine
+from exu_bicycle.manoeuvres import SHAPES, ClosedLoop, OpenLoop, Path, SineWithDwell, SweptSine
 from exu_bicycle.mathops import MATH, NUMPY
 from exu_bicycle.result import Result
+from exu_bicycle.analysis.manoeuvre_metrics import measure
+from exu_bicycle.theory.manoeuvres import theory_of
 
 from tests.references.bicycle_ode import solve_reference
 from tests.conftest import SCENARIOS, STUDY, assert_bad_manoeuvre_file
@@ -99,7 +101,7 @@ def test_multibody_matches_theory_at_small_amplitude(shape):
         SCENARIOS / "critical.toml", {"speed.mode": "constant", "steer.angle_deg": 0.05})
     assert math.degrees(scenario.steer.amplitude) == pytest.approx(0.05)
     multibody = exu_bicycle.simulate(scenario)
-    theory = scenario.steer.theory(scenario)
+    theory = theory_of(scenario)
     peak = np.abs(theory["yaw_rate_deg_s"]).max()
     difference = np.abs(multibody["yaw_rate_deg_s"] - theory["yaw_rate_deg_s"]).max()
     assert difference < THEORY_TOLERANCE * peak, f"{shape}: {100 * difference / peak:.3f} % of peak"
@@ -167,8 +169,8 @@ def test_ramp_understeer_gradient_is_the_theory_K(stem):
     deviations = []
     for rate in (0.5, 0.25):
         scenario = _ramp(stem, rate)
-        measured = scenario.steer.metrics(exu_bicycle.simulate(scenario))["understeer_gradient_deg_g"]
-        theory = scenario.steer.metrics(forced_response(scenario))["understeer_gradient_deg_g"]
+        measured = measure(scenario.steer, exu_bicycle.simulate(scenario))["understeer_gradient_deg_g"]
+        theory = measure(scenario.steer, forced_response(scenario))["understeer_gradient_deg_g"]
         assert measured == pytest.approx(theory, abs=0.005)
         deviations.append(abs(measured - K))
     assert deviations[1] < 0.03, f"K = {K:.4f} deg/g, fit {deviations[1]:.4f} off"
@@ -213,7 +215,7 @@ def _constructed_dwell_history():
 
 def test_sine_with_dwell_metrics_on_a_constructed_history():
     result, expected = _constructed_dwell_history()
-    metrics = result.scenario.steer.metrics(result)
+    metrics = measure(result.scenario.steer, result)
     for name, value in expected.items():
         assert metrics[name] == pytest.approx(value, abs=2e-4), name
     assert expected["yaw_rate_ratio_1_00_s"] > 0.35 and metrics["passes_yaw_rate_ratio_1_00_s"] is False
@@ -246,8 +248,21 @@ def test_swept_sine_phase_and_continuous_end(spacing):
     assert float(m.steer_angle(m.start + m.sweep_end + 1.0)) == 0.0
 
 
+def test_every_shape_is_one_of_the_two_protocols():
+    """An input is open loop (delta(t), breakpoints) or closed loop (a driver's target), never
+    both; a closed-loop one has no delta(t), amplitude or scaling to break (it is not an open-loop
+    input at all); CLOSED_LOOP says which, from the type."""
+    for shape, cls in SHAPES.items():
+        assert issubclass(cls, OpenLoop) != issubclass(cls, ClosedLoop), shape
+        assert cls.CLOSED_LOOP is issubclass(cls, ClosedLoop), shape
+    circle = Path(radius=50.0)
+    for name in ("steer_angle", "amplitude", "scaled", "input_end"):
+        assert not hasattr(circle, name), name
+    assert circle.final_angle == 0.0 and circle.reference_path().radius == 50.0
+
+
 @pytest.mark.parametrize("shape", sorted(s for s, cls in SHAPES.items()
-                                         if not cls.CLOSED_LOOP))
+                                         if issubclass(cls, OpenLoop)))
 def test_one_formula_three_namespaces(shape, tmp_path):
     """numpy and plain-Python evaluation of every open-loop shape's delta(t) agree to rounding
     (closed-loop shapes have no delta(t): tests/test_driver.py)."""
@@ -263,17 +278,18 @@ def test_the_manoeuvres_own_figures(shape, name, tmp_path):
     """compare writes the manoeuvre's figure; every axis says its unit, the metrics it shows
     are the manoeuvre's."""
     from exu_bicycle.cli import main
+    from exu_bicycle.plotting.manoeuvres import manoeuvre_figure
     assert main(["compare", str(SCENARIOS / f"{shape}.toml"), "--out", str(tmp_path)]) == 0
     assert (tmp_path / f"{shape}_{name}.png").exists()
     scenario = _shipped(shape)
     multibody = exu_bicycle.simulate(scenario)
-    figure = scenario.steer.figure(name, multibody, scenario.steer.theory(scenario))
+    figure = manoeuvre_figure(name, multibody, theory_of(scenario))
     for ax in figure.axes:
         for label in (ax.get_xlabel(), ax.get_ylabel()):
             assert label == "" or ("[" in label and "]" in label), label
     texts = " ".join(t.get_text() for ax in figure.axes if ax.get_legend() is not None
                      for t in ax.get_legend().get_texts())
-    metrics = scenario.steer.metrics(multibody)
+    metrics = measure(scenario.steer, multibody)
     if shape == "ramp":
         assert f"{metrics['understeer_gradient_deg_g']:.3g} °/g" in texts
     else:

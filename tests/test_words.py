@@ -6,6 +6,7 @@ from exu_bicycle import load_scenario
 from exu_bicycle.cli import main
 from exu_bicycle.errors import InputError
 from exu_bicycle.sweeps.grid import parse_vary
+from exu_bicycle.analysis.manoeuvre_metrics import summary_text
 
 from tests.conftest import ROOT, SCENARIOS
 
@@ -13,9 +14,9 @@ from tests.conftest import ROOT, SCENARIOS
 
 def test_one_cone_hit_is_singular():
     steer = load_scenario(SCENARIOS / "double_lane_change.toml").steer
-    one = steer.summary_text({"passed": False, "completed": True, "cones_hit": 1,
+    one = summary_text(steer, {"passed": False, "completed": True, "cones_hit": 1,
                               "peak_lateral_acceleration_m_s2": 7.0})
-    three = steer.summary_text({"passed": False, "completed": True, "cones_hit": 3,
+    three = summary_text(steer, {"passed": False, "completed": True, "cones_hit": 3,
                                 "peak_lateral_acceleration_m_s2": 7.0})
     assert "1 cone hit," in one and "3 cones hit," in three
 

@@ -25,24 +25,6 @@ def body_corners(vehicle, x, y, heading) -> np.ndarray:
     return np.stack([gx, gy], axis=-1)
 
 
-def cones_touched(vehicle, x, y, heading, cone_xy, radius: float = CONE_RADIUS_M) -> np.ndarray:
-    """Which cones the body's rectangle touches at any of the samples: a cone is touched when
-    the distance from its centre to the rectangle is below its base radius.
-
-    Returns a boolean array, one per cone."""
-    x, y, heading = (np.asarray(v, dtype=float) for v in (x, y, heading))
-    front = vehicle.cog_to_front_axle + vehicle.front_overhang
-    rear = vehicle.cog_to_rear_axle + vehicle.rear_overhang
-    centre, half_length, half_width = 0.5 * (front - rear), 0.5 * (front + rear), 0.5 * vehicle.width
-    dx = cone_xy[None, :, 0] - x[:, None]
-    dy = cone_xy[None, :, 1] - y[:, None]
-    c, s = np.cos(heading)[:, None], np.sin(heading)[:, None]
-    along, across = c * dx + s * dy - centre, -s * dx + c * dy
-    gap = np.hypot(np.maximum(np.abs(along) - half_length, 0.0),
-                   np.maximum(np.abs(across) - half_width, 0.0))
-    return (gap < radius).any(axis=0)
-
-
 def lane_change_figure(result, metrics: dict):
     """Top view [m] of a lane-change run (``metrics``: the manoeuvre's metrics of ``result``):
     cones (touched ones red), the lane limits of the gates, the centre line the driver follows
