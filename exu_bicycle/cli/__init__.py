@@ -46,6 +46,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from ..errors import InputError, cause_of, forget_interrupts, noted_interrupt
+from ..program import finish
 from ..result import SolverFailure
 from . import animate, frequency, lane_change, modes, run, steady_state, study, sweep
 from .common import (EXIT_BROKEN_PIPE, EXIT_FAILURE, EXIT_INPUT, EXIT_INTERRUPTED, EXIT_OK,
@@ -171,7 +172,6 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``exu-bicycle`` console script: the command's exit code (an
     interrupted program exits at once, :func:`exu_bicycle.program.finish`)."""
-    from ..program import finish
     try:
         code = _main(argv)
     except KeyboardInterrupt as interrupt:  # a signal just as the command's handlers changed

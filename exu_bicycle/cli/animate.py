@@ -8,7 +8,12 @@ import pathlib
 import sys
 
 from ..errors import InputError, OptionError
+from ..export.atomic import check_target
+from ..export.tables import read_csv
+from ..files import NotRegularFile, check_regular
 from ..result import SolverFailure
+from ..scenario import load_scenario
+from ..simulate import simulate
 from .common import EXIT_FAILURE, EXIT_OK, check_output_directory
 
 #: defaults of the options (the plotting module's, repeated here so --help needs no matplotlib)
@@ -43,9 +48,7 @@ def load_result_csv(path: pathlib.Path):
     fewer than two rows, non-finite values in the animated columns, or times that do not
     run evenly from 0."""
     import numpy as np
-    from ..export.tables import read_csv
     from ..plotting.animation import NEEDED
-    from ..files import NotRegularFile, check_regular
     source = str(path)
     try:
         check_regular(path)  # a FIFO would block the reader
@@ -151,7 +154,6 @@ def _what_is_wrong(path: pathlib.Path) -> str:
 
 def _inputs(args) -> list[tuple[str, object]]:
     """(output name, Result or Scenario) of each input, all validated before anything runs."""
-    from ..scenario import load_scenario
     csvs = [path for path in args.scenarios if path.suffix.lower() == ".csv"]
     if csvs and args.overrides:
         raise OptionError("applies to scenarios, not to a result CSV (it is animated as it was "
@@ -181,9 +183,7 @@ def animate_command(args) -> int:
                           value=args.speed_up)
     inputs = _inputs(args)
     check_output_directory(args.out)
-    from ..export.atomic import check_target
     from ..plotting.animation import MAX_FRAMES, ffmpeg_available
-    from ..simulate import simulate
     for name, item in inputs:
         check_target(args.out / f"{name}.gif")
         _check_frame_length(name, item, args.fps, args.speed_up)
@@ -293,7 +293,6 @@ def _x_display_problem(display: str) -> str | None:
 
 
 def replay_command(args) -> int:
-    from ..scenario import load_scenario
     (path,) = args.scenarios
     scenario = load_scenario(path, args.overrides)
     solution = args.out / f"{scenario.name}_exudyn_solution.txt"

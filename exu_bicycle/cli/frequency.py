@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..errors import ScenarioError
+from ..export.atomic import OutputSet
 from .common import EXIT_OK, check_output_directory, check_workers, derived_error, load_all
 
 
@@ -23,7 +25,6 @@ def frequency_arguments(command: argparse.ArgumentParser) -> None:
 def _check_stepped(scenario, frequencies, args) -> None:
     """Every stepped-sine run validated before anything runs; a value the frequencies derived
     (a run's length from the lowest one) names ``--frequencies``."""
-    from ..errors import ScenarioError
     from ..study.frequency import stepped_base, stepped_frequencies, stepped_length
     grid = stepped_frequencies(scenario, frequencies)
     try:
@@ -50,7 +51,6 @@ def frequency_command(args) -> int:
               "multibody car at its drive speed; add --set speed.mode=constant to compare like "
               "with like", file=sys.stderr)
     progress = not args.quiet and sys.stderr.isatty()
-    from ..export.atomic import OutputSet
     with OutputSet(frequency_files(scenario.name, args.out)):  # checked now, in place together
         if args.method == "stepped":
             from ..study.frequency import stepped_frequencies

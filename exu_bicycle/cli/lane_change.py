@@ -6,7 +6,12 @@ import argparse
 import time
 
 from ..errors import OptionError, ScenarioError
-from .common import EXIT_FAILURE, EXIT_OK, derived_error, refuse_set_keys
+from ..export.atomic import OutputSet
+from ..export.tables import write_path_csv
+from ..result import SolverFailure
+from ..scenario import load_scenario, parse_overrides
+from ..simulate import simulate
+from .common import EXIT_FAILURE, EXIT_OK, check_output_directory, derived_error, refuse_set_keys
 from .common import parse_speed as common_speed
 
 SET_BY = {"speed.mode": "constant: the entry speed is held", "speed.initial": "--speed",
@@ -36,15 +41,10 @@ def lane_change_arguments(command: argparse.ArgumentParser) -> None:
 
 
 def lane_change_command(args) -> int:
-    from ..export.atomic import OutputSet
     from ..analysis.manoeuvre_metrics import measure, summary_text
-    from ..export.tables import write_path_csv
     from ..plotting import save
     from ..plotting.lane_change import lane_change_figure
-    from ..result import SolverFailure
-    from ..simulate import simulate
     from ..study.lane_change import find_limit, lane_change_scenario
-    from ..scenario import load_scenario, parse_overrides
     speed = parse_speed(args.speed)
     overrides = parse_overrides(args.overrides)
     refuse_set_keys(overrides, SET_BY, "lane-change")
@@ -59,7 +59,6 @@ def lane_change_command(args) -> int:
         if error.key in SET_BY:  # a value the entry speed derived
             raise derived_error(error, "--speed", args.speed) from None
         raise error.with_source(str(path)) from None
-    from .common import check_output_directory
     check_output_directory(args.out)
     stem = args.out / f"{scenario.name}_lane_change"
     targets = [stem.with_suffix(".csv"), stem.with_suffix(".png"),

@@ -7,7 +7,10 @@ import math
 import sys
 
 from ..errors import InputError, OptionError
-from .common import EXIT_OK, load_all
+from ..export.atomic import OutputSet
+from ..export.tables import write_table
+from ..result import SolverFailure
+from .common import EXIT_OK, check_output_directory, load_all
 
 MODE_COLUMNS = ["speed_m_s", "mode", "real_1_s", "imag_rad_s", "natural_frequency_rad_s",
                 "damping_ratio", "stable", "theory_real_1_s", "theory_imag_rad_s",
@@ -113,7 +116,6 @@ def _pair_text(modes) -> str:
 
 
 def modes_command(args) -> int:
-    from ..export.atomic import OutputSet
     from ..linearisation import SETTLE_TIME
     scenario = load_all(args, make_out=False)[0]
     speeds = _speeds(args, scenario)
@@ -125,7 +127,6 @@ def modes_command(args) -> int:
     if not (math.isfinite(settle) and 10.0 <= settle <= 3600.0 and (2.0 * settle).is_integer()):
         raise OptionError("expected seconds between 10 and 3600, a multiple of 0.5",
                           key="--settle-time", value=args.settle_time)
-    from .common import check_output_directory
     check_output_directory(args.out)
     name = scenario.name
     targets = {"modes": args.out / f"{name}_modes.csv"}
@@ -143,7 +144,6 @@ def modes_command(args) -> int:
 def _modes(scenario, speeds, angles, settle, targets, quiet: bool = False) -> list:
     """The straight-running modes, root locus and steady turns: the files written (a progress
     bar over the speeds on a terminal unless ``quiet``)."""
-    from ..export.tables import write_table
     from ..linearisation import steady_turn, straight_running, theory_locus, theory_modes
     from ..theory.bicycle import characteristic_speed
     name = scenario.name
@@ -183,7 +183,6 @@ def _modes(scenario, speeds, angles, settle, targets, quiet: bool = False) -> li
                             targets["locus"]))
     if angles:
         steady = []
-        from ..result import SolverFailure
         for angle in angles:
             try:
                 row = _steady_row(angle, steady_turn(scenario, angle, settle))

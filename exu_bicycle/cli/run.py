@@ -6,14 +6,19 @@ import argparse
 import pathlib
 import sys
 
+from ..errors import OutputError
+from ..export import write_result_files
+from ..export.atomic import OutputSet, check_target
+from ..export.tables import write_columns
+from ..physics.tyres import TYRE_CURVE_RANGE_DEG, tyre_curve_table
 from ..result import SolverFailure
+from ..simulate import simulate
 from .common import EXIT_FAILURE, EXIT_OK, load_all
 
 
 def result_paths(out: pathlib.Path, scenario) -> tuple[pathlib.Path, pathlib.Path]:
     """``DIR/<name>.csv`` and ``DIR/<name>.tab``; raises OutputError, before anything runs, if
     something other than a file is in the way of either."""
-    from ..export.atomic import check_target
     return (check_target(out / f"{scenario.name}.csv"), check_target(out / f"{scenario.name}.tab"))
 
 
@@ -27,7 +32,6 @@ def run_arguments(command: argparse.ArgumentParser) -> None:
 
 def solution_path(out: pathlib.Path, scenario) -> pathlib.Path:
     """``DIR/<name>_exudyn_solution.txt``, checked like :func:`result_paths`."""
-    from ..export.atomic import check_target
     return check_target(out / f"{scenario.name}_exudyn_solution.txt")
 
 
@@ -37,8 +41,6 @@ def write_exudyn_solution(scenario, target: pathlib.Path, outputs=None,
     written beside its target and renamed into place when complete — with the run's other
     files when ``outputs`` (an open :class:`~exu_bicycle.export.atomic.OutputSet` holding
     ``target``) is given; a solver failure leaves nothing (it raises :class:`SolverFailure`)."""
-    from ..errors import OutputError
-    from ..export.atomic import OutputSet
     from ..model import write_solution_file
     own = outputs is None
     outputs = OutputSet([target]) if own else outputs
@@ -59,8 +61,6 @@ def write_exudyn_solution(scenario, target: pathlib.Path, outputs=None,
 
 def run_command(args) -> int:
     from ..analysis.summary import drive_speed_note, summary_line
-    from ..export import write_result_files
-    from ..simulate import simulate
     status = EXIT_OK
     scenarios = load_all(args)
     if getattr(args, "exudyn_solution", False):  # the file is this run's: both at the fixed step
@@ -68,7 +68,6 @@ def run_command(args) -> int:
     targets = [result_paths(args.out, scenario) for scenario in scenarios]
     solutions = [solution_path(args.out, scenario) if getattr(args, "exudyn_solution", False)
                  else None for scenario in scenarios]
-    from ..export.atomic import OutputSet
     for scenario, (csv_target, tab_target), solution in zip(scenarios, targets, solutions):
         # a run's files (with --exudyn-solution its solution file too) in place together
         with OutputSet([csv_target, tab_target, *([solution] if solution else [])]) as outputs:
@@ -104,7 +103,6 @@ def run_command(args) -> int:
 
 
 def linear_command(args) -> int:
-    from ..export.atomic import OutputSet
     from ..study.compare import write_derivation
     from ..theory.derivation import derivation
     from ..theory.manoeuvres import theory_of
@@ -126,11 +124,8 @@ def linear_command(args) -> int:
 
 
 def tyre_curve_command(args) -> int:
-    from ..export.atomic import OutputSet
-    from ..export.tables import write_columns
     from ..plotting import save
     from ..plotting.tyres import tyre_curve_figure
-    from ..physics.tyres import TYRE_CURVE_RANGE_DEG, tyre_curve_table
     scenario = load_all(args)[0]
     columns = tyre_curve_table(scenario)
     stem = args.out / f"{scenario.name}_tyre_curve"

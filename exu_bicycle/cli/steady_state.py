@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import argparse
 
+from ..errors import OptionError, ScenarioError
+from ..export.atomic import OutputSet
+from ..scenario import load_scenario, parse_overrides
 from .common import EXIT_OK, check_output_directory, derived_error, parse_speed, refuse_set_keys
 
 _RAMP = {"speed.initial": "--speed-from", "speed.ramp_rate": "--speed-rate",
@@ -31,8 +34,6 @@ DERIVED_FROM = {"speed.ramp_end_speed": ("speed_to", "radius"), "speed.initial":
 
 def steady_state_command(args) -> int:
     from ..analysis.steady_state import METHODS
-    from ..errors import OptionError, ScenarioError
-    from ..scenario import load_scenario, parse_overrides
     from ..study.steady_state import (OPTION_NAMES, MethodOptions, method_scenario, run_method,
                                       steady_state_files, summary_text, write_steady_state)
     if args.method not in METHODS:
@@ -57,7 +58,6 @@ def steady_state_command(args) -> int:
     except ScenarioError as error:  # a --set value, or an option the scenario refuses
         raise (error if error.source else error.with_source(str(path))) from None
     check_output_directory(args.out)
-    from ..export.atomic import OutputSet
     # write_steady_state's files: checked now, in place together after the run
     with OutputSet(steady_state_files(scenario.name, args.out)):
         state, _ = run_method(scenario, args.method, options, overrides)

@@ -6,12 +6,13 @@ import argparse
 import pathlib
 import sys
 
+from ..errors import ScenarioError
+from ..export.atomic import OutputSet
 from .common import (EXIT_OK, check_output_directory, check_workers, derived_error, load_all,
                      parse_speed)
 
 
 def compare_command(args) -> int:
-    from ..export.atomic import OutputSet
     from ..study.compare import compare, comparison_lines, write_comparison, write_figures
     comparisons, written = [], []
     scenarios = load_all(args)
@@ -34,7 +35,6 @@ def report_command(args) -> int:
     if args.sweep is not None:
         load_report_sweep(args.sweep)  # validate it before anything runs
     check_output_directory(args.out)
-    from ..export.atomic import OutputSet
     # every file in place together at the end, or none (a sweep's own file aside: it resumes)
     with OutputSet([args.out / "report.md"], directory=args.out):
         report, paths = write_report(scenarios, args.out, args.sweep,
@@ -52,7 +52,6 @@ def report_arguments(command: argparse.ArgumentParser) -> None:
 
 def sine_with_dwell_command(args) -> int:
     from ..sweeps.executors import open_engine
-    from ..errors import ScenarioError
     from ..study.fmvss126 import (MAX_RUNS, procedure_files, procedure_scenarios, run_procedure,
                                   summary_text, write_procedure)
     speed_kmh = parse_speed(args.speed_kmh, "--speed-kmh", bare="km/h", to="km/h")
@@ -63,7 +62,6 @@ def sine_with_dwell_command(args) -> int:
     except ScenarioError as error:
         raise derived_error(error, "--speed-kmh", args.speed_kmh) from None
     check_output_directory(args.out)
-    from ..export.atomic import OutputSet
     with OutputSet(procedure_files(scenario.name, args.out)):  # checked before the 24 runs
         with open_engine("local", args.workers, tasks=MAX_RUNS) as engine:
             procedure = run_procedure(scenario, args.out, engine.executor, engine.workers,

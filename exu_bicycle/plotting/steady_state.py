@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from ..analysis.steady_state import FIT_M_S2, describe, direction
 from ..schema import GRAVITY
 from . import new_figure
 
@@ -22,7 +23,6 @@ PAST_LIMIT = "past the limit"
 
 def _signed(state):
     """(|a_y| [m/s^2], U [deg]) of a state's samples, with the turn's sign taken out."""
-    from ..analysis.steady_state import direction
     sign = direction(state.samples)
     return (np.abs(state.samples["lateral_acceleration_m_s2"]),
             sign * state.samples["understeer_deg"])
@@ -89,7 +89,6 @@ def _frame(ax, states) -> None:
 
 
 def _theory(ax, k_deg_g: float, top: float) -> None:
-    from ..analysis.steady_state import FIT_M_S2
     span = np.array([0.0, top])
     ax.plot(span, k_deg_g * span / GRAVITY, "--", color="k", linewidth=1.0,
             label=f"linear theory K·a_y, K = {k_deg_g:.3g} °/g")
@@ -107,7 +106,6 @@ def _top(states) -> float:
 def handling_diagram_figure(state, run):
     """One method on one car: U against |a_y| with the theory's K·a_y, the fit range and the
     limit; the title names the car, the method and its manoeuvre."""
-    from ..analysis.steady_state import describe
     figure, ax = new_figure(3.8)
     colour, _ = METHOD_STYLES[state.method]
     _theory(ax, state.theory_gradient_deg_g, _top([state]))

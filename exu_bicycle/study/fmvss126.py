@@ -31,8 +31,11 @@ from dataclasses import dataclass
 from ..analysis.dwell_metrics import DISPLACEMENT_LIMIT_M, RATIO_LIMITS
 from ..analysis.manoeuvre_metrics import measure
 from ..errors import OptionError, ScenarioError
+from ..export.tables import write_table
 from ..parameters import Scenario
 from ..schema import GRAVITY
+from ..simulate import simulate
+from ..theory.bicycle import understeer_gradient
 
 SIS_RATE_SW_DEG_S = 13.5
 """Steering-wheel rate of the slowly increasing steer [deg/s] (S7.6)."""
@@ -79,7 +82,6 @@ def amplitude_series(reference_sw_deg: float) -> list[float]:
 def procedure_scenarios(scenario: Scenario, speed_kmh: float = SPEED_KMH) -> tuple[Scenario, Scenario]:
     """(slowly increasing steer, sine-with-dwell base) for a car: its vehicle and tyres, the
     standard's inputs, constant speed."""
-    from ..theory.bicycle import understeer_gradient
     speed = speed_kmh / 3.6
     vehicle = scenario.vehicle
     # road-wheel angle for 0.6 g in the linear theory, l/R + K a_y, to size the ramp
@@ -133,7 +135,6 @@ def run_procedure(scenario: Scenario, out: pathlib.Path, executor=None, workers:
                   speed_kmh: float = SPEED_KMH, progress: bool = False) -> Procedure:
     """Run the slowly increasing steer, then the series, through the sweep engine."""
     from ..sweeps.run import run_sweep
-    from ..simulate import simulate
     ramp, dwell = procedure_scenarios(scenario, speed_kmh)
     reference = measure(ramp.steer, simulate(ramp))["steer_at_0_3g_deg"]
     if not math.isfinite(reference) or reference <= 0.0:
@@ -184,7 +185,6 @@ def write_procedure(procedure: Procedure, out: pathlib.Path) -> list[pathlib.Pat
     """``<name>_sine_with_dwell.csv`` (one row per run) and ``<name>_sine_with_dwell.png``."""
     from ..plotting import save
     from ..plotting.fmvss126 import sine_with_dwell_figure
-    from ..export.tables import write_table
     name = procedure.scenario.name
     comments = [f"FMVSS 126 sine with dwell of {name}: A = {procedure.reference_sw_deg:.1f} deg "
                 f"steering wheel ({procedure.reference_road_deg:.3f} deg road wheel, steering ratio "

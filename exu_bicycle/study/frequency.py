@@ -32,11 +32,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..analysis.frequency import phase_deg, principal_branch
+from ..analysis.frequency import (BANDWIDTH_BRACKET_RATIO, CHARACTERISTIC_VALUES, CHIRP, CHIRP_TOP,
+                                  PULSE, bandwidth_bracket, characteristic_values as values,
+                                  coarse_bracket, h1_estimate, phase_deg, principal_branch,
+                                  run_histories)
 from ..analysis.manoeuvre_metrics import format_metric
 from ..errors import OptionError, ScenarioError
+from ..export.tables import write_columns, write_table
 from ..manoeuvres import Pulse, SweptSine
 from ..parameters import Scenario
+from ..result import SolverFailure
+from ..simulate import simulate
+from ..sweeps.columns import SINE_FIT_COLUMNS
+from ..theory import frequency as theory
+from ..theory.frequency import QUANTITIES
 
 METHODS = ("chirp", "stepped", "pulse")
 STEPPED_SETTLE_S = 20.0
@@ -187,7 +196,6 @@ def multibody_steady_gain(scenario: Scenario) -> float:
 
 def _steady_run(scenario: Scenario) -> tuple[float, str]:
     """(:func:`multibody_steady_gain`, how the step run spun out: empty if it did not)."""
-    from ..simulate import simulate
     step = scenario.updated({"steer.shape": "step", "steer.start": STEPPED_START_S,
                              "steer.duration": 0.01,
                              "steer.angle_deg": math.degrees(scenario.steer.angle),
@@ -203,11 +211,6 @@ def run_frequency(scenario: Scenario, method: str, frequencies: list[float] | No
                   executor=None, workers: int = 1, out: pathlib.Path | None = None,
                   progress: bool = False) -> FrequencyStudy:
     """Estimate the multibody frequency response by ``method`` and put the theory beside it."""
-    from ..analysis.frequency import (CHIRP, CHIRP_TOP, PULSE, bandwidth_bracket, h1_estimate,
-                                      run_histories)
-    from ..analysis.frequency import characteristic_values as values
-    from ..simulate import simulate
-    from ..theory import frequency as theory
     check_method(scenario, method, frequencies)
     steer = scenario.steer
     spin = ""
@@ -260,9 +263,7 @@ def spin_words(spin_time_s: float, threshold_deg: float) -> str:
 
 
 def _stepped(scenario, frequencies, executor, workers, out, progress):
-    from ..sweeps.columns import SINE_FIT_COLUMNS
     from ..sweeps.run import run_sweep
-    from ..theory.frequency import QUANTITIES
     base = stepped_base(scenario, frequencies[0], stepped_length(frequencies))
     path = None if out is None else out / f"{scenario.name}_frequency_sweep.csv"
     rows = run_sweep(base, {"steer.frequency_hz": frequencies}, executor=executor,
@@ -277,7 +278,6 @@ def _stepped(scenario, frequencies, executor, workers, out, progress):
         coherence[q] = np.array([math.nan if c is None else c for _, _, c in values], dtype=float)
     failed = [row for row in rows if row.get("status") != "ok"]
     if failed:
-        from ..result import SolverFailure
         raise SolverFailure(f"{len(failed)} of {len(rows)} stepped-sine runs failed "
                             f"(first: {failed[0].get('error')}); see {path}")
     spun = [row for row in rows if row.get("spun_out")]
@@ -295,7 +295,6 @@ def _stepped(scenario, frequencies, executor, workers, out, progress):
 def response_columns(study: FrequencyStudy) -> dict:
     """The columns of ``<name>_frequency_response.csv``: ``frequency_hz``, then per quantity
     gain and phase of theory and multibody and the coherence."""
-    from ..theory.frequency import QUANTITIES
     mb_phase, th_phase = study.phases_deg()
     columns = {"frequency_hz": study.frequency}
     for q in QUANTITIES:
@@ -317,8 +316,6 @@ def frequency_files(name: str, out: pathlib.Path) -> list[pathlib.Path]:
 def write_frequency(study: FrequencyStudy, out: pathlib.Path) -> list[pathlib.Path]:
     """``<name>_frequency_response.csv``, ``<name>_frequency_metrics.csv`` and
     ``<name>_bode.png``."""
-    from ..analysis.frequency import CHARACTERISTIC_VALUES
-    from ..export.tables import write_columns, write_table
     from ..plotting import save
     from ..plotting.frequency import bode_figure
     name = study.scenario.name
@@ -345,7 +342,6 @@ def write_frequency(study: FrequencyStudy, out: pathlib.Path) -> list[pathlib.Pa
 
 def summary_text(study: FrequencyStudy) -> str:
     """One line: the method, the band and the headline values, multibody (theory)."""
-    from ..analysis.frequency import BANDWIDTH_BRACKET_RATIO, coarse_bracket
     mb, th = study.multibody_values, study.theory_values
     band = (f"{study.frequency[0]:.3g}-{study.frequency[-1]:.3g} Hz, {study.frequency.size} "
             "frequencies" if study.frequency.size else "no frequencies")

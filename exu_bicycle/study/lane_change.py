@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from ..manoeuvres.lane_change import LaneChange
 from ..parameters import Scenario
 
 LIMIT_RANGE_M_S = (5.0, 60.0)
@@ -23,7 +24,6 @@ def lane_change_scenario(scenario: Scenario, speed: float) -> Scenario:
     """The scenario's car on the lane change at entry speed ``speed`` [m/s]: its
     ``steer.shape = "lane_change"`` keys kept if it has them (defaults otherwise), constant
     speed, ``simulation.end_time`` = course length / speed rounded up to an output step."""
-    from ..manoeuvres.lane_change import LaneChange
     steer = scenario.steer if isinstance(scenario.steer, LaneChange) else LaneChange()
     step = scenario.simulation.output_step
     end = math.ceil(steer.course_length / speed / step - 1e-9) * step

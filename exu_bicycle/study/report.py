@@ -15,17 +15,19 @@ import pathlib
 import sys
 
 from .._version import __version__
+from ..analysis.manoeuvre_metrics import reference_text
+from ..export.atomic import write_text
+from ..linearisation import straight_running, theory_modes
 from ..parameters import Scenario
 from ..theory.bicycle import characteristic_speed, understeer_gradient
 from ..theory.derivation import damping_class, derivation_values, printed_nr_stiffness
 from .compare import Comparison, compare, write_comparison, write_derivation, write_figures
 from .markdown import angle, number
 from .printed import STUDY_PRINTED, study_numbers
-from ..analysis.manoeuvre_metrics import reference_text
 from .reconciliation import Reconciliation, reconcile, reconciles
-from .report_reconciliation import reconciliation_section
 from .report_frequency import frequency_section, write_frequency_outputs
 from .report_motion import motion_lines, write_animations
+from .report_reconciliation import reconciliation_section
 from .report_steady_state import steady_state_section
 from .report_sweep import run_sweep_section, sweep_lines
 
@@ -85,7 +87,6 @@ def modes_section(scenarios: list[Scenario]) -> list[str]:
     """The linearised modes of each car at its speed: Exudyn's linearisation of the multibody
     model (body frame, straight running; :mod:`exu_bicycle.linearisation`) beside the linear
     theory's eigenvalues. Lines of Markdown."""
-    from ..linearisation import straight_running, theory_modes
 
     def pole(modes):
         first, second = modes.lateral
@@ -186,7 +187,6 @@ def write_report(scenarios: list[Scenario], out: pathlib.Path,
     """Run the study (and a sweep definition, if given) and write ``out/report.md`` with all
     the files it refers to; ``progress`` shows a tqdm bar of its stages on stderr."""
     from tqdm import tqdm
-    from ..export.atomic import write_text
     stages = ["runs and figures", "animations", "reconciliation", "frequency responses",
               "steady states"] + (["sweep"] if sweep is not None else [])
     with tqdm(total=len(stages), unit="stage", disable=not progress, leave=True,

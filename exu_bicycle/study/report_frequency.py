@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import pathlib
 
+from ..analysis.frequency import CHARACTERISTIC_VALUES
 from ..parameters import Scenario
+from .frequency import CHIRP_SETTINGS, chirp_scenario, run_frequency, write_frequency
 from .markdown import number
 
 
@@ -12,8 +14,6 @@ def frequency_section(studies) -> list[str]:
     """The frequency-response section: the cars' Bode figure (``frequency_bode.png``) and their
     ISO 7401 frequency characteristic values, multibody (chirp) and theory
     (:mod:`exu_bicycle.study.frequency`)."""
-    from ..analysis.frequency import CHARACTERISTIC_VALUES
-    from .frequency import CHIRP_SETTINGS
     if not studies:
         return []
     names = [s.scenario.name for s in studies]
@@ -47,7 +47,6 @@ def write_frequency_outputs(scenarios: list[Scenario], out: pathlib.Path) -> tup
     their CSVs and the Bode figure of all of them; (studies, paths)."""
     from ..plotting import save
     from ..plotting.frequency import bode_figure
-    from .frequency import chirp_scenario, run_frequency, write_frequency
     studies = [run_frequency(chirp_scenario(s), "chirp") for s in scenarios]
     paths = [path for study in studies for path in write_frequency(study, out)]
     if studies:

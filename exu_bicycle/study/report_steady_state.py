@@ -5,9 +5,12 @@ from __future__ import annotations
 import math
 import pathlib
 
+from ..analysis.steady_state import FIT_M_S2
 from ..parameters import Scenario
+from ..schema import GRAVITY
 from .markdown import number
 from .printed import STUDY_PRINTED, study_numbers
+from .steady_state import magic_formula_diagrams
 
 
 def steady_state_section(scenarios: list[Scenario], out: pathlib.Path) -> tuple[list[str], list]:
@@ -17,11 +20,8 @@ def steady_state_section(scenarios: list[Scenario], out: pathlib.Path) -> tuple[
     cars = [s for s in scenarios if study_numbers(s) is not None]
     if {s.name for s in cars} != set(STUDY_PRINTED):
         return [], []
-    from ..analysis.steady_state import FIT_M_S2
     from ..plotting import save
     from ..plotting.steady_state import handling_diagrams_figure
-    from ..schema import GRAVITY
-    from .steady_state import magic_formula_diagrams
     diagrams = magic_formula_diagrams(cars)
     figure = save(handling_diagrams_figure(diagrams), out / "handling_diagrams.png")
     lines = ["## Steady-state circular driving (ISO 4138), Magic Formula tyres", "",

@@ -5,9 +5,10 @@ from __future__ import annotations
 import pathlib
 from dataclasses import dataclass
 
+from ..analysis.manoeuvre_metrics import format_metric, metric_units
 from ..errors import ScenarioError, SweepDefinitionError
 from ..parameters import Scenario
-from ..analysis.manoeuvre_metrics import format_metric, metric_units
+from ..sweeps.grid import load_sweep, prepare
 from .markdown import number
 
 @dataclass(frozen=True)
@@ -26,7 +27,6 @@ def load_report_sweep(definition: pathlib.Path) -> tuple[Scenario, dict, dict[st
     """A sweep definition (:func:`exu_bicycle.sweeps.grid.load_sweep`) fit for the
     report: one varied key, marks inside its range (SweepDefinitionError), every point valid
     (ScenarioError)."""
-    from ..sweeps.grid import load_sweep, prepare
     base, variations, marks = load_sweep(definition)
     if len(variations) != 1:
         raise SweepDefinitionError("a report sweep varies exactly one key", key="vary",

@@ -25,11 +25,15 @@ import pathlib
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
-from ..analysis.steady_state import (COLUMNS, FIT_M_S2, METHODS, METRICS, SteadyState, describe,
-                                      method_of)
+from ..analysis.steady_state import (COLUMNS, FIT_M_S2, METHODS, METRICS, describe, method_of,
+                                     steady_state, SteadyState)
 from ..errors import OptionError, ScenarioError
+from ..export.atomic import check_target
+from ..export.tables import write_columns, write_table
 from ..parameters import Scenario
+from ..result import SolverFailure
 from ..schema import GRAVITY
+from ..simulate import simulate
 
 SETTLE_S = 3.0
 """The speed ramp begins 3 s into the run (constant radius and steer): the driver has settled
@@ -158,9 +162,6 @@ def run_method(scenario: Scenario, method: str, options: MethodOptions = MethodO
 
     A solver failure keeps the history so far (the samples end there, ``info["solver_failure"]``
     says why); a failure before any sample raises it."""
-    from ..analysis.steady_state import steady_state
-    from ..result import SolverFailure
-    from ..simulate import simulate
     run = method_scenario(scenario, method, options, overrides)
     try:
         result = simulate(run)
@@ -209,8 +210,6 @@ def write_steady_state(state: SteadyState, run: Scenario, name: str,
     """``<name>_steady_state.csv`` (the quasi-steady samples, :data:`COLUMNS`),
     ``<name>_steady_state_metrics.csv`` (metric, multibody, theory, unit) and
     ``<name>_handling_diagram.png``; nothing is written if a target is in the way."""
-    from ..export.atomic import check_target
-    from ..export.tables import write_columns, write_table
     from ..plotting import save
     from ..plotting.steady_state import handling_diagram_figure
     targets = [check_target(path) for path in steady_state_files(name, out)]

@@ -13,8 +13,9 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from ..errors import ScenarioError, SweepDefinitionError
+from ..files import NotRegularFile, read_regular
 from ..parameters import Scenario, merge_overrides, scenario_from_mapping
-from ..scenario import parse_override
+from ..scenario import MAX_SCENARIO_BYTES, load_scenario, parse_override, tomllib
 
 MAX_POINTS = 1_000_000
 """Largest grid a sweep accepts (a typo in COUNT should not fill the memory)."""
@@ -125,8 +126,6 @@ def load_sweep(path: str | pathlib.Path) -> tuple[Scenario, dict[str, list], dic
     list of values or ``{start, stop, count}``), optional ``[set]`` (overrides of the base)
     and ``[marks]`` (labelled values of the first varied key, drawn on the curves).
     """
-    from ..files import NotRegularFile, read_regular
-    from ..scenario import MAX_SCENARIO_BYTES, load_scenario, tomllib
     path = pathlib.Path(path)
     try:  # a regular file only, bounded (a FIFO would block the command)
         raw = read_regular(path, MAX_SCENARIO_BYTES)

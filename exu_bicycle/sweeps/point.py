@@ -9,8 +9,15 @@ import math
 from typing import Any, Iterable, Mapping, Sequence
 
 from ..analysis.manoeuvre_metrics import measure, metric_units
+from ..analysis.steady_state import method_of, steady_state
 from ..errors import cause_of, noted_interrupt
+from ..linearisation import straight_running, straight_running_of
 from ..parameters import Scenario, merge_overrides, scenario_from_mapping
+from ..result import SolverFailure
+from ..simulate import simulate
+from ..theory.bicycle import characteristic_speed, yaw_equation
+from ..theory.derivation import derivation_values
+from ..theory.frequency import characteristic_values
 from ..theory.manoeuvres import linear_response
 from .columns import FREQUENCY_VALUES, extra_columns, extra_row, flags, headline
 from .grid import input_hash
@@ -66,8 +73,6 @@ def columns(shapes: Iterable[type]) -> list[str]:
 
 def car_row(scenario: Scenario) -> dict[str, Any]:
     """The :data:`CAR_COLUMNS` of a scenario, from the linear theory's derivation table."""
-    from ..theory.bicycle import characteristic_speed, yaw_equation
-    from ..theory.derivation import derivation_values
     table = derivation_values(scenario)
     kind, limit = characteristic_speed(scenario)
     stable = yaw_equation(scenario).stable
@@ -86,7 +91,6 @@ def car_row(scenario: Scenario) -> dict[str, Any]:
 def mode_row(scenario: Scenario, model=None) -> dict[str, Any]:
     """The :data:`MODE_COLUMNS` of a scenario: its linearised lateral pair's ζ and ω_n, from
     ``model`` (the scenario's built model, not yet solved) where its steer is 0 at t = 0."""
-    from ..linearisation import straight_running, straight_running_of
     linearised = straight_running_of(model) if model is not None else None
     modes = (linearised or straight_running(scenario)).modes
     return {"linearised_damping_ratio": modes.damping_ratio,
@@ -100,8 +104,6 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
     raises for a failing point: the row then has ``status = "failed"`` and the error.
     """
     from ..model import build_model
-    from ..result import SolverFailure
-    from ..simulate import simulate
     scenario = scenario_from_mapping(merge_overrides(base_mapping, overrides))
     steer = scenario.steer
     row: dict[str, Any] = dict(overrides)
@@ -147,7 +149,6 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
 def theory_frequency_row(scenario: Scenario) -> dict[str, Any]:
     """``theory_<name>`` of :data:`FREQUENCY_VALUES` for a scenario (NaN past the critical
     speed or where a value does not exist)."""
-    from ..theory.frequency import characteristic_values
     values = characteristic_values(scenario)
     return {f"theory_{name}": values[name] for name in FREQUENCY_VALUES}
 
@@ -161,7 +162,6 @@ def frequency_row(steer, result) -> dict[str, Any]:
 
 def _steady_state_row(result) -> dict[str, Any]:
     """The :data:`STEADY_STATE_COLUMNS` of a run (empty unless it runs an ISO 4138 method)."""
-    from ..analysis.steady_state import method_of, steady_state
     method = method_of(result.scenario)
     if method is None:
         return {}

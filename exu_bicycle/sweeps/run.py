@@ -14,6 +14,7 @@ import warnings
 from typing import Any, Mapping, Sequence
 
 from ..parameters import Scenario
+from ..scenario import load_scenario
 from .grid import prepare, shapes_of
 from .point import evaluate_chunk, failed_row
 from .store import SweepFile, SweepWarning, header, identity, read_sweep
@@ -27,7 +28,6 @@ def as_scenario(scenario: Scenario | str | os.PathLike) -> Scenario:
     if isinstance(scenario, Scenario):
         return scenario
     if isinstance(scenario, (str, os.PathLike)):
-        from ..scenario import load_scenario
         return load_scenario(scenario)
     raise TypeError(f"expected a Scenario or a scenario file path, not {type(scenario).__name__}")
 

@@ -22,6 +22,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 from ..errors import SweepFileError
 from ..export.tables import cell_text
+from ..manoeuvres import Step
 from ..parameters import Scenario
 from .grid import input_hash
 from .point import columns as row_columns
@@ -30,7 +31,6 @@ def header(keys: Iterable[str], shapes: Iterable[type] | None = None) -> list[st
     """CSV header of a sweep over ``keys`` of points with the manoeuvre classes ``shapes``
     (default: the step)."""
     if shapes is None:
-        from ..manoeuvres import Step
         shapes = [Step]
     return ["point", *keys, *row_columns(shapes)]
 

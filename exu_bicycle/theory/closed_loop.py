@@ -24,13 +24,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from ..physics.driver import DriverMemory, steer_command
+from .bicycle import stability_derivatives, state_matrices
+from .response import finish_linear
 
 
 def discrete_matrices(scenario, speed: float, step: float) -> tuple[np.ndarray, np.ndarray]:
     """(Φ, Γ) of z = (β, r, ψ) over one step [s] with δ held (module docstring)."""
     from scipy.linalg import expm
 
-    from .bicycle import state_matrices
     A, b = state_matrices(scenario, speed)
     block = np.zeros((4, 4))
     block[:2, :2], block[:2, 3] = A, b
@@ -45,9 +47,6 @@ def closed_loop_response(scenario, speed: float | None = None):
     ``info["model"]`` says how it was computed; ``info["stable"]`` is the open-loop car's (the
     driver may hold a car past its critical speed on the path).
     """
-    from ..physics.driver import DriverMemory, steer_command
-    from .bicycle import stability_derivatives
-    from .response import finish_linear
 
     v = scenario.speed.initial if speed is None else speed
     simulation = scenario.simulation

@@ -19,6 +19,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from .bicycle import state_space
+from .response import finish_linear
 
 INPUT_STEP = 0.0025
 """[s] the longest step of the theory's input samples (the first-order hold)."""
@@ -43,8 +45,6 @@ def forced_response(scenario, speed: float | None = None):
     """
     from scipy.signal import StateSpace, lsim
 
-    from .bicycle import state_space
-    from .response import finish_linear
 
     v = scenario.speed.initial if speed is None else speed
     A, B, C, D = state_space(scenario, v)

@@ -25,8 +25,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..analysis.frequency import CHARACTERISTIC_VALUES, characteristic_values as values
 from ..parameters import Scenario
-from .bicycle import state_space
+from .bicycle import state_space, yaw_equation
 
 QUANTITIES = ("yaw_rate", "sideslip", "lateral_acceleration")
 """The responses, in the order of the frequency-response CSV."""
@@ -91,9 +92,6 @@ def characteristic_values(scenario: Scenario, speed: float | None = None) -> dic
     (:func:`exu_bicycle.analysis.frequency.characteristic_values` on :data:`THEORY_GRID_HZ`,
     with the exact 0-Hz yaw gain as the reference); all NaN past the critical speed (no
     steady state, no frequency response)."""
-    from ..analysis.frequency import CHARACTERISTIC_VALUES
-    from ..analysis.frequency import characteristic_values as values
-    from .bicycle import yaw_equation
     v = scenario.speed.initial if speed is None else speed
     if not yaw_equation(scenario, v).stable:
         return {name: float("nan") for name in CHARACTERISTIC_VALUES}
