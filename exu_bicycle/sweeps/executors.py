@@ -37,6 +37,7 @@ from typing import Any, Iterator
 
 from .._version import __version__
 from ..errors import MissingExtraError, OptionError, stopping
+from .point import warm_up
 
 PROBE_TIMEOUT_S = 60.0
 """How long a Dask cluster gets to run the probe task before the sweep gives up."""
@@ -143,7 +144,6 @@ def _local_worker(parent_pid: int) -> None:
     otherwise inherit the command's handler and survive ``terminate()``), Ctrl-C ignored (a
     terminal sends it to every process of the job; the sweep process handles it and stops
     the workers), a watchdog that exits when the parent is gone, then the warm-up."""
-    from .point import warm_up
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     threading.Thread(target=_exit_with_parent, args=(parent_pid,), daemon=True,
