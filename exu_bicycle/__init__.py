@@ -28,10 +28,12 @@ from .simulate import simulate
 
 __all__ = ["COLUMNS", "InputError", "Manoeuvre", "Result", "Scenario", "ScenarioError",
            "Simulation", "Speed", "Steer", "Tyres", "Vehicle", "__version__", "load_scenario",
-           "read_adams", "read_csv", "read_sweep", "simulate", "sweep"]
+           "linear_theory", "read_adams", "read_csv", "read_sweep", "simulate", "sweep"]
 
-#: public names loaded on first use: name -> module (the sweeps bring process pools)
-_LAZY = {"sweep": "exu_bicycle.sweeps.run", "read_sweep": "exu_bicycle.sweeps.store"}
+#: public names loaded on first use: name -> module (the sweeps bring process pools; the
+#: theory of each manoeuvre, all the linear responses)
+_LAZY = {"sweep": "exu_bicycle.sweeps.run", "read_sweep": "exu_bicycle.sweeps.store",
+         "linear_theory": "exu_bicycle.theory.manoeuvres"}
 
 
 def __getattr__(name: str):

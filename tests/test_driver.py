@@ -9,7 +9,7 @@ import pytest
 import exu_bicycle
 from exu_bicycle.cli import main
 from exu_bicycle.analysis.manoeuvre_metrics import measure
-from exu_bicycle.theory.manoeuvres import theory_of
+from exu_bicycle.theory.manoeuvres import linear_theory
 from tests.conftest import ROOT, assert_bad_manoeuvre_file
 
 RADIUS, SPEED, G = 100.0, 20.0, 9.81
@@ -68,7 +68,7 @@ def test_the_settled_steer_is_the_steady_state_steer_of_the_linear_theory(circle
 def test_the_theory_of_a_circle_is_the_same_driver_on_the_linear_bicycle(circles):
     """The theory Result (linear bicycle + the same driver) settles to l/R + K a_y as well."""
     scenario = circles["under"].scenario
-    theory = theory_of(scenario)
+    theory = linear_theory(scenario)
     metrics = measure(scenario.steer, theory)
     assert metrics["settled_steer_deg"] == pytest.approx(_steady_steer_deg(scenario), rel=0.02)
     assert metrics["settled_lateral_error_m"] < 0.05

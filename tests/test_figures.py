@@ -5,7 +5,7 @@ import pytest
 from matplotlib.contour import ContourSet
 from exu_bicycle.analysis.manoeuvre_metrics import measure
 from exu_bicycle.plotting.manoeuvres import manoeuvre_figure
-from exu_bicycle.theory.manoeuvres import theory_of
+from exu_bicycle.theory.manoeuvres import linear_theory
 
 LANE_CHANGE_PANELS = {"cones_hit": "-", "max_lateral_error_m": "m",
                       "peak_lateral_acceleration_m_s2": "m/s^2"}
@@ -201,7 +201,7 @@ def test_the_overlay_labels_stay_in_their_panels_and_the_title_in_the_figure(lan
     lower panel's y label does not reach into the upper panel."""
     from exu_bicycle.plotting.time import overlay_figure
     scenario = lane_change_run.scenario
-    figure = overlay_figure(lane_change_run, theory_of(scenario), 0.99, "underdamped")
+    figure = overlay_figure(lane_change_run, linear_theory(scenario), 0.99, "underdamped")
     renderer = _drawn(figure)
     top, bottom = figure.axes
     title = top.title.get_window_extent(renderer)
@@ -217,7 +217,7 @@ def test_the_sine_with_dwell_instants_stay_inside_the_panel():
     import exu_bicycle
     from tests.conftest import SCENARIOS
     scenario = exu_bicycle.load_scenario(SCENARIOS / "sine_with_dwell.toml")
-    figure = manoeuvre_figure("instants", exu_bicycle.simulate(scenario), theory_of(scenario))
+    figure = manoeuvre_figure("instants", exu_bicycle.simulate(scenario), linear_theory(scenario))
     renderer = _drawn(figure)
     top = figure.axes[0]
     panel = top.get_window_extent(renderer)

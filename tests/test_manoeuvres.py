@@ -21,7 +21,7 @@ from exu_bicycle.manoeuvres import SHAPES, ClosedLoop, OpenLoop, Path, SineWithD
 from exu_bicycle.mathops import MATH, NUMPY
 from exu_bicycle.result import Result
 from exu_bicycle.analysis.manoeuvre_metrics import measure
-from exu_bicycle.theory.manoeuvres import theory_of
+from exu_bicycle.theory.manoeuvres import linear_theory
 
 from tests.references.bicycle_ode import solve_reference
 from tests.conftest import SCENARIOS, STUDY, assert_bad_manoeuvre_file
@@ -101,7 +101,7 @@ def test_multibody_matches_theory_at_small_amplitude(shape):
         SCENARIOS / "critical.toml", {"speed.mode": "constant", "steer.angle_deg": 0.05})
     assert math.degrees(scenario.steer.amplitude) == pytest.approx(0.05)
     multibody = exu_bicycle.simulate(scenario)
-    theory = theory_of(scenario)
+    theory = linear_theory(scenario)
     peak = np.abs(theory["yaw_rate_deg_s"]).max()
     difference = np.abs(multibody["yaw_rate_deg_s"] - theory["yaw_rate_deg_s"]).max()
     assert difference < THEORY_TOLERANCE * peak, f"{shape}: {100 * difference / peak:.3f} % of peak"
@@ -283,7 +283,7 @@ def test_the_manoeuvres_own_figures(shape, name, tmp_path):
     assert (tmp_path / f"{shape}_{name}.png").exists()
     scenario = _shipped(shape)
     multibody = exu_bicycle.simulate(scenario)
-    figure = manoeuvre_figure(name, multibody, theory_of(scenario))
+    figure = manoeuvre_figure(name, multibody, linear_theory(scenario))
     for ax in figure.axes:
         for label in (ax.get_xlabel(), ax.get_ylabel()):
             assert label == "" or ("[" in label and "]" in label), label

@@ -105,9 +105,9 @@ def run_command(args) -> int:
 def linear_command(args) -> int:
     from ..study.compare import write_derivation
     from ..theory.derivation import derivation
-    from ..theory.manoeuvres import theory_of
+    from ..theory.manoeuvres import linear_theory
     for scenario in load_all(args):
-        result = theory_of(scenario)
+        result = linear_theory(scenario)
         print(f"{scenario.name}: linear bicycle at V = {scenario.speed.initial:g} m/s, "
               f"{scenario.steer.describe()} ({result.info['model']})")
         for row in derivation(scenario):

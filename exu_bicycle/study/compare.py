@@ -19,7 +19,7 @@ from ..theory.derivation import damping_class, derivation
 from ..parameters import Scenario
 from ..result import Result
 from ..simulate import simulate
-from ..theory.manoeuvres import theory_of
+from ..theory.manoeuvres import linear_theory
 
 
 @dataclass(frozen=True)
@@ -56,7 +56,7 @@ class Comparison:
 def compare(scenario: Scenario) -> Comparison:
     """Run the multibody model and the linear theory of a scenario's manoeuvre."""
     multibody = simulate(scenario)
-    theory = theory_of(scenario)
+    theory = linear_theory(scenario)
     steer = scenario.steer
     return Comparison(scenario, multibody, theory, measure(steer, multibody), measure(steer, theory))
 

@@ -41,6 +41,6 @@ def _closed_loop(steer: ClosedLoop, scenario: Scenario) -> Result:
     return closed_loop_response(scenario)
 
 
-def theory_of(scenario: Scenario) -> Result:
+def linear_theory(scenario: Scenario) -> Result:
     """The linear theory's Result of a scenario: :func:`linear_response` of its manoeuvre."""
     return linear_response(scenario.steer, scenario)
