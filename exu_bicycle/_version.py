@@ -1,2 +1,2 @@
-"""The package version (one place: setup.cfg reads it, the output files record it)."""
+"""The package version (one place: pyproject.toml reads it, the output files record it)."""
 __version__ = "0.3.0"
