@@ -1,0 +1,229 @@
+"""The three-block Exudyn bicycle: the only module that creates Exudyn items (bodies, joints,
+markers, loads, sensors).
+
+The study's ADAMS model (the three-part bicycle of the report "Steering response of a
+system": a body and two massless tyre blocks), in Exudyn terms:
+
+=====================================  ========================================================
+ADAMS (the study)                      here
+=====================================  ========================================================
+BODY part, planar joint at BODY.CM     planar rigid body (``ObjectRigidBody2D``) at the CoG: its
+                                       node has exactly the planar joint's freedoms x, y, yaw
+rear tyre block, fixed joint           planar rigid body b behind the CoG; revolute joint
+                                       (``ObjectJointRevolute2D``) at the axle + its yaw locked
+                                       to the body's (``ObjectConnectorCoordinate``)
+front tyre block, revolute + MOTION    planar rigid body a ahead; revolute joint at the axle +
+                                       its yaw relative to the body prescribed = steer input
+(no ADAMS counterpart)                 a closed-loop steer (a driver, :mod:`.driver`): a
+                                       pre-step function runs the driver once per step and
+                                       sets the MOTION's angle; a sensor records it
+LAT_F_LEAD_TYRE / LAT_F_REAR_TYRE      user-defined force on each block from the axle's force
+                                       law (:func:`exu_bicycle.model.forces.axle_law`)
+ACCELERATION_F - RETARDING_F           user-defined force on the body along its heading
+=====================================  ========================================================
+
+Each user-defined force is the user function (:mod:`exu_bicycle.model.forces`) of a
+zero-stiffness ``ObjectConnectorRigidBodySpringDamper`` between the part and ground. The
+builder does not know which tyre it runs: it asks :func:`exu_bicycle.model.forces.axle_laws`
+for each axle's law and gives the laws to the user functions.
+
+Axes are ISO 8855: x forward, y left, z up; the car starts at the origin heading along +x.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import exudyn.itemInterface as items
+import numpy as np
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
+from exudyn.rigidBodyUtilities import RigidBodyInertia
+
+from ..mathops import MATH
+from ..parameters import Scenario
+from ..schedule import fixed_schedule, response_bounds, step_schedule, time_scales
+from .driver import DriverCommand, closed_loop, driver_pre_step
+from .engine import exu
+from .forces import SYMBOLIC, axle_laws, user_functions
+from .graphics import part_graphics
+from .settings import solver_settings
+
+#: Sensors recorded at every output step: name -> (part, output variable).
+SENSORS = {
+    "body_position": ("body", exu.OutputVariableType.Position),
+    "body_rotation": ("body", exu.OutputVariableType.Rotation),
+    "body_velocity_local": ("body", exu.OutputVariableType.VelocityLocal),
+    "body_angular_velocity": ("body", exu.OutputVariableType.AngularVelocity),
+    "body_acceleration": ("body", exu.OutputVariableType.Acceleration),
+    "front_velocity_local": ("front", exu.OutputVariableType.VelocityLocal),
+    "rear_velocity_local": ("rear", exu.OutputVariableType.VelocityLocal),
+}
+
+#: Sensors of a scheduled solve (:mod:`exu_bicycle.schedule`), recorded at every solver step:
+#: the body's planar motion with its time derivatives, from which
+#: :func:`exu_bicycle.simulate.kinematics_on_grid` interpolates :data:`SENSORS` onto the
+#: output grid (cubic Hermite; the tyre blocks' velocities through the joints).
+#: name -> (part, output variable).
+KINEMATICS = {
+    "body_position": ("body", exu.OutputVariableType.Position),
+    "body_velocity": ("body", exu.OutputVariableType.Velocity),
+    "body_acceleration": ("body", exu.OutputVariableType.Acceleration),
+    "body_rotation": ("body", exu.OutputVariableType.Rotation),
+    "body_angular_velocity": ("body", exu.OutputVariableType.AngularVelocity),
+    "body_angular_acceleration": ("body", exu.OutputVariableType.AngularAcceleration),
+}
+
+
+@dataclass
+class Model:
+    """An assembled Exudyn model of one scenario, ready to solve."""
+
+    scenario: Scenario
+    system: Any
+    mbs: Any
+    settings: Any
+    parts: dict[str, int]
+    sensors: dict[str, int]
+    build_time_s: float
+    user_functions: list[Any] = field(default_factory=list)  # kept alive with the model
+    segments: tuple = ()
+    """The solver's schedule (:func:`exu_bicycle.schedule.step_schedule`)."""
+    scheduled: bool = False
+    """Whether the schedule is not the fixed step (then the sensors are :data:`KINEMATICS`)."""
+    bounds: Any = None
+    """What a scheduled solve checks after each segment (:func:`exu_bicycle.schedule.response_bounds`)."""
+
+
+def build_model(scenario: Scenario, graphics: bool = False) -> Model:
+    """Create and assemble the three-block bicycle for a scenario.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    graphics : bool
+        Give the parts Exudyn graphics (:func:`exu_bicycle.model.graphics.part_graphics`: the
+        body and the tyre blocks as boxes, a ground grid; the joints are drawn by Exudyn) for
+        its renderer and ``SolutionViewer``. Graphics only draw: the default (False) builds
+        the parts exactly as without this option.
+
+    Returns
+    -------
+    Model
+    """
+    started = time.perf_counter()
+    system = exu.SystemContainer()
+    mbs = system.AddSystem()
+    ground, parts = _parts(mbs, scenario, part_graphics(scenario) if graphics else {})
+    steer_item = _joints(mbs, scenario, parts)
+    driven = closed_loop(scenario)
+    symbolic = scenario.simulation.user_functions == "symbolic"
+    command = DriverCommand(symbolic) if driven else None
+    kept = _loads(mbs, scenario, ground, parts, steer_item, command, symbolic)
+
+    planned = scenario.simulation.step_schedule != "fixed" and not driven
+    scales = time_scales(scenario) if planned else None  # computed once for both
+    segments = step_schedule(scenario, scales)
+    scheduled = segments != fixed_schedule(scenario)
+    bounds = response_bounds(scenario, scales) if scheduled else None
+    sensors = _sensors(mbs, parts, KINEMATICS if scheduled else SENSORS)
+    if driven:  # the applied steer: the front block's yaw relative to the body
+        sensors["steer"] = mbs.AddSensor(items.SensorObject(
+            objectNumber=steer_item, storeInternal=True, writeToFile=False,
+            outputVariableType=exu.OutputVariableType.Displacement))
+        kept.append(driver_pre_step(mbs, scenario, parts["body"], command))
+    mbs.Assemble()
+    settings = solver_settings(scenario, scheduled and bounds.response is None)
+    return Model(scenario=scenario, system=system, mbs=mbs, settings=settings,
+                 parts=parts, sensors=sensors, build_time_s=time.perf_counter() - started,
+                 user_functions=kept, segments=segments, scheduled=scheduled, bounds=bounds)
+
+
+def _parts(mbs, scenario: Scenario, shapes: dict) -> tuple[int, dict[str, int]]:
+    """Ground and the three planar bodies (the body at the CoG, the tyre blocks at the
+    axles), all moving at ``speed.initial`` along x; drawn if ``shapes`` has them."""
+    vehicle = scenario.vehicle
+    a, b = vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
+    velocity = [scenario.speed.initial, 0.0, 0.0]
+    # a planar body uses only I_zz; the other two just keep the tensor physical
+    body_inertia = RigidBodyInertia(mass=vehicle.mass, inertiaTensor=vehicle.yaw_inertia * np.eye(3))
+    block_inertia = RigidBodyInertia(mass=vehicle.tyre_block_mass, inertiaTensor=np.zeros((3, 3)))
+
+    def part(inertia, x, name):
+        drawn = {"graphicsDataList": shapes[name], "show": True} if name in shapes else {"show": False}
+        return mbs.CreateRigidBody(inertia=inertia, referencePosition=[x, 0.0, 0.0],
+                                   initialVelocity=velocity, create2D=True, **drawn)
+
+    ground = mbs.CreateGround(**({"graphicsDataList": shapes["ground"]} if shapes else {}))
+    parts = {"body": part(body_inertia, 0.0, "body"), "front": part(block_inertia, a, "front"),
+             "rear": part(block_inertia, -b, "rear")}
+    return ground, parts
+
+
+def _joints(mbs, scenario: Scenario, parts: dict[str, int]) -> int:
+    """The rear block fixed to the body, the front block on a revolute joint with its yaw
+    relative to the body prescribed (the MOTION); returns that coordinate connector."""
+    a, b = scenario.vehicle.cog_to_front_axle, scenario.vehicle.cog_to_rear_axle
+
+    def point(name, x=0.0):
+        return mbs.AddMarker(items.MarkerBodyPosition(bodyNumber=parts[name],
+                                                      localPosition=[x, 0.0, 0.0]))
+
+    def yaw(name):
+        node = mbs.GetObject(parts[name])["nodeNumber"]
+        return mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=2))
+
+    body_yaw = yaw("body")
+    # rear block: fixed joint = revolute at the axle + yaw_rear - yaw_body = 0
+    mbs.AddObject(items.ObjectJointRevolute2D(markerNumbers=[point("body", -b), point("rear")]))
+    mbs.AddObject(items.ObjectConnectorCoordinate(markerNumbers=[body_yaw, yaw("rear")]))
+    # front block: revolute at the axle + MOTION yaw_front - yaw_body = steer(t)
+    mbs.AddObject(items.ObjectJointRevolute2D(markerNumbers=[point("body", a), point("front")]))
+    return mbs.AddObject(items.ObjectConnectorCoordinate(markerNumbers=[body_yaw, yaw("front")]))
+
+
+def _loads(mbs, scenario: Scenario, ground: int, parts: dict[str, int], steer_item: int,
+           command, symbolic: bool) -> list:
+    """The steer offset on the MOTION and the three forces (each tyre block, the drive on the
+    body) as user functions of zero-stiffness connectors to ground; the axles' force laws
+    from the seam (:func:`exu_bicycle.model.forces.axle_laws`). Returns the functions (kept
+    alive with the model)."""
+    laws = axle_laws(scenario)
+    extra = {axle: law.states for axle, law in laws.items() if law.states}
+    if extra:
+        raise NotImplementedError(f"axle force laws with their own states are not built yet: {extra}")
+    functions = user_functions(scenario, laws, SYMBOLIC if symbolic else MATH, command)
+    kept = [attach(mbs, steer_item, "offsetUserFunction", functions["steer"], symbolic)]
+    ground_frame = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=ground))
+    zero = np.zeros((6, 6))
+    for name, target in (("front", "front"), ("rear", "rear"), ("drive", "body")):
+        frame = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=parts[target]))
+        item = mbs.AddObject(items.ObjectConnectorRigidBodySpringDamper(
+            markerNumbers=[frame, ground_frame], stiffness=zero, damping=zero))
+        kept.append(attach(mbs, item, "springForceTorqueUserFunction", functions[name], symbolic))
+    return kept
+
+
+def _sensors(mbs, parts: dict[str, int], kinds: dict) -> dict[str, int]:
+    """A stored body sensor for each name -> (part, output variable) of ``kinds``."""
+    return {name: mbs.AddSensor(items.SensorBody(bodyNumber=parts[p], storeInternal=True,
+                                                 writeToFile=False, outputVariableType=kind))
+            for name, (p, kind) in kinds.items()}
+
+
+def attach(mbs, item, name: str, function: Callable, symbolic: bool):
+    """Set a user function on an item, recorded as an Exudyn symbolic function if asked."""
+    if symbolic:
+        function = CreateSymbolicUserFunction(mbs, function, name, item)
+    mbs.SetObjectParameter(item, name, function)
+    return function
+
+
+def track_body(model: Model) -> None:
+    """Make the view of ``model``'s renderer follow the body (a marker on it, for
+    ``visualizationSettings.view0.camera.trackMarker``) and assemble again."""
+    view = model.system.visualizationSettings
+    view.general.autoFitScene = False
+    body_frame = items.MarkerBodyRigid(bodyNumber=model.parts["body"])
+    view.view0.camera.trackMarker = model.mbs.AddMarker(body_frame)
+    model.mbs.Assemble()

@@ -1,0 +1,118 @@
+"""Exudyn's linearisation of the assembled model (``mbs.ComputeLinearizedSystem``) at a state
+and time, in the body's planar coordinates (:func:`linearise`). The modes from it:
+:mod:`exu_bicycle.linearisation`."""
+from __future__ import annotations
+
+import contextlib
+import io
+from dataclasses import dataclass
+
+import numpy as np
+
+from .engine import exu
+
+
+@dataclass
+class Linearisation:
+    """Exudyn's linearisation of the assembled model, in the body's planar coordinates.
+
+    The equations of the small motion δq = (δx, δy, δψ) of the body (its CoG position in
+    the ground frame and its heading; the tyre blocks follow it through the joints) are
+    ``mass @ δq'' + damping @ δq' + stiffness @ δq = 0``.
+
+    Attributes
+    ----------
+    time : float
+        Time of the linearisation [s] (the steer offset is read at it).
+    mass, stiffness, damping : numpy.ndarray
+        3×3 in x [m], y [m], ψ [rad] of the body (SI: kg, kg m², N/m, N m/rad, N s/m, ...).
+    position : numpy.ndarray
+        (x [m], y [m], ψ [rad]) of the body at the linearisation.
+    velocity : numpy.ndarray
+        (ẋ [m/s], ẏ [m/s], ψ̇ [rad/s]) of the body in the ground frame.
+    """
+
+    time: float
+    mass: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    position: np.ndarray
+    velocity: np.ndarray
+
+
+def linearise(model, state: str | list = "initial", time: float | None = None) -> Linearisation:
+    """Linearise the Exudyn model at a state and time (``mbs.ComputeLinearizedSystem``).
+
+    Exudyn's ``ComputeLinearizedSystem(settings, projectIntoConstraintNullspace=True)``
+    linearises the model at its *initial* values and at the static solver's start time
+    (``staticSolver.loadStepStart``), with the nine coordinates of the three blocks projected
+    into the nullspace of the six joint equations (an SVD of the constraint Jacobian):
+    M z'' + D z' + K z = 0 in three nullspace coordinates z, with δq_all = Nᵀ z. So the
+    state is written into the initial values and the time into ``loadStepStart`` first, and
+    both are put back afterwards, as is the current state, which Exudyn's static solver
+    overwrites with the initial values (the model solves and linearises as before). The result is expressed in
+    the body's own coordinates, δq_body = N_bᵀ z (N_b the body's three columns of N):
+    M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D.
+
+    Parameters
+    ----------
+    model : exu_bicycle.model.build.Model
+    state : "initial", "current" or list
+        The model's initial values (the scenario's straight running at t = 0), its current
+        state (after :func:`exu_bicycle.model.run.solve`: the end of the run), or an Exudyn system state list
+        ``[ODE2, ODE2_t, ODE1, AE, data]``.
+    time : float, optional
+        [s]; default 0 for "initial", the current time for "current" (required for a list).
+
+    Returns
+    -------
+    Linearisation
+
+    Notes
+    -----
+    Only ``mass`` and ``damping`` are exact away from straight running: about a loaded
+    state (a steady turn), the projection with a constant nullspace leaves out the change of
+    the joint reactions' directions with the configuration (∂(C_qᵀλ)/∂q, λ the joint forces)
+    and the change of the blocks' velocities with the heading at a given yaw rate; both
+    vanish in straight running. :func:`exu_bicycle.analysis.modes.body_frame_jacobian` needs
+    only ``mass`` and ``damping`` (docs/modes.md).
+    """
+    mbs, configuration = model.mbs, exu.ConfigurationType
+    initial = mbs.systemData.GetSystemState(configuration.Initial)
+    current = mbs.systemData.GetSystemState(configuration.Current)  # the solver resets it
+    current_time = mbs.systemData.GetTime(configuration.Current)
+    if isinstance(state, str):
+        if state not in ("initial", "current"):
+            raise ValueError(f"state must be 'initial', 'current' or a state list, not {state!r}")
+        chosen = mbs.systemData.GetSystemState(getattr(configuration, state.capitalize()))
+        if time is None:
+            time = 0.0 if state == "initial" else mbs.systemData.GetTime(configuration.Current)
+    else:
+        if time is None:
+            raise ValueError("a state list needs its time")
+        chosen = state
+    node = mbs.GetObject(model.parts["body"])["nodeNumber"]
+    body = list(mbs.systemData.GetNodeLTGODE2(node))
+    statics = model.settings.staticSolver
+    start = statics.loadStepStart
+    try:
+        mbs.systemData.SetSystemState(chosen, configuration.Initial)
+        statics.loadStepStart = float(time)
+        with contextlib.redirect_stdout(io.StringIO()):
+            mass, stiffness, damping, _, nullspace = mbs.ComputeLinearizedSystem(
+                model.settings, projectIntoConstraintNullspace=True, returnConstraintNullspace=True)
+    finally:
+        statics.loadStepStart = start
+        mbs.systemData.SetSystemState(initial, configuration.Initial)
+        mbs.systemData.SetSystemState(current, configuration.Current)
+        mbs.systemData.SetTime(current_time, configuration.Current)
+    to_body = np.linalg.inv(np.asarray(nullspace)[:, body])  # N_b^-1
+
+    def in_body(matrix):
+        return to_body @ np.asarray(matrix) @ to_body.T
+
+    reference = np.asarray(mbs.GetNode(node)["referenceCoordinates"], dtype=float)
+    return Linearisation(time=float(time), mass=in_body(mass), stiffness=in_body(stiffness),
+                         damping=in_body(damping),
+                         position=reference + np.asarray(chosen[0], dtype=float)[body],
+                         velocity=np.asarray(chosen[1], dtype=float)[body])
