@@ -51,7 +51,7 @@ def main(argv=None):
                         default=[ROOT / "scenarios" / f"{n}.toml" for n in ("critical", "under", "over")])
     parser.add_argument("--repeat", type=int, default=9)
     args = parser.parse_args(argv)
-    exu = exudyn_model.exu
+    from exu_bicycle.model.engine import exu
     print(f"# {platform.machine()}, {platform.python_implementation()} {platform.python_version()}, "
           f"Exudyn {exu.__version__} ({getattr(exu, '_compiledModuleName', '?')}), "
           f"numpy {np.__version__}, median of {args.repeat}; times in ms, errors in deg/s")

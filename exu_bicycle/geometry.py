@@ -1,6 +1,6 @@
 """The car's drawn shape, seen from above: the one geometry of the body and the two tyre blocks,
 used by the matplotlib drawings (:mod:`exu_bicycle.plotting.car`: the animation and the path
-figure) and by the Exudyn model's optional graphics (:func:`exu_bicycle.model.build_model` with
+figure) and by the Exudyn model's optional graphics (:func:`exu_bicycle.model.build.build_model` with
 ``graphics=True``). Pure functions of numbers (no matplotlib, no Exudyn).
 
 The bicycle model has one tyre block per axle on the car's centre line (the two tyres of an

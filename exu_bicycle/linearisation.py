@@ -88,7 +88,7 @@ def straight_running(scenario: Scenario, speed: float | None = None) -> Linearis
 
 def straight_running_of(model) -> Linearised | None:
     """:func:`straight_running` of a scenario from the model of its own run, without a second
-    build: Exudyn's linearisation of ``model`` (:func:`exu_bicycle.model.build_model` of the
+    build: Exudyn's linearisation of ``model`` (:func:`exu_bicycle.model.build.build_model` of the
     scenario, not yet solved) at its initial state and t = 0.
 
     That state is the scenario's straight running at ``speed.initial`` (every block heading
@@ -99,8 +99,8 @@ def straight_running_of(model) -> Linearised | None:
     then (:func:`straight_running`).
     """
     from .model import linearise
-    steer = model.scenario.steer
-    if not steer.CLOSED_LOOP and float(steer.steer_angle(0.0)) != 0.0:
+    from .model.driver import closed_loop
+    if not closed_loop(model.scenario) and float(model.scenario.steer.steer_angle(0.0)) != 0.0:
         return None  # closed loop: the driver's command is 0 until its first step
     return _modes(linearise(model, "initial", 0.0))
 

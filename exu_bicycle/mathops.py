@@ -6,7 +6,7 @@ they need (``sin, cos, atan, atan2, abs, exp, minimum, maximum, where, interp``)
 - :data:`NUMPY` - vectorised, for post-processing, plots and theory (the default);
 - :data:`MATH` - scalar ``math`` functions, for plain-Python Exudyn user functions, where
   a numpy call on a scalar costs ~20x more;
-- ``exu_bicycle.model`` adds Exudyn's symbolic functions, recorded once and run in C++.
+- ``exu_bicycle.model.forces`` adds Exudyn's symbolic functions, recorded once and run in C++.
 
 ``where(condition, a, b)`` is a branch that also works on a symbolic condition (a Python
 ``if`` on a symbolic time would be decided once, when the function is recorded);

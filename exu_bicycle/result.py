@@ -22,7 +22,7 @@ class SolverFailure(RuntimeError):
     ----------
     histories : dict or None
         The sensor histories up to the last completed step (as
-        :func:`exu_bicycle.model.solve` returns them).
+        :func:`exu_bicycle.model.run.solve` returns them).
     info : dict or None
         Solver statistics of the failed run.
     result : Result or None

@@ -63,6 +63,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .mathops import MATH, NUMPY
 from .physics.speed_control import SPEED_GAIN, speed_breakpoints
 
 CAR_STEP = 0.1
@@ -183,7 +184,7 @@ def step_schedule(scenario, scales: dict | None = None) -> tuple[Segment, ...]:
             cuts = max(1, math.ceil((b - a) / span - 1e-9))
             for i in range(cuts):
                 lo, hi = a + (b - a) * i / cuts, a + (b - a) * (i + 1) / cuts
-                segments.append(Segment(lo, hi, max(1, math.ceil((hi - lo) / h * (1.0 - 1e-12))),
+                segments.append(Segment(lo, hi, max(1, steps_within(hi - lo, h)),
                                         knot=i == 0 and a == left and left > 0.0))
     return tuple(_merged(segments, span))
 
@@ -240,35 +241,30 @@ def turning_step(yaw_rate: np.ndarray, bounds: Bounds) -> float:
 def refined(segment: Segment, step: float) -> Segment:
     """The segment with steps of at most ``step`` [s] (never fewer steps than it has)."""
     return Segment(segment.start, segment.end,
-                   max(segment.count, math.ceil((segment.end - segment.start) / step * (1.0 - 1e-12))),
-                   segment.knot)
+                   max(segment.count, steps_within(segment.end - segment.start, step)), segment.knot)
+
+
+def steps_within(length: float, step: float) -> int:
+    """⌈length / step⌉: the fewest equal steps of at most ``step`` over ``length`` [s] (a
+    quotient within 1e-12 above an integer counts as that integer)."""
+    return math.ceil(length / step * (1.0 - 1e-12))
 
 
 def _mode_steps(modes: np.ndarray, origin: float, left: float, right: float, largest: float,
                 grow: bool, amplitude: float = 1.0) -> list[tuple[float, float, float]]:
-    """Rule 4 on [left, right]: (a, b, h) pieces of
-    h(τ) = CAR_STEP / (amplitude Σ|λ|³ e^{Re λ τ})^{1/3} in powers of two of h(left - origin),
-    τ = t - origin (constant if not ``grow``)."""
+    """Rule 4 on [left, right]: (a, b, h) pieces of :func:`mode_step`'s h(τ), τ = t - origin,
+    in powers of two of h(left - origin) (constant if not ``grow``)."""
     if modes.size == 0 or amplitude <= 0.0:
         return [(left, right, largest)]
-
-    def step(tau):
-        weight = amplitude * np.sum(np.abs(modes)[:, None] ** 3 * np.exp(np.outer(modes.real, tau)), axis=0)
-        return CAR_STEP / np.cbrt(np.maximum(weight, (CAR_STEP / largest) ** 3 / 8.0))
-
     weights = [(abs(complex(mode)) ** 3, complex(mode).real) for mode in modes]
-    floor = (CAR_STEP / largest) ** 3 / 8.0
-
-    def step_at(tau):  # step() for one time, in plain floats (a table has many stretches)
-        weight = amplitude * sum(w * math.exp(rate * tau) for w, rate in weights)
-        return CAR_STEP / max(weight, floor) ** (1.0 / 3.0)
-
-    base, last = step_at(left - origin), step_at(right - origin)
+    # the ends in plain floats (a table has many stretches), the levels at once in numpy
+    base = mode_step(left - origin, weights, amplitude, largest, MATH)
+    last = mode_step(right - origin, weights, amplitude, largest, MATH)
     if not grow or base >= largest or right - left <= 2.0 * base or last < 2.0 * base:
         return [(left, right, min(base, largest))]  # no doubling inside the stretch
     points = int(min(201, 4 * math.ceil((right - left) / base) + 2))
     tau = np.linspace(left - origin, right - origin, points)  # a level starts at the first point past it
-    level = np.floor(np.log2(np.maximum(step(tau) / base, 1.0)) + 1e-9)
+    level = np.floor(np.log2(np.maximum(mode_step(tau, weights, amplitude, largest) / base, 1.0)) + 1e-9)
     pieces, a = [], left
     for j in range(int(level[-1]) + 1):
         h = base * 2.0 ** j
@@ -281,6 +277,15 @@ def _mode_steps(modes: np.ndarray, origin: float, left: float, right: float, lar
             pieces.append((a, b, h))
             a = b
     return pieces
+
+
+def mode_step(tau, weights: list[tuple[float, float]], amplitude: float, largest: float, ops=NUMPY):
+    """Rule 4's step [s] at τ [s] after the transient's start (float: ``ops`` MATH, or array):
+    h(τ) = C / max(a Σ w_i e^{σ_i τ}, (C / h_max)³ / 8)^{1/3}, C = :data:`CAR_STEP`, a the
+    ``amplitude``, ``weights`` the modes' (w_i = |λ_i|³, σ_i = Re λ_i), h_max = ``largest``."""
+    floor = (CAR_STEP / largest) ** 3 / 8.0
+    weight = amplitude * sum(w * ops.exp(rate * tau) for w, rate in weights)
+    return CAR_STEP / ops.maximum(weight, floor) ** (1.0 / 3.0)
 
 
 def _finest(first: list[tuple[float, float, float]],
@@ -345,7 +350,9 @@ def time_scales(scenario, at: float = 0.0) -> dict:
     (the speed mode alone: empty at constant speed, which starts at its target and whose
     controller, at k = 20 1/s, follows the turn within 1e-4 m/s at 0.1 s steps) and
     ``decaying`` (linear tyres and every car mode decays)."""
-    from .theory.bicycle import state_matrices  # the linear bicycle's (beta, r) matrix
+    # the linear bicycle's (beta, r) matrix; module level creates no cycle, but LAYERS puts
+    # theory after schedule (tests/test_architecture.py): it moves up once theory.bicycle does
+    from .theory.bicycle import state_matrices
     vehicle, speed = scenario.vehicle, scenario.speed
     u = max(straight_speed(scenario, at), 0.1)
     A, _ = state_matrices(scenario, u)

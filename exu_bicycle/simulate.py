@@ -21,8 +21,8 @@ def simulate(scenario: Scenario, built=None) -> Result:
     Parameters
     ----------
     scenario : Scenario
-    built : exu_bicycle.model.Model, optional
-        The scenario's assembled model (:func:`exu_bicycle.model.build_model`), not yet
+    built : exu_bicycle.model.build.Model, optional
+        The scenario's assembled model (:func:`exu_bicycle.model.build.build_model`), not yet
         solved, e.g. one linearised first; default: built here.
 
     Returns
@@ -68,7 +68,7 @@ def simulate(scenario: Scenario, built=None) -> Result:
 
 
 def _solve_on_grid(model, solve) -> tuple[dict, dict]:
-    """Solve (``solve``: :func:`exu_bicycle.model.solve`) writing the sensors every output step;
+    """Solve (``solve``: :func:`exu_bicycle.model.run.solve`) writing the sensors every output step;
     if the rows miss output samples, solve again writing every solver step (a failure of either
     solve propagates; ``solve_time_s`` of a second solve includes the first)."""
     scenario = model.scenario
@@ -185,9 +185,9 @@ def on_output_grid(scenario: Scenario, histories: dict,
 
 
 def kinematics_on_grid(scenario: Scenario, histories: dict) -> dict:
-    """The sensor histories of :data:`exu_bicycle.model.SENSORS` at the output samples 0, h,
+    """The sensor histories of :data:`exu_bicycle.model.build.SENSORS` at the output samples 0, h,
     2h, ... up to the last solver time, from a scheduled solve's rows every solver step
-    (:data:`exu_bicycle.model.KINEMATICS`: the body's motion).
+    (:data:`exu_bicycle.model.build.KINEMATICS`: the body's motion).
 
     Each quantity is interpolated with a cubic Hermite spline through its values and time
     derivatives at the solver steps: position from velocity, velocity from acceleration, heading from yaw

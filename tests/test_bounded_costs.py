@@ -16,17 +16,17 @@ import exu_bicycle
 
 
 def _ground(end_time: float, speed: float = 33.3):
-    from exu_bicycle import model
+    from exu_bicycle.model import graphics
     scenario = exu_bicycle.Scenario().updated({"simulation.end_time": end_time,
                                                "speed.initial": speed})
-    return model._part_graphics(scenario)["ground"][0]
+    return graphics.part_graphics(scenario)["ground"][0]
 
 
 def test_ground_graphics_do_not_grow_with_the_run():
     """A fixed tile count: 3 s and 3600 s runs draw as many triangles (the 5-m tiles grew to
     800 x 800 and minutes of building); the ground still reaches as far as the car gets at its
     initial speed (bounded at 2 km)."""
-    from exu_bicycle.model import GROUND_TILES
+    from exu_bicycle.model.graphics import GROUND_TILES
     short, long_run = _ground(3.0), _ground(3600.0)
     assert len(short["triangles"]) == len(long_run["triangles"])
     assert len(long_run["points"]) // 3 <= 4 * (GROUND_TILES + 1) ** 2
@@ -49,9 +49,10 @@ def _table(rows: int):
 def test_symbolic_table_is_numpy_interp(rows):
     """The symbolic interpolation equals numpy.interp inside, at every row, and clamped
     beyond both ends (to 1e-15 rad: rounding of one segment's formula)."""
-    from exu_bicycle.model import SYMBOLIC
+    from exu_bicycle.model.engine import exu
+    from exu_bicycle.model.forces import SYMBOLIC
     times, angles = _table(rows)
-    x = exu_bicycle.model.exu.symbolic.Real("table_test_t", 0.0)  # named: a variable
+    x = exu.symbolic.Real("table_test_t", 0.0)  # named: a variable
     expression = SYMBOLIC.interp(x, times, angles)
     probes = np.concatenate([[times[0] - 1.0, times[-1] + 1.0], times,
                              np.linspace(times[0] - 0.01, times[-1] + 0.01, 501)])
@@ -66,8 +67,9 @@ def test_symbolic_table_cost_does_not_grow_per_row():
     """One evaluation of a 4096-row table costs about what an 8-row one does (log2 n
     comparisons and one segment); a form with one term per row costs ~500x. Bar: 10x (the
     bisection's 12 against 3 comparisons plus the call's own cost, measured ~1.3x)."""
-    from exu_bicycle.model import SYMBOLIC
-    x = exu_bicycle.model.exu.symbolic.Real("table_test_t", 0.0)  # named: a variable
+    from exu_bicycle.model.engine import exu
+    from exu_bicycle.model.forces import SYMBOLIC
+    x = exu.symbolic.Real("table_test_t", 0.0)  # named: a variable
 
     def cost(rows: int) -> float:
         times, angles = _table(rows)

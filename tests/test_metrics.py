@@ -211,7 +211,7 @@ def test_fall_back_threshold_on_sampled_data():
 
 
 def test_threshold_is_tied_to_the_solver_tolerance():
-    from exu_bicycle.model import NEWTON_RELATIVE_TOLERANCE
+    from exu_bicycle.model.settings import NEWTON_RELATIVE_TOLERANCE
     assert PEAK_FALLBACK_TOLERANCE == pytest.approx(10 * NEWTON_RELATIVE_TOLERANCE)
 
 

@@ -7,7 +7,7 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle import load_scenario, read_csv
-from exu_bicycle.model import SolverFailure
+from exu_bicycle.result import SolverFailure
 
 from tests.references.bicycle_ode import solve_reference
 from tests.conftest import SCENARIOS

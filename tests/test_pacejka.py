@@ -330,7 +330,7 @@ def test_relaxation_length_needs_its_coefficients(tmp_path):
 
 
 def _symbolic():
-    """Exudyn's symbolic functions in the mathops layout, as exu_bicycle.model builds them."""
+    """Exudyn's symbolic functions in the mathops layout, as exu_bicycle.model.forces builds them."""
     import types
     exudyn = pytest.importorskip("exudyn")
     s = exudyn.symbolic

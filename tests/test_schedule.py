@@ -143,7 +143,8 @@ def test_the_study_tyre_needs_the_response_check(monkeypatch):
     scenario = exu_bicycle.load_scenario(SCENARIOS / "tyre.toml")
     reference = solve_reference(scenario)["yaw_rate_deg_s"]
     checked = exu_bicycle.simulate(scenario)
-    monkeypatch.setattr(schedule, "response_bounds", lambda s, scales=None: schedule.Bounds())
+    from exu_bicycle.model import build
+    monkeypatch.setattr(build, "response_bounds", lambda s, scales=None: schedule.Bounds())  # where it is used
     unchecked = exu_bicycle.simulate(scenario)
     assert checked.info["segments_solved_again"] > 0
     assert np.abs(checked["yaw_rate_deg_s"] - reference).max() < REPORT_TYRE_BAR_DEG_S

@@ -10,6 +10,7 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle import model as exudyn_model
+from exu_bicycle.model import fixed, settings
 from exu_bicycle.cli import main
 from exu_bicycle.errors import ScenarioError
 
@@ -129,7 +130,7 @@ def test_rows_that_miss_the_grid_are_solved_again_every_solver_step(monkeypatch)
     scenario = exu_bicycle.Scenario().updated({**FIXED, "simulation.end_time": 600.0,
                                                "simulation.output_step": 1.0})
     good = exu_bicycle.simulate(scenario)
-    monkeypatch.setattr(exudyn_model, "sensor_write_period", lambda simulation: simulation.output_step)
+    monkeypatch.setattr(fixed, "sensor_write_period", lambda simulation: simulation.output_step)
     again = exu_bicycle.simulate(scenario)
     assert (good.info["sensor_rows"], again.info["sensor_rows"]) == ("every output step", "every solver step")
     assert len(again) == 601
@@ -187,7 +188,7 @@ def test_step_error_falls_at_second_order(stem):
 
 @pytest.mark.parametrize("stem", ["critical", "over"])
 def test_step_error_keeps_second_order_with_a_tight_newton_tolerance(stem, monkeypatch):
-    monkeypatch.setattr(exudyn_model, "NEWTON_RELATIVE_TOLERANCE", 1e-8)
+    monkeypatch.setattr(settings, "NEWTON_RELATIVE_TOLERANCE", 1e-8)
     errors = yaw_rate_errors(exu_bicycle.load_scenario(SCENARIOS / f"{stem}.toml"), (0.01, 0.005, 0.002))
     for order in observed_orders(errors):
         assert ORDER_RANGE[0] < order < ORDER_RANGE[1], f"{stem}: orders {observed_orders(errors)}"

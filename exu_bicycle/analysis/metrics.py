@@ -31,7 +31,7 @@ across the steady window (1 %)."""
 PEAK_FALLBACK_TOLERANCE = 1e-4
 """A sampled (solved) response has a peak only if it falls back from its largest value by
 more than this fraction of it: 10 x the solver's Newton relative tolerance (1e-5,
-``exu_bicycle.model.NEWTON_RELATIVE_TOLERANCE``). Measured: overdamped cars at constant
+``exu_bicycle.model.settings.NEWTON_RELATIVE_TOLERANCE``). Measured: overdamped cars at constant
 speed, whose exact response has no maximum, "fall back" by up to 1.0e-5 of their largest
 value from the solver's jitter alone (15 runs, ζ 1.03-2.34, tests/test_metrics.py). So a real
 overshoot below 0.01 % reads as no peak: for the study's car at 0.05 deg that is ζ above

@@ -1,7 +1,7 @@
 """Eigenvalues of a linearised car -> its modes: natural frequency, damping ratio, stability
 (pure numpy).
 
-The linearised car (:func:`exu_bicycle.model.linearise`) has six first-order states. In the
+The linearised car (:func:`exu_bicycle.model.linear.linearise`) has six first-order states. In the
 body frame they are the position x, y and heading ψ of the body and its velocities u, v
 (forward, lateral, body axes) and yaw rate r. Nothing in the car depends on where it is or
 where it points, so x, y, ψ do not feed back: they are the three *rigid-body modes*, each
@@ -66,7 +66,7 @@ def body_frame_jacobian(mass, damping, heading: float, velocity) -> np.ndarray:
     Parameters
     ----------
     mass, damping : array_like
-        3×3 M and D of the linearisation in (x, y, ψ) (:class:`exu_bicycle.model.Linearisation`).
+        3×3 M and D of the linearisation in (x, y, ψ) (:class:`exu_bicycle.model.linear.Linearisation`).
     heading : float
         ψ [rad].
     velocity : array_like

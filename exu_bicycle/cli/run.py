@@ -33,7 +33,7 @@ def solution_path(out: pathlib.Path, scenario) -> pathlib.Path:
 
 def write_exudyn_solution(scenario, target: pathlib.Path, outputs=None,
                           progress: bool = False) -> pathlib.Path:
-    """Exudyn's solution file of a scenario (:func:`exu_bicycle.model.write_solution_file`),
+    """Exudyn's solution file of a scenario (:func:`exu_bicycle.model.solution.write_solution_file`),
     written beside its target and renamed into place when complete — with the run's other
     files when ``outputs`` (an open :class:`~exu_bicycle.export.atomic.OutputSet` holding
     ``target``) is given; a solver failure leaves nothing (it raises :class:`SolverFailure`)."""

@@ -77,22 +77,31 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     vanish in straight running. :func:`exu_bicycle.analysis.modes.body_frame_jacobian` needs
     only ``mass`` and ``damping`` (docs/modes.md).
     """
+    mbs = model.mbs
+    chosen, time = _state_and_time(mbs, state, time)
+    node = mbs.GetObject(model.parts["body"])["nodeNumber"]
+    body = list(mbs.systemData.GetNodeLTGODE2(node))
+    mass, stiffness, damping, nullspace = _nullspace_matrices(model, chosen, time)
+    to_body = np.linalg.inv(np.asarray(nullspace)[:, body])  # N_b^-1
+
+    def in_body(matrix):
+        return to_body @ np.asarray(matrix) @ to_body.T
+
+    reference = np.asarray(mbs.GetNode(node)["referenceCoordinates"], dtype=float)
+    return Linearisation(time=float(time), mass=in_body(mass), stiffness=in_body(stiffness),
+                         damping=in_body(damping),
+                         position=reference + np.asarray(chosen[0], dtype=float)[body],
+                         velocity=np.asarray(chosen[1], dtype=float)[body])
+
+
+def _nullspace_matrices(model, chosen, time: float):
+    """Exudyn's M, K, D in the constraint nullspace and the nullspace N at the state list
+    ``chosen`` and ``time``; the model's initial values, current state and time and the
+    static solver's start put back afterwards."""
     mbs, configuration = model.mbs, exu.ConfigurationType
     initial = mbs.systemData.GetSystemState(configuration.Initial)
     current = mbs.systemData.GetSystemState(configuration.Current)  # the solver resets it
     current_time = mbs.systemData.GetTime(configuration.Current)
-    if isinstance(state, str):
-        if state not in ("initial", "current"):
-            raise ValueError(f"state must be 'initial', 'current' or a state list, not {state!r}")
-        chosen = mbs.systemData.GetSystemState(getattr(configuration, state.capitalize()))
-        if time is None:
-            time = 0.0 if state == "initial" else mbs.systemData.GetTime(configuration.Current)
-    else:
-        if time is None:
-            raise ValueError("a state list needs its time")
-        chosen = state
-    node = mbs.GetObject(model.parts["body"])["nodeNumber"]
-    body = list(mbs.systemData.GetNodeLTGODE2(node))
     statics = model.settings.staticSolver
     start = statics.loadStepStart
     try:
@@ -106,13 +115,19 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
         mbs.systemData.SetSystemState(initial, configuration.Initial)
         mbs.systemData.SetSystemState(current, configuration.Current)
         mbs.systemData.SetTime(current_time, configuration.Current)
-    to_body = np.linalg.inv(np.asarray(nullspace)[:, body])  # N_b^-1
+    return mass, stiffness, damping, nullspace
 
-    def in_body(matrix):
-        return to_body @ np.asarray(matrix) @ to_body.T
 
-    reference = np.asarray(mbs.GetNode(node)["referenceCoordinates"], dtype=float)
-    return Linearisation(time=float(time), mass=in_body(mass), stiffness=in_body(stiffness),
-                         damping=in_body(damping),
-                         position=reference + np.asarray(chosen[0], dtype=float)[body],
-                         velocity=np.asarray(chosen[1], dtype=float)[body])
+def _state_and_time(mbs, state, time):
+    """The system state list and time [s] that :func:`linearise` is asked for."""
+    configuration = exu.ConfigurationType
+    if not isinstance(state, str):
+        if time is None:
+            raise ValueError("a state list needs its time")
+        return state, time
+    if state not in ("initial", "current"):
+        raise ValueError(f"state must be 'initial', 'current' or a state list, not {state!r}")
+    chosen = mbs.systemData.GetSystemState(getattr(configuration, state.capitalize()))
+    if time is None:
+        time = 0.0 if state == "initial" else mbs.systemData.GetTime(configuration.Current)
+    return chosen, time
