@@ -105,7 +105,7 @@ def test_long_run_rows_stay_on_the_grid():
     # Exudyn's clock is the running sum of the steps and drifts past its 1e-10 s write
     # tolerance after ~270 s at h = 0.01 s: a write period of exactly output_step then puts
     # each row one solver step late (measured from 270.01 s on). The period used
-    # (model.sensor_write_period) keeps every row on its sample, with no second solve.
+    # (model.settings.sensor_write_period) keeps every row on its sample, with no second solve.
     scenario = exu_bicycle.Scenario().updated({**FIXED, "simulation.end_time": 600.0,
                                                "simulation.output_step": 1.0})
     model = exudyn_model.build_model(scenario)
