@@ -264,7 +264,8 @@ def _mode_steps(modes: np.ndarray, origin: float, left: float, right: float, lar
         return [(left, right, min(base, largest))]  # no doubling inside the stretch
     points = int(min(201, 4 * math.ceil((right - left) / base) + 2))
     tau = np.linspace(left - origin, right - origin, points)  # a level starts at the first point past it
-    level = np.floor(np.log2(np.maximum(mode_step(tau, weights, amplitude, largest) / base, 1.0)) + 1e-9)
+    steps = mode_step(tau, weights, amplitude, largest)
+    level = np.floor(np.log2(np.maximum(steps / base, 1.0)) + 1e-9)
     pieces, a = [], left
     for j in range(int(level[-1]) + 1):
         h = base * 2.0 ** j

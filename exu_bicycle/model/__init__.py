@@ -5,7 +5,8 @@
   module that creates Exudyn items;
 - :mod:`.forces`: the user functions and the seam for the axle force law (:func:`.forces.axle_law`,
   the one place the tyre model × axle × transient is chosen);
-- :mod:`.driver`: the closed-loop steer (the driver's pre-step function; :func:`.driver.closed_loop`);
+- :mod:`.driver`: the closed-loop steer (:func:`.driver.closed_loop`; the driver's pre-step
+  function);
 - :mod:`.graphics`: the parts' Exudyn graphics; :mod:`.solution`: Exudyn's solution file and
   its replay;
 - :mod:`.settings`: solver settings and the sensors' write period; :mod:`.info`: the solver info;

@@ -92,7 +92,8 @@ class Model:
     scheduled: bool = False
     """Whether the schedule is not the fixed step (then the sensors are :data:`KINEMATICS`)."""
     bounds: Any = None
-    """What a scheduled solve checks after each segment (:func:`exu_bicycle.schedule.response_bounds`)."""
+    """What a scheduled solve checks after each segment
+    (:func:`exu_bicycle.schedule.response_bounds`)."""
 
 
 def build_model(scenario: Scenario, graphics: bool = False) -> Model:
@@ -146,11 +147,13 @@ def _parts(mbs, scenario: Scenario, shapes: dict) -> tuple[int, dict[str, int]]:
     a, b = vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
     velocity = [scenario.speed.initial, 0.0, 0.0]
     # a planar body uses only I_zz; the other two just keep the tensor physical
-    body_inertia = RigidBodyInertia(mass=vehicle.mass, inertiaTensor=vehicle.yaw_inertia * np.eye(3))
+    body_inertia = RigidBodyInertia(mass=vehicle.mass,
+                                    inertiaTensor=vehicle.yaw_inertia * np.eye(3))
     block_inertia = RigidBodyInertia(mass=vehicle.tyre_block_mass, inertiaTensor=np.zeros((3, 3)))
 
     def part(inertia, x, name):
-        drawn = {"graphicsDataList": shapes[name], "show": True} if name in shapes else {"show": False}
+        drawn = ({"graphicsDataList": shapes[name], "show": True} if name in shapes
+                 else {"show": False})
         return mbs.CreateRigidBody(inertia=inertia, referencePosition=[x, 0.0, 0.0],
                                    initialVelocity=velocity, create2D=True, **drawn)
 
@@ -191,7 +194,8 @@ def _loads(mbs, scenario: Scenario, ground: int, parts: dict[str, int], steer_it
     laws = axle_laws(scenario)
     extra = {axle: law.states for axle, law in laws.items() if law.states}
     if extra:
-        raise NotImplementedError(f"axle force laws with their own states are not built yet: {extra}")
+        raise NotImplementedError(
+            f"axle force laws with their own states are not built yet: {extra}")
     functions = user_functions(scenario, laws, SYMBOLIC if symbolic else MATH, command)
     kept = [attach(mbs, steer_item, "offsetUserFunction", functions["steer"], symbolic)]
     ground_frame = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=ground))

@@ -49,10 +49,10 @@ class DriverCommand:
 
 
 def driver_pre_step(mbs, scenario: Scenario, body: int, command: DriverCommand):
-    """The pre-step user function that runs the driver (:func:`exu_bicycle.physics.driver.steer_command`)
-    once per solver step from the body's state at the step's start, and sets ``command``;
-    set on ``mbs`` and returned (keep it alive with the model). Its ``reset()`` puts the
-    driver back to the start."""
+    """The pre-step user function that runs the driver
+    (:func:`exu_bicycle.physics.driver.steer_command`) once per solver step from the body's
+    state at the step's start and sets ``command``; set on ``mbs`` and returned (keep it
+    alive with the model). Its ``reset()`` puts the driver back to the start."""
     node = mbs.GetObject(body)["nodeNumber"]
     coordinates = []  # the body's first ODE2 coordinate, known once the model is assembled
     driver, wheelbase = scenario.driver, scenario.vehicle.wheelbase

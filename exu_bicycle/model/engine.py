@@ -12,8 +12,10 @@ import io
 import os
 import sys
 
-if "exudyn" not in sys.modules and not hasattr(sys, "exudynFast") and "EXUDYN_MODULE" not in os.environ:
-    sys.exudynFast = True  # Exudyn's own switches (sys.exudynFast, EXUDYN_MODULE) win if set
+CHOSEN = "exudyn" in sys.modules or hasattr(sys, "exudynFast") or "EXUDYN_MODULE" in os.environ
+"""Whether someone chose Exudyn's module before this import (then it is theirs)."""
+if not CHOSEN:
+    sys.exudynFast = True
 with contextlib.redirect_stdout(io.StringIO()):  # exudyn announces the fast module on stdout
     import exudyn as exu
 

@@ -43,7 +43,8 @@ def solve_fixed(model, every_solver_step: bool = False) -> tuple[dict[str, np.nd
     histories = histories_of(columns)
     info = solver_info(model, solver_step=simulation.solver_step,
                        solver_steps=max(int(stats.currentStepIndex) - 1, 0),
-                       sensor_rows="every solver step" if every_solver_step else "every output step",
+                       sensor_rows=("every solver step" if every_solver_step
+                                    else "every output step"),
                        solve_time=solve_time, newton=int(stats.newtonStepsCount),
                        jacobians=int(stats.newtonJacobiCount))
     if not ok:

@@ -10,7 +10,8 @@ SOLVER = "Exudyn GeneralizedAlpha (index 3), modified Newton"
 
 
 def solver_info(model, *, solver_step: float, solver_steps: int, sensor_rows: str,
-                solve_time: float, newton: int, jacobians: int, schedule: dict | None = None) -> dict:
+                solve_time: float, newton: int, jacobians: int,
+                schedule: dict | None = None) -> dict:
     """The solver statistics of a solve of ``model``.
 
     Parameters

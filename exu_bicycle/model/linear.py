@@ -50,17 +50,17 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     M z'' + D z' + K z = 0 in three nullspace coordinates z, with δq_all = Nᵀ z. So the
     state is written into the initial values and the time into ``loadStepStart`` first, and
     both are put back afterwards, as is the current state, which Exudyn's static solver
-    overwrites with the initial values (the model solves and linearises as before). The result is expressed in
-    the body's own coordinates, δq_body = N_bᵀ z (N_b the body's three columns of N):
-    M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D.
+    overwrites with the initial values (the model solves and linearises as before). The result
+    is expressed in the body's own coordinates, δq_body = N_bᵀ z (N_b the body's three
+    columns of N): M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D.
 
     Parameters
     ----------
     model : exu_bicycle.model.build.Model
     state : "initial", "current" or list
         The model's initial values (the scenario's straight running at t = 0), its current
-        state (after :func:`exu_bicycle.model.run.solve`: the end of the run), or an Exudyn system state list
-        ``[ODE2, ODE2_t, ODE1, AE, data]``.
+        state (after :func:`exu_bicycle.model.run.solve`: the end of the run), or an Exudyn
+        system state list ``[ODE2, ODE2_t, ODE1, AE, data]``.
     time : float, optional
         [s]; default 0 for "initial", the current time for "current" (required for a list).
 

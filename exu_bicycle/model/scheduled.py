@@ -79,8 +79,9 @@ class ScheduledSolve:
         info = self._info(histories, solve_time)
         if not self.ok:
             scenario = self.model.scenario
-            raise SolverFailure(f"{scenario.name}: the Exudyn solver stopped at t = {self.stopped:.4g} s "
-                                f"of {scenario.simulation.end_time:g} s", histories=histories, info=info)
+            raise SolverFailure(f"{scenario.name}: the Exudyn solver stopped at "
+                                f"t = {self.stopped:.4g} s of {scenario.simulation.end_time:g} s",
+                                histories=histories, info=info)
         return histories, info
 
     def _solve_planned(self, index: int, planned, start_state) -> bool:
@@ -102,8 +103,10 @@ class ScheduledSolve:
             self.stopped = float(self.solver.it.currentTime)
             return False
         self.turning = turning_step(self.yaw_rate, self.bounds)
-        if self.response > 0.0 and (segment.count > planned.count or math.isfinite(self.response_step)):
-            self.response_step = segment.step * min(RESPONSE_GROWTH, 0.9 / max(self.response, 1e-12))
+        refined_before = segment.count > planned.count or math.isfinite(self.response_step)
+        if self.response > 0.0 and refined_before:
+            growth = min(RESPONSE_GROWTH, 0.9 / max(self.response, 1e-12))
+            self.response_step = segment.step * growth
         return True
 
     def _solve_checked(self, segment, state, fresh: bool):
@@ -118,19 +121,18 @@ class ScheduledSolve:
                 self._restart(segment, state)
                 self.taken = 0
             self.ok = self._advance(segment)
-            rate = np.asarray(self.mbs.GetSensorStoredData(self.model.sensors["body_angular_velocity"]),
-                              dtype=float)  # what the checks need
+            rate = self._stored("body_angular_velocity")  # what the checks need
             if rate.ndim != 2:
                 return segment, rate, None
             first = self.taken - 1 if self.taken else 0  # the segment's rows, its start included
-            once = np.concatenate([[True], np.diff(rate[first:, 0]) > self.late])  # SolveSteps repeats its start
+            # SolveSteps repeats its start row
+            once = np.concatenate([[True], np.diff(rate[first:, 0]) > self.late])
             new = np.arange(first, len(rate))[once]
             if not self.ok:
                 return segment, rate, new
             self.yaw_rate = rate[new, 3]
-            acceleration = self.mbs.GetSensorStoredData(self.model.sensors["body_angular_acceleration"])
-            rotation, self.response = step_excess(segment, self.bounds, self.yaw_rate,
-                                                  np.asarray(acceleration, dtype=float)[new, 3])
+            acceleration = self._stored("body_angular_acceleration")[new, 3]
+            rotation, self.response = step_excess(segment, self.bounds, self.yaw_rate, acceleration)
             excess = max(rotation, self.response)
             if excess <= 1.0 or attempt == ATTEMPTS - 1:
                 return segment, rate, new
@@ -163,12 +165,16 @@ class ScheduledSolve:
         iterations to the totals and finalize it."""
         if self.rows:
             index = np.concatenate(self.rows)
-            for name, sensor in self.model.sensors.items():
-                self.accepted[name].append(np.asarray(self.mbs.GetSensorStoredData(sensor), dtype=float)[index])
+            for name in self.model.sensors:
+                self.accepted[name].append(self._stored(name)[index])
             self.rows.clear()
         self.totals["newton"] += int(self.solver.it.newtonStepsCount)
         self.totals["jacobians"] += int(self.solver.it.newtonJacobiCount)
         self.solver.FinalizeSolver(self.mbs, self.settings)
+
+    def _stored(self, name: str) -> np.ndarray:
+        """The current solver's stored rows of a sensor (time first)."""
+        return np.asarray(self.mbs.GetSensorStoredData(self.model.sensors[name]), dtype=float)
 
     def _state(self, configuration) -> tuple:
         """(system state, accelerations) of a configuration."""
