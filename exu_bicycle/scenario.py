@@ -75,13 +75,20 @@ def load_scenario(path: str | pathlib.Path,
         raise error.with_source(source) from None
 
 
+PATH_KEYS = (("steer", "file"), ("tyres", "front_file"), ("tyres", "rear_file"))
+"""The (table, key) of the keys that are paths: relative to the scenario file."""
+
+
 def _resolve_paths(data: dict, folder: pathlib.Path) -> None:
-    """Make the file's own relative paths (a steer table) relative to the scenario file."""
-    steer = data.get("steer")
-    if isinstance(steer, dict) and isinstance(steer.get("file"), str):
-        file = pathlib.Path(steer["file"])
-        if not file.is_absolute():
-            steer["file"] = str(folder / file)
+    """Make the file's own relative paths (a steer table, the tyre files) relative to the
+    scenario file (an empty path stays empty: no file)."""
+    for table, key in PATH_KEYS:
+        section = data.get(table)
+        if isinstance(section, dict) and isinstance(section.get(key), str) \
+                and section[key].strip():
+            file = pathlib.Path(section[key])
+            if not file.is_absolute():
+                section[key] = str(folder / file)
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -112,4 +119,4 @@ def parse_overrides(overrides: Mapping[str, Any] | Iterable[str]) -> dict[str, A
     return dict(parse_override(item) for item in overrides)
 
 
-__all__ = ["MAX_SCENARIO_BYTES", "load_scenario", "parse_override", "parse_overrides"]
+__all__ = ["MAX_SCENARIO_BYTES", "PATH_KEYS", "load_scenario", "parse_override", "parse_overrides"]

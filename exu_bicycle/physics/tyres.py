@@ -8,10 +8,13 @@ symbolic evaluation: the Exudyn loads, the result columns, the ``tyre-curve`` pl
 the theory helpers all call :func:`lateral_force`.
 
 Tyre models (``[tyres] model``): ``linear`` (:func:`linear_force`), ``report`` (the study's
-function as printed, :func:`report_force`) and ``magic_formula`` (:func:`magic_formula`).
+function as printed, :func:`report_force`), ``magic_formula`` (:func:`magic_formula`) and
+``tir`` (a tyre property file per axle, :func:`exu_bicycle.physics.pacejka.axle_force`).
 The nonlinear ones take the static axle load from the CoG position (:func:`axle_mass`,
 :func:`axle_load`), as the study's F_R_RATIO / MF / MR functions did; there is no load
-transfer (the bicycle has no height).
+transfer (the bicycle has no height). The relaxation lengths (:func:`relaxation_lengths`) are
+carried by the linear theory only so far: :func:`lateral_force` refuses them for the
+multibody model (:func:`refuse_lag`).
 """
 from __future__ import annotations
 
@@ -19,9 +22,12 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..errors import ScenarioError
 from ..mathops import NUMPY
 from ..parameters import Tyres, Vehicle
+from ..parameters.tyres import FROM_FILE
 from ..schema import GRAVITY
+from . import pacejka
 
 
 def axle_velocity(forward_speed, lateral_speed, yaw_rate, axle_position, steer, ops=NUMPY):
@@ -58,10 +64,15 @@ def lateral_force(tyres: Tyres, axle: str, alpha, ops=NUMPY, vehicle: Vehicle | 
     - ``"linear"``: :func:`linear_force` with the axle's C_α;
     - ``"report"``: :func:`report_force` with the static axle mass of ``vehicle``;
     - ``"magic_formula"``: :func:`magic_formula` with D = μ F_z (F_z the static axle load of
-      ``vehicle``), the scenario's C and E, and B = C_α / (C D).
+      ``vehicle``), the scenario's C and E, and B = C_α / (C D);
+    - ``"tir"``: :func:`exu_bicycle.physics.pacejka.axle_force` of the axle's file, at the
+      static axle load of ``vehicle``, ``vehicle.tyres_per_axle`` tyres (left and mirrored
+      right).
 
     The model is chosen here, in Python, once per call (so once when a symbolic user
-    function is recorded); the formula itself only uses ``ops``.
+    function is recorded); the formula itself only uses ``ops``. With any other ``ops`` than
+    numpy's (the multibody model's user functions) a relaxation length is refused
+    (:func:`refuse_lag`).
 
     Parameters
     ----------
@@ -74,11 +85,16 @@ def lateral_force(tyres: Tyres, axle: str, alpha, ops=NUMPY, vehicle: Vehicle | 
     vehicle : Vehicle
         The car, for the axle loads (required by the nonlinear models).
     """
-    stiffness = cornering_stiffness(tyres, axle)
+    if ops is not NUMPY:
+        refuse_lag(tyres)  # the multibody model has no lag states yet (remove with them)
     if tyres.model == "linear":
-        return linear_force(alpha, stiffness)
+        return linear_force(alpha, cornering_stiffness(tyres, axle))
     if vehicle is None:
         raise ValueError(f"tyre model {tyres.model!r} needs the vehicle for its axle loads")
+    if tyres.model == "tir":
+        return pacejka.axle_force(tyres.tyre(axle), alpha, axle_load(vehicle, axle),
+                                  vehicle.tyre_count, ops)
+    stiffness = cornering_stiffness(tyres, axle)
     if tyres.model == "report":
         return report_force(alpha, axle_mass(vehicle, axle), ops)
     if tyres.model == "magic_formula":
@@ -186,11 +202,12 @@ def slope_at_zero(tyres: Tyres, axle: str, vehicle: Vehicle) -> float:
     """Cornering stiffness magnitude -dF_y/dα at α = 0 [N/rad] of the chosen model.
 
     C_α for ``linear`` and ``magic_formula`` (B C D = C_α by construction), 150 M for the
-    study's function (the curvature term has zero slope at zero).
+    study's function (the curvature term has zero slope at zero), the file's axle K_y for
+    ``tir`` (:func:`cornering_stiffness`).
     """
     if tyres.model == "report":
         return REPORT_STIFFNESS_PER_KG * axle_mass(vehicle, axle)
-    return cornering_stiffness(tyres, axle)
+    return cornering_stiffness(tyres, axle, vehicle)
 
 
 def force_curves(tyres: Tyres, vehicle: Vehicle, alpha) -> dict[str, dict[str, np.ndarray]]:
@@ -198,13 +215,15 @@ def force_curves(tyres: Tyres, vehicle: Vehicle, alpha) -> dict[str, dict[str, n
 
     Each model keeps the other settings of ``tyres`` (cornering stiffness, μ, C, E), so the
     curves compare like with like. Returns ``{model: {"front": F_yf, "rear": F_yr}}`` in the
-    order of :attr:`Tyres.MODELS`.
+    order of :attr:`Tyres.MODELS`; ``tir`` only when the scenario's tyres are files (the other
+    models need none).
     """
     alpha = np.asarray(alpha, dtype=float)
+    models = [model for model in Tyres.MODELS if model != "tir" or tyres.model == "tir"]
     return {model: {axle: np.asarray(lateral_force(replace(tyres, model=model), axle, alpha,
                                                    vehicle=vehicle), dtype=float)
                     for axle in ("front", "rear")}
-            for model in Tyres.MODELS}
+            for model in models}
 
 
 TYRE_CURVE_RANGE_DEG = 12.0
@@ -226,10 +245,50 @@ def tyre_curve_table(scenario, points: int = 241) -> dict[str, np.ndarray]:
     return columns
 
 
-def cornering_stiffness(tyres: Tyres, axle: str) -> float:
-    """Cornering stiffness magnitude C_α [N/rad] of the front or rear axle (scenario keys)."""
+def cornering_stiffness(tyres: Tyres, axle: str, vehicle: Vehicle | None = None) -> float:
+    """Cornering stiffness magnitude C_α [N/rad] of the front or rear axle: the scenario keys,
+    or for ``tir`` the file's axle K_y at the static axle load F_z of ``vehicle``,
+
+    .. math:: C_α = n\,|K_{yα}(F_z / n)|
+
+    (n = ``vehicle.tyres_per_axle``; :func:`exu_bicycle.physics.pacejka.axle_cornering_stiffness`).
+    """
+    if axle not in ("front", "rear"):
+        raise ValueError(f"axle must be 'front' or 'rear', not {axle!r}")
+    if tyres.model == "tir":
+        if vehicle is None:
+            raise ValueError("tyre model 'tir' needs the vehicle for its axle loads")
+        return float(pacejka.axle_cornering_stiffness(tyres.tyre(axle), axle_load(vehicle, axle),
+                                                      vehicle.tyre_count))
     if axle == "front":
         return tyres.cornering_stiffness_front
-    if axle == "rear":
-        return tyres.cornering_stiffness_rear
-    raise ValueError(f"axle must be 'front' or 'rear', not {axle!r}")
+    return tyres.cornering_stiffness_rear
+
+
+def relaxation_lengths(tyres: Tyres, vehicle: Vehicle) -> tuple[float, float]:
+    """Front and rear relaxation lengths σ [m] of the slip lag σ/u dα'/dt + α' = α.
+
+    The keys' lengths, or for ``"file"`` the file's σ_α at the static tyre load F_z / n
+    (:func:`exu_bicycle.physics.pacejka.relaxation_length`; PAC2002 / MF 5.2: p_Ty1 sin(2
+    atan(F_z / (p_Ty2 F'_z0))) R_0 λ_Fz0 λ_σα, Pacejka 2nd ed. sec. 7.2). 0 is no lag.
+    """
+    lengths = []
+    for axle in ("front", "rear"):
+        value = getattr(tyres, f"relaxation_length_{axle}")
+        if value == FROM_FILE:
+            load = axle_load(vehicle, axle) / vehicle.tyre_count
+            value = float(pacejka.relaxation_length(tyres.tyre(axle), load))
+        lengths.append(float(value))
+    return lengths[0], lengths[1]
+
+
+def refuse_lag(tyres: Tyres) -> None:
+    """Refuse a relaxation length for the multibody model, which has no lag states yet (the
+    linear theory has them, :mod:`exu_bicycle.theory.bicycle`): a ScenarioError naming the key.
+    """
+    for axle in ("front", "rear"):
+        value = getattr(tyres, f"relaxation_length_{axle}")
+        if value == FROM_FILE or value > 0.0:
+            raise ScenarioError("the multibody model does not carry the tyre lag yet (the linear "
+                                "theory does: exu-bicycle linear, tyre-curve); set 0 to run it",
+                                key=f"tyres.relaxation_length_{axle}", value=value)
