@@ -15,14 +15,14 @@ docs/modes.md. Exudyn is imported (by :mod:`exu_bicycle.model`) when a model is 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from .analysis.modes import (Modes, body_frame_jacobian, body_frame_modes, ground_frame_matrix,
                              pair_modes)
 from .parameters import Scenario
-from .theory.bicycle import state_space
+from .theory.bicycle import state_matrices, state_space
 
 SETTLE_TIME = 60.0
 """[s] run time before a steady turn is linearised (the steer ramp included): at a decay of
@@ -137,9 +137,21 @@ def steady_turn(scenario: Scenario, steer_deg: float, settle_time: float = SETTL
 
 def theory_modes(scenario: Scenario, speed: float | None = None) -> Modes:
     """The linear theory's pair: the eigenvalues of its 2×2 state matrix in (β, r) at
-    ``speed`` [m/s] (default ``speed.initial``)."""
-    A = state_space(scenario, scenario.speed.initial if speed is None else speed)[0]
-    return pair_modes(np.linalg.eigvals(A))
+    ``speed`` [m/s] (default ``speed.initial``).
+
+    With a tyre lag (:func:`exu_bicycle.theory.bicycle.lag_state_space`) the lateral pair is the
+    two of its eigenvalues nearest the pair without lag (the others are the tyres' own, near
+    -V/σ), and ``stable`` says whether every eigenvalue decays."""
+    v = scenario.speed.initial if speed is None else speed
+    A = state_space(scenario, v)[0]
+    if len(A) == 2:
+        return pair_modes(np.linalg.eigvals(A))
+    values = list(np.linalg.eigvals(A).astype(complex))
+    pair = []
+    for target in np.linalg.eigvals(state_matrices(scenario, v)[0]):
+        nearest = min(range(len(values)), key=lambda i: abs(values[i] - target))
+        pair.append(values.pop(nearest))
+    return replace(pair_modes(pair), stable=bool(max(pair + values, key=lambda z: z.real).real < 0.0))
 
 
 THEORY_LOCUS_SAMPLES = 400

@@ -15,9 +15,11 @@ from exu_bicycle.schema import DEG, Key, KeyTable, key_field, keys_from_fields, 
 TABLES = {name: cls for name, cls in Scenario.tables().items() if name != "steer"}
 
 NOT_KEYS = {"table": ("times", "angles"), "path": ("start", "points"),
-            "lane_change": ("start", "radius", "file", "points")}
-"""The manoeuvre fields no scenario file sets: the rows read from the steer or path file, the
-path's start (the driver follows it from t = 0), the lane change's path (built from the car)."""
+            "lane_change": ("start", "radius", "file", "points"),
+            "tyres": ("front_tyre", "rear_tyre")}
+"""The fields no scenario file sets: the rows read from the steer or path file, the path's
+start (the driver follows it from t = 0), the lane change's path (built from the car), the
+tyre property files as read."""
 
 
 def _check_generated(name, cls, fields):
@@ -34,7 +36,8 @@ def _check_generated(name, cls, fields):
 @pytest.mark.parametrize("table", sorted(TABLES))
 def test_generated_keys_match_the_dataclass(table):
     cls = TABLES[table]
-    _check_generated(table, cls, dataclasses.fields(cls))
+    _check_generated(table, cls, [f for f in dataclasses.fields(cls)
+                                  if f.name not in NOT_KEYS.get(table, ())])
     # so building the table directly and loading an empty [table] give the same object
     assert cls() == cls.from_file_values({})
     assert cls().file_values() == {key.name: key.default for key in cls.KEYS}

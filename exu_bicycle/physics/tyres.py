@@ -249,7 +249,7 @@ def cornering_stiffness(tyres: Tyres, axle: str, vehicle: Vehicle | None = None)
     """Cornering stiffness magnitude C_α [N/rad] of the front or rear axle: the scenario keys,
     or for ``tir`` the file's axle K_y at the static axle load F_z of ``vehicle``,
 
-    .. math:: C_α = n\,|K_{yα}(F_z / n)|
+    .. math:: C_α = n\\,|K_{yα}(F_z / n)|
 
     (n = ``vehicle.tyres_per_axle``; :func:`exu_bicycle.physics.pacejka.axle_cornering_stiffness`).
     """

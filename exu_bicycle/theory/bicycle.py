@@ -28,6 +28,12 @@ initial conditions are r(0⁺) = 0 and ṙ(0⁺) = N_δ δ / I_z (the δ' impuls
 
 The responses are in :mod:`.step` (closed-form step), :mod:`.forced` (any input) and the
 study's derivation table in :mod:`.derivation`.
+
+Relaxation length (tyre lag, :func:`lag_state_space`): with σ_f or σ_r > 0 the axle's force
+follows a lagged slip angle α' instead of α, σ/V dα'/dt + α' = α (Pacejka, *Tire and Vehicle
+Dynamics*, 2nd ed., sec. 7.2, the first-order "straight tangent" model, per axle), which adds
+one state per lagged axle; :func:`state_space` is then that system. At σ = 0 it is the
+two-state bicycle above, the same matrices to the last bit.
 """
 from __future__ import annotations
 
@@ -38,7 +44,7 @@ import numpy as np
 
 from ..parameters import Scenario
 from ..schema import GRAVITY
-from ..physics.tyres import axle_load, slope_at_zero
+from ..physics.tyres import axle_load, relaxation_lengths, slope_at_zero
 
 
 @dataclass(frozen=True)
@@ -193,10 +199,91 @@ def state_space(scenario: Scenario, speed: float):
 
     .. math:: \\dot x = A x + B δ, \\quad y = C x + D δ, \\quad
               a_y = (Y_β β + Y_r r + Y_δ δ)/m
+
+    With a relaxation length on either axle, :func:`lag_state_space` instead.
     """
+    lengths = relaxation_lengths(scenario.tyres, scenario.vehicle)
+    if any(length > 0.0 for length in lengths):
+        return lag_state_space(scenario, speed, lengths)
     A, b = state_matrices(scenario, speed)
     d = stability_derivatives(scenario, speed)
     m = scenario.vehicle.mass
     C = np.array([[1.0, 0.0], [0.0, 1.0], [d.Y_beta / m, d.Y_r / m]])
     D = np.array([[0.0], [0.0], [d.Y_delta / m]])
     return A, b.reshape(2, 1), C, D
+
+
+# --- tyre lag (relaxation length) ---------------------------------------------------------------
+
+LAG_OUTPUTS = ("sideslip", "yaw_rate", "lateral_acceleration", "lagged_slip_front",
+               "lagged_slip_rear")
+"""Outputs of :func:`lag_state_space`, in the rows of its C and D."""
+
+
+def lagged(scenario: Scenario) -> bool:
+    """Whether the theory carries a tyre lag (a relaxation length > 0 on either axle)."""
+    return any(length > 0.0 for length in relaxation_lengths(scenario.tyres, scenario.vehicle))
+
+
+def lag_state_space(scenario: Scenario, speed: float, lengths: tuple[float, float]):
+    """(A, B, C, D) of the bicycle with first-order tyre lag on the axles with σ > 0.
+
+    States x = (β, r, α'_f, α'_r), the lagged slip angle of each axle with σ_i > 0 (an axle
+    with σ_i = 0 has none: its α'_i is its slip angle α_i). With the slip angles of the
+    two-state bicycle (SAE signs, C_i = -C_αi < 0)
+
+    .. math::
+        α_f = β + a r / V - δ, \\quad α_r = β - b r / V, \\quad F_i = C_i α'_i
+
+        m V (\\dot β + r) = F_f + F_r, \\quad I_z \\dot r = a F_f - b F_r,
+        \\quad \\frac{σ_i}{V} \\dot α'_i + α'_i = α_i
+
+    (Pacejka 2nd ed. sec. 7.2; Milliken & Milliken ch. 5 for the body). Outputs
+    :data:`LAG_OUTPUTS`: β, r, a_y = (F_f + F_r)/m and α'_f, α'_r.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    speed : float
+        Forward speed V [m/s].
+    lengths : (float, float)
+        σ_f, σ_r [m], >= 0.
+    """
+    v, vehicle = speed, scenario.vehicle
+    m, iz = vehicle.mass, vehicle.yaw_inertia
+    a, b = vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
+    stiffness = [-c for c in cornering_stiffnesses(scenario)]
+    lags = [i for i, length in enumerate(lengths) if length > 0.0]
+    n = 2 + len(lags)
+    slip = np.zeros((2, n))  # alpha_i = slip[i] x + slip_input[i] delta
+    slip[0, :2], slip[1, :2] = (1.0, a / v), (1.0, -b / v)
+    slip_input = np.array([-1.0, 0.0])
+    lagged_slip, lagged_input = slip.copy(), slip_input.copy()  # alpha'_i in x and delta
+    for state, axle in enumerate(lags, start=2):
+        lagged_slip[axle], lagged_input[axle] = 0.0, 0.0
+        lagged_slip[axle, state] = 1.0
+    force = np.diag(stiffness) @ lagged_slip
+    force_input = np.array(stiffness) * lagged_input
+    A, B = np.zeros((n, n)), np.zeros(n)
+    A[0], B[0] = (force[0] + force[1]) / (m * v), (force_input[0] + force_input[1]) / (m * v)
+    A[0, 1] -= 1.0
+    A[1] = (a * force[0] - b * force[1]) / iz
+    B[1] = (a * force_input[0] - b * force_input[1]) / iz
+    for state, axle in enumerate(lags, start=2):
+        rate = v / lengths[axle]
+        A[state], B[state] = rate * slip[axle], rate * slip_input[axle]
+        A[state, state] -= rate
+    C, D = np.zeros((5, n)), np.zeros((5, 1))
+    C[0, 0] = C[1, 1] = 1.0
+    C[2], D[2, 0] = (force[0] + force[1]) / m, (force_input[0] + force_input[1]) / m
+    C[3:], D[3:, 0] = lagged_slip, lagged_input
+    return A, B.reshape(n, 1), C, D
+
+
+def theory_stable(scenario: Scenario, speed: float | None = None) -> bool:
+    """Whether the linear theory decays: k > 0 and c > 0 (:class:`YawEquation`) without lag,
+    every eigenvalue of :func:`lag_state_space`'s A in the left half-plane with it."""
+    v = scenario.speed.initial if speed is None else speed
+    if not lagged(scenario):
+        return yaw_equation(scenario, v).stable
+    return bool(np.max(np.linalg.eigvals(state_space(scenario, v)[0]).real) < 0.0)

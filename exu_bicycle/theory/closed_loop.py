@@ -45,9 +45,15 @@ def closed_loop_response(scenario, speed: float | None = None):
     ``info["model"]`` says how it was computed; ``info["stable"]`` is the open-loop car's (the
     driver may hold a car past its critical speed on the path).
     """
+    from ..errors import ScenarioError
     from ..physics.driver import DriverMemory, steer_command
-    from .bicycle import stability_derivatives
+    from .bicycle import lagged, stability_derivatives
     from .response import finish_linear
+
+    if lagged(scenario):
+        raise ScenarioError("the closed-loop (path) theory does not carry the tyre lag yet; "
+                            "set 0", key="tyres.relaxation_length_front",
+                            value=scenario.tyres.relaxation_length_front)
 
     v = scenario.speed.initial if speed is None else speed
     simulation = scenario.simulation

@@ -43,7 +43,7 @@ def forced_response(scenario, speed: float | None = None):
     """
     from scipy.signal import StateSpace, lsim
 
-    from .bicycle import state_space
+    from .bicycle import LAG_OUTPUTS, lagged, state_space
     from .response import finish_linear
 
     v = scenario.speed.initial if speed is None else speed
@@ -56,6 +56,9 @@ def forced_response(scenario, speed: float | None = None):
     time = fine[::stride]
     response = {"sideslip": outputs[:, 0], "yaw_rate": outputs[:, 1],
                 "lateral_acceleration": outputs[:, 2], "steer": steer[::stride]}
+    if lagged(scenario):  # the lagged slip angles, for the axle forces
+        response.update({name: outputs[:, row] for row, name in enumerate(LAG_OUTPUTS)
+                         if row >= 3})
     return finish_linear(scenario, v, time, response,
                          "linear 2-DOF bicycle, exact response to the sampled input "
                          "(scipy.signal.lsim, first-order hold)")

@@ -93,9 +93,9 @@ def characteristic_values(scenario: Scenario, speed: float | None = None) -> dic
     steady state, no frequency response)."""
     from ..analysis.frequency import CHARACTERISTIC_VALUES
     from ..analysis.frequency import characteristic_values as values
-    from .bicycle import yaw_equation
+    from .bicycle import theory_stable
     v = scenario.speed.initial if speed is None else speed
-    if not yaw_equation(scenario, v).stable:
+    if not theory_stable(scenario, v):
         return {name: float("nan") for name in CHARACTERISTIC_VALUES}
     low, high, count = THEORY_GRID_HZ
     grid = np.geomspace(low, high, count)

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..parameters import Scenario
 from ..result import Result
-from .bicycle import cornering_stiffnesses, yaw_equation
+from .bicycle import cornering_stiffnesses, lagged, theory_stable, yaw_equation
 
 
 def finish_linear(scenario: Scenario, v: float, time: np.ndarray, response: dict,
@@ -18,8 +18,14 @@ def finish_linear(scenario: Scenario, v: float, time: np.ndarray, response: dict
     with np.errstate(over="ignore", invalid="ignore"):  # unstable cars overflow: NaN'd below
         columns = _linear_columns(scenario, v, time, response)
     eq = yaw_equation(scenario, v)
-    info = {"source": "linear", "model": model, "speed_m_s": v, "stable": eq.stable}
-    if not eq.stable:
+    stable = theory_stable(scenario, v)
+    info = {"source": "linear", "model": model, "speed_m_s": v, "stable": stable}
+    if lagged(scenario):
+        info["model"] = model.replace("2-DOF bicycle", "2-DOF bicycle with tyre lag")
+        if not stable:
+            info["warning"] = (f"unstable: the bicycle with tyre lag has an eigenvalue in the "
+                               f"right half-plane at {v:g} m/s, the response diverges")
+    elif not stable:
         info["warning"] = (f"unstable: k = {eq.stiffness:.4g} N m, c = {eq.damping:.4g} N m s; "
                            f"{v:g} m/s is past the car's critical speed, the response diverges")
     finite = np.isfinite(np.column_stack(list(columns.values()))).all(axis=1)
@@ -47,6 +53,9 @@ def _linear_columns(scenario: Scenario, v: float, time: np.ndarray, response: di
     course = heading + beta
     alpha_front, alpha_rear = beta + a * r / v - steer, beta - b * r / v
     stiffness_front, stiffness_rear = cornering_stiffnesses(scenario)
+    # with a tyre lag the forces follow the lagged slip angles (theory.bicycle.lag_state_space)
+    force_front = response.get("lagged_slip_front", alpha_front)
+    force_rear = response.get("lagged_slip_rear", alpha_rear)
     return {
         "time_s": time.copy(),
         "steer_deg": np.degrees(steer),
@@ -61,7 +70,7 @@ def _linear_columns(scenario: Scenario, v: float, time: np.ndarray, response: di
         "heading_deg": np.degrees(heading),
         "slip_angle_front_deg": np.degrees(alpha_front),
         "slip_angle_rear_deg": np.degrees(alpha_rear),
-        "lateral_force_front_N": -stiffness_front * alpha_front,
-        "lateral_force_rear_N": -stiffness_rear * alpha_rear,
+        "lateral_force_front_N": -stiffness_front * force_front,
+        "lateral_force_rear_N": -stiffness_rear * force_rear,
         "steering_wheel_deg": np.degrees(steer) * scenario.vehicle.steering_ratio,
     }

@@ -13,7 +13,8 @@ import numpy as np
 
 from ..parameters import Scenario
 from ..result import Result
-from .bicycle import stability_derivatives, state_matrices, yaw_equation
+from .bicycle import (LAG_OUTPUTS, lagged, stability_derivatives, state_matrices, state_space,
+                      yaw_equation)
 from .response import finish_linear
 
 
@@ -58,12 +59,17 @@ def step_response(scenario: Scenario, time, speed: float | None = None) -> dict[
     solution of the yaw equation with r(0⁺) = 0, ṙ(0⁺) = N_δ δ / I_z, the same function as
     the study's three branch formulas (:func:`exu_bicycle.theory.derivation.derivation`) but without their 0/0 at ζ = 1.
 
+    With a tyre lag (:func:`exu_bicycle.theory.bicycle.lag_state_space`) the same solution of
+    the larger system, e^{Aτ} by ``scipy.linalg.expm`` at every sample (:func:`_lag_step`).
+
     Raises
     ------
     ValueError
         If k = 0 exactly (neutral stability: no steady state to expand about).
     """
     v = scenario.speed.initial if speed is None else speed
+    if lagged(scenario):
+        return _lag_step(scenario, time, v)
     A, b = state_matrices(scenario, v)
     if np.linalg.det(A) == 0.0:
         raise ValueError("k = 0: the car is exactly at its stability limit; no steady state")
@@ -82,6 +88,29 @@ def step_response(scenario: Scenario, time, speed: float | None = None) -> dict[
     with np.errstate(over="ignore", invalid="ignore"):
         lateral = (d.Y_beta * beta + d.Y_r * r + d.Y_delta * steer) / scenario.vehicle.mass
     return {"sideslip": beta, "yaw_rate": r, "lateral_acceleration": lateral, "steer": steer}
+
+
+def _lag_step(scenario: Scenario, time, v: float) -> dict[str, np.ndarray]:
+    """:func:`step_response` of the bicycle with tyre lag: y = C (x_∞ - e^{Aτ} x_∞) + D δ
+    for τ >= 0, x_∞ = -A⁻¹ B δ; also the lagged slip angles ``lagged_slip_front/_rear``."""
+    from scipy.linalg import expm
+
+    A, B, C, D = state_space(scenario, v)
+    if np.linalg.det(A) == 0.0:
+        raise ValueError("the car is exactly at its stability limit; no steady state")
+    delta = scenario.steer.angle
+    x_inf = -np.linalg.solve(A, B[:, 0] * delta)
+    tau = np.asarray(time, dtype=float) - scenario.steer.reference_time
+    after = tau >= 0.0
+    tau = np.where(after, tau, 0.0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        states = x_inf - expm(A * tau[:, None, None]) @ x_inf
+        steer = np.where(after, delta, 0.0)
+        outputs = states @ C.T + steer[:, None] * D[:, 0]
+    outputs[~after] = 0.0
+    response = {name: outputs[:, row] for row, name in enumerate(LAG_OUTPUTS)}
+    response["steer"] = steer
+    return response
 
 
 def yaw_rate_step_response(scenario: Scenario, time, speed: float | None = None) -> np.ndarray:
@@ -104,11 +133,13 @@ def simulate_linear(scenario: Scenario, speed: float | None = None) -> Result:
     v = scenario.speed.initial if speed is None else speed
     simulation = scenario.simulation
     time = np.arange(simulation.sample_count) * simulation.output_step
+    how = ("exact step response, scipy.linalg.expm" if lagged(scenario)
+           else "closed form (Milliken ch. 5)")
     result = finish_linear(scenario, v, time, step_response(scenario, time, v),
-                           "linear 2-DOF bicycle, closed form (Milliken ch. 5)")
+                           f"linear 2-DOF bicycle, {how}")
     result.info["step_time_s"] = scenario.steer.reference_time
     eq = yaw_equation(scenario, v)
-    if eq.stable:  # the exact steady state, r_inf = C2 delta / k and a_y = V r_inf
+    if result.info["stable"]:  # the exact steady state (the lag does not change it), r_inf = C2 delta / k and a_y = V r_inf
         r_inf = eq.C2 * scenario.steer.angle / eq.stiffness
         result.info.update(steady_yaw_rate_deg_s=math.degrees(r_inf),
                            steady_lateral_acceleration_m_s2=v * r_inf)
