@@ -105,6 +105,7 @@ def run_command(args) -> int:
 
 def linear_command(args) -> int:
     from ..export.atomic import OutputSet
+    from ..physics.tyre_file_curves import axle_lines
     from ..study.compare import write_derivation
     from ..theory.derivation import derivation
     for scenario in load_all(args):
@@ -115,6 +116,8 @@ def linear_command(args) -> int:
             value = "-" if row.value is None else f"{row.value:.6g}"
             print(f"  {row.symbol:20s} {value:>14s} {row.unit:12s} {row.quantity}"
                   + (f" ({row.note})" if row.note else ""))
+        for line in axle_lines(scenario):  # a car on tyre files or with tyre lag
+            print(f"  {line}")
         if not result.info["stable"]:
             print(f"  WARNING: {result.info['warning']}")
         with OutputSet([args.out / f"{scenario.name}_{kind}.csv" for kind in ("linear", "derivation")]):
@@ -129,15 +132,32 @@ def tyre_curve_command(args) -> int:
     from ..export.tables import write_columns
     from ..plotting import save
     from ..plotting.tyres import tyre_curve_figure
+    from ..physics.tyre_file_curves import axle_lines, load_table, slip_table
     from ..physics.tyres import TYRE_CURVE_RANGE_DEG, tyre_curve_table
+    from ..plotting.tyres import tyre_file_figure
     scenario = load_all(args)[0]
     columns = tyre_curve_table(scenario)
     stem = args.out / f"{scenario.name}_tyre_curve"
     meta = {"scenario_name": scenario.name, "tyre_model": scenario.tyres.model,
             "slip_range_deg": TYRE_CURVE_RANGE_DEG, "scenario": scenario.to_mapping()}
-    with OutputSet([stem.with_suffix(".csv"), stem.with_suffix(".png")]):  # both or neither
-        csv_path = write_columns(stem.with_suffix(".csv"), columns, "exu_bicycle tyre curve", meta)
-        png_path = save(tyre_curve_figure(columns, scenario), stem.with_suffix(".png"))
+    files = [stem.with_suffix(".csv"), stem.with_suffix(".png")]
+    on_files = scenario.tyres.model == "tir"  # the files' own curves and load laws too
+    file_stem = args.out / f"{scenario.name}_tyre_file"
+    if on_files:
+        files += [file_stem.with_name(f"{file_stem.name}_slip.csv"),
+                  file_stem.with_name(f"{file_stem.name}_load.csv"), file_stem.with_suffix(".png")]
+    with OutputSet(files):  # all or none
+        written = [write_columns(files[0], columns, "exu_bicycle tyre curve", meta),
+                   save(tyre_curve_figure(columns, scenario), files[1])]
+        if on_files:
+            slip, loads = slip_table(scenario.tyres), load_table(scenario.tyres)
+            written += [write_columns(files[2], slip, "exu_bicycle tyre file: lateral force of "
+                                      "one tyre at several loads", meta),
+                        write_columns(files[3], loads, "exu_bicycle tyre file: load laws of one "
+                                      "tyre", meta),
+                        save(tyre_file_figure(slip, loads, scenario), files[4])]
     print(f"{scenario.name}: tyre model {scenario.tyres.model}, front and rear over "
-          f"+-{TYRE_CURVE_RANGE_DEG:g} deg -> {csv_path}, {png_path}", flush=True)
+          f"+-{TYRE_CURVE_RANGE_DEG:g} deg -> {', '.join(str(p) for p in written)}", flush=True)
+    for line in axle_lines(scenario):
+        print(f"  {line}", flush=True)
     return EXIT_OK

@@ -220,8 +220,10 @@ def force_curves(tyres: Tyres, vehicle: Vehicle, alpha) -> dict[str, dict[str, n
     """
     alpha = np.asarray(alpha, dtype=float)
     models = [model for model in Tyres.MODELS if model != "tir" or tyres.model == "tir"]
-    return {model: {axle: np.asarray(lateral_force(replace(tyres, model=model), axle, alpha,
-                                                   vehicle=vehicle), dtype=float)
+    # the steady curves have no lag: "file" lengths would not be allowed on the other models
+    steady = {"relaxation_length_front": 0.0, "relaxation_length_rear": 0.0}
+    return {model: {axle: np.asarray(lateral_force(replace(tyres, model=model, **steady), axle,
+                                                   alpha, vehicle=vehicle), dtype=float)
                     for axle in ("front", "rear")}
             for model in models}
 

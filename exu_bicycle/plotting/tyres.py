@@ -47,3 +47,48 @@ def _draw_tyre_curves(columns, scenario):
     figure.suptitle(f"{scenario.name}: tyre lateral force, a = "
                     f"{scenario.vehicle.cog_to_front_axle:g} m")
     return figure
+
+
+def tyre_file_figure(slip, loads, scenario):
+    """A car's tyre property files: F_y(α) at several loads, |K_yα|(F_z), |μ_y|(F_z) and
+    σ_α(F_z), front file solid, rear dashed.
+
+    Parameters
+    ----------
+    slip, loads : dict
+        :func:`exu_bicycle.physics.tyre_file_curves.slip_table` and
+        :func:`~exu_bicycle.physics.tyre_file_curves.load_table`.
+    scenario : Scenario
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    with rc_context(STYLE):
+        figure, axes = new_figure(5.6, nrows=2, ncols=2)
+        force, stiffness, friction, sigma = axes.ravel()
+        styles = {"front": "-", "rear": "--"}
+        for axle, style in styles.items():
+            curves = [k for k in slip if k.startswith(f"{axle}_Fy_at_")]
+            for i, name in enumerate(curves):
+                factor = name[len(f"{axle}_Fy_at_"):-len("_Fz0_N")]
+                force.plot(slip["slip_angle_deg"], slip[name], style, color=f"C{i}",
+                           label=f"{axle}, F_z = {factor} F'_z0")
+            for ax, column in ((stiffness, "Ky_N_per_deg"), (friction, "mu_y"),
+                               (sigma, "sigma_m")):
+                ax.plot(loads["vertical_load_N"], loads[f"{axle}_{column}"], style, color="C0",
+                        label=axle)
+        force.set_xlabel("slip angle α [deg]")
+        force.set_ylabel("tyre lateral force F_y [N]")
+        force.legend(fontsize="x-small", loc="upper right")
+        for ax, label in ((stiffness, "cornering stiffness |K_yα| [N/deg]"),
+                          (friction, "friction coefficient |μ_y| [-]"),
+                          (sigma, "relaxation length σ_α [m]")):
+            ax.set_xlabel("vertical load F_z [N]")
+            ax.set_ylabel(label)
+            ax.legend(fontsize="x-small")
+            for axle in ("front", "rear"):  # the static tyre load of each axle
+                ax.axvline(axle_load(scenario.vehicle, axle) / scenario.vehicle.tyre_count,
+                           color="0.6", linewidth=0.6, linestyle=styles[axle])
+        figure.suptitle(f"{scenario.name}: tyre property files (one tyre; static loads marked)")
+        return figure
