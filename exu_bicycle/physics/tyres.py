@@ -292,5 +292,5 @@ def refuse_lag(tyres: Tyres) -> None:
         value = getattr(tyres, f"relaxation_length_{axle}")
         if value == FROM_FILE or value > 0.0:
             raise ScenarioError("the multibody model does not carry the tyre lag yet (the linear "
-                                "theory does: exu-bicycle linear, tyre-curve); set 0 to run it",
+                                "theory does: exu-bicycle linear); set 0 to run it",
                                 key=f"tyres.relaxation_length_{axle}", value=value)
