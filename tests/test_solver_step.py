@@ -10,6 +10,7 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle import model as exudyn_model
+from exu_bicycle.model import fixed, settings
 from exu_bicycle.cli import main
 from exu_bicycle.errors import ScenarioError
 
@@ -104,7 +105,7 @@ def test_long_run_rows_stay_on_the_grid():
     # Exudyn's clock is the running sum of the steps and drifts past its 1e-10 s write
     # tolerance after ~270 s at h = 0.01 s: a write period of exactly output_step then puts
     # each row one solver step late (measured from 270.01 s on). The period used
-    # (model.sensor_write_period) keeps every row on its sample, with no second solve.
+    # (model.settings.sensor_write_period) keeps every row on its sample, with no second solve.
     scenario = exu_bicycle.Scenario().updated({**FIXED, "simulation.end_time": 600.0,
                                                "simulation.output_step": 1.0})
     model = exudyn_model.build_model(scenario)
@@ -129,7 +130,7 @@ def test_rows_that_miss_the_grid_are_solved_again_every_solver_step(monkeypatch)
     scenario = exu_bicycle.Scenario().updated({**FIXED, "simulation.end_time": 600.0,
                                                "simulation.output_step": 1.0})
     good = exu_bicycle.simulate(scenario)
-    monkeypatch.setattr(exudyn_model, "sensor_write_period", lambda simulation: simulation.output_step)
+    monkeypatch.setattr(fixed, "sensor_write_period", lambda simulation: simulation.output_step)
     again = exu_bicycle.simulate(scenario)
     assert (good.info["sensor_rows"], again.info["sensor_rows"]) == ("every output step", "every solver step")
     assert len(again) == 601
@@ -187,7 +188,7 @@ def test_step_error_falls_at_second_order(stem):
 
 @pytest.mark.parametrize("stem", ["critical", "over"])
 def test_step_error_keeps_second_order_with_a_tight_newton_tolerance(stem, monkeypatch):
-    monkeypatch.setattr(exudyn_model, "NEWTON_RELATIVE_TOLERANCE", 1e-8)
+    monkeypatch.setattr(settings, "NEWTON_RELATIVE_TOLERANCE", 1e-8)
     errors = yaw_rate_errors(exu_bicycle.load_scenario(SCENARIOS / f"{stem}.toml"), (0.01, 0.005, 0.002))
     for order in observed_orders(errors):
         assert ORDER_RANGE[0] < order < ORDER_RANGE[1], f"{stem}: orders {observed_orders(errors)}"

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..analysis.frequency import CHARACTERISTIC_VALUES, characteristic_values as values
 from ..parameters import Scenario
-from .bicycle import state_space, yaw_equation
+from .bicycle import state_space, theory_stable, yaw_equation
 
 QUANTITIES = ("yaw_rate", "sideslip", "lateral_acceleration")
 """The responses, in the order of the frequency-response CSV."""
@@ -93,7 +93,7 @@ def characteristic_values(scenario: Scenario, speed: float | None = None) -> dic
     with the exact 0-Hz yaw gain as the reference); all NaN past the critical speed (no
     steady state, no frequency response)."""
     v = scenario.speed.initial if speed is None else speed
-    if not yaw_equation(scenario, v).stable:
+    if not theory_stable(scenario, v):
         return {name: float("nan") for name in CHARACTERISTIC_VALUES}
     low, high, count = THEORY_GRID_HZ
     grid = np.geomspace(low, high, count)
