@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+import exu_bicycle
 from exu_bicycle import load_scenario
 from exu_bicycle.linearisation import theory_modes
 from exu_bicycle.physics.tyres import relaxation_lengths, slope_at_zero
