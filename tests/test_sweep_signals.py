@@ -127,7 +127,7 @@ def test_a_signal_that_comes_back_from_exudyn_as_another_error_still_stops_the_s
     from exu_bicycle.cli.common import Terminated
     from exu_bicycle.sweeps.point import evaluate
     interrupt = {"Terminated": Terminated, "KeyboardInterrupt": KeyboardInterrupt}[kind]
-    simulate_module = sys.modules["exu_bicycle.simulate"]
+    simulate_module = sys.modules["exu_bicycle.sweeps.point"]  # patched where it is used
 
     def signal_inside_exudyn(scenario, *built):  # built: the point's model
         errors.note_interrupt(interrupt)  # what the command's handler does first

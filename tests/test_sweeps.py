@@ -280,7 +280,7 @@ def test_hashes_that_look_like_numbers_stay_text(base, tmp_path):
 
 
 def test_a_failed_point_is_run_again_on_resume_and_its_newest_row_counts(base, tmp_path, monkeypatch):
-    simulate_module = sys.modules["exu_bicycle.simulate"]
+    simulate_module = sys.modules["exu_bicycle.sweeps.point"]  # patched where it is used
     real = simulate_module.simulate
     path = tmp_path / "s.csv"
     monkeypatch.setattr(simulate_module, "simulate", lambda *a: (_ for _ in ()).throw(RuntimeError("transient")))
@@ -314,7 +314,7 @@ def test_real_ctrl_c_stops_a_serial_sweep_and_loses_nothing(tmp_path):
 
 
 def test_a_failing_point_is_recorded_and_the_others_complete(base, monkeypatch):
-    simulate_module = sys.modules["exu_bicycle.simulate"]  # the package exports the function
+    simulate_module = sys.modules["exu_bicycle.sweeps.point"]  # patched where it is used
     real = simulate_module.simulate
 
     def flaky(scenario, *built):  # built: the point's model, linearised for its mode row
