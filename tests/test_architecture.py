@@ -229,3 +229,31 @@ def test_the_check_reads_imports_inside_functions_and_skips_type_checking():
 def test_every_module_is_in_a_part():
     for path in _python_files():
         _layer(_module_name(path))
+
+
+def _shape_tests(path: pathlib.Path) -> list[int]:
+    """Lines of ``path`` that compare a manoeuvre's shape word: ``x.SHAPE`` or ``x.shape``, or a
+    name assigned from one, on a side of ``==``, ``!=``, ``in``, ``not in``."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+
+    def is_shape(node) -> bool:
+        return isinstance(node, ast.Attribute) and node.attr in ("SHAPE", "shape")
+    words = set()  # names that hold a shape word (x = steer.SHAPE; a, x = ..., steer.SHAPE)
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Assign):
+            for target in node.targets:
+                pairs = ([(target, node.value)] if not isinstance(target, ast.Tuple) else
+                         zip(target.elts, getattr(node.value, "elts", [])))
+                words |= {t.id for t, v in pairs if isinstance(t, ast.Name) and is_shape(v)}
+    return [node.lineno for node in ast.walk(tree) if isinstance(node, ast.Compare)
+            and any(is_shape(side) or (isinstance(side, ast.Name) and side.id in words)
+                    for side in [node.left, *node.comparators])]
+
+
+def test_no_part_asks_which_manoeuvre_it_has():
+    """Outside the manoeuvres' own package nothing branches on the shape word: what differs
+    between manoeuvres is registered by class in the part that knows it."""
+    found = [f"{path.relative_to(ROOT)}:{line}" for path in _python_files()
+             if "manoeuvres" not in path.relative_to(PACKAGE).parts[:1]
+             for line in _shape_tests(path)]
+    assert found == []
