@@ -7,10 +7,11 @@ each and lands exactly on every segment end. ``simulation.step_schedule`` picks 
     one segment of ``solver_step`` = output_step / ceil(output_step / max_solver_step) from 0
     to the end time: the solve as it was before schedules existed, bit for bit.
 ``"manoeuvre"`` (default)
-    segments from the steer input's breakpoints (:meth:`exu_bicycle.manoeuvres.Manoeuvre.breakpoints`)
-    and the car's time scales, by the rules below; the output is interpolated onto the grid
-    (:func:`exu_bicycle.simulate.kinematics_on_grid`). A manoeuvre whose ``breakpoints()`` is
-    ``None`` (a closed-loop input, decided during the run) gets the fixed schedule.
+    segments from an open-loop input's breakpoints
+    (:meth:`exu_bicycle.manoeuvres.OpenLoop.breakpoints`) and the car's time scales, by the
+    rules below; the output is interpolated onto the grid
+    (:func:`exu_bicycle.simulate.kinematics_on_grid`). A closed-loop input
+    (:class:`exu_bicycle.manoeuvres.ClosedLoop`, decided during the run) gets the fixed schedule.
 
 The rules (every step is also at most ``simulation.max_solver_step``):
 
@@ -64,7 +65,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .mathops import MATH, NUMPY
+from .manoeuvres import ClosedLoop
 from .physics.speed_control import SPEED_GAIN, speed_breakpoints
+from .theory.bicycle import state_matrices  # the linear bicycle's (beta, r) matrix
 
 CAR_STEP = 0.1
 """h·max|λ| just after a breakpoint (rule 4)."""
@@ -149,9 +152,10 @@ def step_schedule(scenario, scales: dict | None = None) -> tuple[Segment, ...]:
     end = simulation.end_time
     if simulation.step_schedule == "fixed":
         return fixed_schedule(scenario)
+    if isinstance(scenario.steer, ClosedLoop):  # the input is decided during the run
+        return fixed_schedule(scenario)
     breakpoints = scenario.steer.breakpoints()
-    # a closed loop (the input is decided during the run), or corners as dense as the steps
-    if breakpoints is None or len(breakpoints) > MAX_KNOTS:
+    if len(breakpoints) > MAX_KNOTS:  # corners as dense as the steps
         return fixed_schedule(scenario)
     tolerance = KNOT_TOLERANCE * max(1.0, end)
     knots = [0.0]
@@ -351,9 +355,6 @@ def time_scales(scenario, at: float = 0.0) -> dict:
     (the speed mode alone: empty at constant speed, which starts at its target and whose
     controller, at k = 20 1/s, follows the turn within 1e-4 m/s at 0.1 s steps) and
     ``decaying`` (linear tyres and every car mode decays)."""
-    # the linear bicycle's (beta, r) matrix; module level creates no cycle, but LAYERS puts
-    # theory after schedule (tests/test_architecture.py): it moves up once theory.bicycle does
-    from .theory.bicycle import state_matrices
     vehicle, speed = scenario.vehicle, scenario.speed
     u = max(straight_speed(scenario, at), 0.1)
     A, _ = state_matrices(scenario, u)

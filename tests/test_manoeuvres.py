@@ -251,12 +251,11 @@ def test_swept_sine_phase_and_continuous_end(spacing):
 def test_every_shape_is_one_of_the_two_protocols():
     """An input is open loop (delta(t), breakpoints) or closed loop (a driver's target), never
     both; a closed-loop one has no delta(t), amplitude or scaling to break (it is not an open-loop
-    input at all); CLOSED_LOOP says which, from the type."""
+    input at all)."""
     for shape, cls in SHAPES.items():
         assert issubclass(cls, OpenLoop) != issubclass(cls, ClosedLoop), shape
-        assert cls.CLOSED_LOOP is issubclass(cls, ClosedLoop), shape
     circle = Path(radius=50.0)
-    for name in ("steer_angle", "amplitude", "scaled", "input_end"):
+    for name in ("steer_angle", "amplitude", "scaled", "input_end", "breakpoints"):
         assert not hasattr(circle, name), name
     assert circle.final_angle == 0.0 and circle.reference_path().radius == 50.0
 

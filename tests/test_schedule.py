@@ -9,14 +9,13 @@ is 0.136 deg/s off). Each case's measured error is in CASES.
 import math
 import subprocess
 import sys
-from dataclasses import dataclass
 
 import numpy as np
 import pytest
 
 import exu_bicycle
 from exu_bicycle import schedule
-from exu_bicycle.manoeuvres import SHAPES, Step
+from exu_bicycle.manoeuvres import SHAPES, ClosedLoop
 from exu_bicycle.physics import speed_control
 from exu_bicycle.result import COLUMNS, SolverFailure
 
@@ -159,13 +158,13 @@ MANOEUVRE_FILES = ["critical", "ramp", "sine", "pulse", "swept_sine", "sine_with
 def test_every_shape_states_its_breakpoints():
     files = {exu_bicycle.load_scenario(SCENARIOS / f"{stem}.toml").steer.shape: stem
              for stem in MANOEUVRE_FILES}
-    closed_loop = {shape for shape, cls in SHAPES.items() if cls.CLOSED_LOOP}
+    closed_loop = {shape for shape, cls in SHAPES.items() if issubclass(cls, ClosedLoop)}
     assert closed_loop == {"path", "lane_change"}
     for shape in closed_loop:  # decided during the run: no breakpoints, the fixed step
         scenario = exu_bicycle.load_scenario(SCENARIOS / "double_lane_change.toml") \
             if shape == "lane_change" else exu_bicycle.Scenario().updated(
                 {"steer.shape": "path", "steer.radius": 100.0})
-        assert scenario.steer.breakpoints() is None, shape
+        assert not hasattr(scenario.steer, "breakpoints"), shape
         assert schedule.step_schedule(scenario) == schedule.fixed_schedule(scenario), shape
     assert set(files) == set(SHAPES) - closed_loop  # one file per open-loop shape
     for shape, stem in files.items():
@@ -230,12 +229,10 @@ def test_fixed_mode_and_closed_loop_inputs_get_one_fixed_segment():
     assert schedule.step_schedule(fixed) == schedule.fixed_schedule(fixed)
     assert len(schedule.fixed_schedule(fixed)) == 1 and schedule.fixed_schedule(fixed)[0].count == 700
 
-    @dataclass(frozen=True)
-    class ClosedLoop(Step):  # a manoeuvre decided during the run states no breakpoints
-        def breakpoints(self):
-            return None
-
-    scenario = exu_bicycle.Scenario(name="driver", steer=ClosedLoop())
+    # a closed-loop input (a driver on a circle) is decided during the run: no breakpoints
+    scenario = exu_bicycle.Scenario(name="driver").updated({"steer.shape": "path",
+                                                             "steer.radius": 100.0})
+    assert isinstance(scenario.steer, ClosedLoop)
     assert scenario.simulation.step_schedule == "manoeuvre"
     assert schedule.step_schedule(scenario) == schedule.fixed_schedule(scenario)
     result = exu_bicycle.simulate(scenario)

@@ -66,9 +66,6 @@ class Manoeuvre(KeyTable):
 
     TABLE: ClassVar[str] = "steer"
     SHAPE: ClassVar[str] = ""
-    CLOSED_LOOP: ClassVar[bool] = False
-    """Which protocol the class is (True for :class:`ClosedLoop`), set by the two protocols
-    from their type; ``isinstance(steer, ClosedLoop)`` says the same."""
 
     @property
     def shape(self) -> str:
@@ -105,8 +102,6 @@ class Manoeuvre(KeyTable):
 @dataclass(frozen=True)
 class OpenLoop(Manoeuvre):
     """An open-loop input: δ(t) known before the run, with its corners."""
-
-    CLOSED_LOOP: ClassVar[bool] = False
 
     def steer_angle(self, t, ops=NUMPY):
         """Road-wheel steer angle δ(t) [rad], positive turns left.
@@ -157,18 +152,10 @@ class ClosedLoop(Manoeuvre):
     (:mod:`exu_bicycle.physics.driver`), so there is no δ(t) before it and the solver takes the
     fixed step."""
 
-    CLOSED_LOOP: ClassVar[bool] = True
-
     def reference_path(self, scenario=None):
         """The path the driver follows: ``locate(x, y, hint)``, ``curvature(s)``,
         ``lateral_error(x, y)`` and ``points()`` (:mod:`exu_bicycle.manoeuvres.path`)."""
         raise NotImplementedError
-
-    def breakpoints(self) -> None:
-        """None: no corners known before the run. Kept only for
-        :func:`exu_bicycle.schedule.step_schedule`, which asks it of every input; it is not part
-        of the closed-loop protocol (to go once the schedule asks the type)."""
-        return None
 
 
 def degrees(value: float) -> str:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+from ..manoeuvres import ClosedLoop
 from ..parameters import Scenario
 from ..physics.driver import DriverMemory, steer_command
 from .engine import exu
@@ -13,7 +14,7 @@ from .engine import exu
 def closed_loop(scenario: Scenario) -> bool:
     """Whether the scenario's steer is a driver's, decided during the run (a path to follow),
     rather than an open-loop input δ(t): the model's one test of it."""
-    return bool(scenario.steer.CLOSED_LOOP)
+    return isinstance(scenario.steer, ClosedLoop)
 
 
 class DriverCommand:
