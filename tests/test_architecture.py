@@ -257,3 +257,28 @@ def test_no_part_asks_which_manoeuvre_it_has():
              if "manoeuvres" not in path.relative_to(PACKAGE).parts[:1]
              for line in _shape_tests(path)]
     assert found == []
+
+
+MAX_MODULE_LINES = 400
+MAX_SOLVER_FUNCTION_LINES = 60
+
+
+def test_no_module_is_over_400_lines():
+    """Small modules with one concern each: none of the package is over 400 lines."""
+    long = [f"{path.relative_to(ROOT)}: {count} lines" for path in _python_files()
+            if (count := len(path.read_text(encoding="utf-8").splitlines())) > MAX_MODULE_LINES]
+    assert long == []
+
+
+def test_no_function_of_the_model_or_the_schedule_is_over_60_lines():
+    """The model's build and solves and the step schedule read as small functions (the
+    scheduled solve was one 140-line function with a nested retry loop)."""
+    paths = sorted((PACKAGE / "model").glob("*.py")) + [PACKAGE / "schedule.py"]
+    long = []
+    for path in paths:
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                length = node.end_lineno - node.lineno + 1
+                if length > MAX_SOLVER_FUNCTION_LINES:
+                    long.append(f"{path.relative_to(ROOT)}:{node.lineno} {node.name}: {length}")
+    assert long == []
