@@ -265,6 +265,10 @@ class Simulation(KeyTable):
         ``"manoeuvre"``: solver steps from the steer input's breakpoints and the car's time
         scales (:mod:`exu_bicycle.schedule`), each at most ``max_solver_step``, the output
         interpolated onto the grid; ``"fixed"``: ``solver_step`` throughout.
+    formulation : str
+        ``"three_block"``: the body and two massless tyre blocks on joints, implicit solver;
+        ``"one_body"``: the same equations as one planar rigid body, explicit RK4
+        (:mod:`exu_bicycle.model.one_body`).
     """
 
     end_time: float = key_field(7.0, "s", "simulated time", minimum=0.0, open_minimum=True,
@@ -284,6 +288,9 @@ class Simulation(KeyTable):
                                    "breakpoints and the car's time scales (output interpolated "
                                    "onto the grid) or fixed at the solver step",
                                    choices=("manoeuvre", "fixed"))
+    formulation: str = key_field("three_block", "", "the three-block model (implicit) or its exact "
+                                 "reduction for massless tyre blocks, one rigid body (explicit "
+                                 "RK4)", choices=("three_block", "one_body"))
 
     TABLE: ClassVar[str] = "simulation"
 

@@ -235,9 +235,13 @@ def kinematics_on_grid(scenario: Scenario, histories: dict) -> dict:
     u, v = c * velocity[:, 0] + s * velocity[:, 1], -s * velocity[:, 0] + c * velocity[:, 1]
     r, zero = angular[:, 2], np.zeros(count)
     vehicle = scenario.vehicle
-    front = axle_velocity(u, v, r, vehicle.cog_to_front_axle, scenario.steer.steer_angle(sample))
+    applied = {}
+    if "steer" in histories:  # a driver's (held over each step): at the samples, which are steps
+        applied["steer"] = np.interp(grid, t, histories["steer"][keep][:, 0]).reshape(-1, 1)
+    steer = applied["steer"][:, 0] if applied else scenario.steer.steer_angle(sample)
+    front = axle_velocity(u, v, r, vehicle.cog_to_front_axle, steer)
     rear = axle_velocity(u, v, r, -vehicle.cog_to_rear_axle, 0.0)
-    return {"time": sample,
+    return {"time": sample, **applied,
             "body_position": on_grid[:, 0:3],
             "body_rotation": heading.reshape(-1, 1),
             "body_velocity_local": np.column_stack([u, v, zero]),

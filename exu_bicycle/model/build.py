@@ -94,6 +94,8 @@ class Model:
     bounds: Any = None
     """What a scheduled solve checks after each segment
     (:func:`exu_bicycle.schedule.response_bounds`)."""
+    formulation: str = "three_block"
+    """``simulation.formulation``: this module's model or :mod:`exu_bicycle.model.one_body`'s."""
 
 
 def build_model(scenario: Scenario, graphics: bool = False) -> Model:
@@ -111,7 +113,12 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
     Returns
     -------
     Model
+        With ``simulation.formulation = "one_body"`` the one-body model
+        (:func:`exu_bicycle.model.one_body.build_one_body`).
     """
+    if scenario.simulation.formulation == "one_body":
+        from .one_body import build_one_body  # it builds on this module's helpers
+        return build_one_body(scenario, graphics)
     started = time.perf_counter()
     system = exu.SystemContainer()
     mbs = system.AddSystem()

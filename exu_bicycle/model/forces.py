@@ -141,3 +141,40 @@ def user_functions(scenario: Scenario, laws: dict[str, AxleLaw], ops,
 
     return {"steer": steer_offset, "front": tyre(laws["front"]), "rear": tyre(laws["rear"]),
             "drive": drive}
+
+
+def body_forces(scenario: Scenario, laws: dict[str, AxleLaw], ops, command=None) -> Callable:
+    """Every force of the one-body formulation (:mod:`exu_bicycle.model.one_body`) as one
+    connector user function on the body at the CoG, written once for any math namespace.
+
+    With massless tyre blocks the joints pass each block's force to the body unchanged, so
+    the three-block equations are those of one planar rigid body with the tyre forces applied
+    at the axles (the front one turned by δ). From the body's velocity (u, v) and yaw rate r
+    in its frame (the negated relative velocity: marker 0 is the body), each axle's velocity
+    is :func:`exu_bicycle.physics.tyres.axle_velocity` (front at x = a turned by δ, rear at
+    x = -b), its lateral force F_f, F_r the axle's law, and the drive D
+    (:func:`exu_bicycle.physics.speed_control.longitudinal_force`, with the front pull
+    F_f sin δ at constant or ramped speed, as :func:`user_functions`). Returned in the body
+    frame (Newton-Euler of the planar body, the forces summed about the CoG):
+
+        F_x = D - F_f sin δ,   F_y = F_f cos δ + F_r,   M_z = a F_f cos δ - b F_r.
+    """
+    speed, steer, vehicle = scenario.speed, scenario.steer, scenario.vehicle
+    mass, a, b = vehicle.mass, vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
+    limit = traction_limit(scenario)
+    front, rear = laws["front"], laws["rear"]
+    pulled = speed.mode in ("constant", "ramp")
+
+    def forces(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
+               stiffness, damping, rotJ0, rotJ1, offset):
+        u, v, r = -velocity[0], -velocity[1], -angularVelocity[2]
+        delta = steer.steer_angle(t, ops) if command is None else command.read(ops)
+        cos, sin = ops.cos(delta), ops.sin(delta)
+        front_force = front.lateral(*axle_velocity(u, v, r, a, delta, ops), ops)
+        rear_force = rear.lateral(*axle_velocity(u, v, r, -b, 0.0, ops), ops)
+        pull = front_force * sin if pulled else 0.0
+        drive = longitudinal_force(speed, mass, u, v, r, pull, ops, force_limit=limit, t=t)
+        return [drive - front_force * sin, front_force * cos + rear_force, 0.0, 0.0, 0.0,
+                a * front_force * cos - b * rear_force]
+
+    return forces

@@ -6,7 +6,11 @@ import numpy as np
 from .engine import exu
 
 SOLVER = "Exudyn GeneralizedAlpha (index 3), modified Newton"
-"""The integrator both solves run (:func:`exu_bicycle.model.settings.solver_settings`)."""
+"""The integrator both solves of the three-block model run
+(:func:`exu_bicycle.model.settings.solver_settings`)."""
+SOLVERS = {"three_block": SOLVER,
+           "one_body": "Exudyn RK44 (explicit Runge-Kutta, 4th order), one rigid body"}
+"""The solver info's ``solver`` of each ``simulation.formulation``: integrator and model."""
 
 
 def solver_info(model, *, solver_step: float, solver_steps: int, sensor_rows: str,
@@ -35,13 +39,13 @@ def solver_info(model, *, solver_step: float, solver_steps: int, sensor_rows: st
     Returns
     -------
     dict
-        ``solver``, ``user_functions``, ``exudyn_version``, ``exudyn_module``,
+        ``solver`` (:data:`SOLVERS`: the formulation's integrator and model), ``user_functions``, ``exudyn_version``, ``exudyn_module``,
         ``solver_step_s``, ``output_step_s``, ``solver_steps``, ``sensor_rows``, the schedule's
         entries, ``build_time_s``, ``solve_time_s``, ``newton_iterations``, ``jacobian_updates``.
     """
     simulation = model.scenario.simulation
     return {
-        "solver": SOLVER,
+        "solver": SOLVERS[model.formulation],
         "user_functions": simulation.user_functions,
         "exudyn_version": exu.__version__,
         "exudyn_module": getattr(exu, "_compiledModuleName", "exudynCPP"),

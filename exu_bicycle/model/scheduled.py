@@ -64,6 +64,8 @@ class ScheduledSolve:
         # the run starts from the initial values, which each restart overwrites: kept, put back
         start_state = self._state(INITIAL)
         planned_time = (integration.startTime, integration.endTime, integration.numberOfSteps)
+        for function in self.model.user_functions:  # a driver starts from its initial state
+            getattr(function, "reset", lambda: None)()
         started = time.perf_counter()
         with contextlib.redirect_stdout(io.StringIO()):
             for index, planned in enumerate(self.model.segments):
@@ -157,7 +159,8 @@ class ScheduledSolve:
         self._set_initial(state)
         self.integration.startTime, self.integration.endTime = segment.start, segment.end
         self.integration.numberOfSteps = segment.count
-        self.solver = exu.MainSolverImplicitSecondOrder()
+        explicit = self.model.formulation == "one_body"  # RK4 (settings.timeIntegration)
+        self.solver = exu.MainSolverExplicit() if explicit else exu.MainSolverImplicitSecondOrder()
         self.solver.InitializeSolver(self.mbs, self.settings)
 
     def _close_solver(self) -> None:

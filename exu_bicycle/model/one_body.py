@@ -1,0 +1,114 @@
+"""The one-body formulation (``simulation.formulation = "one_body"``): the three-block bicycle's
+exact reduction for massless tyre blocks, one planar rigid body, explicit RK4. With
+:mod:`.build`, the only module that creates Exudyn items.
+
+The tyre blocks of :mod:`.build` have no mass (``vehicle.tyre_block_mass`` = 0) and sit on
+joints at the axles: each passes its tyre's force to the body at its axle, the front one
+turned by δ, and the joints add nothing else. So the three-block equations are exactly those
+of the body alone (``ObjectRigidBody2D`` at the CoG, mass m, yaw inertia I_z) with the tyre
+forces applied at the axles (:func:`exu_bicycle.model.forces.body_forces`, every force in one
+zero-stiffness ``ObjectConnectorRigidBodySpringDamper`` to ground). The axle force laws come
+from the same seam (:func:`exu_bicycle.model.forces.axle_laws`). Without constraints the
+equations are ODEs, m u̇ = ..., and Exudyn's explicit solvers run them: classical RK4
+(``DynamicSolverType.RK44``) on the step schedule (:mod:`exu_bicycle.schedule`, the segments
+landing on every breakpoint of δ(t), where RK4 is 4th order inside each segment), through
+:class:`exu_bicycle.model.scheduled.ScheduledSolve` with the explicit solver. The sensors are
+:data:`exu_bicycle.model.build.KINEMATICS` every solver step, so the output columns (tyre
+blocks' velocities from the joints' kinematics) are those of the three-block model
+(:func:`exu_bicycle.simulate.kinematics_on_grid`).
+
+A closed-loop steer (a driver) runs its pre-step function before every RK4 step as before
+every implicit step; its run takes the fixed step ``simulation.solver_step`` (the driver's
+sample time), and a sensor records the command.
+"""
+from __future__ import annotations
+
+import time
+
+import exudyn.itemInterface as items
+import numpy as np
+from exudyn.rigidBodyUtilities import RigidBodyInertia
+
+from ..mathops import MATH
+from ..parameters import Scenario
+from ..schedule import Bounds, response_bounds, step_schedule, time_scales
+from .build import KINEMATICS, Model, _sensors, attach
+from .driver import DriverCommand, closed_loop, driver_pre_step
+from .engine import exu
+from .forces import SYMBOLIC, axle_laws, body_forces
+from .graphics import part_graphics
+from .settings import solver_settings
+
+UNBOUNDED = Bounds(rotation=float("inf"), response=None)
+"""A driver's run keeps its fixed step (the driver's sample time): no response check."""
+
+
+def build_one_body(scenario: Scenario, graphics: bool = False) -> Model:
+    """Create and assemble the one-body bicycle for a scenario (module docstring).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    graphics : bool
+        Give the body and ground Exudyn graphics
+        (:func:`exu_bicycle.model.graphics.part_graphics`).
+
+    Returns
+    -------
+    Model
+        ``formulation`` "one_body", ``scheduled`` True (the sensors write
+        :data:`exu_bicycle.model.build.KINEMATICS` every solver step), ``parts`` the body.
+    """
+    started = time.perf_counter()
+    system = exu.SystemContainer()
+    mbs = system.AddSystem()
+    vehicle = scenario.vehicle
+    shapes = part_graphics(scenario) if graphics else {}
+    drawn = {"graphicsDataList": shapes["body"], "show": True} if shapes else {"show": False}
+    inertia = RigidBodyInertia(mass=vehicle.mass, inertiaTensor=vehicle.yaw_inertia * np.eye(3))
+    body = mbs.CreateRigidBody(inertia=inertia, referencePosition=[0.0, 0.0, 0.0],
+                               initialVelocity=[scenario.speed.initial, 0.0, 0.0],
+                               create2D=True, **drawn)
+    ground = mbs.CreateGround(**({"graphicsDataList": shapes["ground"]} if shapes else {}))
+    laws = axle_laws(scenario)
+    extra = {axle: law.states for axle, law in laws.items() if law.states}
+    if extra:
+        raise NotImplementedError(
+            f"axle force laws with their own states are not built yet: {extra}")
+    driven = closed_loop(scenario)
+    symbolic = scenario.simulation.user_functions == "symbolic"
+    command = DriverCommand(symbolic) if driven else None
+    frames = [mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=part)) for part in (body, ground)]
+    zero = np.zeros((6, 6))
+    item = mbs.AddObject(items.ObjectConnectorRigidBodySpringDamper(
+        markerNumbers=frames, stiffness=zero, damping=zero))
+    forces = body_forces(scenario, laws, SYMBOLIC if symbolic else MATH, command)
+    kept = [attach(mbs, item, "springForceTorqueUserFunction", forces, symbolic)]
+
+    planned = scenario.simulation.step_schedule != "fixed" and not driven
+    scales = time_scales(scenario) if planned else None
+    segments = step_schedule(scenario, scales)
+    bounds = response_bounds(scenario, scales) if not driven else UNBOUNDED
+    parts = {"body": body}
+    sensors = _sensors(mbs, parts, KINEMATICS)
+    if driven:
+        kept.append(driver_pre_step(mbs, scenario, body, command))
+        kept.append(_command_sensor(command))
+        sensors["steer"] = mbs.AddSensor(items.SensorUserFunction(
+            sensorNumbers=[sensors["body_position"]], factors=[0.0], storeInternal=True,
+            writeToFile=False, sensorUserFunction=kept[-1]))
+    mbs.Assemble()
+    settings = solver_settings(scenario)
+    settings.timeIntegration.solverType = exu.DynamicSolverType.RK44
+    settings.solution.sensors.writePeriod = 0.0
+    return Model(scenario=scenario, system=system, mbs=mbs, settings=settings, parts=parts,
+                 sensors=sensors, build_time_s=time.perf_counter() - started,
+                 user_functions=kept, segments=segments, scheduled=True, bounds=bounds,
+                 formulation="one_body")
+
+
+def _command_sensor(command: DriverCommand):
+    """A sensor user function that reads the driver's command (the steer it applied)."""
+    def steer(mbs, t, sensorNumbers, factors, configuration):
+        return [command.value]
+    return steer
