@@ -11,11 +11,15 @@ performance page for both). Needs valgrind (on this machine's image); ~1 min a c
 
     python -m benchmarks.bench_instructions [--car critical] [--runs 5]
     python -m benchmarks.bench_instructions --phases [--car critical]
+    python -m benchmarks.bench_instructions --phases --car critical --formulation one_body
 
 ``--phases``: one process under callgrind, one run after the warm-up, cut into parts at marker
 calls (``os.getppid``, ``--dump-before=getppid``): the schedule alone, the model's build (the
 schedule included), the solve, the post-processing (the output grid, columns, spin and force
 records: ``simulate``'s own steps), the RK45 peer, and ``simulate`` end to end.
+
+``--formulation one_body``: the car's run in that ``simulation.formulation`` (the one-body,
+explicit model) instead of the default three-block model; the peer is the same.
 """
 from __future__ import annotations
 
@@ -30,12 +34,18 @@ import tempfile
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
-def one_case(what: str, car: str, runs: int) -> None:
+def _scenario(car: str, formulation: str):
+    import exu_bicycle
+    scenario = exu_bicycle.load_scenario(ROOT / "scenarios" / f"{car}.toml")
+    return scenario.updated({"simulation.formulation": formulation})
+
+
+def one_case(what: str, car: str, runs: int, formulation: str = "three_block") -> None:
     """The process valgrind measures: a warm-up run, then ``runs`` runs of ``what``."""
     sys.path.insert(0, str(ROOT))
     import exu_bicycle
     from tests.references.bicycle_ode import solve_reference
-    scenario = exu_bicycle.load_scenario(ROOT / "scenarios" / f"{car}.toml")
+    scenario = _scenario(car, formulation)
     if what == "fixed":
         scenario = scenario.updated({"simulation.step_schedule": "fixed",
                                      "simulation.max_solver_step": 0.01})
@@ -52,7 +62,7 @@ def one_case(what: str, car: str, runs: int) -> None:
 PHASES = ("schedule", "build", "solve", "post", "rk45", "simulate")
 
 
-def phase_case(car: str) -> None:
+def phase_case(car: str, formulation: str = "three_block") -> None:
     """The process ``--phases`` measures: a warm-up, then each phase between two markers."""
     import importlib
     import os
@@ -61,7 +71,7 @@ def phase_case(car: str) -> None:
     from exu_bicycle import model, schedule
     from tests.references.bicycle_ode import solve_reference
     simulate = importlib.import_module("exu_bicycle.simulate")
-    scenario = exu_bicycle.load_scenario(ROOT / "scenarios" / f"{car}.toml")
+    scenario = _scenario(car, formulation)
 
     def peer():
         solve_reference(scenario, method="RK45", rtol=1e-6, atol=1e-8, break_points=False)
@@ -85,22 +95,24 @@ def phase_case(car: str) -> None:
           f"jacobians {info['jacobian_updates']}")
 
 
-def phases(car: str, folder: pathlib.Path) -> dict:
+def phases(car: str, folder: pathlib.Path, formulation: str = "three_block") -> dict:
     out = folder / "phases.out"
     done = subprocess.run(["valgrind", "--tool=callgrind", "--dump-before=getppid",
                            f"--callgrind-out-file={out}", sys.executable, "-m",
-                           "benchmarks.bench_instructions", "--case", "phases", "--car", car],
+                           "benchmarks.bench_instructions", "--case", "phases", "--car", car,
+                           "--formulation", formulation],
                           cwd=ROOT, check=True, capture_output=True, text=True)
     parts = sorted(folder.glob("phases.out.*"), key=lambda f: int(f.suffix[1:]))
     counts = [int(re.search(r"^(?:summary|totals): (\d+)", f.read_text(), re.M).group(1)) for f in parts]
     return dict(zip(PHASES, counts[1:1 + len(PHASES)])), done.stdout.strip()
 
 
-def instructions(what: str, car: str, runs: int, folder: pathlib.Path) -> int:
+def instructions(what: str, car: str, runs: int, folder: pathlib.Path,
+                 formulation: str = "three_block") -> int:
     out = folder / f"{what}.{runs}.out"
     subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", sys.executable,
                     "-m", "benchmarks.bench_instructions", "--case", what, "--car", car,
-                    "--runs", str(runs)], cwd=ROOT, check=True, capture_output=True)
+                    "--runs", str(runs), "--formulation", formulation], cwd=ROOT, check=True, capture_output=True)
     return int(re.search(r"^summary: (\d+)", out.read_text(), re.M).group(1))
 
 
@@ -110,18 +122,20 @@ def main(argv=None):
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--phases", action="store_true",
                         help="instructions of each phase of one run (module docstring)")
+    parser.add_argument("--formulation", default="three_block", choices=("three_block", "one_body"),
+                        help="the model's simulation.formulation (module docstring)")
     parser.add_argument("--case", choices=("manoeuvre", "fixed", "rk45", "phases"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.case == "phases":
-        return phase_case(args.car)
+        return phase_case(args.car, args.formulation)
     if args.case:
-        return one_case(args.case, args.car, args.runs)
+        return one_case(args.case, args.car, args.runs, args.formulation)
     if shutil.which("valgrind") is None:
         sys.exit("bench_instructions: valgrind is not on the PATH")
     if args.phases:
         with tempfile.TemporaryDirectory() as folder:
-            counts, solver = phases(args.car, pathlib.Path(folder))
-        print(f"# {args.car}: instructions of each phase of one run (callgrind, after a warm-up); {solver}")
+            counts, solver = phases(args.car, pathlib.Path(folder), args.formulation)
+        print(f"# {args.car} ({args.formulation}): instructions of each phase of one run (callgrind, after a warm-up); {solver}")
         for name, count in counts.items():
             print(f"{name:9s} {count / 1e6:7.2f} M")
         run = counts["build"] + counts["solve"] + counts["post"]
@@ -131,9 +145,10 @@ def main(argv=None):
     per_run = {}
     with tempfile.TemporaryDirectory() as folder:
         for what in ("manoeuvre", "fixed", "rk45"):
-            counts = [instructions(what, args.car, n, pathlib.Path(folder)) for n in (0, args.runs)]
+            counts = [instructions(what, args.car, n, pathlib.Path(folder), args.formulation)
+                      for n in (0, args.runs)]
             per_run[what] = (counts[1] - counts[0]) / args.runs
-    print(f"# {args.car}: instructions of one run (callgrind, {args.runs} runs after a warm-up)")
+    print(f"# {args.car} ({args.formulation}): instructions of one run (callgrind, {args.runs} runs after a warm-up)")
     for what, count in per_run.items():
         print(f"{what:10s} {count / 1e6:7.1f} M  ratio to RK45 {count / per_run['rk45']:.2f}")
 

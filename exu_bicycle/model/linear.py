@@ -52,7 +52,9 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     both are put back afterwards, as is the current state, which Exudyn's static solver
     overwrites with the initial values (the model solves and linearises as before). The result
     is expressed in the body's own coordinates, δq_body = N_bᵀ z (N_b the body's three
-    columns of N): M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D.
+    columns of N): M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D. The one-body model
+    (:mod:`exu_bicycle.model.one_body`) has no joints: Exudyn returns M, K, D in the body's
+    coordinates themselves (N = I).
 
     Parameters
     ----------
@@ -108,8 +110,11 @@ def _nullspace_matrices(model, chosen, time: float):
         mbs.systemData.SetSystemState(chosen, configuration.Initial)
         statics.loadStepStart = float(time)
         with contextlib.redirect_stdout(io.StringIO()):
-            mass, stiffness, damping, _, nullspace = mbs.ComputeLinearizedSystem(
+            matrices = mbs.ComputeLinearizedSystem(
                 model.settings, projectIntoConstraintNullspace=True, returnConstraintNullspace=True)
+        if len(matrices) == 3:  # no joints (the one-body formulation): the coordinates are z
+            matrices = (*matrices, None, np.eye(mbs.systemData.ODE2Size()))
+        mass, stiffness, damping, _, nullspace = matrices
     finally:
         statics.loadStepStart = start
         mbs.systemData.SetSystemState(initial, configuration.Initial)

@@ -31,13 +31,20 @@ from exudyn.rigidBodyUtilities import RigidBodyInertia
 
 from ..mathops import MATH
 from ..parameters import Scenario
-from ..schedule import Bounds, response_bounds, step_schedule, time_scales
+from ..physics.speed_control import SPEED_GAIN
+from ..schedule import Bounds, refined, response_bounds, step_schedule, time_scales
 from .build import KINEMATICS, Model, _sensors, attach
 from .driver import DriverCommand, closed_loop, driver_pre_step
 from .engine import exu
 from .forces import SYMBOLIC, axle_laws, body_forces
 from .graphics import part_graphics
 from .settings import solver_settings
+
+SPEED_STEP = 1.0
+"""h·k_u of a one-body step at controlled speed (``speed.mode`` constant or ramp): RK4 follows
+the speed controller's mode -k_u (k_u = :data:`exu_bicycle.physics.speed_control.SPEED_GAIN`)
+to (h k_u)^5 / 120 a step; the implicit schedule's 0.1 s steps (h k_u = 2) left the ramp
+scenario's speed 0.01 m/s and its yaw rate 0.005 deg/s off the independent ODE."""
 
 UNBOUNDED = Bounds(rotation=float("inf"), response=None)
 """A driver's run keeps its fixed step (the driver's sample time): no response check."""
@@ -88,6 +95,8 @@ def build_one_body(scenario: Scenario, graphics: bool = False) -> Model:
     planned = scenario.simulation.step_schedule != "fixed" and not driven
     scales = time_scales(scenario) if planned else None
     segments = step_schedule(scenario, scales)
+    if scenario.speed.mode in ("constant", "ramp") and not driven:
+        segments = tuple(refined(segment, SPEED_STEP / SPEED_GAIN) for segment in segments)
     bounds = response_bounds(scenario, scales) if not driven else UNBOUNDED
     parts = {"body": body}
     sensors = _sensors(mbs, parts, KINEMATICS)

@@ -162,6 +162,19 @@ class ScheduledSolve:
         explicit = self.model.formulation == "one_body"  # RK4 (settings.timeIntegration)
         self.solver = exu.MainSolverExplicit() if explicit else exu.MainSolverImplicitSecondOrder()
         self.solver.InitializeSolver(self.mbs, self.settings)
+        if explicit:  # its start row's accelerations (the implicit solver computes them)
+            self.mbs.systemData.SetODE2Coordinates_tt(coordinates=self._accelerations(),
+                                                      configuration=CURRENT)
+
+    def _accelerations(self) -> np.ndarray:
+        """The one body's accelerations at the current state, q'' = M⁻¹ f(q, q', t), f from
+        the explicit solver's right-hand side, M = diag(m, m, I_z) of the one node (x, y, ψ):
+        an explicit solver leaves them 0 at its start (the Hermite spline needs them).
+        (``ComputeMassMatrix`` would overwrite the solver's factorised mass matrix.)"""
+        self.solver.ComputeODE2RHS(self.mbs)
+        vehicle = self.model.scenario.vehicle
+        return np.asarray(self.solver.GetSystemResidual()) / np.array(
+            [vehicle.mass, vehicle.mass, vehicle.yaw_inertia])
 
     def _close_solver(self) -> None:
         """Keep the current solver's accepted rows (read once: a restart clears them), add its
