@@ -27,7 +27,10 @@ body mass: the axle loads do not include the tyre blocks).
 The longitudinal force F_x is the drive law F - c_d u |u|, or at constant speed the force
 that makes du/dt = k (u0 - u) in the first equation,
 F_x = M (k (u0 - u) - r v - c r^2) + F_yf sin(delta), clipped to +-mu m g: the tyres cannot
-transmit more (k = 20 1/s as docs/scenarios.md states).
+transmit more (k = 20 1/s as docs/scenarios.md states). The speed ramp (docs/scenarios.md,
+"Speed control") is that controller following u_0(t) = u_i + min(rate max(t - t_r, 0),
+u_end - u_i) with du_0/dt fed forward: F_x = M (du_0/dt + k (u_0 - u) - r v - c r^2) +
+F_yf sin(delta), clipped the same way.
 Only the scenario's numbers are read from the package. The benchmark uses the same
 function as "a user's own scipy ODE" (RK45, one call, no break points).
 """
@@ -92,6 +95,17 @@ def body_accelerations(m, iz, a, b, tyre_block_mass, u, v, r, fx, fy, n):
     return fx / big_m + r * v + c * r * r, p - c * r_dot, r_dot
 
 
+def speed_reference(spd, t):
+    """u_0(t) [m/s] and du_0/dt [m/s^2] the speed controller follows (module docstring):
+    the initial speed held, or the speed ramp."""
+    if spd.mode != "ramp":
+        return spd.initial, 0.0
+    rise = spd.ramp_rate * max(t - spd.ramp_start, 0.0)
+    if rise >= spd.ramp_end_speed - spd.initial:
+        return spd.ramp_end_speed, 0.0
+    return spd.initial + rise, (spd.ramp_rate if t > spd.ramp_start else 0.0)
+
+
 def right_hand_side(scenario, delta):
     """rhs(t, s) of the six ODEs, s = (x, y, psi, u, v, r), for the steer delta(t) [rad]
     (the module docstring's equations)."""
@@ -114,7 +128,8 @@ def right_hand_side(scenario, delta):
         if drive:
             fx = spd.drive_force - spd.drag_coefficient * u * abs(u)
         else:  # hold u: the force that makes du/dt = k (u0 - u), within what friction allows
-            fx = big_m * (SPEED_GAIN * (spd.initial - u) - r * v - c * r * r) + fyf * sd
+            target, rate = speed_reference(spd, t)
+            fx = big_m * (rate + SPEED_GAIN * (target - u) - r * v - c * r * r) + fyf * sd
             fx = min(max(fx, -traction), traction)
         u_dot, v_dot, r_dot = body_accelerations(m, iz, a, b, m_t, u, v, r, fx - fyf * sd,
                                                  fyf * cd + fyr, a * fyf * cd - b * fyr)
@@ -130,6 +145,9 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
     """
     spd, sim = scenario.speed, scenario.simulation
     delta, corners = steer_input(scenario)
+    if spd.mode == "ramp":  # the speed ramp's corners: du_0/dt jumps
+        corners = [*corners, spd.ramp_start,
+                   spd.ramp_start + (spd.ramp_end_speed - spd.initial) / spd.ramp_rate]
     rhs = right_hand_side(scenario, delta)
 
     grid = np.arange(sim.sample_count) * sim.output_step
@@ -150,3 +168,34 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
             state = sol.sol(t1)
     return {"time_s": grid, "yaw_rate_deg_s": np.degrees(out[5]), "forward_speed_m_s": out[3],
             "x_m": out[0], "y_m": out[1], "sideslip_deg": np.degrees(np.arctan2(out[4], out[3]))}
+
+
+def solve_driven_reference(scenario):
+    """The yaw rate [deg/s] and forward speed [m/s] on the output grid of a closed-loop run
+    (a driver, ``steer.shape`` path or lane_change), the ODEs above integrated step by step.
+
+    The driver (the package's ``physics.driver.steer_command``: the input, as ``steer_input``
+    takes the package's steer functions) is sampled as the model samples it: once per solver
+    step h = ``simulation.solver_step``, from the state at the step's start, its command held
+    over the step (a zero-order hold); each step is one DOP853 solve at rtol = atol = 1e-10.
+    """
+    from exu_bicycle.physics.driver import DriverMemory, steer_command
+    sim = scenario.simulation
+    h = sim.solver_step
+    path = scenario.steer.reference_path(scenario)
+    command, memory = [0.0], DriverMemory()
+    rhs = right_hand_side(scenario, lambda t: command[0])
+    state = np.array([0.0, 0.0, 0.0, scenario.speed.initial, 0.0, 0.0])
+    rows = [state]
+    for k in range(int(round(sim.end_time / h))):
+        x, y, psi, u = state[:4]
+        command[0], memory = steer_command(scenario.driver, scenario.vehicle.wheelbase, path,
+                                           x, y, psi, u, memory, h)
+        sol = solve_ivp(rhs, (k * h, (k + 1) * h), state, method="DOP853", rtol=1e-10, atol=1e-10)
+        assert sol.success, sol.message
+        state = sol.y[:, -1]
+        rows.append(state)
+    every = int(round(sim.output_step / h))
+    out = np.array(rows)[::every].T
+    return {"time_s": np.arange(out.shape[1]) * sim.output_step,
+            "yaw_rate_deg_s": np.degrees(out[5]), "forward_speed_m_s": out[3]}
