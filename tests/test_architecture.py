@@ -170,3 +170,19 @@ def test_data_flows_one_way_between_the_parts():
 def test_every_module_is_in_a_part():
     for path in _python_files():
         _layer(_module_name(path))
+
+
+BUILDERS = ["exu_bicycle/model/build.py", "exu_bicycle/model/one_body.py"]
+"""The only modules that create Exudyn items (``mbs.Add...``, ``mbs.Create...``): the
+three-block model and the one-body formulation."""
+
+
+def test_only_the_build_modules_create_exudyn_items():
+    creators = set()
+    for path in _python_files():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+                    and node.func.attr in ("AddObject", "AddNode", "AddMarker", "AddLoad",
+                                           "AddSensor", "CreateRigidBody", "CreateGround")):
+                creators.add(str(path.relative_to(ROOT)))
+    assert sorted(creators) == BUILDERS

@@ -1,8 +1,9 @@
 """The Exudyn model of the three-block bicycle, one concern a module:
 
 - :mod:`.engine`: Exudyn, imported once (the fast module unless someone chose);
-- :mod:`.build`: the bodies, joints, markers, loads and sensors (:func:`build_model`): the only
-  module that creates Exudyn items;
+- :mod:`.build`: the bodies, joints, markers, loads and sensors (:func:`build_model`); with
+  :mod:`.one_body` (``simulation.formulation = "one_body"``: one rigid body, explicit RK4) the
+  only modules that create Exudyn items;
 - :mod:`.forces`: the user functions and the seam for the axle force law (:func:`.forces.axle_law`,
   the one place the tyre model × axle × transient is chosen);
 - :mod:`.driver`: the closed-loop steer (:func:`.driver.closed_loop`; the driver's pre-step

@@ -1,5 +1,6 @@
-"""The three-block Exudyn bicycle: the only module that creates Exudyn items (bodies, joints,
-markers, loads, sensors).
+"""The three-block Exudyn bicycle: with :mod:`.one_body` (its one-body reduction,
+``simulation.formulation = "one_body"``) the only modules that create Exudyn items (bodies,
+joints, markers, loads, sensors).
 
 The study's ADAMS model (the three-part bicycle of the report "Steering response of a
 system": a body and two massless tyre blocks), in Exudyn terms:
