@@ -9,9 +9,11 @@ References, independent of the package's model code:
 - a three-block run at a fine fixed step (0.001 s), model against model.
 
 The bars, from the measured errors (``pytest -s`` prints them): against the ODE the one-body
-model is at most 2.5e-4 deg/s off on every shipped scenario (under.toml; the controlled-speed
-ramp.toml 2.3e-4) and 4.3e-4 m/s in speed (ramp.toml); the bar is 0.001 deg/s (4x the
-largest, well inside the issue's 0.005) and 0.002 m/s. The three-block model at its default
+model is at most 6.0e-4 deg/s off on every shipped scenario (critical.toml, whose steps the
+one-body rotation bound lengthens: 1.0e-4 at the implicit schedule's; then under.toml 2.5e-4,
+the controlled-speed ramp.toml 2.3e-4) and 4.3e-4 m/s in speed (ramp.toml); the bar is
+0.001 deg/s (the largest and its error growth at 1.25x longer steps, 1.1e-3 at 1.75x the
+implicit rotation bound; a fifth of the issue's 0.005) and 0.002 m/s. The three-block model at its default
 steps is 0.008-0.016 deg/s off the same ODE on the study's cars, at the fine fixed step still
 up to 0.004 deg/s (its Newton tolerance, not the step), so a model-against-model bar is
 0.005 deg/s, on scenarios where the fine three-block run is within 0.001 of the ODE.
@@ -146,3 +148,11 @@ def test_a_driven_one_body_run_records_the_applied_steer():
     three = exu_bicycle.simulate(scenario)
     assert np.abs(one["steer_deg"]).max() > 1.0  # the driver steered
     assert np.abs(one["steer_deg"] - three["steer_deg"]).max() < 0.2  # the same lane change
+
+
+@pytest.mark.parametrize("name", ["critical", "double_lane_change"])
+def test_plain_python_user_functions_give_the_symbolic_answer(name):
+    scenario = _scenario(name, {**ONE_BODY, "simulation.end_time": 3.0})
+    symbolic = exu_bicycle.simulate(scenario)["yaw_rate_deg_s"]
+    python = exu_bicycle.simulate(scenario.updated({"simulation.user_functions": "python"}))
+    assert np.abs(python["yaw_rate_deg_s"] - symbolic).max() <= 1e-9

@@ -11,7 +11,8 @@ zero-stiffness ``ObjectConnectorRigidBodySpringDamper`` to ground). The axle for
 from the same seam (:func:`exu_bicycle.model.forces.axle_laws`). Without constraints the
 equations are ODEs, m u̇ = ..., and Exudyn's explicit solvers run them: classical RK4
 (``DynamicSolverType.RK44``) on the step schedule (:mod:`exu_bicycle.schedule`, the segments
-landing on every breakpoint of δ(t), where RK4 is 4th order inside each segment), through
+landing on every breakpoint of δ(t), where RK4 is 4th order inside each segment; two bounds of
+its own, :data:`SPEED_STEP` and :data:`ROTATION_STEP`), through
 :class:`exu_bicycle.model.scheduled.ScheduledSolve` with the explicit solver. The sensors are
 :data:`exu_bicycle.model.build.KINEMATICS` every solver step, so the output columns (tyre
 blocks' velocities from the joints' kinematics) are those of the three-block model
@@ -32,6 +33,7 @@ from exudyn.rigidBodyUtilities import RigidBodyInertia
 from ..mathops import MATH
 from ..parameters import Scenario
 from ..physics.speed_control import SPEED_GAIN
+from .. import schedule
 from ..schedule import Bounds, refined, response_bounds, step_schedule, time_scales
 from .build import KINEMATICS, Model, _sensors, attach
 from .driver import DriverCommand, closed_loop, driver_pre_step
@@ -45,6 +47,13 @@ SPEED_STEP = 1.0
 the speed controller's mode -k_u (k_u = :data:`exu_bicycle.physics.speed_control.SPEED_GAIN`)
 to (h k_u)^5 / 120 a step; the implicit schedule's 0.1 s steps (h k_u = 2) left the ramp
 scenario's speed 0.01 m/s and its yaw rate 0.005 deg/s off the independent ODE."""
+
+ROTATION_STEP = 1.5 * schedule.ROTATION_STEP
+"""h·|r|^(3/2) [s (rad/s)^(3/2)] of a one-body step (the schedule's rule 5, 0.0825 instead of
+the implicit solver's 0.055: RK4's error from the turning velocities is of higher order).
+Measured against the independent ODE (max yaw-rate error, steps of a 7 s run): critical
+1.0e-4 °/s, 190 steps at 0.055; 6.0e-4, 151 at 0.0825; 1.7e-3, 137 at 0.11; over 7.6e-6, 354;
+3.9e-5, 260; 1.3e-4, 217; baseline 1.3e-4 (200 steps) at 0.0825."""
 
 UNBOUNDED = Bounds(rotation=float("inf"), response=None)
 """A driver's run keeps its fixed step (the driver's sample time): no response check."""
@@ -97,7 +106,8 @@ def build_one_body(scenario: Scenario, graphics: bool = False) -> Model:
     segments = step_schedule(scenario, scales)
     if scenario.speed.mode in ("constant", "ramp") and not driven:
         segments = tuple(refined(segment, SPEED_STEP / SPEED_GAIN) for segment in segments)
-    bounds = response_bounds(scenario, scales) if not driven else UNBOUNDED
+    bounds = (Bounds(rotation=ROTATION_STEP, response=response_bounds(scenario, scales).response)
+              if not driven else UNBOUNDED)
     parts = {"body": body}
     sensors = _sensors(mbs, parts, KINEMATICS)
     if driven:
