@@ -33,7 +33,7 @@ from exudyn.rigidBodyUtilities import RigidBodyInertia
 from ..mathops import MATH
 from ..parameters import Scenario
 from ..physics.speed_control import SPEED_GAIN
-from .. import schedule
+from ..schedule import ROTATION_STEP as SCHEDULE_ROTATION_STEP
 from ..schedule import Bounds, refined, response_bounds, step_schedule, time_scales
 from .build import KINEMATICS, Model, _sensors, attach
 from .driver import DriverCommand, closed_loop, driver_pre_step
@@ -48,7 +48,7 @@ the speed controller's mode -k_u (k_u = :data:`exu_bicycle.physics.speed_control
 to (h k_u)^5 / 120 a step; the implicit schedule's 0.1 s steps (h k_u = 2) left the ramp
 scenario's speed 0.01 m/s and its yaw rate 0.005 deg/s off the independent ODE."""
 
-ROTATION_STEP = 1.5 * schedule.ROTATION_STEP
+ROTATION_STEP = 1.5 * SCHEDULE_ROTATION_STEP
 """h·|r|^(3/2) [s (rad/s)^(3/2)] of a one-body step (the schedule's rule 5, 0.0825 instead of
 the implicit solver's 0.055: RK4's error from the turning velocities is of higher order).
 Measured against the independent ODE (max yaw-rate error, steps of a 7 s run): critical
