@@ -206,3 +206,14 @@ def test_output_grid_and_columns(study_file):
     b = scenario.vehicle.cog_to_rear_axle
     np.testing.assert_allclose(np.radians(result["slip_angle_rear_deg"]),
                                np.arctan2(v - b * r, u), atol=1e-5)
+
+
+def test_a_car_on_tyre_files_matches_the_independent_ode():
+    """The shipped sedan on a PAC2002 file (tyres.model = "tir", two tyres per axle, the right
+    one mirrored): the reference ODE computes its axle force from the published equations with
+    its own reading of the file (tests/references/pacejka_reference.py). Measured 0.0019 deg/s
+    (peak 9.05 deg/s); the bar is the model's step-size bar of the other cars."""
+    scenario = exu_bicycle.load_scenario(SCENARIOS / "tir_sedan.toml")
+    result, reference, error = _compare_with_ode(scenario)
+    assert error.max() < ODE_TOLERANCE_DEG_S, f"max error {error.max():.4f} deg/s"
+    assert result["yaw_rate_deg_s"].max() > 5.0  # it turns

@@ -20,51 +20,12 @@ from scipy.optimize import minimize_scalar
 from exu_bicycle.mathops import MATH, NUMPY
 from exu_bicycle.physics import pacejka
 from exu_bicycle.tyre_files import TyreFileError, read_tir
+from tests.references.pacejka_reference import coefficients, reference
 
 DATA = pathlib.Path(__file__).resolve().parents[1] / "data" / "tyres"
 PUBLIC = ["Sedan_Pac02Tire.tir", "mf_185_80R14.tir", "335_65R22_5_G275MSA_40psi.tir"]
 ALPHA = np.radians(np.linspace(-15.0, 15.0, 121))  # 0.25 deg apart, 0 included
 LOADS = np.linspace(0.3, 2.0, 18)  # x FNOMIN
-
-
-def coefficients(text: str) -> dict:
-    """The test's own reading of a .tir file: every ``KEY = number`` line."""
-    values = {}
-    for line in text.splitlines():
-        match = re.match(r"\s*([A-Z][A-Z0-9_]*)\s*=\s*([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?)", line)
-        if match:
-            values[match[1]] = float(match[2])
-    return values
-
-
-def reference(p: dict, alpha, fz, mf6: bool = False):
-    """F_y [N] and its parts from the published equations (module docstring)."""
-    lam = lambda key: p.get(key, 1.0)  # noqa: E731 - scaling factors default to 1
-    fz0 = p["FNOMIN"] * lam("LFZO")                                     # (4.E1)
-    dfz = (fz - fz0) / fz0                                              # (4.E2a)
-    dpi = (p["INFLPRES"] - p["NOMPRES"]) / p["NOMPRES"] if mf6 and "INFLPRES" in p else 0.0
-    shy = (p["PHY1"] + p["PHY2"] * dfz) * lam("LHY")                    # (4.E27), gamma = 0
-    lmu = lam("LMUY")
-    lmu_shift = 10 * lmu / (1 + 9 * lmu) if mf6 else lmu                # (4.E8) for MF 6.x
-    svy = fz * (p["PVY1"] + p["PVY2"] * dfz) * lam("LVY") * lmu_shift   # (4.E29)
-    alpha_y = alpha + shy                                               # (4.E20)
-    cy = p["PCY1"] * lam("LCY")                                         # (4.E21)
-    muy = (p["PDY1"] + p["PDY2"] * dfz) * lmu                           # (4.E23)
-    if mf6:
-        muy = muy * (1 + p.get("PPY3", 0) * dpi + p.get("PPY4", 0) * dpi ** 2)
-    dy = muy * fz                                                       # (4.E22)
-    ey = np.minimum((p["PEY1"] + p["PEY2"] * dfz) * (1 - p["PEY3"] * np.sign(alpha_y))
-                    * lam("LEY"), 1.0)                                  # (4.E24)
-    if mf6:
-        ky = (p["PKY1"] * fz0 * (1 + p.get("PPY1", 0) * dpi)
-              * np.sin(p["PKY4"] * np.arctan(fz / (p["PKY2"] * fz0 * (1 + p.get("PPY2", 0) * dpi))))
-              * lam("LKY"))
-    else:
-        ky = p["PKY1"] * fz0 * np.sin(2 * np.arctan(fz / (p["PKY2"] * fz0))) * lam("LKY")  # (4.E25)
-    by = ky / (cy * dy)                                                 # (4.E26)
-    u = by * alpha_y
-    fy = dy * np.sin(cy * np.arctan(u - ey * (u - np.arctan(u)))) + svy  # (4.E19)
-    return fy, {"shy": shy, "svy": svy, "ky": ky, "dy": dy, "by": by, "cy": cy, "ey": ey}
 
 
 def _public(name):

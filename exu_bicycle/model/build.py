@@ -1,5 +1,6 @@
-"""The three-block Exudyn bicycle: the only module that creates Exudyn items (bodies, joints,
-markers, loads, sensors).
+"""The three-block Exudyn bicycle: with :mod:`.one_body` (its one-body reduction,
+``simulation.formulation = "one_body"``) the only modules that create Exudyn items (bodies,
+joints, markers, loads, sensors).
 
 The study's ADAMS model (the three-part bicycle of the report "Steering response of a
 system": a body and two massless tyre blocks), in Exudyn terms:
@@ -94,6 +95,8 @@ class Model:
     bounds: Any = None
     """What a scheduled solve checks after each segment
     (:func:`exu_bicycle.schedule.response_bounds`)."""
+    formulation: str = "three_block"
+    """``simulation.formulation``: this module's model or :mod:`exu_bicycle.model.one_body`'s."""
 
 
 def build_model(scenario: Scenario, graphics: bool = False) -> Model:
@@ -111,7 +114,12 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
     Returns
     -------
     Model
+        With ``simulation.formulation = "one_body"`` the one-body model
+        (:func:`exu_bicycle.model.one_body.build_one_body`).
     """
+    if scenario.simulation.formulation == "one_body":
+        from .one_body import build_one_body  # it builds on this module's helpers
+        return build_one_body(scenario, graphics)
     started = time.perf_counter()
     system = exu.SystemContainer()
     mbs = system.AddSystem()

@@ -64,6 +64,8 @@ class ScheduledSolve:
         # the run starts from the initial values, which each restart overwrites: kept, put back
         start_state = self._state(INITIAL)
         planned_time = (integration.startTime, integration.endTime, integration.numberOfSteps)
+        for function in self.model.user_functions:  # a driver starts from its initial state
+            getattr(function, "reset", lambda: None)()
         started = time.perf_counter()
         with contextlib.redirect_stdout(io.StringIO()):
             for index, planned in enumerate(self.model.segments):
@@ -157,8 +159,22 @@ class ScheduledSolve:
         self._set_initial(state)
         self.integration.startTime, self.integration.endTime = segment.start, segment.end
         self.integration.numberOfSteps = segment.count
-        self.solver = exu.MainSolverImplicitSecondOrder()
+        explicit = self.model.formulation == "one_body"  # RK4 (settings.timeIntegration)
+        self.solver = exu.MainSolverExplicit() if explicit else exu.MainSolverImplicitSecondOrder()
         self.solver.InitializeSolver(self.mbs, self.settings)
+        if explicit:  # its start row's accelerations (the implicit solver computes them)
+            self.mbs.systemData.SetODE2Coordinates_tt(coordinates=self._accelerations(),
+                                                      configuration=CURRENT)
+
+    def _accelerations(self) -> np.ndarray:
+        """The one body's accelerations at the current state, q'' = M⁻¹ f(q, q', t), f from
+        the explicit solver's right-hand side, M = diag(m, m, I_z) of the one node (x, y, ψ):
+        an explicit solver leaves them 0 at its start (the Hermite spline needs them).
+        (``ComputeMassMatrix`` would overwrite the solver's factorised mass matrix.)"""
+        self.solver.ComputeODE2RHS(self.mbs)
+        vehicle = self.model.scenario.vehicle
+        return np.asarray(self.solver.GetSystemResidual()) / np.array(
+            [vehicle.mass, vehicle.mass, vehicle.yaw_inertia])
 
     def _close_solver(self) -> None:
         """Keep the current solver's accepted rows (read once: a restart clears them), add its
