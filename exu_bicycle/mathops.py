@@ -1,7 +1,7 @@
 """Math namespaces, so each physics formula is written once and evaluated three ways.
 
 The tyre, steer and speed-control formulas take an ``ops`` argument with the functions
-they need (``sin, cos, atan, atan2, abs, exp, minimum, maximum, where, interp``):
+they need (``sin, cos, atan, atan2, abs, exp, sqrt, minimum, maximum, where, interp``):
 
 - :data:`NUMPY` - vectorised, for post-processing, plots and theory (the default);
 - :data:`MATH` - scalar ``math`` functions, for plain-Python Exudyn user functions, where
@@ -11,6 +11,8 @@ they need (``sin, cos, atan, atan2, abs, exp, minimum, maximum, where, interp``)
 ``where(condition, a, b)`` is a branch that also works on a symbolic condition (a Python
 ``if`` on a symbolic time would be decided once, when the function is recorded);
 ``interp(x, xs, ys)`` is linear interpolation clamped at both ends (``numpy.interp``).
+``sqrt`` is used only by the not-yet-wired limit physics (:mod:`exu_bicycle.physics.combined_slip`,
+the friction ellipse); the symbolic namespace gets Exudyn's ``symbolic.sqrt`` when it is wired.
 """
 from __future__ import annotations
 
@@ -59,8 +61,8 @@ def interp_bisection(ops):
 
 
 NUMPY = SimpleNamespace(sin=np.sin, cos=np.cos, atan=np.arctan, atan2=np.arctan2, abs=np.abs,
-                        exp=np.exp, minimum=np.minimum, maximum=np.maximum, where=np.where,
+                        exp=np.exp, sqrt=np.sqrt, minimum=np.minimum, maximum=np.maximum, where=np.where,
                         interp=np.interp)
 MATH = SimpleNamespace(sin=math.sin, cos=math.cos, atan=math.atan, atan2=math.atan2, abs=abs,
-                       exp=math.exp, minimum=min, maximum=max,
+                       exp=math.exp, sqrt=math.sqrt, minimum=min, maximum=max,
                        where=lambda condition, a, b: a if condition else b, interp=interp_scalar)

@@ -63,6 +63,30 @@ class Vehicle(KeyTable):
         2.0, "-", "tyres on each axle, a whole number (tyres.model = \"tir\": the axle is that "
         "many file tyres at their share of the static axle load, half mirrored)", minimum=1.0,
         maximum=4.0)
+    cog_height: float = key_field(
+        0.0, "m", "h, CoG height above the ground; 0 (the study's planar car): no load "
+        "transfer at all, whatever the other height keys say", minimum=0.0, maximum=3.0)
+    track_front: float = key_field(1.4, "m", "front track t_f (a small hatchback; the study "
+                                   "has none): lateral load transfer", minimum=0.5, maximum=3.0)
+    track_rear: float = key_field(1.4, "m", "rear track t_r (a small hatchback; the study has "
+                                  "none): lateral load transfer", minimum=0.5, maximum=3.0)
+    roll_centre_height_front: float = key_field(
+        0.0, "m", "front roll-centre height h_rf (0: all lateral transfer elastic); <= h when "
+        "h > 0", minimum=0.0, maximum=3.0)
+    roll_centre_height_rear: float = key_field(
+        0.0, "m", "rear roll-centre height h_rr (0: all lateral transfer elastic); <= h when "
+        "h > 0", minimum=0.0, maximum=3.0)
+    roll_stiffness_front_share: float = key_field(
+        0.6, "-", "front share of the roll stiffness K_phi_f / K_phi (a front-engined car's "
+        "typical 0.6; the study has none): the elastic lateral transfer", minimum=0.0,
+        maximum=1.0)
+    driven_axle: str = key_field(
+        "body", "", "which axle carries the speed controller's force: \"body\" (the study's "
+        "ACCELERATION_F: a force on the body at the CoG, no tyre carries it) or the tyres of "
+        "\"front\", \"rear\" or \"all\"", choices=("body", "front", "rear", "all"))
+    brake_front_share: float = key_field(
+        0.7, "-", "front axle's share of a braking force (a typical passenger car's 0.7; the "
+        "study has no brakes)", minimum=0.0, maximum=1.0)
 
     TABLE: ClassVar[str] = "vehicle"
 
@@ -74,6 +98,14 @@ class Vehicle(KeyTable):
         if self.tyres_per_axle != round(self.tyres_per_axle):
             raise ScenarioError("expected a whole number of tyres, 1 to 4",
                                 key="vehicle.tyres_per_axle", value=tidy(self.tyres_per_axle))
+        if self.cog_height > 0.0:
+            for axle in ("front", "rear"):
+                height = getattr(self, f"roll_centre_height_{axle}")
+                if height > self.cog_height:
+                    raise ScenarioError(
+                        f"a roll centre above the CoG (h = {self.cog_height:g} m) would roll "
+                        f"the body into the turn; expected at most h",
+                        key=f"vehicle.roll_centre_height_{axle}", value=tidy(height))
 
     @property
     def tyre_count(self) -> int:
