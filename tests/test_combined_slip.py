@@ -1,0 +1,202 @@
+"""Combined slip (exu_bicycle.physics.combined_slip, .longitudinal_slip) against an
+implementation this test writes from the published equations of Pacejka, *Tire and Vehicle
+Dynamics*, 2nd ed., sec. 4.3.2 ((4.E9)-(4.E18) pure longitudinal, (4.E50)-(4.E67) combined
+slip, PAC2002 / MF 5.2 at zero camber) on Chrono's public 185/80 R14 file, with the test's
+own reading of the file (tests.test_pacejka's, with its independent pure-slip F_y0); and
+physical checks: F_y(α, κ = 0) is the pure-slip F_y, |F_y| falls as |κ| grows, the ellipse
+at F_x = 0 is F_y0 and 0 at the limit, the slip ratio found gives back the force asked for.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from exu_bicycle.mathops import MATH, NUMPY
+from exu_bicycle.physics import combined_slip, longitudinal_slip, pacejka
+from tests.test_pacejka import _public, reference
+
+VAN = "mf_185_80R14.tir"  # the public file with combined-slip coefficients
+ALPHA = np.radians(np.linspace(-12.0, 12.0, 25))
+KAPPA = np.linspace(-0.3, 0.3, 25)
+LOADS = np.array([0.4, 0.8, 1.0, 1.3, 1.8])  # x FNOMIN
+
+
+def reference_fx0(p, kappa, fz):
+    """F_x0 [N], (4.E9)-(4.E18), gamma = 0, zeta = 1."""
+    lam = lambda key: p.get(key, 1.0)  # noqa: E731
+    fz0 = p["FNOMIN"] * lam("LFZO")
+    dfz = (fz - fz0) / fz0
+    shx = (p["PHX1"] + p["PHX2"] * dfz) * lam("LHX")                          # (4.E17)
+    kx = kappa + shx                                                          # (4.E10)
+    cx = p["PCX1"] * lam("LCX")                                               # (4.E11)
+    mux = (p["PDX1"] + p["PDX2"] * dfz) * lam("LMUX")                         # (4.E13)
+    dx = mux * fz                                                             # (4.E12)
+    ex = np.minimum((p["PEX1"] + p["PEX2"] * dfz + p["PEX3"] * dfz ** 2)
+                    * (1 - p["PEX4"] * np.sign(kx)) * lam("LEX"), 1.0)        # (4.E14)
+    kxk = fz * (p["PKX1"] + p["PKX2"] * dfz) * np.exp(p["PKX3"] * dfz) * lam("LKX")  # (4.E15)
+    bx = kxk / (cx * dx)                                                      # (4.E16)
+    svx = fz * (p["PVX1"] + p["PVX2"] * dfz) * lam("LVX") * lam("LMUX")       # (4.E18)
+    return dx * np.sin(cx * np.arctan(bx * kx - ex * (bx * kx - np.arctan(bx * kx)))) + svx
+
+
+def reference_combined(p, alpha, kappa, fz):
+    """(F_x, F_y) [N] with combined slip, (4.E50)-(4.E67), gamma = 0, zeta = 1."""
+    lam = lambda key: p.get(key, 1.0)  # noqa: E731
+    r = lambda key: p.get(key, 0.0)  # noqa: E731
+    fz0 = p["FNOMIN"] * lam("LFZO")
+    dfz = (fz - fz0) / fz0
+    # longitudinal
+    shxa = r("RHX1")                                                          # (4.E57)
+    alpha_s = alpha + shxa                                                    # (4.E53)
+    bxa = r("RBX1") * np.cos(np.arctan(r("RBX2") * kappa)) * lam("LXAL")      # (4.E54)
+    cxa = r("RCX1")                                                           # (4.E55)
+    exa = np.minimum(r("REX1") + r("REX2") * dfz, 1.0)                        # (4.E56)
+
+    def g(b, c, e, x):
+        return np.cos(c * np.arctan(b * x - e * (b * x - np.arctan(b * x))))
+    gxa = g(bxa, cxa, exa, alpha_s) / g(bxa, cxa, exa, shxa)                  # (4.E51, 52)
+    fx = gxa * reference_fx0(p, kappa, fz)                                    # (4.E50)
+    # lateral
+    shyk = r("RHY1") + r("RHY2") * dfz                                        # (4.E65)
+    kappa_s = kappa + shyk                                                    # (4.E61)
+    byk = r("RBY1") * np.cos(np.arctan(r("RBY2") * (alpha - r("RBY3")))) * lam("LYKA")  # (4.E62)
+    cyk = r("RCY1")                                                           # (4.E63)
+    eyk = np.minimum(r("REY1") + r("REY2") * dfz, 1.0)                        # (4.E64)
+    gyk = g(byk, cyk, eyk, kappa_s) / g(byk, cyk, eyk, shyk)                  # (4.E59, 60)
+    fy0, parts = reference(p, alpha, fz)
+    muy = parts["dy"] / fz
+    dvyk = muy * fz * (r("RVY1") + r("RVY2") * dfz) * np.cos(np.arctan(r("RVY4") * alpha))  # (4.E67)
+    svyk = dvyk * np.sin(r("RVY5") * np.arctan(r("RVY6") * kappa)) * lam("LVYKA")          # (4.E66)
+    return fx, gyk * fy0 + svyk                                               # (4.E58)
+
+
+@pytest.fixture(scope="module")
+def van():
+    tyre, p = _public(VAN)
+    assert combined_slip.has_combined_slip(tyre)
+    return tyre, p
+
+
+def _grid(p):
+    a, k, f = np.meshgrid(ALPHA, KAPPA, LOADS * p["FNOMIN"], indexing="ij")
+    return a.ravel(), k.ravel(), f.ravel()
+
+
+def test_pure_longitudinal_force_matches_the_published_equations(van):
+    tyre, p = van
+    _, kappa, fz = _grid(p)
+    got = longitudinal_slip.longitudinal_force(tyre, kappa, fz)
+    expected = reference_fx0(p, kappa, fz)
+    np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-9 * p["FNOMIN"])
+
+
+def test_combined_forces_match_the_published_equations_over_a_grid(van):
+    tyre, p = van
+    alpha, kappa, fz = _grid(p)
+    fx, fy = reference_combined(p, alpha, kappa, fz)
+    got_fx = combined_slip.file_longitudinal_force(tyre, alpha, kappa, fz)
+    got_fy = combined_slip.file_lateral_force(tyre, alpha, kappa, fz)
+    # relative 1e-9 of each value, or of FNOMIN where the force crosses zero
+    np.testing.assert_allclose(got_fx, fx, rtol=1e-9, atol=1e-9 * p["FNOMIN"])
+    np.testing.assert_allclose(got_fy, fy, rtol=1e-9, atol=1e-9 * p["FNOMIN"])
+
+
+def test_plain_floats_give_the_numpy_values(van):
+    tyre, p = van
+    for alpha, kappa, fz in [(0.05, 0.08, 3000.0), (-0.12, -0.2, 5200.0), (0.0, 0.01, 3800.0)]:
+        assert combined_slip.file_lateral_force(tyre, alpha, kappa, fz, MATH) == pytest.approx(
+            float(combined_slip.file_lateral_force(tyre, alpha, kappa, fz, NUMPY)), rel=1e-13)
+
+
+def test_at_zero_slip_ratio_the_lateral_force_is_the_pure_slip_one(van):
+    tyre, p = van
+    fz = np.repeat(LOADS * p["FNOMIN"], ALPHA.size)
+    alpha = np.tile(ALPHA, LOADS.size)
+    np.testing.assert_allclose(combined_slip.file_lateral_force(tyre, alpha, 0.0 * alpha, fz),
+                               pacejka.file_force(tyre, alpha, fz), rtol=1e-12, atol=1e-9)
+
+
+def test_the_lateral_force_falls_as_the_slip_ratio_grows(van):
+    tyre, p = van
+    kappa = np.linspace(0.0, 0.5, 51)
+    for alpha_deg in (-8.0, -3.0, 2.0, 6.0):
+        for factor in (0.6, 1.0, 1.5):
+            for sign in (1.0, -1.0):
+                fy = np.abs(combined_slip.file_lateral_force(
+                    tyre, math.radians(alpha_deg), sign * kappa, factor * p["FNOMIN"]))
+                assert np.all(np.diff(fy) < 0.0), (alpha_deg, factor, sign)
+
+
+def test_the_slip_ratio_found_gives_back_the_force_asked_for(van):
+    tyre, p = van
+    fz = 3000.0
+    for side in ("left", "right"):
+        for alpha_deg in (-6.0, 0.0, 4.0):
+            alpha = math.radians(alpha_deg)
+            peak = combined_slip.combined_longitudinal_force(
+                tyre, alpha, longitudinal_slip.peak_slip(tyre, fz), fz, side=side)
+            demand = np.linspace(-0.9, 0.9, 19) * peak
+            kappa = combined_slip.slip_ratio(tyre, demand, alpha, fz, side=side)
+            got = combined_slip.combined_longitudinal_force(tyre, alpha, kappa, fz, side=side)
+            np.testing.assert_allclose(got, demand, rtol=1e-9, atol=1e-9 * fz)
+            # more than the tyre gives: it gives its most, at the peak slip
+            beyond = combined_slip.slip_ratio(tyre, 2.0 * peak, alpha, fz, side=side)
+            assert beyond == pytest.approx(longitudinal_slip.peak_slip(tyre, fz), rel=1e-9)
+
+
+def test_the_peak_slip_is_where_the_pure_force_peaks(van):
+    tyre, p = van
+    for fz in (2000.0, 3800.0, 6000.0):
+        for sign in (1.0, -1.0):
+            kp = longitudinal_slip.peak_slip(tyre, fz, sign)
+            dense = np.linspace(kp - 0.02, kp + 0.02, 4001)
+            force = sign * reference_fx0(p, dense, fz)
+            assert dense[np.argmax(force)] == pytest.approx(kp, abs=2e-5)
+
+
+def test_the_right_tyre_is_the_mirror_image(van):
+    tyre, _ = van
+    alpha, kappa, fz = 0.07, 0.05, 3500.0
+    left = combined_slip.combined_lateral_force(tyre, alpha, kappa, fz, side="left")
+    right = combined_slip.combined_lateral_force(tyre, -alpha, kappa, fz, side="right")
+    assert right == pytest.approx(-left, rel=1e-14)
+
+
+def test_the_ellipse():
+    fy0, fz, mu = 3000.0, 4000.0, 1.1
+    assert combined_slip.ellipse_force(fy0, 0.0, fz, mu) == pytest.approx(fy0, rel=1e-14)
+    for fx in (mu * fz, -mu * fz, 2.0 * mu * fz):
+        assert combined_slip.ellipse_force(fy0, fx, fz, mu) == pytest.approx(0.0, abs=1e-12)
+    share = np.linspace(0.0, 1.0, 2001)
+    factor = combined_slip.ellipse_factor(share * mu * fz, fz, mu)
+    exact = np.sqrt(1.0 - share ** 2)
+    assert np.max(np.abs(factor - exact)) <= 0.05  # the smoothing's stated deviation
+    assert np.all(np.diff(factor) < 0.0)
+    # the slope at the limit is finite (Newton): d factor / d share at share -> 1
+    slope = (factor[-1] - factor[-2]) / (share[-1] - share[-2])
+    assert -25.0 < slope < 0.0
+    assert combined_slip.bounded_force(np.array([-9e3, 1e3, 9e3]), fz, mu) == pytest.approx(
+        [-mu * fz, 1e3, mu * fz])
+
+
+def test_files_without_combined_coefficients_take_the_ellipse():
+    sedan, _ = _public("Sedan_Pac02Tire.tir")
+    truck, _ = _public("335_65R22_5_G275MSA_40psi.tir")
+    assert not combined_slip.has_combined_slip(sedan)
+    assert not combined_slip.has_combined_slip(truck)  # RBY1 = RCY1 = 0: no fit
+    alpha, fz = math.radians(-4.0), 4000.0
+    pure = pacejka.lateral_force(sedan, alpha, fz)
+    mu_x = sedan.number("PDX1")
+    for fx in (0.0, 1500.0, -3000.0):
+        expected = pure * combined_slip.ellipse_factor(fx, fz, mu_x)
+        assert combined_slip.lateral_force_at(sedan, fx, alpha, fz) == pytest.approx(expected)
+    assert combined_slip.lateral_force_at(sedan, 0.0, alpha, fz) == pytest.approx(pure)
+
+
+def test_the_planar_question_on_the_van_file(van):
+    tyre, _ = van
+    alpha, fz = math.radians(-4.0), 3800.0
+    forces = [combined_slip.lateral_force_at(tyre, fx, alpha, fz, MATH)
+              for fx in (0.0, 1000.0, 2000.0, 3000.0)]
+    assert forces[0] == pytest.approx(float(pacejka.lateral_force(tyre, alpha, fz)), rel=1e-3)
+    assert all(b < a for a, b in zip(forces, forces[1:]))
