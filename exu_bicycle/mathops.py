@@ -11,8 +11,9 @@ they need (``sin, cos, atan, atan2, abs, exp, sqrt, minimum, maximum, where, int
 ``where(condition, a, b)`` is a branch that also works on a symbolic condition (a Python
 ``if`` on a symbolic time would be decided once, when the function is recorded);
 ``interp(x, xs, ys)`` is linear interpolation clamped at both ends (``numpy.interp``).
-``sqrt`` is used only by the not-yet-wired limit physics (:mod:`exu_bicycle.physics.combined_slip`,
-the friction ellipse); the symbolic namespace gets Exudyn's ``symbolic.sqrt`` when it is wired.
+``sqrt`` is used only by the limit physics not wired yet (the friction ellipse of
+:mod:`exu_bicycle.physics.combined_slip`); the symbolic namespace gets Exudyn's
+``symbolic.sqrt`` when it is wired.
 """
 from __future__ import annotations
 
@@ -61,8 +62,8 @@ def interp_bisection(ops):
 
 
 NUMPY = SimpleNamespace(sin=np.sin, cos=np.cos, atan=np.arctan, atan2=np.arctan2, abs=np.abs,
-                        exp=np.exp, sqrt=np.sqrt, minimum=np.minimum, maximum=np.maximum, where=np.where,
-                        interp=np.interp)
+                        exp=np.exp, sqrt=np.sqrt, minimum=np.minimum, maximum=np.maximum,
+                        where=np.where, interp=np.interp)
 MATH = SimpleNamespace(sin=math.sin, cos=math.cos, atan=math.atan, atan2=math.atan2, abs=abs,
                        exp=math.exp, sqrt=math.sqrt, minimum=min, maximum=max,
                        where=lambda condition, a, b: a if condition else b, interp=interp_scalar)

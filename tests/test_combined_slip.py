@@ -65,7 +65,8 @@ def reference_combined(p, alpha, kappa, fz):
     gyk = g(byk, cyk, eyk, kappa_s) / g(byk, cyk, eyk, shyk)                  # (4.E59, 60)
     fy0, parts = reference(p, alpha, fz)
     muy = parts["dy"] / fz
-    dvyk = muy * fz * (r("RVY1") + r("RVY2") * dfz) * np.cos(np.arctan(r("RVY4") * alpha))  # (4.E67)
+    dvyk = (muy * fz * (r("RVY1") + r("RVY2") * dfz)
+            * np.cos(np.arctan(r("RVY4") * alpha)))                           # (4.E67)
     svyk = dvyk * np.sin(r("RVY5") * np.arctan(r("RVY6") * kappa)) * lam("LVYKA")          # (4.E66)
     return fx, gyk * fy0 + svyk                                               # (4.E58)
 
@@ -186,7 +187,7 @@ def test_files_without_combined_coefficients_take_the_ellipse():
     assert not combined_slip.has_combined_slip(truck)  # RBY1 = RCY1 = 0: no fit
     alpha, fz = math.radians(-4.0), 4000.0
     pure = pacejka.lateral_force(sedan, alpha, fz)
-    mu_x = sedan.number("PDX1")
+    mu_x = sedan.number("PDX1") + sedan.number("PDX2") * (fz - 4850 * 0.81) / (4850 * 0.81)
     for fx in (0.0, 1500.0, -3000.0):
         expected = pure * combined_slip.ellipse_factor(fx, fz, mu_x)
         assert combined_slip.lateral_force_at(sedan, fx, alpha, fz) == pytest.approx(expected)

@@ -7,7 +7,8 @@ for both axles (F_zi the static axle load, no a_x). The *axle characteristic* is
 against the axle's slip angle α_i, with the two tyres of the axle at the loads the lateral
 transfer of that a_y gives them (:mod:`.load_transfer`): for each α the value y solves
 
-.. math:: y = \\frac{F_{yi}(\\alpha; F_{zi}/2 - \\Delta F_{zi}(y g), F_{zi}/2 + \\Delta F_{zi}(y g))}{F_{zi}}
+.. math:: y = F_{yi}(\\alpha;\\; F_{zi}/2 - \\Delta F_{zi}(y g),\\; F_{zi}/2
+              + \\Delta F_{zi}(y g)) / F_{zi}
 
 (found by bisection: with load-sensitive tyres the right side falls as y grows). The axle's
 limit is the largest y it can hold,

@@ -65,7 +65,8 @@ from __future__ import annotations
 from ..mathops import MATH, NUMPY
 from ..tyre_files import TyreFile
 from . import pacejka
-from .longitudinal_slip import has_longitudinal, longitudinal_force, peak_slip
+from .longitudinal_slip import (friction_coefficient_x, has_longitudinal, longitudinal_force,
+                                peak_slip)
 
 SMOOTHING = 0.05
 """ε of the smoothed square root of the friction ellipse [-] (module docstring)."""
@@ -78,8 +79,8 @@ BISECTION_STEPS = 60
 
 
 def smooth_root(w, ops=NUMPY, epsilon: float = SMOOTHING):
-    """(√(w + ε²) - ε) / (√(1 + ε²) - ε) for w in [0, 1]: √w with a finite slope at 0, exact
-    at 0 and 1 (module docstring)."""
+    """(√(w + ε²) - ε) / (√(1 + ε²) - ε) for w in [0, 1]: √w with a finite slope at 0,
+    exact at 0 and 1 (module docstring)."""
     root = (1.0 + epsilon ** 2) ** 0.5 - epsilon
     return (ops.sqrt(w + epsilon ** 2) - epsilon) / root
 
@@ -205,14 +206,14 @@ def lateral_force_at(tyre: TyreFile, fx, alpha, fz, ops=NUMPY, side: str = "left
 
     The file's combined slip at κ = :func:`slip_ratio` where :func:`has_combined_slip`, else
     the friction ellipse on the file's pure-slip F_y0 with μ_x = ``mu_x`` (default: the file's
-    |p_Dx1| λ_μx if it has PDX1, else its |μ_y| at F_z).
+    |μ_x(F_z)| if it has the longitudinal coefficients, else its |μ_y(F_z)|).
     """
     if has_combined_slip(tyre):
         kappa = slip_ratio(tyre, fx, alpha, fz, ops, side)
         return combined_lateral_force(tyre, alpha, kappa, fz, ops, side)
     if mu_x is None:
-        mu_x = (abs(tyre.number("PDX1")) * tyre.scale("LMUX") if tyre.has("PDX1")
-                else ops.abs(pacejka.friction_coefficient(tyre, fz)))
+        mu_x = ops.abs(friction_coefficient_x(tyre, fz) if has_longitudinal(tyre)
+                       else pacejka.friction_coefficient(tyre, fz))
     return ellipse_force(pacejka.lateral_force(tyre, alpha, fz, ops, side), fx, fz, mu_x, ops)
 
 
