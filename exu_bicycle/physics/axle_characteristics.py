@@ -153,9 +153,9 @@ def limit_lateral_acceleration(vehicle: Vehicle, law, axle: str, ceiling: float 
     at least y F_zi (module docstring), by bisection on y."""
     load = static_axle_loads(vehicle)[AXLES.index(axle)]
 
-    def excess(ratio):
+    def excess(ratio):  # one value at a time: the peak is a search over the slip
         return np.array([ratio.item() * load - peak_axle_force(vehicle, law, axle, ratio.item())])
-    return float(_bisect(lambda r: excess(r), 0.0, ceiling, (1,), steps=50)[0])
+    return float(_bisect(excess, 0.0, ceiling, (1,), steps=50)[0])
 
 
 __all__ = ["LIFT_FLOOR", "LIMIT_SLIP_DEG", "LOAD_SENSITIVITY", "axle_characteristic", "axle_law",
