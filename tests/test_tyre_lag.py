@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+import exu_bicycle
 from exu_bicycle import load_scenario
 from exu_bicycle.linearisation import theory_modes
 from exu_bicycle.physics.tyres import relaxation_lengths, slope_at_zero
@@ -55,7 +56,7 @@ def test_step_response_is_the_independent_ode(stem, front, rear):
     scenario = _car(stem, front, rear)
     rhs, lateral = _equations(scenario)
     delta, t0 = scenario.steer.angle, scenario.steer.reference_time
-    theory = scenario.steer.theory(scenario)
+    theory = exu_bicycle.linear_theory(scenario)
     assert "tyre lag" in theory.info["model"] and theory.info["stable"]
     time = theory["time_s"]
     after = time >= t0
@@ -77,7 +78,7 @@ def test_forced_response_to_a_1hz_sine_is_the_independent_ode():
     solve_ivp on the exact sine, to 1e-4 of the peak (the hold's error, A (2π f h)² / 8)."""
     scenario = _car("sine", 0.4, 0.5, **{"steer.frequency_hz": 1.0})
     rhs, _ = _equations(scenario)
-    theory = scenario.steer.theory(scenario)
+    theory = exu_bicycle.linear_theory(scenario)
     time = theory["time_s"]
     steer = scenario.steer.steer_angle
     solution = solve_ivp(lambda t, x: rhs(x, float(steer(t))), (0.0, time[-1]), np.zeros(4),
@@ -128,7 +129,7 @@ def test_no_lag_is_the_two_state_bicycle():
     frequencies = [0.2, 1.0, 2.0]
     for q, h in frequency_response(tiny, frequencies).items():
         np.testing.assert_allclose(h, frequency_response(plain, frequencies)[q], rtol=1e-6)
-    step_plain, step_tiny = plain.steer.theory(plain), tiny.steer.theory(tiny)
+    step_plain, step_tiny = exu_bicycle.linear_theory(plain), exu_bicycle.linear_theory(tiny)
     peak = np.max(np.abs(step_plain["yaw_rate_deg_s"]))
     np.testing.assert_allclose(step_tiny["yaw_rate_deg_s"], step_plain["yaw_rate_deg_s"],
                                rtol=0, atol=1e-5 * peak)

@@ -6,7 +6,12 @@ import argparse
 import time
 
 from ..errors import OptionError, ScenarioError
-from .common import EXIT_FAILURE, EXIT_OK, derived_error, refuse_set_keys
+from ..export.atomic import OutputSet
+from ..export.tables import write_path_csv
+from ..result import SolverFailure
+from ..scenario import load_scenario, parse_overrides
+from ..simulate import simulate
+from .common import EXIT_FAILURE, EXIT_OK, check_output_directory, derived_error, refuse_set_keys
 from .common import parse_speed as common_speed
 
 SET_BY = {"speed.mode": "constant: the entry speed is held", "speed.initial": "--speed",
@@ -36,14 +41,10 @@ def lane_change_arguments(command: argparse.ArgumentParser) -> None:
 
 
 def lane_change_command(args) -> int:
-    from ..export.atomic import OutputSet
-    from ..manoeuvres.path import write_path_csv
+    from ..analysis.manoeuvre_metrics import measure, summary_text
     from ..plotting import save
     from ..plotting.lane_change import lane_change_figure
-    from ..result import SolverFailure
-    from ..simulate import simulate
     from ..study.lane_change import find_limit, lane_change_scenario
-    from ..scenario import load_scenario, parse_overrides
     speed = parse_speed(args.speed)
     overrides = parse_overrides(args.overrides)
     refuse_set_keys(overrides, SET_BY, "lane-change")
@@ -58,7 +59,6 @@ def lane_change_command(args) -> int:
         if error.key in SET_BY:  # a value the entry speed derived
             raise derived_error(error, "--speed", args.speed) from None
         raise error.with_source(str(path)) from None
-    from .common import check_output_directory
     check_output_directory(args.out)
     stem = args.out / f"{scenario.name}_lane_change"
     targets = [stem.with_suffix(".csv"), stem.with_suffix(".png"),
@@ -73,7 +73,7 @@ def lane_change_command(args) -> int:
                 raise
             result, status = failure.result, EXIT_FAILURE
         steer = scenario.steer
-        metrics = steer.metrics(result)
+        metrics = measure(steer, result)
         path = steer.reference_path(scenario)
         files = [result.to_csv(targets[0]), save(lane_change_figure(result, metrics), targets[1]),
                  write_path_csv(targets[2], path.points(),
@@ -81,7 +81,7 @@ def lane_change_command(args) -> int:
                                 f"{scenario.vehicle.width:g} m")]
     elapsed = time.perf_counter() - started
     print(f"{scenario.name}: ISO 3888-1 double lane change at {speed * 3.6:.1f} km/h "
-          f"({speed:.2f} m/s): {steer.summary_text(metrics)}, max lateral error "
+          f"({speed:.2f} m/s): {summary_text(steer, metrics)}, max lateral error "
           f"{abs(metrics['max_lateral_error_m']):.3f} m; {elapsed:.2f} s -> "
           + ", ".join(map(str, files)), flush=True)
     if args.find_limit:

@@ -13,7 +13,7 @@ Methods (``exu-bicycle frequency SCENARIO --method ...``):
   resumable: ``<name>_frequency_sweep.csv``), each 2 max(:data:`STEPPED_SETTLE_S`, 1/f_min)
   long from 1 s (f_min: the lowest frequency; every run as long, one sweep), the gain and
   phase fitted over the whole periods of the settled second half
-  (:data:`exu_bicycle.sweeps.point.SINE_FIT_COLUMNS`). Exact: no leakage, no window.
+  (:data:`exu_bicycle.sweeps.columns.SINE_FIT_COLUMNS`). Exact: no leakage, no window.
   Amplitude: the scenario's steer amplitude; frequencies: ``--frequencies`` or
   :data:`STEPPED_POINTS` logarithmically spaced over the swept sine's band.
 
@@ -32,9 +32,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..analysis.frequency import phase_deg, principal_branch
+from ..analysis.frequency import (BANDWIDTH_BRACKET_RATIO, CHARACTERISTIC_VALUES, CHIRP, CHIRP_TOP,
+                                  PULSE, bandwidth_bracket, characteristic_values as values,
+                                  coarse_bracket, h1_estimate, phase_deg, principal_branch,
+                                  run_histories)
+from ..analysis.manoeuvre_metrics import format_metric
 from ..errors import OptionError, ScenarioError
+from ..export.tables import write_columns, write_table
+from ..manoeuvres import Pulse, SweptSine
 from ..parameters import Scenario
+from ..result import SolverFailure
+from ..simulate import simulate
+from ..sweeps.columns import SINE_FIT_COLUMNS
+from ..theory import frequency as theory
+from ..theory.frequency import QUANTITIES
 
 METHODS = ("chirp", "stepped", "pulse")
 STEPPED_SETTLE_S = 20.0
@@ -133,14 +144,14 @@ def parse_frequencies(text: str | None) -> list[float] | None:
 
 def check_method(scenario: Scenario, method: str, frequencies: list[float] | None) -> None:
     """Refuse a method the scenario cannot give (ScenarioError/OptionError, exit 2)."""
-    shape = scenario.steer.SHAPE
-    if method == "chirp" and shape != "swept_sine":
+    steer, shape = scenario.steer, scenario.steer.SHAPE
+    if method == "chirp" and not isinstance(steer, SweptSine):
         raise ScenarioError('--method chirp needs a swept sine (steer.shape = "swept_sine")',
                             key="steer.shape", value=shape)
-    if method == "pulse" and shape != "pulse":
+    if method == "pulse" and not isinstance(steer, Pulse):
         raise ScenarioError('--method pulse needs a pulse (steer.shape = "pulse")',
                             key="steer.shape", value=shape)
-    if method == "stepped" and frequencies is None and shape != "swept_sine":
+    if method == "stepped" and frequencies is None and not isinstance(steer, SweptSine):
         raise OptionError(f"--method stepped takes its frequencies from a swept sine; "
                           f"steer.shape is {shape!r}: give --frequencies F1,F2,...",
                           key="--frequencies", value=None)
@@ -185,7 +196,6 @@ def multibody_steady_gain(scenario: Scenario) -> float:
 
 def _steady_run(scenario: Scenario) -> tuple[float, str]:
     """(:func:`multibody_steady_gain`, how the step run spun out: empty if it did not)."""
-    from ..simulate import simulate
     step = scenario.updated({"steer.shape": "step", "steer.start": STEPPED_START_S,
                              "steer.duration": 0.01,
                              "steer.angle_deg": math.degrees(scenario.steer.angle),
@@ -201,11 +211,6 @@ def run_frequency(scenario: Scenario, method: str, frequencies: list[float] | No
                   executor=None, workers: int = 1, out: pathlib.Path | None = None,
                   progress: bool = False) -> FrequencyStudy:
     """Estimate the multibody frequency response by ``method`` and put the theory beside it."""
-    from ..analysis.frequency import (CHIRP, CHIRP_TOP, PULSE, bandwidth_bracket, h1_estimate,
-                                      run_histories)
-    from ..analysis.frequency import characteristic_values as values
-    from ..simulate import simulate
-    from ..theory import frequency as theory
     check_method(scenario, method, frequencies)
     steer = scenario.steer
     spin = ""
@@ -258,9 +263,7 @@ def spin_words(spin_time_s: float, threshold_deg: float) -> str:
 
 
 def _stepped(scenario, frequencies, executor, workers, out, progress):
-    from ..sweeps.point import SINE_FIT_COLUMNS
     from ..sweeps.run import run_sweep
-    from ..theory.frequency import QUANTITIES
     base = stepped_base(scenario, frequencies[0], stepped_length(frequencies))
     path = None if out is None else out / f"{scenario.name}_frequency_sweep.csv"
     rows = run_sweep(base, {"steer.frequency_hz": frequencies}, executor=executor,
@@ -275,7 +278,6 @@ def _stepped(scenario, frequencies, executor, workers, out, progress):
         coherence[q] = np.array([math.nan if c is None else c for _, _, c in values], dtype=float)
     failed = [row for row in rows if row.get("status") != "ok"]
     if failed:
-        from ..result import SolverFailure
         raise SolverFailure(f"{len(failed)} of {len(rows)} stepped-sine runs failed "
                             f"(first: {failed[0].get('error')}); see {path}")
     spun = [row for row in rows if row.get("spun_out")]
@@ -293,7 +295,6 @@ def _stepped(scenario, frequencies, executor, workers, out, progress):
 def response_columns(study: FrequencyStudy) -> dict:
     """The columns of ``<name>_frequency_response.csv``: ``frequency_hz``, then per quantity
     gain and phase of theory and multibody and the coherence."""
-    from ..theory.frequency import QUANTITIES
     mb_phase, th_phase = study.phases_deg()
     columns = {"frequency_hz": study.frequency}
     for q in QUANTITIES:
@@ -315,8 +316,6 @@ def frequency_files(name: str, out: pathlib.Path) -> list[pathlib.Path]:
 def write_frequency(study: FrequencyStudy, out: pathlib.Path) -> list[pathlib.Path]:
     """``<name>_frequency_response.csv``, ``<name>_frequency_metrics.csv`` and
     ``<name>_bode.png``."""
-    from ..analysis.frequency import CHARACTERISTIC_VALUES
-    from ..export.tables import write_columns, write_table
     from ..plotting import save
     from ..plotting.frequency import bode_figure
     name = study.scenario.name
@@ -343,8 +342,6 @@ def write_frequency(study: FrequencyStudy, out: pathlib.Path) -> list[pathlib.Pa
 
 def summary_text(study: FrequencyStudy) -> str:
     """One line: the method, the band and the headline values, multibody (theory)."""
-    from ..analysis.frequency import BANDWIDTH_BRACKET_RATIO, coarse_bracket
-    from ..manoeuvres.base import format_metric
     mb, th = study.multibody_values, study.theory_values
     band = (f"{study.frequency[0]:.3g}-{study.frequency[-1]:.3g} Hz, {study.frequency.size} "
             "frequencies" if study.frequency.size else "no frequencies")

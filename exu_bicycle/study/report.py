@@ -15,16 +15,19 @@ import pathlib
 import sys
 
 from .._version import __version__
+from ..analysis.manoeuvre_metrics import reference_text
+from ..export.atomic import write_text
+from ..linearisation import straight_running, theory_modes
 from ..parameters import Scenario
 from ..theory.bicycle import characteristic_speed, understeer_gradient
 from ..theory.derivation import damping_class, derivation_values, printed_nr_stiffness
 from .compare import Comparison, compare, write_comparison, write_derivation, write_figures
 from .markdown import angle, number
 from .printed import STUDY_PRINTED, study_numbers
-from .reconciliation import Reconciliation, reconcile
-from .report_reconciliation import reconciliation_section
+from .reconciliation import Reconciliation, reconcile, reconciles
 from .report_frequency import frequency_section, write_frequency_outputs
 from .report_motion import motion_lines, write_animations
+from .report_reconciliation import reconciliation_section
 from .report_steady_state import steady_state_section
 from .report_sweep import run_sweep_section, sweep_lines
 
@@ -84,7 +87,6 @@ def modes_section(scenarios: list[Scenario]) -> list[str]:
     """The linearised modes of each car at its speed: Exudyn's linearisation of the multibody
     model (body frame, straight running; :mod:`exu_bicycle.linearisation`) beside the linear
     theory's eigenvalues. Lines of Markdown."""
-    from ..linearisation import straight_running, theory_modes
 
     def pole(modes):
         first, second = modes.lateral
@@ -109,6 +111,7 @@ def modes_section(scenarios: list[Scenario]) -> list[str]:
 
 
 def _figures_section(comparisons: list[Comparison]) -> list[str]:
+    from ..plotting.manoeuvres import figure_names  # matplotlib: only where figures are
     modes = sorted({(c.scenario.speed.mode, c.scenario.speed.drive_force, c.scenario.speed.drag_coefficient,
                      c.scenario.speed.initial) for c in comparisons})
     speed_text = "; ".join(
@@ -127,7 +130,7 @@ def _figures_section(comparisons: list[Comparison]) -> list[str]:
         lines += [f"![{c.scenario.name}]({c.scenario.name}_overlay.png)", "",
                   f"*Fig. {figure_number} — {c.scenario.name}: multibody and theory, and multibody − theory.*",
                   ""]
-        lines += [line for name in c.scenario.steer.FIGURES
+        lines += [line for name in figure_names(c.scenario.steer)
                   for line in (f"![{c.scenario.name} {name}]({c.scenario.name}_{name}.png)", "",
                                f"*{c.scenario.name}: the {c.scenario.steer.SHAPE.replace('_', ' ')}'s "
                                f"{name} figure.*", "")]
@@ -142,7 +145,7 @@ def _metrics_section(comparisons: list[Comparison]) -> list[str]:
              "a metric that needs the car after a spin; theory past its critical speed).", ""]
     for c in comparisons:
         lines += [f"**{c.scenario.name}** — {c.scenario.steer.describe()}; "
-                  f"{c.scenario.steer.reference_text()}", "",
+                  f"{reference_text(c.scenario.steer)}", "",
                   "| metric | multibody | theory | unit |", "|---|---|---|---|"]
         stable = c.theory.info["stable"]
         lines += [f"| {name} | {number(mb, 4)} | {number(th if stable else None, 4)} | {unit} |"
@@ -172,7 +175,7 @@ def render(comparisons: list[Comparison], reconciliations: list[Reconciliation])
     lines += _figures_section(comparisons) + _metrics_section(comparisons)
     study = {c.scenario.name: study_numbers(c.scenario) for c in comparisons}
     lines += reconciliation_section(reconciliations, {n: v for n, v in study.items() if v})
-    held = [c.scenario.name for c in comparisons if not c.scenario.steer.RECONCILE]
+    held = [c.scenario.name for c in comparisons if not reconciles(c.scenario.steer)]
     if held and reconciliations:
         lines += [f"*Not reconciled: {', '.join(held)} — their inputs return to straight ahead, "
                   "so there is no steady state to reconcile; compare their metrics above.*", ""]
@@ -184,7 +187,6 @@ def write_report(scenarios: list[Scenario], out: pathlib.Path,
     """Run the study (and a sweep definition, if given) and write ``out/report.md`` with all
     the files it refers to; ``progress`` shows a tqdm bar of its stages on stderr."""
     from tqdm import tqdm
-    from ..export.atomic import write_text
     stages = ["runs and figures", "animations", "reconciliation", "frequency responses",
               "steady states"] + (["sweep"] if sweep is not None else [])
     with tqdm(total=len(stages), unit="stage", disable=not progress, leave=True,
@@ -199,7 +201,7 @@ def write_report(scenarios: list[Scenario], out: pathlib.Path,
         done(), stage(stages[1])
         animations = write_animations(comparisons, out)
         done(), stage(stages[2])
-        text = render(comparisons, [reconcile(s) for s in scenarios if s.steer.RECONCILE])
+        text = render(comparisons, [reconcile(s) for s in scenarios if reconciles(s.steer)])
         done(), stage(stages[3])
         studies, frequency_paths = write_frequency_outputs(scenarios, out)
         done(), stage(stages[4])
