@@ -162,6 +162,47 @@ def test_a_broken_tyre_file_names_the_key_and_the_file(tmp_path, cli):
     assert not (tmp_path / "out").exists()
 
 
+def _damaged(text: str, kind: str) -> bytes:
+    """The sedan file damaged as the issue lists (kind -> the file's bytes)."""
+    if kind == "truncated":
+        return text[:text.index("PKY2")].encode("latin-1")
+    if kind == "not a number":
+        return text.replace("= 1.0489", "= 1.0x489").encode("latin-1")
+    if kind == "missing lateral coefficient":
+        return "\n".join(line for line in text.splitlines()
+                         if not line.startswith("PKY1")).encode("latin-1")
+    if kind == "unsupported FITTYP":
+        return text.replace("='PAC2002'", "='PAC2002'\nFITTYP = 22").encode("latin-1")
+    if kind == "not SI":
+        return text.replace("LENGTH                   ='meter'",
+                            "LENGTH = 'mm'").encode("latin-1")
+    if kind == "binary":
+        return text.encode("latin-1").replace(b"PKY1", b"PK\x00Y1")
+    raise ValueError(kind)
+
+
+DAMAGE = {"truncated": "PKY2", "not a number": "PDY1", "missing lateral coefficient": "PKY1",
+          "unsupported FITTYP": "FITTYP = 22", "not SI": "LENGTH", "binary": "not a text file"}
+
+
+@pytest.mark.parametrize("kind", sorted(DAMAGE) + ["100 MB"])
+def test_every_kind_of_bad_tyre_file_is_one_line_through_the_command(tmp_path, cli, kind):
+    """The bad files of the reader's tests, met through ``run``: exit 2, one line naming the
+    key and the file and what is wrong, no traceback, nothing written."""
+    path = _scenario(tmp_path)
+    broken = tmp_path / "tyres" / SEDAN.name
+    if kind == "100 MB":
+        with open(broken, "wb") as stream:  # sparse: no 100 MB written to disk
+            stream.truncate(100 * 1024 * 1024)
+        words = ["larger than"]
+    else:
+        broken.write_bytes(_damaged(SEDAN.read_text(encoding="latin-1"), kind))
+        words = [DAMAGE[kind]]
+    p = cli("run", path, "--out", tmp_path / "out")
+    _assert_clean_failure(p, "tyres.front_file", str(broken), *words)
+    assert not (tmp_path / "out").exists()
+
+
 def test_the_multibody_refuses_a_relaxation_length_for_now(tmp_path, cli):
     p = cli("run", SCENARIOS / "tir_sedan.toml", "--out", tmp_path,
             "--set", "tyres.relaxation_length_rear=0.4")
