@@ -29,6 +29,7 @@ import numpy as np
 
 import exu_bicycle
 from exu_bicycle.sweeps.executors import open_engine
+from exu_bicycle.sweeps.store import SweepFile, header
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -66,13 +67,19 @@ PARTS = [  # (module, attribute, part): the functions a point's instructions are
     ("exu_bicycle.sweeps.point", "mode_row", "mode row (linearisation)"),
     ("exu_bicycle.sweeps.point", "car_row", "theory: car table"),
     ("exu_bicycle.sweeps.point", "theory_frequency_row", "theory: frequency values"),
-    ("exu_bicycle.manoeuvres.step", "Step.theory", "theory: step response"),
+    ("exu_bicycle.sweeps.point", "linear_response", "theory: manoeuvre response"),
+    ("exu_bicycle.manoeuvres.step", "Step.theory", "theory: manoeuvre response"),
+    ("exu_bicycle.sweeps.point", "measure", "metrics (run and theory)"),
     ("exu_bicycle.manoeuvres.step", "Step.metrics", "metrics (run and theory)"),
     ("exu_bicycle.sweeps.point", "frequency_row", "metrics (run and theory)"),
     ("exu_bicycle.sweeps.point", "_steady_state_row", "metrics (run and theory)"),
+    ("exu_bicycle.sweeps.point", "scenario_from_mapping", "scenario of the point"),
+    ("exu_bicycle.sweeps.point", "input_hash", "input hash"),
+    ("exu_bicycle.sweeps.point", "_missing_as_none", "row"),
+    ("exu_bicycle.sweeps.store", "SweepFile.append", "store write (main process)"),
 ]
 """Where :func:`instruction_parts` cuts a point; what is not in one of these is "rest"."""
-REST = "rest (scenario, hash, row)"
+REST = "rest"
 
 
 def _cut_points(labels: list, measuring: list):
@@ -106,31 +113,42 @@ def _cut_points(labels: list, measuring: list):
     return marker
 
 
-def _measured_process(points: int, labels_file: str) -> None:
-    """What valgrind runs: a warm-up point, then ``points`` points, cut by markers."""
-    from exu_bicycle.sweeps.point import evaluate
-    base = exu_bicycle.load_scenario(ROOT / "scenarios" / "baseline.toml").to_mapping()
+def _measured_process(points: int, labels_file: str, settings: str = "") -> None:
+    """What valgrind runs: a warm-up point, then ``points`` points, cut by markers;
+    ``settings``: ``--set`` items (KEY=VALUE, comma-separated) on the baseline car."""
+    from exu_bicycle.sweeps.point import evaluate, evaluate_chunk
+    base = exu_bicycle.load_scenario(ROOT / "scenarios" / "baseline.toml")
+    if settings:
+        base = base.updated(dict(item.split("=", 1) for item in settings.split(",")))
+    base = base.to_mapping()
     labels: list = []
     measuring: list = []
     marker = _cut_points(labels, measuring)
     evaluate(base, {"vehicle.cog_to_front_axle": 1.0})  # imports, caches
     measuring.append(True)
     marker()  # the measurement starts here
-    for a in np.linspace(0.70, 1.50, points):
-        evaluate(base, {"vehicle.cog_to_front_axle": float(a)})
+    rows = evaluate_chunk(base, [{"point": number, "overrides": {"vehicle.cog_to_front_axle": float(a)}}
+                                 for number, a in enumerate(np.linspace(0.70, 1.50, points))])
+    with tempfile.TemporaryDirectory() as folder:  # the main process's part: one chunk
+        store = SweepFile(pathlib.Path(folder) / "sweep.csv",
+                          header(["vehicle.cog_to_front_axle"]), {"base": "", "keys": []})
+        store.append(rows)
     marker()
     pathlib.Path(labels_file).write_text(json.dumps(labels))
 
 
-def instruction_parts(points: int) -> dict[str, float]:
+def instruction_parts(points: int, settings: str = "", tree: str | None = None) -> dict[str, float]:
     """Instructions of one sweep point [M], per part (:data:`PARTS`), averaged over ``points``
-    points of the CoG range, counted by callgrind in one run."""
+    points of the CoG range, counted by callgrind in one run; ``settings`` as
+    :func:`_measured_process`, ``tree``: the package from another checkout."""
+    environment = dict(os.environ)  # the package of this checkout (or ``tree``), not an installed one
+    environment["PYTHONPATH"] = os.pathsep.join([str(pathlib.Path(tree or ROOT).resolve()), str(ROOT)])
     with tempfile.TemporaryDirectory() as folder:
         out, labels_file = pathlib.Path(folder) / "callgrind.out", pathlib.Path(folder) / "labels.json"
         subprocess.run(["valgrind", "--tool=callgrind", "--dump-before=getpgrp",
-                        f"--callgrind-out-file={out}", sys.executable, "-m", "benchmarks.bench_sweep",
-                        "--measured-process", str(points), str(labels_file)],
-                       cwd=ROOT, check=True, capture_output=True)
+                        f"--callgrind-out-file={out}", sys.executable, __file__,
+                        "--measured-process", str(points), str(labels_file), settings],
+                       cwd=ROOT, check=True, capture_output=True, env=environment)
         labels = json.loads(labels_file.read_text())
         parts: dict[str, float] = {}
         for number, label in enumerate(labels, start=1):  # dump n: up to the n-th marker
@@ -153,18 +171,23 @@ def main(argv=None):
     parser.add_argument("--instructions", action="store_true",
                         help="count the instructions of one point by part (callgrind; --points "
                              "points, default 8) instead of timing sweeps")
-    parser.add_argument("--measured-process", nargs=2, help=argparse.SUPPRESS)
+    parser.add_argument("--set", action="append", default=[], metavar="TABLE.KEY=VALUE",
+                        help="with --instructions: a scenario key on the baseline car, e.g. "
+                             "simulation.formulation=one_body (repeatable)")
+    parser.add_argument("--tree", default=None, metavar="DIR",
+                        help="with --instructions: measure the package of another checkout")
+    parser.add_argument("--measured-process", nargs=3, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.measured_process:
-        return _measured_process(int(args.measured_process[0]), args.measured_process[1])
+        return _measured_process(int(args.measured_process[0]), *args.measured_process[1:])
     if args.instructions:
         if shutil.which("valgrind") is None:
             sys.exit("bench_sweep: valgrind is not on the PATH")
         points = args.points or 8
-        parts = instruction_parts(points)
+        parts = instruction_parts(points, ",".join(args.set), args.tree)
         total = sum(parts.values())
         print(f"# instructions of one sweep point (callgrind, mean of {points} CoG points "
-              f"0.70-1.50 m after a warm-up point)")
+              f"0.70-1.50 m after a warm-up point{''.join(', ' + item for item in args.set)})")
         for label, count in sorted(parts.items(), key=lambda item: -item[1]):
             print(f"  {label:34s} {count:7.2f} M  {100 * count / total:5.1f} %")
         print(f"  {'one point':34s} {total:7.2f} M")
