@@ -3,6 +3,7 @@ resumable, interrupted cleanly by Ctrl-C or SIGTERM."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 
 from ..errors import OptionError, ScenarioError
@@ -39,6 +40,25 @@ def _kept(path, count: int | None = None) -> str:
     if count is None:
         return f"the finished points are in {path}"
     return f"{count} finished point{'' if count == 1 else 's'} kept in {path} (the same command resumes)"
+
+
+def _import_figures_early(engine):
+    """Import the figure module (matplotlib: 0.4-0.8 s) in a thread of this process while the
+    workers run the points, where this process only waits for them; None (nothing started)
+    when the points run in this process. The thread is started after the pool's workers were
+    forked, so none of them inherits it; an import that fails is left to the import after the
+    run, which reports it."""
+    if engine.executor is None:
+        return None
+    import threading
+
+    def load():
+        with contextlib.suppress(Exception):
+            import matplotlib  # noqa: F401  (the figure module's own imports follow)
+            from ..plotting import sweeps  # noqa: F401
+    thread = threading.Thread(target=load, daemon=True, name="exu_bicycle figure import")
+    thread.start()
+    return thread
 
 
 def sweep_command(args) -> int:
@@ -89,6 +109,7 @@ def sweep_command(args) -> int:
         try:
             with open_engine(args.executor, args.workers, args.scheduler,
                              tasks=len(points) - skipped) as engine:
+                importing = _import_figures_early(engine)
                 try:
                     rows = run_sweep(scenario, variations, executor=engine.executor, path=path,
                                      progress=progress, workers=engine.workers,
@@ -105,7 +126,9 @@ def sweep_command(args) -> int:
             return EXIT_TERMINATED if terminated else EXIT_INTERRUPTED
     elapsed = time.perf_counter() - started
     failed = [row for row in rows if row["status"] != "ok"]
-    try:  # matplotlib only now, after the run
+    if importing is not None:
+        importing.join()
+    try:  # the figure after the run (matplotlib imported meanwhile, _import_figures_early)
         from ..plotting.sweeps import save_sweep_figures
         figures = save_sweep_figures(rows, keys, args.out / name, scenario.steer)
     except Exception as error:  # a figure must not turn a finished sweep into a failure

@@ -24,6 +24,13 @@ ZETA_CAP = 3.0
 """The damping-ratio map's colours end at ζ = 3 (ζ -> infinity at the stability limit);
 larger values take the colour bar's top colour."""
 
+SWEEP_MARGINS_IN = {"left": 0.72, "right": 0.1, "bottom": 0.47, "top": 0.44}
+"""Margins of the one-key sweep figure [in] (fixed: the figure's panels, labels and legend are
+laid out the same whatever the data, so matplotlib's constrained layout, a third of the cost
+of drawing the figure, is not needed); between panels ``SWEEP_SPACING``."""
+SWEEP_SPACING = {"wspace": 0.36, "hspace": 0.1}
+"""Space between the sweep figure's panels, as a fraction of a panel's width and height."""
+
 MULTIBODY_ZETA = "linearised_damping_ratio"
 """The row column of the multibody car's damping ratio (Exudyn's linearisation at the point),
 drawn as points on the ζ panel."""
@@ -100,8 +107,13 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
     panels = [("ζ [-]", "zeta", zeta_points)] + [(metric_label(name, unit), f"theory_{name}", name)
                                          for name, unit in list(metrics.items())[:3]]
     rows_of_panels = 1 if len(panels) <= 2 else 2  # the bottom row carries the x labels
-    figure, axes = new_figure(2.9 * rows_of_panels - 0.6 * (rows_of_panels - 1), nrows=rows_of_panels,
-                              ncols=2, sharex=True, squeeze=False)
+    height = 2.9 * rows_of_panels - 0.6 * (rows_of_panels - 1)
+    figure, axes = new_figure(height, nrows=rows_of_panels, ncols=2, sharex=True, squeeze=False)
+    figure.set_layout_engine(None)  # fixed margins (SWEEP_MARGINS_IN)
+    width, margins = figure.get_figwidth(), SWEEP_MARGINS_IN
+    figure.subplots_adjust(left=margins["left"] / width, right=1.0 - margins["right"] / width,
+                           bottom=margins["bottom"] / height, top=1.0 - margins["top"] / height,
+                           **SWEEP_SPACING)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
     spun = np.array([bool(r["spun_out"]) for r in rows])
