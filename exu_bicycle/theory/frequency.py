@@ -23,6 +23,8 @@ Source of the model: Milliken & Milliken, *Race Car Vehicle Dynamics* (1995), ch
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..analysis.frequency import CHARACTERISTIC_VALUES, characteristic_values as values
@@ -65,14 +67,20 @@ def frequency_response(scenario: Scenario, frequency_hz, speed: float | None = N
         :data:`GAIN_UNITS`).
     """
     omega = 2.0 * np.pi * np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    return _responses(scenario, 1j * omega, QUANTITIES, speed)
+
+
+def _responses(scenario: Scenario, s, quantities, speed: float | None) -> dict:
+    """H_q(s) of :func:`frequency_response` for ``quantities`` at the points ``s`` (the
+    denominator det(sI - A) evaluated once for all of them)."""
     A, B, C, D = state_space(scenario, scenario.speed.initial if speed is None else speed)
-    s = 1j * omega
     denominator = np.poly(A)  # det(sI - A)
+    at_s = np.polyval(denominator, s)
     response = {}
-    for q in QUANTITIES:  # N_q(s) = det(sI - A + B C_q) + (D_q - 1) det(sI - A)
+    for q in quantities:  # N_q(s) = det(sI - A + B C_q) + (D_q - 1) det(sI - A)
         row = OUTPUT_ROW[q]
         numerator = np.poly(A - B @ C[row:row + 1]) + (D[row] - 1.0) * denominator
-        response[q] = np.polyval(numerator, s) / np.polyval(denominator, s)
+        response[q] = np.polyval(numerator, s) / at_s
     return response
 
 
@@ -95,11 +103,21 @@ def characteristic_values(scenario: Scenario, speed: float | None = None) -> dic
     v = scenario.speed.initial if speed is None else speed
     if not theory_stable(scenario, v):
         return {name: float("nan") for name in CHARACTERISTIC_VALUES}
-    low, high, count = THEORY_GRID_HZ
-    grid = np.geomspace(low, high, count)
-    response = frequency_response(scenario, np.concatenate([[0.0], grid]), v)  # 0 Hz first
+    grid, s = _theory_grid()
+    response = _responses(scenario, s, ("yaw_rate", "lateral_acceleration"), v)  # 0 Hz first
     yaw, lateral = response["yaw_rate"], response["lateral_acceleration"]
     return values(grid, yaw[1:], lateral[1:], abs(yaw[0]))
+
+
+@functools.lru_cache(maxsize=1)
+def _theory_grid():
+    """:data:`THEORY_GRID_HZ` [Hz] and s = j 2π f at 0 Hz and on it, computed once per process
+    (the sweep evaluates the theory at every point; read-only arrays)."""
+    low, high, count = THEORY_GRID_HZ
+    grid = np.geomspace(low, high, count)
+    s = 1j * (2.0 * np.pi * np.concatenate([[0.0], grid]))
+    grid.flags.writeable = s.flags.writeable = False
+    return grid, s
 
 
 __all__ = ["GAIN_UNITS", "QUANTITIES", "THEORY_GRID_HZ", "characteristic_values", "frequency_response", "steady_gains",
