@@ -575,6 +575,32 @@ def test_the_own_models_linearisation_holds_for_tables_drivers_and_the_study_tyr
     assert np.array_equal(own.ground_eigenvalues, separate.ground_eigenvalues)
 
 
+@pytest.mark.parametrize("formulation", ["three_block", "one_body"])
+@pytest.mark.parametrize("overrides", OWN_MODEL_POINTS[:3] + OWN_MODEL_POINTS[5:6])
+def test_the_numpy_linearisation_is_exudyns_to_the_last_bit(base, overrides, formulation):
+    # the mode row's nullspace by numpy's SVD (no scipy.linalg in a worker) against Exudyn's
+    # ComputeLinearizedSystem, whose SVD is scipy's
+    from exu_bicycle.linearisation import linearised_at_start
+    from exu_bicycle.model import build_model, linearise
+    model = build_model(base.updated({**overrides, "simulation.formulation": formulation}))
+    mine, exudyns = linearised_at_start(model), linearise(model, "initial", 0.0)
+    for name in ("mass", "stiffness", "damping", "position", "velocity"):
+        assert np.array_equal(getattr(mine, name), getattr(exudyns, name)), name
+    assert mine.time == exudyns.time == 0.0
+
+
+def test_a_sweep_point_imports_neither_scipy_nor_matplotlib():
+    code = ("import sys, exu_bicycle\n"
+            "from exu_bicycle.sweeps.point import evaluate\n"
+            "row = evaluate(exu_bicycle.Scenario().to_mapping(), {'vehicle.mass': 1300.0})\n"
+            "assert row['status'] == 'ok' and row['linearised_damping_ratio'] > 0, row\n"
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('scipy', 'matplotlib')))")
+    process = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             timeout=300, cwd=ROOT)
+    assert process.returncode == 0, process.stderr
+    assert process.stdout.strip() == "[]"
+
+
 @pytest.mark.parametrize("overrides", OWN_MODEL_POINTS[:5])
 def test_a_run_of_a_model_linearised_first_is_a_fresh_builds_to_the_last_bit(base, overrides):
     from exu_bicycle.linearisation import straight_running_of
