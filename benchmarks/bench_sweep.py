@@ -77,6 +77,7 @@ PARTS = [  # (module, attribute, part): the functions a point's instructions are
     ("exu_bicycle.sweeps.point", "input_hash", "input hash"),
     ("exu_bicycle.sweeps.point", "_missing_as_none", "row"),
     ("exu_bicycle.sweeps.store", "SweepFile.append", "store write (main process)"),
+    ("exu_bicycle.sweeps.grid", "prepare", "grid: scenario and hash (main process)"),
 ]
 """Where :func:`instruction_parts` cuts a point; what is not in one of these is "rest"."""
 REST = "rest"
@@ -117,18 +118,20 @@ def _measured_process(points: int, labels_file: str, settings: str = "") -> None
     """What valgrind runs: a warm-up point, then ``points`` points, cut by markers;
     ``settings``: ``--set`` items (KEY=VALUE, comma-separated) on the baseline car."""
     from exu_bicycle.sweeps.point import evaluate, evaluate_chunk
-    base = exu_bicycle.load_scenario(ROOT / "scenarios" / "baseline.toml")
+    from exu_bicycle.sweeps import grid as grids
+    scenario = exu_bicycle.load_scenario(ROOT / "scenarios" / "baseline.toml")
     if settings:
-        base = base.updated(dict(item.split("=", 1) for item in settings.split(",")))
-    base = base.to_mapping()
+        scenario = scenario.updated(dict(item.split("=", 1) for item in settings.split(",")))
+    base = scenario.to_mapping()
     labels: list = []
     measuring: list = []
     marker = _cut_points(labels, measuring)
     evaluate(base, {"vehicle.cog_to_front_axle": 1.0})  # imports, caches
     measuring.append(True)
     marker()  # the measurement starts here
-    rows = evaluate_chunk(base, [{"point": number, "overrides": {"vehicle.cog_to_front_axle": float(a)}}
-                                 for number, a in enumerate(np.linspace(0.70, 1.50, points))])
+    positions = [float(a) for a in np.linspace(0.70, 1.50, points)]
+    grid = grids.prepare(scenario, {"vehicle.cog_to_front_axle": positions})  # main process
+    rows = evaluate_chunk(base, grid)  # as a worker gets them (with their hashes)
     with tempfile.TemporaryDirectory() as folder:  # the main process's part: one chunk
         store = SweepFile(pathlib.Path(folder) / "sweep.csv",
                           header(["vehicle.cog_to_front_axle"]), {"base": "", "keys": []})

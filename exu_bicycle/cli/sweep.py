@@ -113,7 +113,8 @@ def sweep_command(args) -> int:
                 try:
                     rows = run_sweep(scenario, variations, executor=engine.executor, path=path,
                                      progress=progress, workers=engine.workers,
-                                     timeout=None if args.executor == "local" else args.timeout)
+                                     timeout=None if args.executor == "local" else args.timeout,
+                                     points=points)
                 except TimeoutError as error:
                     print(f"exu-bicycle: error: {error}; {_kept(path)}", file=sys.stderr)
                     return EXIT_FAILURE

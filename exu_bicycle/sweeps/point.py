@@ -97,8 +97,12 @@ def mode_row(scenario: Scenario, model=None) -> dict[str, Any]:
             "linearised_natural_frequency_rad_s": modes.natural_frequency}
 
 
-def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any],
+             known_hash: str | None = None) -> dict[str, Any]:
     """Multibody and theory of one point -> one row (without ``point``; see :func:`columns`).
+
+    ``known_hash``: the point's :func:`.grid.input_hash`, where the grid's preparation computed
+    it (:func:`.grid.prepare`; the same hash of the same scenario); else computed here.
 
     The point's manoeuvre gives the metrics, of the multibody run and of its theory. Never
     raises for a failing point: the row then has ``status = "failed"`` and the error.
@@ -108,7 +112,7 @@ def evaluate(base_mapping: Mapping[str, Any], overrides: Mapping[str, Any]) -> d
     steer = scenario.steer
     row: dict[str, Any] = dict(overrides)
     row.update({name: None for name in columns([type(steer)])})
-    row["input_hash"] = input_hash(scenario.to_mapping())
+    row["input_hash"] = known_hash or input_hash(scenario.to_mapping())
     try:
         row.update(car_row(scenario))
         model = build_model(scenario)  # linearised at the start, then solved
@@ -186,7 +190,8 @@ def _missing_as_none(row: dict) -> dict:
 
 def evaluate_chunk(base_mapping: Mapping[str, Any], points: Sequence[Mapping]) -> list[dict]:
     """The executor task: evaluate several points, return their rows (with ``point``)."""
-    return [_missing_as_none({"point": p["point"], **evaluate(base_mapping, p["overrides"])})
+    return [_missing_as_none({"point": p["point"], **evaluate(base_mapping, p["overrides"],
+                                                              p.get("hash"))})
             for p in points]
 
 

@@ -35,7 +35,8 @@ def as_scenario(scenario: Scenario | str | os.PathLike) -> Scenario:
 def run_sweep(base: Scenario | str | os.PathLike, variations: Mapping[str, Sequence], executor=None,
               path: str | pathlib.Path | None = None, progress: bool = False,
               chunk_size: int | None = None, workers: int = 1,
-              timeout: float | None = None, report: str | None = None) -> list[dict[str, Any]]:
+              timeout: float | None = None, report: str | None = None,
+              points: Sequence[Mapping[str, Any]] | None = None) -> list[dict[str, Any]]:
     """Run a sweep and return every row of the grid, in grid order.
 
     Parameters
@@ -60,6 +61,9 @@ def run_sweep(base: Scenario | str | os.PathLike, variations: Mapping[str, Seque
     report : str, optional
         The name of the report sweep that owns ``path``: a file of an earlier report sweep
         there is replaced rather than refused (:class:`~exu_bicycle.sweeps.store.SweepFile`, ``replace``).
+    points : list, optional
+        :func:`exu_bicycle.sweeps.grid.prepare` of ``base`` and ``variations``, if the caller
+        has it already (the command validates the grid first): not prepared again.
 
     Raises
     ------
@@ -72,7 +76,7 @@ def run_sweep(base: Scenario | str | os.PathLike, variations: Mapping[str, Seque
     cancels the tasks not started and propagates; finished chunks are in the file.
     """
     base = as_scenario(base)
-    points = prepare(base, variations)
+    points = prepare(base, variations) if points is None else list(points)
     keys = list(variations)
     store = (SweepFile(pathlib.Path(path), header(keys, shapes_of(points)),
                        identity(base, keys, points, report),

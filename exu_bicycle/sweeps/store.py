@@ -93,6 +93,15 @@ def _cell(name: str, text: str):
         return text  # a varied key with text values, e.g. speed.mode
 
 
+def _field(value) -> str:
+    """:func:`exu_bicycle.export.tables.cell_text` of a row's value; a Python float (most of a
+    row) is formatted here, as it does (NaN empty, else ``repr``: the same text), without its
+    numpy checks."""
+    if type(value) is float:
+        return "" if value != value else repr(value)
+    return cell_text(value)
+
+
 def _head(lines: list[str]) -> tuple[Any, list[str] | None, int]:
     """(the ``# sweep:`` identity or None, the header or None, index of the first data line)."""
     sweep = None
@@ -255,7 +264,7 @@ class SweepFile:
             buffer.write(f"{_MARKER}{json.dumps(self.sweep)}\n")
             writer.writerow(self.columns)
         for row in rows:
-            writer.writerow([cell_text(row.get(name)) for name in self.columns])
+            writer.writerow([_field(row.get(name)) for name in self.columns])
             if row.get("status") == "ok":
                 self.done.add(row["input_hash"])
         # a new file appears whole (header and first rows): a reader never sees it empty
