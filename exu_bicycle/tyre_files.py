@@ -31,7 +31,7 @@ import re
 import stat
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Mapping
+from collections.abc import Mapping
 
 from .errors import InputError
 

@@ -43,7 +43,7 @@ import argparse
 import os
 import sys
 from dataclasses import dataclass
-from typing import Callable
+from collections.abc import Callable
 
 from ..errors import InputError, cause_of, forget_interrupts, noted_interrupt
 from ..program import finish

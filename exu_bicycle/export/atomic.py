@@ -17,11 +17,11 @@ import errno
 import os
 import pathlib
 import shutil
-from typing import Iterable, Mapping
+from collections.abc import Iterable, Mapping
 
 from ..errors import OutputError
 
-_OPEN: list["OutputSet"] = []
+_OPEN: list[OutputSet] = []
 """The output sets open now, innermost last."""
 
 def check_target(path: pathlib.Path) -> pathlib.Path:

@@ -26,7 +26,8 @@ the recipe. No other module changes.
 """
 from __future__ import annotations
 
-from typing import Any, Mapping
+from typing import Any
+from collections.abc import Mapping
 
 from ..errors import ScenarioError
 from .base import ClosedLoop, Manoeuvre, OpenLoop

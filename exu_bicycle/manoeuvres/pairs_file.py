@@ -12,7 +12,7 @@ import functools
 import math
 import os
 from dataclasses import dataclass
-from typing import Callable
+from collections.abc import Callable
 
 from ..errors import ScenarioError
 from ..files import NotRegularFile, read_regular

@@ -7,7 +7,8 @@ A lookup takes a class or an instance and walks its method resolution order, so 
 """
 from __future__ import annotations
 
-from typing import Any, Generic, Iterator, TypeVar
+from typing import Any, Generic, TypeVar
+from collections.abc import Iterator
 
 Value = TypeVar("Value")
 

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from types import SimpleNamespace
-from typing import Callable
+from collections.abc import Callable
 
 from ..mathops import interp_bisection
 from ..parameters import Scenario

@@ -17,7 +17,8 @@ import copy
 import math
 import re
 from dataclasses import dataclass, field, replace
-from typing import Any, ClassVar, Mapping
+from typing import Any, ClassVar
+from collections.abc import Mapping
 
 from ..errors import ScenarioError
 from ..manoeuvres import Manoeuvre, Steer, Step

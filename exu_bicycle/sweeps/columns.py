@@ -16,7 +16,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 from ..analysis.frequency import (CHIRP, CHIRP_TOP, characteristic_values, h1_estimate,
                                   run_histories, settled_window, stepped_point)

@@ -33,7 +33,8 @@ import sys
 import threading
 import time
 from dataclasses import dataclass
-from typing import Any, Iterator
+from typing import Any
+from collections.abc import Iterator
 
 from .._version import __version__
 from ..errors import MissingExtraError, OptionError, stopping

@@ -11,7 +11,8 @@ import math
 import os
 import pathlib
 import warnings
-from typing import Any, Mapping, Sequence
+from typing import Any
+from collections.abc import Mapping, Sequence
 
 from ..parameters import Scenario
 from ..scenario import load_scenario

@@ -18,7 +18,8 @@ import pathlib
 import re
 import tempfile
 import warnings
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any
+from collections.abc import Iterable, Mapping, Sequence
 
 from ..errors import SweepFileError
 from ..export.tables import cell_text

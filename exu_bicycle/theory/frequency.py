@@ -27,7 +27,7 @@ import numpy as np
 
 from ..analysis.frequency import CHARACTERISTIC_VALUES, characteristic_values as values
 from ..parameters import Scenario
-from .bicycle import state_space, theory_stable, yaw_equation
+from .bicycle import state_space, theory_stable
 
 QUANTITIES = ("yaw_rate", "sideslip", "lateral_acceleration")
 """The responses, in the order of the frequency-response CSV."""
