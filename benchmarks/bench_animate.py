@@ -54,9 +54,8 @@ def main(argv=None):
         seconds, _ = timed(lambda: load_result_csv(csv), args.repeat)
         print(f"  read + check the CSV            {1e3 * seconds:8.1f} ms")
         for label, options in (("animate (20 fps, x1)", {"fps": 20, "speed_up": 1.0}),
-                               ("report  (%g fps, x%g)" % (REPORT_ANIMATION["fps"],
-                                                          REPORT_ANIMATION["speed_up"]),
-                                REPORT_ANIMATION)):
+                               (f"report  ({REPORT_ANIMATION['fps']:g} fps, "
+                                f"x{REPORT_ANIMATION['speed_up']:g})", REPORT_ANIMATION)):
             gif = out / "animation.gif"
             seconds, (paths, plan) = timed(lambda: write_animation(result, gif, mp4=False, **options),
                                            args.repeat)

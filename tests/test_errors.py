@@ -71,7 +71,8 @@ def test_cause_of_walks_the_chain():
         try:
             raise KeyboardInterrupt
         except KeyboardInterrupt:
-            raise SystemError("the solver was interrupted")
+            # the implicit context, as Exudyn raises it, is what is under test
+            raise SystemError("the solver was interrupted")  # noqa: B904
     except SystemError as error:
         assert isinstance(cause_of(error, KeyboardInterrupt), KeyboardInterrupt)
         assert cause_of(error, ValueError) is None

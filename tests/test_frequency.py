@@ -199,7 +199,7 @@ def test_multibody_characteristic_values_near_the_theory(stepped, chirps):
     0.70 Hz) and its gain ratio within 2 % (0.2 %); the critical and underdamped bandwidths
     within 2 % (0.1 %); the overdamped car has no resonance (its yaw gain only falls) and a
     bandwidth (0.115 Hz) below the chirp's lowest frequency: empty."""
-    for name, study in stepped.items():
+    for study in stepped.values():
         for metric in ("yaw_rate_phase_lag_1hz_deg", "lateral_acceleration_phase_lag_1hz_deg"):
             assert study.multibody_values[metric] == pytest.approx(study.theory_values[metric], abs=0.3)
     under = chirps["under"]

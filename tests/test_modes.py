@@ -60,7 +60,7 @@ def test_linearised_zeta_and_omega_n_are_the_closed_form_at_hidden_cars(hidden_c
     rounding); the tolerance 1e-9 allows rounding through its relative step 1e-7 (1e-16/1e-7),
     far inside the issue's 1e-4."""
     classes = set()
-    for scenario, linearised, closed in hidden_cars:
+    for _scenario, linearised, closed in hidden_cars:
         modes = linearised.modes
         assert modes.natural_frequency == pytest.approx(closed.natural_frequency, rel=1e-9)
         assert modes.damping_ratio == pytest.approx(closed.damping_ratio, rel=1e-9)
@@ -355,7 +355,10 @@ def test_why_the_ground_frame_is_wrong_about_a_turn():
     q, qt, lam = (np.asarray(state[i], dtype=float) for i in (0, 1, 3))
     settings = exu.SimulationSettings()
     settings.staticSolver.loadStepStart = mbs.systemData.GetTime(cfg.Current)
-    node = lambda part: list(mbs.systemData.GetNodeLTGODE2(mbs.GetObject(built.parts[part])["nodeNumber"]))
+
+    def node(part):
+        return list(mbs.systemData.GetNodeLTGODE2(mbs.GetObject(built.parts[part])["nodeNumber"]))
+
     body, front, rear = node("body"), node("front"), node("rear")
 
     def linearised(coordinates, **flags):

@@ -55,7 +55,7 @@ def bode_figure(studies):
                                      label=f"{label} multibody ({study.method})")
                 axes[2, column].plot(study.frequency, study.coherence[q], ".-", color=colour,
                                      markersize=4, linewidth=0.8, label=label)
-    for column, (q, title, gain_label) in enumerate(PANELS):
+    for column, (_q, title, gain_label) in enumerate(PANELS):
         top, middle, bottom = axes[:, column]
         top.set_title(title)
         top.set_ylabel(gain_label)
