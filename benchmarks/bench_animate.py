@@ -57,7 +57,8 @@ def main(argv=None):
                                (f"report  ({REPORT_ANIMATION['fps']:g} fps, "
                                 f"x{REPORT_ANIMATION['speed_up']:g})", REPORT_ANIMATION)):
             gif = out / "animation.gif"
-            seconds, (paths, plan) = timed(lambda: write_animation(result, gif, mp4=False, **options),
+            seconds, (paths, plan) = timed(lambda gif=gif, options=options:
+                                           write_animation(result, gif, mp4=False, **options),
                                            args.repeat)
             print(f"  GIF {label:28s} {seconds:8.2f} s  {len(plan):4d} frames  "
                   f"{1e3 * seconds / len(plan):6.1f} ms/frame  {gif.stat().st_size / 1e6:5.2f} MB")

@@ -81,7 +81,7 @@ def main(argv=None):
             _, python_solve, _, _, _ = _run(python)
             times["python"].append(python_solve)
         ms = {key: 1e3 * statistics.median(values) for key, values in times.items()}
-        error = lambda y: np.abs(y - reference).max()  # noqa: E731
+        error = lambda y, reference=reference: np.abs(y - reference).max()  # noqa: E731
         print(f"{scenario.name:9s} | {ms['build']:5.2f} {ms['solve']:6.2f} {ms['post']:5.2f} "
               f"{ms['simulate']:8.2f} {info['solver_steps']:5d} {error(columns['yaw_rate_deg_s']):6.4f} | "
               f"{ms['fixed']:6.2f} {fixed_info['solver_steps']:5d} {error(fixed_columns['yaw_rate_deg_s']):6.4f} | "

@@ -75,8 +75,8 @@ def peaks():
         scenario = load(stem)
         result = exu_bicycle.simulate(scenario)
         for axle in ("front", "rear"):
-            best = minimize_scalar(lambda x: lateral_force(scenario.tyres, axle, x,
-                                                           vehicle=scenario.vehicle),
+            best = minimize_scalar(lambda x, scenario=scenario, axle=axle:
+                                   lateral_force(scenario.tyres, axle, x, vehicle=scenario.vehicle),
                                    bounds=(0.0, 0.6), method="bounded")
             peak_deg = np.degrees(best.x)
             alpha = np.abs(result[f"slip_angle_{axle}_deg"])

@@ -239,7 +239,7 @@ def _parse(path: str, text: str):
     seen: dict[str, tuple[str, int]] = {}
     section = ""
     for number, raw in enumerate(text.splitlines(), start=1):
-        def refuse(reason: str):
+        def refuse(reason: str, number: int = number):
             raise TyreFileError(f"line {number}: {reason}", source=path)
         line = raw.strip().rstrip("\x1a")
         if not line or line[0] in "$!":

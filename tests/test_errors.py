@@ -71,8 +71,7 @@ def test_cause_of_walks_the_chain():
         try:
             raise KeyboardInterrupt
         except KeyboardInterrupt:
-            # the implicit context, as Exudyn raises it, is what is under test
-            raise SystemError("the solver was interrupted")  # noqa: B904
+            raise SystemError("the solver was interrupted")  # noqa: B904  (the context is under test)
     except SystemError as error:
         assert isinstance(cause_of(error, KeyboardInterrupt), KeyboardInterrupt)
         assert cause_of(error, ValueError) is None

@@ -133,7 +133,7 @@ def test_curve_origin_slope_and_peak(mf61, load):
         fz = load * p["FNOMIN"]
         _, parts = reference(p, np.array([-1.0, 1.0]), fz, mf6)
         shy, svy, ky, dy, by = (parts[k] for k in ("shy", "svy", "ky", "dy", "by"))
-        force = lambda a: pacejka.file_force(tyre, a, fz, MATH)  # noqa: E731
+        force = lambda a, tyre=tyre, fz=fz: pacejka.file_force(tyre, a, fz, MATH)  # noqa: E731
         # the curve's origin: F_y(-S_Hy) = S_Vy (rounding of D sin(C atan(~1e-19)): 1e-9 N)
         assert abs(force(-shy) - svy) < 1e-9 * abs(dy)
         # F_y(0) = S_Vy + K_y S_Hy to first order; the rest is the cubic term
@@ -151,8 +151,9 @@ def test_curve_origin_slope_and_peak(mf61, load):
         # the peak on either side is |D_y| = |mu_y| F_z from the vertical shift (C_y > 1 and
         # E_y < 1 on these files, so it is reached, inside +-70 deg)
         for sign in (1.0, -1.0):
-            best = minimize_scalar(lambda a: -sign * (force(a) - svy), bounds=(-1.2, 1.2),
-                                   method="bounded", options={"xatol": 1e-10})
+            best = minimize_scalar(lambda a, sign=sign, force=force, svy=svy:
+                                   -sign * (force(a) - svy),
+                                   bounds=(-1.2, 1.2), method="bounded", options={"xatol": 1e-10})
             assert abs(best.x) < 1.19
             assert -best.fun == pytest.approx(abs(dy), rel=1e-9)
         mu = float(pacejka.friction_coefficient(tyre, fz))
