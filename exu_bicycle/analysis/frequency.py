@@ -314,4 +314,6 @@ def characteristic_values(frequency, yaw_rate, lateral_acceleration, steady_yaw_
 
 
 __all__ = ["BANDWIDTH_BRACKET_RATIO", "CHARACTERISTIC_VALUES", "CHIRP", "CHIRP_TOP", "Estimate",
-           "PULSE", "WelchSettings", "bandwidth_bracket", "characteristic_values", "coarse_bracket", "h1_estimate", "phase_deg", "principal_branch", "run_histories", "settled_window", "sine_fit", "stepped_point"]
+           "PULSE", "WelchSettings", "bandwidth_bracket", "characteristic_values", "coarse_bracket",
+           "h1_estimate", "phase_deg", "principal_branch", "run_histories", "settled_window",
+           "sine_fit", "stepped_point"]

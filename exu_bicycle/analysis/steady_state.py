@@ -27,7 +27,8 @@ Dynamics*, 1995, ch. 5; :func:`exu_bicycle.theory.bicycle.understeer_gradient`).
 - **Quasi-steady samples** (:func:`quasi_steady_samples`): the output samples from the start of
   the method's slow input (``speed.ramp_start``, or the steer ramp's ``start``) to the end of the
   run, the spin or the instant the speed controller first needed more than its bound μ m g
-  (:func:`data_end`; from there it no longer holds the method's speed), thinned to one each time |a_y| has moved by :data:`SAMPLE_STEP_M_S2` (a tenth of
+  (:func:`data_end`; from there it no longer holds the method's speed), thinned to one each
+  time |a_y| has moved by :data:`SAMPLE_STEP_M_S2` (a tenth of
   the 0.5 m/s² that ISO 4138:2021, 8.3, allows at most between data points) or
   :data:`SAMPLE_MAX_INTERVAL_S` has passed. They are quasi-steady because the input is slow; the
   error that is left is the lag of the response behind it (docs/steady_state.md gives the
@@ -334,5 +335,5 @@ def describe(run, method: str) -> str:
 
 
 __all__ = ["COLUMNS", "FIT_M_S2", "LIMITS", "METHODS", "METRICS", "Limit", "SteadyState",
-           "data_end", "describe", "direction", "input_start", "limit_of", "method_of", "quasi_steady_samples",
-           "steady_state", "thin", "understeer_gradient_fit"]
+           "data_end", "describe", "direction", "input_start", "limit_of", "method_of",
+           "quasi_steady_samples", "steady_state", "thin", "understeer_gradient_fit"]

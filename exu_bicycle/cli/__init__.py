@@ -93,9 +93,11 @@ COMMANDS: dict[str, Command] = {
         study.report_command, "the whole study: runs, theory, comparison, figures and report.md",
         "Run multibody and theory for each scenario, the reconciliation runs (constant vs "
         "drive speed, 0.05/0.5/5 deg, steer ramp) and write every CSV, ADAMS-style file and "
-        "figure (each run's path, the study cars' animations <name>.gif) with DIR/report.md.", arguments=study.report_arguments),
+        "figure (each run's path, the study cars' animations <name>.gif) with DIR/report.md.",
+        arguments=study.report_arguments),
     "sine-with-dwell": Command(
-        study.sine_with_dwell_command, "the FMVSS 126 procedure: slowly increasing steer, then the sine-with-dwell series",
+        study.sine_with_dwell_command,
+        "the FMVSS 126 procedure: slowly increasing steer, then the sine-with-dwell series",
         "Find A from a slowly increasing steer (13.5 deg/s at the steering wheel, 0.3 g), run "
         "the sine-with-dwell series from 1.5A in 0.5A steps both ways (through the sweep "
         "engine), score it against the standard's limits; writes "
@@ -107,14 +109,16 @@ COMMANDS: dict[str, Command] = {
         "scenario's tyre model (bold) and the others (faint); writes "
         "DIR/<name>_tyre_curve.csv and DIR/<name>_tyre_curve.png.", many=False),
     "steady-state": Command(
-        steady_state.steady_state_command, "ISO 4138 steady-state circular driving: handling diagram, understeer gradient",
+        steady_state.steady_state_command,
+        "ISO 4138 steady-state circular driving: handling diagram, understeer gradient",
         "Run one ISO 4138 method (constant radius, constant steer or constant speed) on the "
         "scenario's car, slowly enough to be quasi-static; write DIR/<name>_steady_state.csv "
         "(the quasi-steady samples), DIR/<name>_steady_state_metrics.csv (K against the linear "
         "theory's, the limit) and DIR/<name>_handling_diagram.png.", many=False,
         arguments=steady_state.steady_state_arguments),
     "lane-change": Command(
-        lane_change.lane_change_command, "the ISO 3888-1 double lane change, driven by the path-following driver",
+        lane_change.lane_change_command,
+        "the ISO 3888-1 double lane change, driven by the path-following driver",
         "Drive the car through the ISO 3888-1 double lane change at --speed (held constant), "
         "the driver following the lane's centre line; pass = no cone touched by the body's "
         "rectangle. Writes DIR/<name>_lane_change.csv, DIR/<name>_lane_change.png and "

@@ -81,7 +81,8 @@ def parse_speed(text: str | None, option: str, bare: str = "m/s", to: str = "m/s
     ``--speed-kmh``); a value already in ``to`` is not converted. None stays None.
     OptionError (exit 2) naming ``option`` otherwise.
 
-    >>> parse_speed("72km/h", "--speed"), parse_speed("20", "--speed"), parse_speed("72", "--speed-kmh", "km/h")
+    >>> (parse_speed("72km/h", "--speed"), parse_speed("20", "--speed"),
+    ...  parse_speed("72", "--speed-kmh", "km/h"))
     (20.0, 20.0, 20.0)
     """
     if text is None:

@@ -92,6 +92,7 @@ def lane_change_command(args) -> int:
             text = f"fails already at {rows[0]['speed.initial'] * 3.6:.1f} km/h"
         else:
             text = f"highest passing entry speed {limit * 3.6:.1f} km/h ({limit:.2f} m/s)"
-        print(f"{scenario.name}: {text}; bisection of {len(rows)} run{'' if len(rows) == 1 else 's'} through the sweep engine, "
+        print(f"{scenario.name}: {text}; bisection of {len(rows)} "
+              f"run{'' if len(rows) == 1 else 's'} through the sweep engine, "
               f"{elapsed:.2f} s", flush=True)
     return status

@@ -39,7 +39,8 @@ def solver_info(model, *, solver_step: float, solver_steps: int, sensor_rows: st
     Returns
     -------
     dict
-        ``solver`` (:data:`SOLVERS`: the formulation's integrator and model), ``user_functions``, ``exudyn_version``, ``exudyn_module``,
+        ``solver`` (:data:`SOLVERS`: the formulation's integrator and model), ``user_functions``,
+        ``exudyn_version``, ``exudyn_module``,
         ``solver_step_s``, ``output_step_s``, ``solver_steps``, ``sensor_rows``, the schedule's
         entries, ``build_time_s``, ``solve_time_s``, ``newton_iterations``, ``jacobian_updates``.
     """

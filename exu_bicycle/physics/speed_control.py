@@ -36,7 +36,8 @@ u_e = ``ramp_end_speed``).
 The tyres are the car's only contact with the road: whatever
 drives or brakes it goes through them, and a tyre transmits at most μ times its load
 (Coulomb friction: the same μ F_z that is the Magic Formula's peak, :mod:`.tyres`), μ m g
-for the whole car (no load transfer here). The model applies F_x to the body directly, not through the tyres, so nothing else
+for the whole car (no load transfer here). The model applies F_x to the body directly, not
+through the tyres, so nothing else
 keeps it physical: unbounded, a spun car - u falling as it slides sideways - got whatever
 force held u (tens of kN) and was pushed on to thousands of m/s. The bound uses the
 longitudinal force alone; with the lateral force the tyres carry at the same time (the

@@ -113,7 +113,8 @@ def sine_with_dwell_run_figure(multibody, theory):
     bottom.axvline(steer.start + DISPLACEMENT_TIME_S, color="C2", linestyle="--", linewidth=0.8)
     bottom.axhline(DISPLACEMENT_LIMIT_M, color="C2", linestyle=":", linewidth=0.8,
                    label=f"{DISPLACEMENT_LIMIT_M:g} m (from 5A)")
-    bottom.plot([steer.start + DISPLACEMENT_TIME_S], [metrics["lateral_displacement_1_07_s_m"]], "o", color="C2",
+    bottom.plot([steer.start + DISPLACEMENT_TIME_S], [metrics["lateral_displacement_1_07_s_m"]],
+                "o", color="C2",
                 label=f"{metrics['lateral_displacement_1_07_s_m']:.2f} m at BOS + 1.07 s")
     bottom.set_ylabel("lateral displacement [m]")
     bottom.set_xlabel("time [s]")

@@ -212,7 +212,8 @@ def summary_text(procedure: Procedure, speed_kmh: float = SPEED_KMH) -> str:
                     else "no run at 5A or more")
     return (f"{procedure.scenario.name}: FMVSS 126 sine with dwell at {speed_kmh:g} km/h, A = "
             f"{procedure.reference_sw_deg:.1f} deg steering wheel ({procedure.reference_road_deg:.3f} "
-            f"deg road wheel); {len(runs)} runs up to {max(r['amplitude_steering_wheel_deg'] for r in runs):.0f} deg; "
+            f"deg road wheel); {len(runs)} runs up to "
+            f"{max(r['amplitude_steering_wheel_deg'] for r in runs):.0f} deg; "
             f"largest yaw-rate ratios {worst['yaw_rate_ratio_1_00_s']:.3f} (1.00 s) and "
             f"{worst['yaw_rate_ratio_1_75_s']:.3f} (1.75 s), {displacement}; the passive car "
             f"{'PASSES' if procedure.passes else 'FAILS'}")

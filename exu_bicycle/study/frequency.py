@@ -20,7 +20,8 @@ Methods (``exu-bicycle frequency SCENARIO --method ...``):
 The multibody characteristic values take as the steady (0-Hz) yaw gain that of one more run,
 a step of the same amplitude held :data:`STEADY_RUN_S` (:func:`multibody_steady_gain`); the
 theory its exact 0-Hz gain. (Sweep rows of swept-sine points, which have no such run, use the
-gain at the lowest estimated frequency; choose one where the gain has flattened: at 0.1 Hz the linear theory's yaw gain is 1.4 % below, 1.0 % above and 25 %
+gain at the lowest estimated frequency; choose one where the gain has flattened: at 0.1 Hz the
+linear theory's yaw gain is 1.4 % below, 1.0 % above and 25 %
 below its 0-Hz value for the study's critical, under- and overdamped cars (0.01 Hz: 0.01 %,
 0.01 %, 0.4 %; the overdamped car has a real pole at 0.11 Hz).)
 """
@@ -366,6 +367,7 @@ def summary_text(study: FrequencyStudy) -> str:
             f"({format_metric(th['yaw_rate_phase_lag_1hz_deg'])})")
 
 
-__all__ = ["CHIRP_SETTINGS", "FrequencyStudy", "METHODS", "chirp_scenario", "check_method", "parse_frequencies", "response_columns",
-           "multibody_steady_gain", "run_frequency", "stepped_base", "stepped_length", "stepped_frequencies", "summary_text",
+__all__ = ["CHIRP_SETTINGS", "FrequencyStudy", "METHODS", "chirp_scenario", "check_method",
+           "parse_frequencies", "response_columns", "multibody_steady_gain", "run_frequency",
+           "stepped_base", "stepped_length", "stepped_frequencies", "summary_text",
            "write_frequency"]

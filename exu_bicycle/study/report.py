@@ -128,7 +128,8 @@ def _figures_section(comparisons: list[Comparison]) -> list[str]:
              + "; ".join(sorted({c.theory.info.get("model", "") for c in comparisons})) + ").*", ""]
     for figure_number, c in enumerate(comparisons, start=5):
         lines += [f"![{c.scenario.name}]({c.scenario.name}_overlay.png)", "",
-                  f"*Fig. {figure_number} — {c.scenario.name}: multibody and theory, and multibody − theory.*",
+                  f"*Fig. {figure_number} — {c.scenario.name}: multibody and theory, and "
+                  "multibody − theory.*",
                   ""]
         lines += [line for name in figure_names(c.scenario.steer)
                   for line in (f"![{c.scenario.name} {name}]({c.scenario.name}_{name}.png)", "",

@@ -75,8 +75,10 @@ def reconciliation_section(reconciliations: list[Reconciliation],
         gap = "—" if r.drive is None or r.theory is None else f"{r.drive - r.theory:+.2f}"
         lines.append(
             f"| {r.name} | {angle(r.steer_deg)} | {yaw_rate(r.theory)} | "
-            f"{yaw_rate(r.small_steer[SMALL_STEER_DEG[0]])} | {yaw_rate(r.small_steer[SMALL_STEER_DEG[1]])} | "
-            f"{yaw_rate(r.constant)} | {yaw_rate(r.drive)} | {gap} | {f'±{printed:g}' if printed else '—'} | "
+            f"{yaw_rate(r.small_steer[SMALL_STEER_DEG[0]])} | "
+            f"{yaw_rate(r.small_steer[SMALL_STEER_DEG[1]])} | "
+            f"{yaw_rate(r.constant)} | {yaw_rate(r.drive)} | {gap} | "
+            f"{f'±{printed:g}' if printed else '—'} | "
             f"{r.speed_at_steer:.2f} → {r.final_speed:.2f} | {yaw_rate(r.theory_at_steer_speed)} → "
             f"{yaw_rate(r.theory_at_final_speed)} |")
     lines += ["", "What the numbers say:", ""] + [_car_sentence(r) for r in reconciliations]

@@ -44,7 +44,8 @@ def steady_state_section(scenarios: list[Scenario], out: pathlib.Path) -> tuple[
                          f"{number(state.theory_gradient_deg_g, 3)} | {limit.kind} | "
                          f"{number(limit.lateral_acceleration, 3)} | "
                          f"{number(limit.lateral_acceleration / GRAVITY, 3)} | "
-                         f"{number(limit.slip_angle_front_deg, 3)} | {number(limit.slip_angle_rear_deg, 3)} | "
+                         f"{number(limit.slip_angle_front_deg, 3)} | "
+                         f"{number(limit.slip_angle_rear_deg, 3)} | "
                          f"{number(limit.sideslip_after_deg, 3)} |")
     lines.append("")
     threshold = math.degrees(cars[0].simulation.spin_sideslip)

@@ -43,7 +43,8 @@ def load_report_sweep(definition: pathlib.Path) -> tuple[Scenario, dict, dict[st
     return base, variations, marks
 
 
-def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int | None = None) -> SweepSection:
+def run_sweep_section(definition: pathlib.Path, out: pathlib.Path,
+                      workers: int | None = None) -> SweepSection:
     """Run a report sweep definition (:func:`load_report_sweep`) on the local cores and draw
     its curves with the marks.
 

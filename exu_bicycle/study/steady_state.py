@@ -145,7 +145,8 @@ def method_scenario(scenario: Scenario, method: str, options: MethodOptions = Me
         else:
             keys.update({"steer.shape": "step", "steer.start": STEER_AT_S,
                          "steer.angle_deg": o.steer_deg})
-    keys.update({"simulation.end_time": math.ceil(end), "name": f"{scenario.name}_{method.replace('-', '_')}"})
+    keys.update({"simulation.end_time": math.ceil(end),
+                 "name": f"{scenario.name}_{method.replace('-', '_')}"})
     run = scenario.updated(keys)
     if overrides:
         run = run.updated(overrides)
@@ -188,8 +189,10 @@ def summary_text(name: str, state: SteadyState, run: Scenario) -> str:
     k, theory = state.understeer_gradient_deg_g, state.theory_gradient_deg_g
     limit = state.limit
     gradient = (f"K = {k:.4g} deg/g (linear theory {theory:.4g} deg/g)" if math.isfinite(k)
-                else f"K not measured (the run does not reach {FIT_M_S2[1]:g} m/s^2; theory {theory:.4g} deg/g)")
-    end = (f"{limit.kind} at {limit.lateral_acceleration:.3g} m/s^2 ({limit.lateral_acceleration / GRAVITY:.3g} g)"
+                else f"K not measured (the run does not reach {FIT_M_S2[1]:g} m/s^2; "
+                     f"theory {theory:.4g} deg/g)")
+    end = (f"{limit.kind} at {limit.lateral_acceleration:.3g} m/s^2 "
+           f"({limit.lateral_acceleration / GRAVITY:.3g} g)"
            if limit.kind != "not reached"
            else f"no limit before the run ended (largest a_y {limit.lateral_acceleration:.3g} m/s^2)")
     solve = state.info.get("solve_time_s")

@@ -47,8 +47,8 @@ def run_sweep(base: Scenario | str | os.PathLike, variations: Mapping[str, Seque
     executor : concurrent.futures.Executor, optional
         Where the points run; None: in this process, one after another.
     path : path, optional
-        Sweep CSV (:class:`~exu_bicycle.sweeps.store.SweepFile`): rows are appended as chunks finish; points already
-        done in it are not run again and their rows are read back from it.
+        Sweep CSV (:class:`~exu_bicycle.sweeps.store.SweepFile`): rows are appended as chunks
+        finish; points already done in it are not run again and their rows are read back from it.
     progress : bool
         Show a tqdm bar (points done, rate, ETA).
     chunk_size : int, optional

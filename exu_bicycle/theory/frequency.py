@@ -102,5 +102,5 @@ def characteristic_values(scenario: Scenario, speed: float | None = None) -> dic
     return values(grid, yaw[1:], lateral[1:], abs(yaw[0]))
 
 
-__all__ = ["GAIN_UNITS", "QUANTITIES", "THEORY_GRID_HZ", "characteristic_values", "frequency_response", "steady_gains",
-           "systems"]
+__all__ = ["GAIN_UNITS", "QUANTITIES", "THEORY_GRID_HZ", "characteristic_values",
+           "frequency_response", "steady_gains", "systems"]

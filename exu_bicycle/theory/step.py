@@ -57,7 +57,8 @@ def step_response(scenario: Scenario, time, speed: float | None = None) -> dict[
 
     with e^{Aτ} in the closed form of :func:`_propagator_terms`. Its second row is the
     solution of the yaw equation with r(0⁺) = 0, ṙ(0⁺) = N_δ δ / I_z, the same function as
-    the study's three branch formulas (:func:`exu_bicycle.theory.derivation.derivation`) but without their 0/0 at ζ = 1.
+    the study's three branch formulas (:func:`exu_bicycle.theory.derivation.derivation`) but
+    without their 0/0 at ζ = 1.
 
     With a tyre lag (:func:`exu_bicycle.theory.bicycle.lag_state_space`) the same solution of
     the larger system, e^{Aτ} by ``scipy.linalg.expm`` at every sample (:func:`_lag_step`).
@@ -139,7 +140,8 @@ def simulate_linear(scenario: Scenario, speed: float | None = None) -> Result:
                            f"linear 2-DOF bicycle, {how}")
     result.info["step_time_s"] = scenario.steer.reference_time
     eq = yaw_equation(scenario, v)
-    if result.info["stable"]:  # the exact steady state (the lag does not change it), r_inf = C2 delta / k and a_y = V r_inf
+    # the exact steady state (the lag does not change it), r_inf = C2 delta / k and a_y = V r_inf
+    if result.info["stable"]:
         r_inf = eq.C2 * scenario.steer.angle / eq.stiffness
         result.info.update(steady_yaw_rate_deg_s=math.degrees(r_inf),
                            steady_lateral_acceleration_m_s2=v * r_inf)
