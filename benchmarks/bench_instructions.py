@@ -112,7 +112,8 @@ def instructions(what: str, car: str, runs: int, folder: pathlib.Path,
     out = folder / f"{what}.{runs}.out"
     subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", sys.executable,
                     "-m", "benchmarks.bench_instructions", "--case", what, "--car", car,
-                    "--runs", str(runs), "--formulation", formulation], cwd=ROOT, check=True, capture_output=True)
+                    "--runs", str(runs), "--formulation", formulation],
+                   cwd=ROOT, check=True, capture_output=True)
     return int(re.search(r"^summary: (\d+)", out.read_text(), re.M).group(1))
 
 
@@ -135,7 +136,8 @@ def main(argv=None):
     if args.phases:
         with tempfile.TemporaryDirectory() as folder:
             counts, solver = phases(args.car, pathlib.Path(folder), args.formulation)
-        print(f"# {args.car} ({args.formulation}): instructions of each phase of one run (callgrind, after a warm-up); {solver}")
+        print(f"# {args.car} ({args.formulation}): instructions of each phase of one run "
+              f"(callgrind, after a warm-up); {solver}")
         for name, count in counts.items():
             print(f"{name:9s} {count / 1e6:7.2f} M")
         run = counts["build"] + counts["solve"] + counts["post"]
@@ -148,7 +150,8 @@ def main(argv=None):
             counts = [instructions(what, args.car, n, pathlib.Path(folder), args.formulation)
                       for n in (0, args.runs)]
             per_run[what] = (counts[1] - counts[0]) / args.runs
-    print(f"# {args.car} ({args.formulation}): instructions of one run (callgrind, {args.runs} runs after a warm-up)")
+    print(f"# {args.car} ({args.formulation}): instructions of one run "
+          f"(callgrind, {args.runs} runs after a warm-up)")
     for what, count in per_run.items():
         print(f"{what:10s} {count / 1e6:7.1f} M  ratio to RK45 {count / per_run['rk45']:.2f}")
 

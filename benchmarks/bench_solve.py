@@ -84,7 +84,8 @@ def main(argv=None):
         error = lambda y, reference=reference: np.abs(y - reference).max()  # noqa: E731
         print(f"{scenario.name:9s} | {ms['build']:5.2f} {ms['solve']:6.2f} {ms['post']:5.2f} "
               f"{ms['simulate']:8.2f} {info['solver_steps']:5d} {error(columns['yaw_rate_deg_s']):6.4f} | "
-              f"{ms['fixed']:6.2f} {fixed_info['solver_steps']:5d} {error(fixed_columns['yaw_rate_deg_s']):6.4f} | "
+              f"{ms['fixed']:6.2f} {fixed_info['solver_steps']:5d} "
+              f"{error(fixed_columns['yaw_rate_deg_s']):6.4f} | "
               f"{ms['python']:6.1f} | {ms['rk45']:5.2f} {error(ode['yaw_rate_deg_s']):7.5f} | "
               f"{(ms['build'] + ms['solve']) / ms['rk45']:5.2f} {ms['fixed'] / ms['rk45']:5.2f}")
 

@@ -117,7 +117,8 @@ def test_characteristic_values_of_a_gain_that_only_falls():
     assert math.isnan(values["yaw_rate_resonance_frequency_hz"])
     assert math.isnan(values["yaw_rate_resonance_gain_ratio"])
     assert values["yaw_rate_bandwidth_hz"] * 2 * math.pi == pytest.approx(0.9976283451102316, rel=1e-4)
-    assert values["yaw_rate_phase_lag_1hz_deg"] == pytest.approx(math.degrees(math.atan(2 * math.pi)), abs=1e-3)
+    assert values["yaw_rate_phase_lag_1hz_deg"] == pytest.approx(
+        math.degrees(math.atan(2 * math.pi)), abs=1e-3)
     over = _second_order(f, 2.0, 3.0)
     assert math.isnan(characteristic_values(f, over, over, 1.0)["yaw_rate_resonance_frequency_hz"])
     # 1 Hz outside the grid: no lag; the gain never reaching -3 dB: no bandwidth
@@ -277,7 +278,8 @@ def test_frequency_command_stepped_on_two_workers(tmp_path, capsys):
     ("swept_sine.toml", ["--method", "pulse"], "--method pulse needs a pulse"),
     ("critical.toml", ["--method", "stepped"], "give --frequencies"),
     ("swept_sine.toml", ["--frequencies", "1,2"], "--frequencies = '1,2': only for --method stepped"),
-    ("swept_sine.toml", ["--method", "stepped", "--frequencies", "1,x"], "--frequencies = '1,x': expected comma-separated"),
+    ("swept_sine.toml", ["--method", "stepped", "--frequencies", "1,x"],
+     "--frequencies = '1,x': expected comma-separated"),
     ("swept_sine.toml", ["--method", "stepped", "--frequencies", "0,1"], "expected frequencies > 0"),
 ])
 def test_frequency_command_refuses_what_it_cannot_do(tmp_path, capsys, scenario, extra, message):
@@ -317,7 +319,8 @@ def test_report_frequency_section(chirps):
     row = next(line for line in lines if line.startswith("| yaw_rate_phase_lag_1hz_deg |"))
     cells = [c.strip() for c in row.strip("|").split("|")]
     assert len(cells) == 2 + 2 * len(CARS)
-    assert float(cells[3]) == pytest.approx(chirps["critical"].theory_values["yaw_rate_phase_lag_1hz_deg"], rel=1e-3)
+    assert float(cells[3]) == pytest.approx(
+        chirps["critical"].theory_values["yaw_rate_phase_lag_1hz_deg"], rel=1e-3)
 
 
 # --- a spun car, a coarse grid, a sine's held angle (issue 19, items 6, 13, 7) ---------------

@@ -143,7 +143,8 @@ def test_the_study_tyre_needs_the_response_check(monkeypatch):
     reference = solve_reference(scenario)["yaw_rate_deg_s"]
     checked = exu_bicycle.simulate(scenario)
     from exu_bicycle.model import build
-    monkeypatch.setattr(build, "response_bounds", lambda s, scales=None: schedule.Bounds())  # where it is used
+    # patched where it is used
+    monkeypatch.setattr(build, "response_bounds", lambda s, scales=None: schedule.Bounds())
     unchecked = exu_bicycle.simulate(scenario)
     assert checked.info["segments_solved_again"] > 0
     assert np.abs(checked["yaw_rate_deg_s"] - reference).max() < REPORT_TYRE_BAR_DEG_S
@@ -240,7 +241,8 @@ def test_fixed_mode_and_closed_loop_inputs_get_one_fixed_segment():
 
 
 def test_bad_step_schedule_is_refused():
-    with pytest.raises(exu_bicycle.ScenarioError, match=r'simulation\.step_schedule = .*"manoeuvre", "fixed"'):
+    with pytest.raises(exu_bicycle.ScenarioError,
+                       match=r'simulation\.step_schedule = .*"manoeuvre", "fixed"'):
         exu_bicycle.Scenario().updated({"simulation.step_schedule": "adaptive"})
 
 
@@ -263,11 +265,15 @@ def test_hermite_output_error_on_a_known_motion():
         decay = c * np.exp(-sigma * tau) * (time > 2.0)
         psi = r0 * tau + decay * np.sin(omega * tau)
         r = r0 * (time > 2.0) + decay * (omega * np.cos(omega * tau) - sigma * np.sin(omega * tau))
-        r_dot = decay * ((sigma ** 2 - omega ** 2) * np.sin(omega * tau) - 2 * sigma * omega * np.cos(omega * tau))
+        r_dot = decay * ((sigma ** 2 - omega ** 2) * np.sin(omega * tau)
+                         - 2 * sigma * omega * np.cos(omega * tau))
         w = 0.5  # the CoG on a circle of 60 m at 0.5 rad/s
-        position = np.column_stack([radius * np.sin(w * time), radius * (1 - np.cos(w * time)), 0 * time])
-        velocity = np.column_stack([radius * w * np.cos(w * time), radius * w * np.sin(w * time), 0 * time])
-        acceleration = np.column_stack([-radius * w * w * np.sin(w * time), radius * w * w * np.cos(w * time), 0 * time])
+        position = np.column_stack([radius * np.sin(w * time), radius * (1 - np.cos(w * time)),
+                                    0 * time])
+        velocity = np.column_stack([radius * w * np.cos(w * time), radius * w * np.sin(w * time),
+                                    0 * time])
+        acceleration = np.column_stack([-radius * w * w * np.sin(w * time),
+                                        radius * w * w * np.cos(w * time), 0 * time])
         zeros = np.zeros((time.size, 2))
         return {"time": time, "body_position": position, "body_velocity": velocity,
                 "body_acceleration": acceleration, "body_rotation": psi[:, None],
@@ -279,7 +285,8 @@ def test_hermite_output_error_on_a_known_motion():
     gridded = kinematics_on_grid(scenario, motion(t))
     grid = np.arange(701) * 0.01
     exact = motion(grid)
-    yaw = np.degrees(np.abs(gridded["body_angular_velocity"][:, 2] - exact["body_angular_velocity"][:, 2])).max()
+    yaw = np.degrees(np.abs(gridded["body_angular_velocity"][:, 2]
+                            - exact["body_angular_velocity"][:, 2])).max()
     linear = np.degrees(np.abs(np.interp(grid, t, motion(t)["body_angular_velocity"][:, 2])
                                - exact["body_angular_velocity"][:, 2])).max()
     assert yaw < 1e-5 and linear > 100 * yaw, (yaw, linear)

@@ -258,5 +258,6 @@ def test_sweep_rows_carry_the_steady_state_gradient():
 
 def test_the_report_section_needs_the_study_cars(tmp_path):
     from exu_bicycle.study.report_steady_state import steady_state_section
-    assert steady_state_section([exu_bicycle.load_scenario(SCENARIOS / "critical.toml")], tmp_path) == ([], [])
+    assert steady_state_section([exu_bicycle.load_scenario(SCENARIOS / "critical.toml")],
+                                tmp_path) == ([], [])
     assert list(tmp_path.iterdir()) == []

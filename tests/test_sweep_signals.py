@@ -85,7 +85,8 @@ def test_sigterm_and_ctrl_c_keep_the_finished_points_and_stop_the_workers(tmp_pa
     path = tmp_path / "baseline_sweep.csv"
     done = read_sweep(path)
     assert 1 <= len(done) < POINTS and {r["status"] for r in done} == {"ok"}
-    assert err.splitlines() == [f"exu-bicycle: {word}; {len(done)} finished point{'s' * (len(done) != 1)} kept in {path} "
+    assert err.splitlines() == [f"exu-bicycle: {word}; {len(done)} finished "
+                                f"point{'s' * (len(done) != 1)} kept in {path} "
                                 "(the same command resumes)"]
     assert [c.pid for c in children if not _gone(c)] == []  # stopped before the command exited
     assert os.listdir(tmp_path) == ["baseline_sweep.csv"]  # no lock file, no partial figure

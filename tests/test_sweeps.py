@@ -283,7 +283,8 @@ def test_a_failed_point_is_run_again_on_resume_and_its_newest_row_counts(base, t
     simulate_module = sys.modules["exu_bicycle.sweeps.point"]  # patched where it is used
     real = simulate_module.simulate
     path = tmp_path / "s.csv"
-    monkeypatch.setattr(simulate_module, "simulate", lambda *a: (_ for _ in ()).throw(RuntimeError("transient")))
+    monkeypatch.setattr(simulate_module, "simulate",
+                        lambda *a: (_ for _ in ()).throw(RuntimeError("transient")))
     first = run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]}, path=path)
     assert {r["status"] for r in first} == {"failed"}
     monkeypatch.setattr(simulate_module, "simulate", real)
