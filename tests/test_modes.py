@@ -344,8 +344,8 @@ def test_why_the_ground_frame_is_wrong_about_a_turn():
     Tolerances: 1e-5 for the ṙ entry and the zeros, 1e-3 for the others."""
     import contextlib
     import io
-    import exudyn as exu
     from exu_bicycle import model
+    from exu_bicycle.model.engine import exu
     scenario = constant("critical", **{"tyres.model": "magic_formula", "steer.angle_deg": 1.0,
                                        "steer.start": 0.0, "simulation.end_time": 30.0})
     built = model.build_model(scenario)

@@ -294,8 +294,11 @@ def test_relaxation_length_needs_its_coefficients(tmp_path):
 def _symbolic():
     """Exudyn's symbolic functions in the mathops layout, as exu_bicycle.model.forces builds them."""
     import types
-    exudyn = pytest.importorskip("exudyn")
-    s = exudyn.symbolic
+    # through the package's engine, as the model imports it: an ``import exudyn`` here, first
+    # in the process, would load Exudyn's regular module instead of the fast one the package
+    # chooses, and every later model run of this process would differ in its last bits
+    from exu_bicycle.model.engine import exu
+    s = exu.symbolic
     return s, types.SimpleNamespace(sin=s.sin, cos=s.cos, atan=s.atan, atan2=s.atan2, abs=s.abs,
                                     exp=s.exp, minimum=s.min, maximum=s.max, where=s.IfThenElse)
 
