@@ -345,7 +345,9 @@ def straight_speed(scenario, t: float) -> float:
 
 
 def time_scales(scenario, at: float = 0.0) -> dict:
-    """What rules 2 and 4 use at time ``at`` [s]: ``modes`` (the car's (β, r) eigenvalues and,
+    """What rules 2 and 4 use at time ``at`` [s]: ``modes`` (the car's (β, r) eigenvalues, with a
+    tyre relaxation length those of the bicycle with lag (near −u/σ per lagged axle,
+    :func:`exu_bicycle.theory.bicycle.lag_state_space`), and,
     in drive mode, the speed mode −σ_u [1/s], at the straight-running speed then,
     :func:`straight_speed`: a coasting car's modes quicken as it slows), ``speed_modes``
     (the speed mode alone: empty at constant speed, which starts at its target and whose
@@ -353,10 +355,10 @@ def time_scales(scenario, at: float = 0.0) -> dict:
     ``decaying`` (linear tyres and every car mode decays)."""
     # the linear bicycle's (beta, r) matrix; module level creates no cycle, but LAYERS puts
     # theory after schedule (tests/test_architecture.py): it moves up once theory.bicycle does
-    from .theory.bicycle import state_matrices
+    from .theory.bicycle import state_space
     vehicle, speed = scenario.vehicle, scenario.speed
     u = max(straight_speed(scenario, at), 0.1)
-    A, _ = state_matrices(scenario, u)
+    A = state_space(scenario, u)[0]  # with a tyre lag, its poles near -u/sigma too
     car = np.linalg.eigvals(A).astype(complex)
     if speed.mode == "drive":
         speed_modes = np.array([-2.0 * speed.drag_coefficient * u / vehicle.mass], dtype=complex)

@@ -47,6 +47,7 @@ from .driver import DriverCommand, closed_loop, driver_pre_step
 from .engine import exu
 from .forces import SYMBOLIC, axle_laws, user_functions
 from .graphics import part_graphics
+from .lag import lag_rotor, rotor_sensors
 from .settings import solver_settings
 
 #: Sensors recorded at every output step: name -> (part, output variable).
@@ -128,6 +129,9 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
     scheduled = segments != fixed_schedule(scenario)
     bounds = response_bounds(scenario, scales) if scheduled else None
     sensors = _sensors(mbs, parts, KINEMATICS if scheduled else SENSORS)
+    for axle in ("front", "rear"):
+        if f"lag_{axle}" in parts:  # the lagged slip angle: the rotor's yaw less the block's
+            sensors.update(rotor_sensors(mbs, axle, parts[f"lag_{axle}"]))
     if driven:  # the applied steer: the front block's yaw relative to the body
         sensors["steer"] = mbs.AddSensor(items.SensorObject(
             objectNumber=steer_item, storeInternal=True, writeToFile=False,
@@ -192,18 +196,17 @@ def _loads(mbs, scenario: Scenario, ground: int, parts: dict[str, int], steer_it
     from the seam (:func:`exu_bicycle.model.forces.axle_laws`). Returns the functions (kept
     alive with the model)."""
     laws = axle_laws(scenario)
-    extra = {axle: law.states for axle, law in laws.items() if law.states}
-    if extra:
-        raise NotImplementedError(
-            f"axle force laws with their own states are not built yet: {extra}")
     functions = user_functions(scenario, laws, SYMBOLIC if symbolic else MATH, command)
     kept = [attach(mbs, steer_item, "offsetUserFunction", functions["steer"], symbolic)]
     ground_frame = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=ground))
     zero = np.zeros((6, 6))
     for name, target in (("front", "front"), ("rear", "rear"), ("drive", "body")):
         frame = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=parts[target]))
+        other = ground_frame
+        if name in laws and laws[name].states:  # the axle's lag rotor (.lag) instead of ground
+            parts[f"lag_{name}"], other = lag_rotor(mbs, ground)
         item = mbs.AddObject(items.ObjectConnectorRigidBodySpringDamper(
-            markerNumbers=[frame, ground_frame], stiffness=zero, damping=zero))
+            markerNumbers=[frame, other], stiffness=zero, damping=zero))
         kept.append(attach(mbs, item, "springForceTorqueUserFunction", functions[name], symbolic))
     return kept
 

@@ -35,7 +35,8 @@ from typing import Callable
 from ..mathops import interp_bisection
 from ..parameters import Scenario
 from ..physics.speed_control import longitudinal_force, traction_limit
-from ..physics.tyres import axle_velocity, lateral_force, slip_angle
+from ..physics.tyres import (axle_velocity, lateral_force, relaxation_lengths, slip_angle,
+                             slope_at_zero)
 from .engine import exu
 
 _symbolic = exu.symbolic
@@ -58,31 +59,60 @@ class AxleLaw:
     axle : {"front", "rear"}
     lateral : callable
         ``lateral(v_x, v_y, ops)`` -> F_y [N] in the tyre frame, from the velocity [m/s] of
-        the axle point in that frame (x along the wheel heading, y to its left, ISO 8855).
+        the axle point in that frame (x along the wheel heading, y to its left, ISO 8855):
+        the steady force F(α).
     states : int
-        Extra first-order coordinates the law needs (0: the force follows the slip at once).
+        Extra first-order coordinates the law needs (0: the force follows the slip at once;
+        1: the lagged slip angle α' of :meth:`lag_rate`).
+    force : callable
+        ``force(alpha, ops)`` -> F_y [N], the tyre model at a slip angle α [rad]; with a lag
+        it is applied to the lagged slip angle α'.
+    relaxation_length : float
+        σ [m] of the lag σ/u dα'/dt + α' = α (0: none).
+    scale : float
+        C_α / u_0 [N s/m]: the lag residual's scale in the model (:mod:`.lag`).
     """
 
     axle: str
     lateral: Callable
     states: int = 0
+    force: Callable | None = None
+    relaxation_length: float = 0.0
+    scale: float = 1.0
+
+    def lag_rate(self, longitudinal_velocity, lateral_velocity, lagged, ops):
+        """dα'/dt = |v_x| / σ (α − α') [rad/s]: the relaxation lag σ/u dα'/dt + α' = α with
+        u = |v_x| and α = atan2(v_y, |v_x|) (Pacejka, *Tire and Vehicle Dynamics*, 2nd ed.,
+        sec. 7.2, with the slip angle for v_y / u)."""
+        alpha = slip_angle(longitudinal_velocity, lateral_velocity, ops)
+        return ops.abs(longitudinal_velocity) / self.relaxation_length * (alpha - lagged)
 
 
 def axle_law(scenario: Scenario, axle: str) -> AxleLaw:
     """The axle's force law: the one place it is chosen (module docstring).
 
-    Today the force follows the slip angle at once, F_y = F(α), α = atan2(v_y, |v_x|)
+    The force follows the slip angle, F_y = F(α), α = atan2(v_y, |v_x|)
     (:func:`exu_bicycle.physics.tyres.slip_angle`), with F the scenario's tyre model
-    (:func:`exu_bicycle.physics.tyres.lateral_force`: linear, the study's function or the
-    Magic Formula, on the static axle load).
+    (:func:`exu_bicycle.physics.tyres.lateral_force`: linear, the study's function, the
+    Magic Formula or a tyre file, on the static axle load). With a relaxation length σ > 0
+    on the axle (:func:`exu_bicycle.physics.tyres.relaxation_lengths`) the law has one
+    state, the lagged slip angle α' (σ/u dα'/dt + α' = α, :meth:`AxleLaw.lag_rate`), and
+    the applied force is F(α').
     """
     tyres, vehicle = scenario.tyres, scenario.vehicle
 
-    def lateral(longitudinal_velocity, lateral_velocity, ops):
-        alpha = slip_angle(longitudinal_velocity, lateral_velocity, ops)
+    def force(alpha, ops):
         return lateral_force(tyres, axle, alpha, ops, vehicle)
 
-    return AxleLaw(axle=axle, lateral=lateral)
+    def lateral(longitudinal_velocity, lateral_velocity, ops):
+        return force(slip_angle(longitudinal_velocity, lateral_velocity, ops), ops)
+
+    sigma = relaxation_lengths(tyres, vehicle)[AXLES.index(axle)]
+    if sigma <= 0.0:
+        return AxleLaw(axle=axle, lateral=lateral, force=force)
+    scale = slope_at_zero(tyres, axle, vehicle) / max(abs(scenario.speed.initial), 1.0)
+    return AxleLaw(axle=axle, lateral=lateral, states=1, force=force,
+                   relaxation_length=sigma, scale=scale)
 
 
 def axle_laws(scenario: Scenario) -> dict[str, AxleLaw]:
@@ -122,7 +152,12 @@ def user_functions(scenario: Scenario, laws: dict[str, AxleLaw], ops,
     def steer_offset(mbs, t, itemNumber, lOffset):
         return steer_at(t)
 
+    held = speed.mode in ("constant", "ramp")  # the drive holds the front tyre's pull
+
     def tyre(law):
+        if law.states:
+            return lagged_tyre(law, ops, steer_at if held and law.axle == "front" else None)
+
         def force(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
                   stiffness, damping, rotJ0, rotJ1, offset):
             return [0.0, law.lateral(-velocity[0], -velocity[1], ops), 0.0, 0.0, 0.0, 0.0]
@@ -132,7 +167,7 @@ def user_functions(scenario: Scenario, laws: dict[str, AxleLaw], ops,
               stiffness, damping, rotJ0, rotJ1, offset):
         u, v, r = -velocity[0], -velocity[1], -angularVelocity[2]
         pull = 0.0
-        if speed.mode in ("constant", "ramp"):  # the front tyre's pull, from the body state
+        if held and not front.states:  # the front tyre's pull, from the body state
             delta = steer_at(t)
             front_x, front_y = axle_velocity(u, v, r, a, delta, ops)
             pull = front.lateral(front_x, front_y, ops) * ops.sin(delta)
@@ -141,3 +176,36 @@ def user_functions(scenario: Scenario, laws: dict[str, AxleLaw], ops,
 
     return {"steer": steer_offset, "front": tyre(laws["front"]), "rear": tyre(laws["rear"]),
             "drive": drive}
+
+
+def lagged_tyre(law: AxleLaw, ops, steer=None) -> Callable:
+    """The connector function of an axle with a relaxation lag (:mod:`exu_bicycle.model.lag`).
+
+    The connector joins the tyre block (marker 0) and the axle's lag rotor (marker 1), a
+    massless body pinned to ground whose yaw relative to the block is the lagged slip angle
+    α' (``rotation[2]``, its rate ``angularVelocity[2]``); ``velocity`` is still the block's
+    velocity, negated, in its frame (the rotor's pin does not move). It returns the force
+    F(α') on the block and, about z, the lag's residual
+
+    .. math:: M = s\\,\\left(\\sigma \\dot\\alpha' - |v_x| (\\alpha - \\alpha')\\right),
+              \\qquad s = C_\\alpha / u_0,
+
+    which the massless rotor holds at zero: the solver meets σ/u dα'/dt + α' = α at every
+    step (:meth:`AxleLaw.lag_rate`) and the block gets no moment. With ``steer`` (δ(t): the
+    front axle at held speed) the force is turned so that its component along the body's
+    heading is zero, (F sin δ cos δ, F cos² δ): the pull −F sin δ that the drive otherwise
+    cancels (:func:`user_functions`) is cancelled at the axle, where α' is known.
+    """
+    sigma, scale = law.relaxation_length, law.scale
+
+    def force(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
+              stiffness, damping, rotJ0, rotJ1, offset):
+        lagged, rate = rotation[2], angularVelocity[2]
+        residual = scale * sigma * (rate - law.lag_rate(-velocity[0], -velocity[1], lagged, ops))
+        lateral = law.force(lagged, ops)
+        if steer is None:
+            return [0.0, lateral, 0.0, 0.0, 0.0, residual]
+        delta = steer(t)
+        turned = lateral * ops.cos(delta)
+        return [turned * ops.sin(delta), turned * ops.cos(delta), 0.0, 0.0, 0.0, residual]
+    return force

@@ -85,8 +85,6 @@ def lateral_force(tyres: Tyres, axle: str, alpha, ops=NUMPY, vehicle: Vehicle | 
     vehicle : Vehicle
         The car, for the axle loads (required by the nonlinear models).
     """
-    if ops is not NUMPY:
-        refuse_lag(tyres)  # the multibody model has no lag states yet (remove with them)
     if tyres.model == "linear":
         return linear_force(alpha, cornering_stiffness(tyres, axle))
     if vehicle is None:

@@ -28,6 +28,12 @@ The longitudinal force F_x is the drive law F - c_d u |u|, or at constant speed 
 that makes du/dt = k (u0 - u) in the first equation,
 F_x = M (k (u0 - u) - r v - c r^2) + F_yf sin(delta), clipped to +-mu m g: the tyres cannot
 transmit more (k = 20 1/s as docs/scenarios.md states).
+With relaxation lengths (sigma_f, sigma_r) > 0 (``lags``) each such axle carries one more state,
+its lagged slip angle alpha', and the force is the tyre law at alpha' instead of alpha:
+
+    sigma / u_axle * d(alpha')/dt + alpha' = alpha,   u_axle = |v_x| of the axle point,
+
+(the issue's first-order lag), the constant-speed force then cancelling the pull of that force.
 Only the scenario's numbers are read from the package. The benchmark uses the same
 function as "a user's own scipy ODE" (RK45, one call, no break points).
 """
@@ -92,9 +98,10 @@ def body_accelerations(m, iz, a, b, tyre_block_mass, u, v, r, fx, fy, n):
     return fx / big_m + r * v + c * r * r, p - c * r_dot, r_dot
 
 
-def right_hand_side(scenario, delta):
+def right_hand_side(scenario, delta, lags=(0.0, 0.0)):
     """rhs(t, s) of the six ODEs, s = (x, y, psi, u, v, r), for the steer delta(t) [rad]
-    (the module docstring's equations)."""
+    (the module docstring's equations); with ``lags`` = (sigma_f, sigma_r) [m], one lagged
+    slip angle more per axle with sigma > 0, s = (..., alpha'_f, alpha'_r)."""
     veh, spd = scenario.vehicle, scenario.speed
     m, iz, a = veh.mass, veh.yaw_inertia, veh.cog_to_front_axle
     b = veh.wheelbase - a
@@ -103,14 +110,23 @@ def right_hand_side(scenario, delta):
     drive = spd.mode == "drive"
     traction = scenario.tyres.friction_coefficient * m * G  # mu m g, m the body mass
 
+    lagged = [i for i in (0, 1) if lags[i] > 0.0]
+
     def rhs(t, s):
-        _, _, psi, u, v, r = s
+        _, _, psi, u, v, r = s[:6]
         d = delta(t)
         cd, sd = cos(d), sin(d)
         vx_f = u * cd + (v + a * r) * sd
         vy_f = -u * sd + (v + a * r) * cd
-        fyf = axle_force(scenario, True, atan2(vy_f, abs(vx_f)))
-        fyr = axle_force(scenario, False, atan2(v - b * r, abs(u)))
+        slips = [atan2(vy_f, abs(vx_f)), atan2(v - b * r, abs(u))]
+        speeds = [abs(vx_f), abs(u)]
+        applied = list(slips)
+        rates = []
+        for k, i in enumerate(lagged):
+            applied[i] = s[6 + k]
+            rates.append(speeds[i] / lags[i] * (slips[i] - applied[i]))
+        fyf = axle_force(scenario, True, applied[0])
+        fyr = axle_force(scenario, False, applied[1])
         if drive:
             fx = spd.drive_force - spd.drag_coefficient * u * abs(u)
         else:  # hold u: the force that makes du/dt = k (u0 - u), within what friction allows
@@ -118,25 +134,30 @@ def right_hand_side(scenario, delta):
             fx = min(max(fx, -traction), traction)
         u_dot, v_dot, r_dot = body_accelerations(m, iz, a, b, m_t, u, v, r, fx - fyf * sd,
                                                  fyf * cd + fyr, a * fyf * cd - b * fyr)
-        return [u * cos(psi) - v * sin(psi), u * sin(psi) + v * cos(psi), r, u_dot, v_dot, r_dot]
+        return [u * cos(psi) - v * sin(psi), u * sin(psi) + v * cos(psi), r, u_dot, v_dot, r_dot,
+                *rates]
     return rhs
 
 
-def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_points=True):
-    """x, y [m], forward speed [m/s] and yaw rate [deg/s] on the scenario's output grid.
+def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_points=True,
+                    lags=(0.0, 0.0)):
+    """x, y [m], forward speed [m/s] and yaw rate [deg/s] on the scenario's output grid
+    (with ``lags`` = (sigma_f, sigma_r) [m] > 0 the tyre lag, and the lagged slip angles
+    ``lagged_slip_front_deg`` / ``lagged_slip_rear_deg`` of the lagged axles).
 
     ``break_points`` integrates the steer ramp as its own segment (tight reference). The tyre
     blocks carry the scenario's ``vehicle.tyre_block_mass`` (0 for every study file).
     """
     spd, sim = scenario.speed, scenario.simulation
     delta, corners = steer_input(scenario)
-    rhs = right_hand_side(scenario, delta)
+    rhs = right_hand_side(scenario, delta, lags)
+    lagged = [axle for axle, length in zip(("front", "rear"), lags) if length > 0.0]
 
     grid = np.arange(sim.sample_count) * sim.output_step
     inside_run = sorted({c for c in corners if 0.0 < c < sim.end_time})
     breaks = [0.0, *inside_run, sim.end_time] if break_points else [0.0, sim.end_time]
-    state = [0.0, 0.0, 0.0, spd.initial, 0.0, 0.0]
-    out = np.empty((6, grid.size))
+    state = [0.0, 0.0, 0.0, spd.initial, 0.0, 0.0] + [0.0] * len(lagged)
+    out = np.empty((6 + len(lagged), grid.size))
     for t0, t1 in zip(breaks[:-1], breaks[1:]):
         if t1 <= t0:
             continue
@@ -148,5 +169,8 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
         out[:, inside] = sol.y
         if not last:
             state = sol.sol(t1)
-    return {"time_s": grid, "yaw_rate_deg_s": np.degrees(out[5]), "forward_speed_m_s": out[3],
-            "x_m": out[0], "y_m": out[1], "sideslip_deg": np.degrees(np.arctan2(out[4], out[3]))}
+    result = {"time_s": grid, "yaw_rate_deg_s": np.degrees(out[5]), "forward_speed_m_s": out[3],
+              "x_m": out[0], "y_m": out[1], "sideslip_deg": np.degrees(np.arctan2(out[4], out[3]))}
+    for k, axle in enumerate(lagged):
+        result[f"lagged_slip_{axle}_deg"] = np.degrees(out[6 + k])
+    return result
