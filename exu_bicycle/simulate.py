@@ -178,7 +178,7 @@ def on_output_grid(scenario: Scenario, histories: dict,
         if name == "time":
             continue
         values = values[keep]
-        if name == "body_rotation":
+        if name.endswith("_rotation"):  # the body's and the lag rotors' yaw
             values = np.unwrap(values, axis=0)
         resampled[name] = np.column_stack([np.interp(grid, times[keep], column) for column in values.T])
     return resampled, True
@@ -237,7 +237,14 @@ def kinematics_on_grid(scenario: Scenario, histories: dict) -> dict:
     vehicle = scenario.vehicle
     front = axle_velocity(u, v, r, vehicle.cog_to_front_axle, scenario.steer.steer_angle(sample))
     rear = axle_velocity(u, v, r, -vehicle.cog_to_rear_axle, 0.0)
-    return {"time": sample,
+    lags = {}  # the lag rotors' yaw (model.lag), by the same spline through its rate
+    for axle in ("front", "rear"):
+        if f"lag_{axle}_rotation" in histories:
+            yaw = histories[f"lag_{axle}_rotation"][keep][:, -1:]
+            rate = histories[f"lag_{axle}_angular_velocity"][keep][:, 2:]
+            lags[f"lag_{axle}_rotation"] = (cubic_hermite(t, yaw, rate, grid)[0] if t.size >= 2
+                                            else yaw[:count])
+    return {**lags, "time": sample,
             "body_position": on_grid[:, 0:3],
             "body_rotation": heading.reshape(-1, 1),
             "body_velocity_local": np.column_stack([u, v, zero]),
@@ -256,7 +263,8 @@ def columns_from_histories(scenario: Scenario, histories: dict[str, np.ndarray],
     The histories may stop short of the end time (a solver failure): the columns then hold
     the output samples computed so far. Slip angles and lateral forces are recomputed from
     each block's sampled velocity with the same functions the loads use, so they are the
-    forces applied at that state.
+    forces applied at that state; with a tyre lag the force is the tyre model at the lagged
+    slip angle, from the axle's lag rotor (:func:`lagged_slip`), as the model applies it.
     """
     if "body_angular_acceleration" in histories:  # a scheduled solve's rows (model.KINEMATICS)
         return _columns(scenario, kinematics_on_grid(scenario, histories))
@@ -276,6 +284,10 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
     front, rear = histories["front_velocity_local"], histories["rear_velocity_local"]
     alpha_front = slip_angle(front[:, 0], front[:, 1])
     alpha_rear = slip_angle(rear[:, 0], rear[:, 1])
+    applied = {"front": alpha_front, "rear": alpha_rear}
+    for axle, block in (("front", heading + steer), ("rear", heading)):
+        if f"lag_{axle}_rotation" in histories:  # the force follows the lagged slip angle
+            applied[axle] = lagged_slip(histories[f"lag_{axle}_rotation"][:, -1], block)
     return {
         "time_s": time,
         "steer_deg": np.degrees(steer),
@@ -290,7 +302,15 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
         "heading_deg": np.degrees(heading),
         "slip_angle_front_deg": np.degrees(alpha_front),
         "slip_angle_rear_deg": np.degrees(alpha_rear),
-        "lateral_force_front_N": lateral_force(scenario.tyres, "front", alpha_front, vehicle=vehicle),
-        "lateral_force_rear_N": lateral_force(scenario.tyres, "rear", alpha_rear, vehicle=vehicle),
+        "lateral_force_front_N": lateral_force(scenario.tyres, "front", applied["front"],
+                                               vehicle=vehicle),
+        "lateral_force_rear_N": lateral_force(scenario.tyres, "rear", applied["rear"],
+                                              vehicle=vehicle),
         "steering_wheel_deg": np.degrees(steer) * vehicle.steering_ratio,
     }
+
+
+def lagged_slip(rotor_yaw, block_yaw):
+    """The lagged slip angle α' [rad] of an axle: its lag rotor's yaw less its tyre block's
+    (:mod:`exu_bicycle.model.lag`), wrapped to [−π, π)."""
+    return np.mod(np.asarray(rotor_yaw) - block_yaw + np.pi, 2.0 * np.pi) - np.pi
