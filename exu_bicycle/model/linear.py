@@ -78,6 +78,14 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     only ``mass`` and ``damping`` (docs/modes.md).
     """
     mbs = model.mbs
+    lagged = [name for name in model.parts if name.startswith("lag_")]
+    if lagged:  # the rotors' yaw would enter the nullspace: not reduced to the body's yet
+        from ..errors import ScenarioError
+        axle = lagged[0][len("lag_"):]
+        raise ScenarioError("the multibody linearisation does not carry the tyre lag yet (the "
+                            "theory's modes do); set 0 to linearise the model",
+                            key=f"tyres.relaxation_length_{axle}",
+                            value=getattr(model.scenario.tyres, f"relaxation_length_{axle}"))
     chosen, time = _state_and_time(mbs, state, time)
     node = mbs.GetObject(model.parts["body"])["nodeNumber"]
     body = list(mbs.systemData.GetNodeLTGODE2(node))
