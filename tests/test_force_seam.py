@@ -48,11 +48,19 @@ def test_the_builder_runs_the_law_the_seam_gives(monkeypatch, user_functions):
     assert np.abs(run - other).max() > 100 * ODE_TOLERANCE_DEG_S  # the law, not the file's tyres
 
 
-def test_a_law_with_states_is_refused_until_the_builder_adds_them(monkeypatch):
-    law = forces.AxleLaw(axle="front", lateral=lambda vx, vy, ops: 0.0 * vy, states=1)
-    monkeypatch.setattr(build, "axle_laws", lambda scenario: {"front": law, "rear": law})
-    with pytest.raises(NotImplementedError, match="'front': 1"):
-        build.build_model(exu_bicycle.Scenario())
+def test_a_law_with_states_gets_a_lag_rotor_from_the_builder(monkeypatch):
+    """A law with one state (the lagged slip angle) is built with one lag rotor per axle (a
+    body and its pin, model/lag.py) and its rotor sensors; nothing else changes."""
+    plain = build.build_model(exu_bicycle.Scenario())
+    law = forces.AxleLaw(axle="front", lateral=lambda vx, vy, ops: 0.0 * vy, states=1,
+                         force=lambda alpha, ops: -5e4 * alpha, relaxation_length=0.4)
+    monkeypatch.setattr(build, "axle_laws", lambda scenario: {
+        "front": law, "rear": forces.AxleLaw(**{**law.__dict__, "axle": "rear"})})
+    model = build.build_model(exu_bicycle.Scenario())
+    objects = model.mbs.systemData.NumberOfObjects()
+    assert objects == plain.mbs.systemData.NumberOfObjects() + 4
+    assert {"lag_front", "lag_rear"} <= set(model.parts)
+    assert {"lag_front_rotation", "lag_rear_angular_velocity"} <= set(model.sensors)
 
 
 def test_the_builder_knows_no_tyre_model():

@@ -12,9 +12,10 @@ function as printed, :func:`report_force`), ``magic_formula`` (:func:`magic_form
 ``tir`` (a tyre property file per axle, :func:`exu_bicycle.physics.pacejka.axle_force`).
 The nonlinear ones take the static axle load from the CoG position (:func:`axle_mass`,
 :func:`axle_load`), as the study's F_R_RATIO / MF / MR functions did; there is no load
-transfer (the bicycle has no height). The relaxation lengths (:func:`relaxation_lengths`) are
-carried by the linear theory only so far: :func:`lateral_force` refuses them for the
-multibody model (:func:`refuse_lag`).
+transfer (the bicycle has no height). The relaxation lengths (:func:`relaxation_lengths`) lag the
+slip angle the force is taken at: the linear theory carries them
+(:mod:`exu_bicycle.theory.bicycle`), the multibody model as one lag rotor per lagged axle
+(:mod:`exu_bicycle.model.lag`); :func:`lateral_force` is then called with the lagged slip.
 """
 from __future__ import annotations
 
@@ -22,7 +23,6 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..errors import ScenarioError
 from ..mathops import NUMPY
 from ..parameters import Tyres, Vehicle
 from ..parameters.tyres import FROM_FILE
@@ -70,9 +70,8 @@ def lateral_force(tyres: Tyres, axle: str, alpha, ops=NUMPY, vehicle: Vehicle | 
       right).
 
     The model is chosen here, in Python, once per call (so once when a symbolic user
-    function is recorded); the formula itself only uses ``ops``. With any other ``ops`` than
-    numpy's (the multibody model's user functions) a relaxation length is refused
-    (:func:`refuse_lag`).
+    function is recorded); the formula itself only uses ``ops``. A relaxation lag is not
+    applied here: the caller passes the lagged slip angle (:mod:`exu_bicycle.model.lag`).
 
     Parameters
     ----------
@@ -280,15 +279,3 @@ def relaxation_lengths(tyres: Tyres, vehicle: Vehicle) -> tuple[float, float]:
             value = float(pacejka.relaxation_length(tyres.tyre(axle), load))
         lengths.append(float(value))
     return lengths[0], lengths[1]
-
-
-def refuse_lag(tyres: Tyres) -> None:
-    """Refuse a relaxation length for the multibody model, which has no lag states yet (the
-    linear theory has them, :mod:`exu_bicycle.theory.bicycle`): a ScenarioError naming the key.
-    """
-    for axle in ("front", "rear"):
-        value = getattr(tyres, f"relaxation_length_{axle}")
-        if value == FROM_FILE or value > 0.0:
-            raise ScenarioError("the multibody model does not carry the tyre lag yet (the linear "
-                                "theory does: exu-bicycle linear); set 0 to run it",
-                                key=f"tyres.relaxation_length_{axle}", value=value)
