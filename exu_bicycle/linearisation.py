@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .analysis.modes import (Modes, body_frame_jacobian, body_frame_modes, ground_frame_matrix,
-                             pair_modes)
+                             lagged_body_frame_jacobian, lagged_body_frame_modes, pair_modes)
 from .parameters import Scenario
 from .theory.bicycle import state_matrices, state_space
 
@@ -58,13 +58,24 @@ class Linearised:
     state: dict
 
 
-def _modes(linearisation) -> Linearised:
+def _modes(linearisation, scenario: Scenario | None = None) -> Linearised:
     heading = float(linearisation.position[2])
-    jacobian = body_frame_jacobian(linearisation.mass, linearisation.damping, heading,
-                                   linearisation.velocity)
     c, s = math.cos(heading), math.sin(heading)
     xd, yd, r = linearisation.velocity
     u, v = c * xd + s * yd, -s * xd + c * yd
+    if linearisation.lags:  # tyre lag states (model.lag): the pair nearest the theory's
+        jacobian = lagged_body_frame_jacobian(linearisation.mass, linearisation.stiffness,
+                                              linearisation.damping, heading,
+                                              linearisation.velocity)
+        near = np.linalg.eigvals(state_matrices(scenario, max(abs(float(u)), 0.1))[0])
+        state = {"time_s": linearisation.time, "forward_speed_m_s": float(u),
+                 "lateral_speed_m_s": float(v), "yaw_rate_rad_s": float(r),
+                 "lateral_acceleration_m_s2": float(u * r),
+                 "sideslip_deg": math.degrees(math.atan2(v, u))}
+        return Linearised(modes=lagged_body_frame_modes(jacobian, near), jacobian=jacobian,
+                          ground_eigenvalues=np.linalg.eigvals(jacobian), state=state)
+    jacobian = body_frame_jacobian(linearisation.mass, linearisation.damping, heading,
+                                   linearisation.velocity)
     ground = np.linalg.eigvals(ground_frame_matrix(linearisation.mass, linearisation.stiffness,
                                                    linearisation.damping))
     state = {"time_s": linearisation.time, "forward_speed_m_s": float(u),
@@ -83,7 +94,7 @@ def straight_running(scenario: Scenario, speed: float | None = None) -> Linearis
     if speed is not None:
         overrides["speed.initial"] = speed
     model = build_model(scenario.updated(overrides))
-    return _modes(linearise(model, "initial", 0.0))
+    return _modes(linearise(model, "initial", 0.0), model.scenario)
 
 
 def straight_running_of(model) -> Linearised | None:
@@ -102,7 +113,7 @@ def straight_running_of(model) -> Linearised | None:
     from .model.driver import closed_loop
     if not closed_loop(model.scenario) and float(model.scenario.steer.steer_angle(0.0)) != 0.0:
         return None  # closed loop: the driver's command is 0 until its first step
-    return _modes(linearise(model, "initial", 0.0))
+    return _modes(linearise(model, "initial", 0.0), model.scenario)
 
 
 def steady_turn(scenario: Scenario, steer_deg: float, settle_time: float = SETTLE_TIME) -> Linearised:
@@ -126,7 +137,7 @@ def steady_turn(scenario: Scenario, steer_deg: float, settle_time: float = SETTL
     model = build_model(scenario.updated(overrides))
     histories, _ = solve(model)
     time, rate = histories["time"], histories["body_angular_velocity"][:, 2]
-    linearised = _modes(linearise(model, "current"))
+    linearised = _modes(linearise(model, "current"), model.scenario)
     # per 1 s: the rows are the output samples (fixed step) or every solver step (a schedule)
     settling = abs(rate[-1] - np.interp(time[-1] - 1.0, time, rate))
     return Linearised(modes=linearised.modes, jacobian=linearised.jacobian,

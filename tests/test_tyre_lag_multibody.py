@@ -89,3 +89,21 @@ def test_every_tyre_family_runs_lagged_and_both_paths_agree(name):
     r = symbolic["yaw_rate_deg_s"]
     assert np.all(np.isfinite(r)) and abs(r[-1] - r[-11]) < 0.01 * max(abs(r).max(), 1e-3)
     np.testing.assert_allclose(python["yaw_rate_deg_s"], r, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("sigma", [(0.3, 0.5), (0.4, 0.0)])
+def test_lagged_modes_are_the_theory_with_lag(sigma):
+    """Exudyn's linearisation with the lag rotors (model/linear.py, analysis/modes.py's
+    lagged_body_frame_jacobian): every eigenvalue but the speed controller's -20 1/s is one
+    of the theory's lag_state_space (β, r, α'...), the pair and the lag poles, within 1e-9
+    relative; the pair is reported as the theory's."""
+    from exu_bicycle.linearisation import straight_running, theory_modes
+    from exu_bicycle.theory.bicycle import state_space
+    scenario = _car(sigma, **{"speed.mode": "constant"})
+    linearised = straight_running(scenario)
+    theory = np.linalg.eigvals(state_space(scenario, scenario.speed.initial)[0])
+    measured = [e for e in linearised.ground_eigenvalues if abs(e + 20.0) > 1e-3]
+    assert len(measured) == len(theory) == 2 + sum(s > 0 for s in sigma)
+    for value in theory:
+        assert min(abs(m - value) for m in measured) < 1e-9 * abs(value)
+    np.testing.assert_allclose(linearised.modes.lateral, theory_modes(scenario).lateral, rtol=1e-9)

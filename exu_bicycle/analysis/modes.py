@@ -87,6 +87,58 @@ def body_frame_jacobian(mass, damping, heading: float, velocity) -> np.ndarray:
     return jacobian
 
 
+def lagged_body_frame_jacobian(mass, stiffness, damping, heading: float, velocity) -> np.ndarray:
+    """(3 + n)×(3 + n) Jacobian of (u̇, v̇, ṙ, α̇'...) with respect to (u, v, r, α'...): the car
+    with n first-order tyre lag states (a linearisation in (x, y, ψ, α'...),
+    :class:`exu_bicycle.model.linear.Linearisation` with ``lags``).
+
+    With w = (x, y, ψ) and a the lagged slip angles, the linearisation reads
+    M q̈_w + D_ww q̇_w + D_wa ȧ + K_wa a = 0 (the rows of w) and
+    D_aw q̇_w + D_aa ȧ + K_aa a = 0 (the lag rows: no mass); the w columns of K drop out in
+    the body frame as in :func:`body_frame_jacobian` (heading held). Eliminating ȧ,
+
+    .. math::
+
+        \\dot a = -D_{aa}^{-1} (D_{aw} P^T \\delta w + K_{aa}\\,a), \\qquad
+        J_{ww} = J(M, D_{ww} - D_{wa} D_{aa}^{-1} D_{aw}), \\qquad
+        J_{wa} = -P M^{-1} (K_{wa} - D_{wa} D_{aa}^{-1} K_{aa})
+
+    (J(M, D) of :func:`body_frame_jacobian`, P the rotation into the body axes). Without lag
+    states it is :func:`body_frame_jacobian`.
+    """
+    mass, stiffness, damping = (np.asarray(x, dtype=float) for x in (mass, stiffness, damping))
+    w, a = slice(0, 3), slice(3, mass.shape[0])
+    if mass.shape[0] == 3:
+        return body_frame_jacobian(mass, damping, heading, velocity)
+    c, s = math.cos(heading), math.sin(heading)
+    P = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+    rate_from_velocity = -np.linalg.solve(damping[a, a], damping[a, w])   # ȧ per δq̇_w
+    rate_from_lag = -np.linalg.solve(damping[a, a], stiffness[a, a])      # ȧ per δa
+    schur = damping[w, w] + damping[w, a] @ rate_from_velocity
+    top_left = body_frame_jacobian(mass[w, w], schur, heading, velocity)
+    top_right = -P @ np.linalg.solve(mass[w, w], stiffness[w, a] + damping[w, a] @ rate_from_lag)
+    return np.block([[top_left, top_right], [rate_from_velocity @ P.T, rate_from_lag]])
+
+
+def lagged_body_frame_modes(jacobian, near) -> Modes:
+    """The lateral pair of a :func:`lagged_body_frame_jacobian`: the speed mode (the largest
+    u share, as in :func:`body_frame_modes`) excluded, the two eigenvalues nearest ``near``
+    (the pair without lag, e.g. the theory's) one by one; the rest are the tyre lags' own.
+    ``stable`` says whether every eigenvalue but the speed mode decays."""
+    values, vectors = np.linalg.eig(np.asarray(jacobian, dtype=float))
+    share = np.abs(vectors[0]) / np.maximum(np.abs(vectors[0]) + np.abs(vectors[1]), 1e-300)
+    speed = int(np.argmax(share))
+    rest = [complex(values[i]) for i in range(len(values)) if i != speed]
+    pair = []
+    for target in near:
+        nearest = min(range(len(rest)), key=lambda i: abs(rest[i] - complex(target)))
+        pair.append(rest.pop(nearest))
+    modes = pair_modes(pair, speed_pole=complex(values[speed]))
+    return Modes(lateral=modes.lateral, natural_frequency=modes.natural_frequency,
+                 damping_ratio=modes.damping_ratio,
+                 stable=max(e.real for e in pair + rest) < 0.0, speed_pole=modes.speed_pole)
+
+
 def ground_frame_matrix(mass, stiffness, damping) -> np.ndarray:
     """6×6 first-order matrix [[0, I], [-M⁻¹K, -M⁻¹D]] of (δq, δq̇) in ground coordinates.
 
@@ -176,4 +228,4 @@ def body_frame_modes(jacobian) -> Modes:
 
 
 __all__ = ["Modes", "RIGID_BODY_STATES", "STATES", "body_frame_jacobian", "body_frame_modes",
-           "ground_frame_matrix", "ordered", "pair_frequency_damping", "pair_modes"]
+           "ground_frame_matrix", "lagged_body_frame_jacobian", "lagged_body_frame_modes", "ordered", "pair_frequency_damping", "pair_modes"]

@@ -25,7 +25,8 @@ class Linearisation:
     time : float
         Time of the linearisation [s] (the steer offset is read at it).
     mass, stiffness, damping : numpy.ndarray
-        3×3 in x [m], y [m], ψ [rad] of the body (SI: kg, kg m², N/m, N m/rad, N s/m, ...).
+        3×3 in x [m], y [m], ψ [rad] of the body (SI: kg, kg m², N/m, N m/rad, N s/m, ...);
+        with tyre lag (``lags``) the lagged slip angles α' [rad] follow.
     position : numpy.ndarray
         (x [m], y [m], ψ [rad]) of the body at the linearisation.
     velocity : numpy.ndarray
@@ -38,6 +39,9 @@ class Linearisation:
     damping: np.ndarray
     position: np.ndarray
     velocity: np.ndarray
+    lags: tuple = ()
+    """The lagged axles (:mod:`exu_bicycle.model.lag`): then the matrices are (3 + n)×(3 + n)
+    in (x, y, ψ, α'_axle ...), the lagged slip angles' rows first order (no mass)."""
 
 
 def linearise(model, state: str | list = "initial", time: float | None = None) -> Linearisation:
@@ -52,7 +56,10 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     both are put back afterwards, as is the current state, which Exudyn's static solver
     overwrites with the initial values (the model solves and linearises as before). The result
     is expressed in the body's own coordinates, δq_body = N_bᵀ z (N_b the body's three
-    columns of N): M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D.
+    columns of N): M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D. With lag rotors
+    (:mod:`exu_bicycle.model.lag`) their yaws φ are kept beside the body's and written as
+    φ = ψ + α' (δφ = δψ + δα'): the matrices are then in (x, y, ψ, α'_f, α'_r), the rows
+    of α' those of the rotors (massless, first order) added to the heading's.
 
     Parameters
     ----------
@@ -78,19 +85,20 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     only ``mass`` and ``damping`` (docs/modes.md).
     """
     mbs = model.mbs
-    lagged = [name for name in model.parts if name.startswith("lag_")]
-    if lagged:  # the rotors' yaw would enter the nullspace: not reduced to the body's yet
-        from ..errors import ScenarioError
-        axle = lagged[0][len("lag_"):]
-        raise ScenarioError("the multibody linearisation does not carry the tyre lag yet (the "
-                            "theory's modes do); set 0 to linearise the model",
-                            key=f"tyres.relaxation_length_{axle}",
-                            value=getattr(model.scenario.tyres, f"relaxation_length_{axle}"))
     chosen, time = _state_and_time(mbs, state, time)
     node = mbs.GetObject(model.parts["body"])["nodeNumber"]
     body = list(mbs.systemData.GetNodeLTGODE2(node))
+    rotors = [name for name in ("lag_front", "lag_rear") if name in model.parts]
+    yaws = [list(mbs.systemData.GetNodeLTGODE2(mbs.GetObject(model.parts[name])["nodeNumber"]))[2]
+            for name in rotors]
     mass, stiffness, damping, nullspace = _nullspace_matrices(model, chosen, time)
-    to_body = np.linalg.inv(np.asarray(nullspace)[:, body])  # N_b^-1
+    to_body = np.linalg.inv(np.asarray(nullspace)[:, body + yaws])  # N_b^-1
+    # the rotors' yaw phi = psi_block + alpha' (model.lag): in (x, y, psi, alpha'...), delta
+    # phi = delta psi + delta alpha' (the front block's steer offset is not a coordinate)
+    if yaws:
+        lagged = np.eye(3 + len(yaws))
+        lagged[3:, 2] = 1.0
+        to_body = lagged.T @ to_body
 
     def in_body(matrix):
         return to_body @ np.asarray(matrix) @ to_body.T
@@ -99,7 +107,8 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     return Linearisation(time=float(time), mass=in_body(mass), stiffness=in_body(stiffness),
                          damping=in_body(damping),
                          position=reference + np.asarray(chosen[0], dtype=float)[body],
-                         velocity=np.asarray(chosen[1], dtype=float)[body])
+                         velocity=np.asarray(chosen[1], dtype=float)[body],
+                         lags=tuple(name[len("lag_"):] for name in rotors))
 
 
 def _nullspace_matrices(model, chosen, time: float):

@@ -97,9 +97,6 @@ def mode_row(scenario: Scenario, model=None) -> dict[str, Any]:
     """The :data:`MODE_COLUMNS` of a scenario: its linearised lateral pair's ζ and ω_n, from
     ``model`` (the scenario's built model, not yet solved) where its steer is 0 at t = 0."""
     from ..linearisation import straight_running, straight_running_of
-    from ..theory.bicycle import lagged
-    if lagged(scenario):  # the linearisation does not carry the lag rotors (model.linear)
-        return {"linearised_damping_ratio": None, "linearised_natural_frequency_rad_s": None}
     linearised = straight_running_of(model) if model is not None else None
     modes = (linearised or straight_running(scenario)).modes
     return {"linearised_damping_ratio": modes.damping_ratio,
