@@ -20,6 +20,9 @@ front tyre block, revolute + MOTION    planar rigid body a ahead; revolute joint
 LAT_F_LEAD_TYRE / LAT_F_REAR_TYRE      user-defined force on each block from the axle's force
                                        law (:func:`exu_bicycle.model.forces.axle_law`)
 ACCELERATION_F - RETARDING_F           user-defined force on the body along its heading
+(no ADAMS counterpart)                 a tyre relaxation length: the axle's connector goes to
+                                       a massless lag rotor pinned to ground instead of to
+                                       ground (:mod:`.lag`)
 =====================================  ========================================================
 
 Each user-defined force is the user function (:mod:`exu_bicycle.model.forces`) of a

@@ -5,14 +5,15 @@ The seam for the axle force law
 The force law of an axle (tyre model × axle × transient) is chosen in one place,
 :func:`axle_law`; everything else asks it. It returns an :class:`AxleLaw`: ``lateral(v_x, v_y,
 ops)``, the axle's lateral force [N] in its tyre frame from the velocity [m/s] of the axle point
-in that frame, written against a math namespace ``ops`` (:mod:`exu_bicycle.mathops`), and
-``states``, how many extra first-order (ODE1) coordinates the law needs (none today). The
-Exudyn builder (:mod:`exu_bicycle.model.build`) does not know which tyre it runs: it gets the
-laws from :func:`axle_laws`, hands them to :func:`user_functions`, which wraps each in an
-Exudyn connector function (and the front one in the drive's pull), and checks ``states``.
-A law with its own states (a first-order relaxation lag per axle) adds them in the builder
-from ``states``, and its ``lateral`` then also reads them; a new tyre model (a tyre file)
-is one more branch of :func:`exu_bicycle.physics.tyres.lateral_force` or of :func:`axle_law`.
+in that frame, written against a math namespace ``ops`` (:mod:`exu_bicycle.mathops`),
+``force(alpha, ops)``, the tyre model at a slip angle, and ``states``, how many extra
+first-order coordinates the law needs (1 with a relaxation length: the lagged slip angle α').
+The Exudyn builder (:mod:`exu_bicycle.model.build`) does not know which tyre it runs: it gets
+the laws from :func:`axle_laws`, hands them to :func:`user_functions`, which wraps each in an
+Exudyn connector function (and the front one in the drive's pull), and gives a law with a
+state its lag rotor (:func:`exu_bicycle.model.lag.lag_rotor`) as the connector's second
+marker; that law's function is :func:`lagged_tyre`. A new tyre model (a tyre file) is one
+more branch of :func:`exu_bicycle.physics.tyres.lateral_force` or of :func:`axle_law`.
 
 The user functions
 ------------------
@@ -134,7 +135,8 @@ def user_functions(scenario: Scenario, laws: dict[str, AxleLaw], ops,
     The drive force (:func:`exu_bicycle.physics.speed_control.longitudinal_force`) at constant
     or ramped speed holds the front tyre's pull F_y,f sin δ, F_y,f from the front axle's law
     at the front axle's velocity from the body state (u, v, r) and δ
-    (:func:`exu_bicycle.physics.tyres.axle_velocity`).
+    (:func:`exu_bicycle.physics.tyres.axle_velocity`); with a lagged front axle the pull is
+    cancelled in the front connector instead, where α' is known (:func:`lagged_tyre`).
 
     Returns
     -------
