@@ -176,9 +176,8 @@ def step_schedule(scenario, scales: dict | None = None) -> tuple[Segment, ...]:
             if abs(speed - modes_speed) > 0.01 * modes_speed:  # the modes at the speed then
                 modes, modes_speed = time_scales(scenario, left)["modes"], speed
             pieces = _mode_steps(modes, left, left, right, largest, grow=scales["decaying"])
-            if len(scales.get("lag_modes", ())):  # the tyre lag's transient (rule 4)
-                pieces = _finest(pieces, _mode_steps(scales["lag_modes"], left, left, right,
-                                                     largest, grow=True))
+            if len(scales.get("lag_modes", ())):  # the tyre lags' transient (rule 4, grows)
+                pieces = _finest(pieces, _mode_steps(scales["lag_modes"], left, left, right, largest, True))
         if any(abs(left - t) <= tolerance for t in speed_knots):  # the controller's transient
             pieces = _finest(pieces, _mode_steps(scales["controller_modes"], left, left, right,
                                                  largest, grow=True))
@@ -353,13 +352,11 @@ def time_scales(scenario, at: float = 0.0) -> dict:
     :func:`straight_speed`: a coasting car's modes quicken as it slows), ``speed_modes``
     (the speed mode alone: empty at constant speed, which starts at its target and whose
     controller, at k = 20 1/s, follows the turn within 1e-4 m/s at 0.1 s steps) and
-    ``decaying`` (linear tyres and every car mode decays) and ``lag_modes``, the tyre lag's
-    pole −u/σ of each axle with a relaxation length σ > 0 (σ/u dα'/dt + α' = α is linear in
-    α' for any tyre, so its transient decays at that rate: rule 4 refines after each
-    breakpoint and lets the step grow as it decays, also for nonlinear tyres)."""
+    ``decaying`` (linear tyres and every car mode decays); ``lag_modes``: the tyre lags' poles
+    (:func:`exu_bicycle.theory.bicycle.lag_poles`, decaying for any tyre)."""
     # the linear bicycle's (beta, r) matrix; module level creates no cycle, but LAYERS puts
     # theory after schedule (tests/test_architecture.py): it moves up once theory.bicycle does
-    from .theory.bicycle import state_matrices
+    from .theory.bicycle import lag_poles, state_matrices
     vehicle, speed = scenario.vehicle, scenario.speed
     u = max(straight_speed(scenario, at), 0.1)
     A, _ = state_matrices(scenario, u)
@@ -377,12 +374,8 @@ def time_scales(scenario, at: float = 0.0) -> dict:
     offset = 0.0
     if speed.mode == "drive" and speed.drag_coefficient > 0.0:
         offset = abs(math.sqrt(speed.drive_force / speed.drag_coefficient) - speed.initial) / speed.initial
-    from .physics.tyres import relaxation_lengths
-    lag_modes = np.array([-u / sigma for sigma in relaxation_lengths(scenario.tyres, vehicle)
-                          if sigma > 0.0], dtype=complex)
     return {"modes": modes, "speed_modes": speed_modes, "controller_modes": controller_modes,
-            "lag_modes": lag_modes,
-            "speed_offset": offset,
+            "lag_modes": lag_poles(scenario, u), "speed_offset": offset,
             "decaying": stable and scenario.tyres.model == "linear"}
 
 

@@ -228,4 +228,5 @@ def body_frame_modes(jacobian) -> Modes:
 
 
 __all__ = ["Modes", "RIGID_BODY_STATES", "STATES", "body_frame_jacobian", "body_frame_modes",
-           "ground_frame_matrix", "lagged_body_frame_jacobian", "lagged_body_frame_modes", "ordered", "pair_frequency_damping", "pair_modes"]
+           "ground_frame_matrix", "lagged_body_frame_jacobian", "lagged_body_frame_modes",
+           "ordered", "pair_frequency_damping", "pair_modes"]

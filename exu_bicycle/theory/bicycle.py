@@ -225,6 +225,14 @@ def lagged(scenario: Scenario) -> bool:
     return any(length > 0.0 for length in relaxation_lengths(scenario.tyres, scenario.vehicle))
 
 
+def lag_poles(scenario: Scenario, speed: float) -> np.ndarray:
+    """The pole −u/σ [1/s] of each axle's lag σ/u dα'/dt + α' = α alone (σ > 0), at forward
+    speed u = ``speed`` [m/s]: the rate its transient decays at for any tyre (the equation is
+    linear in α'), which the step schedule resolves (:func:`exu_bicycle.schedule.time_scales`)."""
+    lengths = relaxation_lengths(scenario.tyres, scenario.vehicle)
+    return np.array([-speed / length for length in lengths if length > 0.0], dtype=complex)
+
+
 def lag_state_space(scenario: Scenario, speed: float, lengths: tuple[float, float]):
     """(A, B, C, D) of the bicycle with first-order tyre lag on the axles with σ > 0.
 
