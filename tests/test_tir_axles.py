@@ -186,7 +186,7 @@ def test_the_shipped_tir_car_runs_stably_on_both_paths(tmp_path, cli):
                    "lateral_force_rear_N", "y_m"):
         np.testing.assert_allclose(symbolic[column], python[column], rtol=1e-9, atol=1e-8)
     small = scenario.updated({"steer.angle_deg": 0.05})
-    run, theory = exu_bicycle.simulate(small), small.steer.theory(small)
+    run, theory = exu_bicycle.simulate(small), exu_bicycle.linear_theory(small)
     assert run["yaw_rate_deg_s"][-1] == pytest.approx(theory["yaw_rate_deg_s"][-1], rel=1e-4)
     # the result's axle force is the file's at the run's slip angles
     alpha = np.radians(symbolic["slip_angle_front_deg"])

@@ -5,9 +5,10 @@ from __future__ import annotations
 import pathlib
 from dataclasses import dataclass
 
+from ..analysis.manoeuvre_metrics import format_metric, metric_units
 from ..errors import ScenarioError, SweepDefinitionError
 from ..parameters import Scenario
-from ..manoeuvres.base import format_metric
+from ..sweeps.grid import load_sweep, prepare
 from .markdown import number
 
 @dataclass(frozen=True)
@@ -26,7 +27,6 @@ def load_report_sweep(definition: pathlib.Path) -> tuple[Scenario, dict, dict[st
     """A sweep definition (:func:`exu_bicycle.sweeps.grid.load_sweep`) fit for the
     report: one varied key, marks inside its range (SweepDefinitionError), every point valid
     (ScenarioError)."""
-    from ..sweeps.grid import load_sweep, prepare
     base, variations, marks = load_sweep(definition)
     if len(variations) != 1:
         raise SweepDefinitionError("a report sweep varies exactly one key", key="vary",
@@ -70,6 +70,7 @@ def run_sweep_section(definition: pathlib.Path, out: pathlib.Path, workers: int 
 
 def sweep_lines(section: SweepSection) -> list[str]:
     """The section's Markdown lines."""
+    from ..plotting.sweeps import panels  # matplotlib: only where the sweep's figure is
     rows = sorted(section.rows, key=lambda r: r[section.key])
     unstable = [r[section.key] for r in rows if r["stable"] is False]
     spun = [r[section.key] for r in rows if r["spun_out"]]
@@ -92,9 +93,10 @@ def sweep_lines(section: SweepSection) -> list[str]:
     if spun:
         lines.append(f"- The multibody car spins from {min(spun):g}.")
     steer = base.steer
-    shown = list(steer.SWEEP_PANELS[:2])
+    units = metric_units(steer)
+    shown = list(panels(steer)[:2])
     lines += ["", f"| mark | {section.key} | ζ | "
-              + " | ".join(f"{name} theory / multibody [{steer.METRICS[name]}]" for name in shown)
+              + " | ".join(f"{name} theory / multibody [{units[name]}]" for name in shown)
               + " | spun out |", "|---|---|---|" + "---|" * len(shown) + "---|"]
     for name, value in section.marks.items():
         row = min(rows, key=lambda r: abs(r[section.key] - value))
