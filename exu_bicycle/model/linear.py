@@ -56,10 +56,8 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     both are put back afterwards, as is the current state, which Exudyn's static solver
     overwrites with the initial values (the model solves and linearises as before). The result
     is expressed in the body's own coordinates, δq_body = N_bᵀ z (N_b the body's three
-    columns of N): M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D. With lag rotors
-    (:mod:`exu_bicycle.model.lag`) their yaws φ are kept beside the body's and written as
-    φ = ψ + α' (δφ = δψ + δα'): the matrices are then in (x, y, ψ, α'_f, α'_r), the rows
-    of α' those of the rotors (massless, first order) added to the heading's.
+    columns of N): M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D. Lag rotors' yaws
+    (:mod:`exu_bicycle.model.lag`) are kept too, as φ = ψ + α': (x, y, ψ, α'_f, α'_r).
 
     Parameters
     ----------
@@ -88,14 +86,10 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     chosen, time = _state_and_time(mbs, state, time)
     node = mbs.GetObject(model.parts["body"])["nodeNumber"]
     body = list(mbs.systemData.GetNodeLTGODE2(node))
-    rotors = [name for name in ("lag_front", "lag_rear") if name in model.parts]
-    yaws = [list(mbs.systemData.GetNodeLTGODE2(mbs.GetObject(model.parts[name])["nodeNumber"]))[2]
-            for name in rotors]
+    rotors, yaws = _rotor_yaws(model)
     mass, stiffness, damping, nullspace = _nullspace_matrices(model, chosen, time)
     to_body = np.linalg.inv(np.asarray(nullspace)[:, body + yaws])  # N_b^-1
-    # the rotors' yaw phi = psi_block + alpha' (model.lag): in (x, y, psi, alpha'...), delta
-    # phi = delta psi + delta alpha' (the front block's steer offset is not a coordinate)
-    if yaws:
+    if yaws:  # phi = psi_block + alpha' (model.lag): delta phi = delta psi + delta alpha'
         lagged = np.eye(3 + len(yaws))
         lagged[3:, 2] = 1.0
         to_body = lagged.T @ to_body
@@ -109,6 +103,15 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
                          position=reference + np.asarray(chosen[0], dtype=float)[body],
                          velocity=np.asarray(chosen[1], dtype=float)[body],
                          lags=tuple(name[len("lag_"):] for name in rotors))
+
+
+def _rotor_yaws(model) -> tuple[list[str], list[int]]:
+    """The lag rotors of ``model`` (:mod:`exu_bicycle.model.lag`) and their yaw's index among
+    the ODE2 coordinates (the front block's steer offset is not a coordinate)."""
+    mbs = model.mbs
+    rotors = [name for name in ("lag_front", "lag_rear") if name in model.parts]
+    return rotors, [list(mbs.systemData.GetNodeLTGODE2(mbs.GetObject(model.parts[name])["nodeNumber"]))[2]
+                    for name in rotors]
 
 
 def _nullspace_matrices(model, chosen, time: float):
