@@ -50,7 +50,7 @@ from .driver import DriverCommand, closed_loop, driver_pre_step
 from .engine import exu
 from .forces import SYMBOLIC, axle_laws, user_functions
 from .graphics import part_graphics
-from .lag import lag_rotor, rotor_sensors
+from .lag import lag_rotor, lag_settings, rotor_sensors
 from .settings import solver_settings
 
 #: Sensors recorded at every output step: name -> (part, output variable).
@@ -142,6 +142,8 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
         kept.append(driver_pre_step(mbs, scenario, parts["body"], command))
     mbs.Assemble()
     settings = solver_settings(scenario, scheduled and bounds.response is None)
+    if any(name.startswith("lag_") for name in parts):
+        lag_settings(settings)
     return Model(scenario=scenario, system=system, mbs=mbs, settings=settings,
                  parts=parts, sensors=sensors, build_time_s=time.perf_counter() - started,
                  user_functions=kept, segments=segments, scheduled=scheduled, bounds=bounds)

@@ -50,6 +50,20 @@ def lag_rotor(mbs, ground: int) -> tuple[int, int]:
     return body, mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=body))
 
 
+def lag_settings(settings) -> None:
+    """Solver settings for a model with lag rotors: the generalized-α solver starts from the
+    stored accelerations instead of computing them (``computeInitialAccelerations = False``).
+
+    Exudyn computes initial accelerations from the mass matrix, which has a zero row for a
+    rotor's yaw (it has no inertia and no constraint): at every restart of a scheduled solve
+    (:class:`exu_bicycle.model.scheduled.ScheduledSolve`, which hands the solver the last
+    accelerations) that gave a spike in the yaw acceleration, the response check refined the
+    steps and the run took 4770 steps instead of 500 (sine_with_dwell.toml, σ = 0.4 m). The
+    first solve starts from rest (zero accelerations: exact for the lateral motion at t = 0).
+    """
+    settings.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
+
+
 def rotor_sensors(mbs, axle: str, body: int) -> dict[str, int]:
     """Stored sensors of an axle's rotor: ``lag_<axle>_rotation`` [rad], ``lag_<axle>_angular_velocity``
     [rad/s] (:data:`ROTOR_SENSORS`)."""
