@@ -282,3 +282,19 @@ def test_no_function_of_the_model_or_the_schedule_is_over_60_lines():
                 if length > MAX_SOLVER_FUNCTION_LINES:
                     long.append(f"{path.relative_to(ROOT)}:{node.lineno} {node.name}: {length}")
     assert long == []
+
+
+BUILDERS = ["exu_bicycle/model/build.py", "exu_bicycle/model/one_body.py"]
+"""The only modules that create Exudyn items (``mbs.Add...``, ``mbs.Create...``): the
+three-block model and the one-body formulation."""
+
+
+def test_only_the_build_modules_create_exudyn_items():
+    creators = set()
+    for path in _python_files():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+                    and node.func.attr in ("AddObject", "AddNode", "AddMarker", "AddLoad",
+                                           "AddSensor", "CreateRigidBody", "CreateGround")):
+                creators.add(str(path.relative_to(ROOT)))
+    assert sorted(creators) == BUILDERS
