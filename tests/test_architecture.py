@@ -284,9 +284,9 @@ def test_no_function_of_the_model_or_the_schedule_is_over_60_lines():
     assert long == []
 
 
-BUILDERS = ["exu_bicycle/model/build.py", "exu_bicycle/model/one_body.py"]
+BUILDERS = ["exu_bicycle/model/build.py", "exu_bicycle/model/lag.py", "exu_bicycle/model/one_body.py"]
 """The only modules that create Exudyn items (``mbs.Add...``, ``mbs.Create...``): the
-three-block model and the one-body formulation."""
+three-block model, its tyre lag rotors (called by the builder) and the one-body formulation."""
 
 
 def test_only_the_build_modules_create_exudyn_items():
