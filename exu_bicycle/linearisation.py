@@ -43,10 +43,11 @@ class Linearised:
     modes : Modes
         The lateral pair in the body frame, the speed pole excluded.
     jacobian : numpy.ndarray
-        The 3×3 body-frame Jacobian in (u, v, r).
+        The 3×3 body-frame Jacobian in (u, v, r); with tyre lag (3 + n)×(3 + n) in
+        (u, v, r, α'...) (:func:`exu_bicycle.analysis.modes.lagged_body_frame_jacobian`).
     ground_eigenvalues : numpy.ndarray
         The six eigenvalues of the ground-frame first-order matrix (for comparison: the
-        modes only at straight running; docs/modes.md).
+        modes only at straight running; docs/modes.md); with tyre lag those of ``jacobian``.
     state : dict
         ``time_s``, ``forward_speed_m_s`` u, ``lateral_speed_m_s`` v, ``yaw_rate_rad_s`` r,
         ``lateral_acceleration_m_s2`` u r (the steady turn's a_y), ``sideslip_deg``.

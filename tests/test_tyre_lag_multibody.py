@@ -107,3 +107,14 @@ def test_lagged_modes_are_the_theory_with_lag(sigma):
     for value in theory:
         assert min(abs(m - value) for m in measured) < 1e-9 * abs(value)
     np.testing.assert_allclose(linearised.modes.lateral, theory_modes(scenario).lateral, rtol=1e-9)
+
+
+def test_the_one_body_formulation_refuses_the_lag_in_one_line(tmp_path, cli):
+    """formulation = one_body (explicit RK4) cannot hold the massless rotor: exit 2, one line
+    naming the key and its value, nothing written."""
+    p = cli("run", ROOT / "scenarios" / "critical.toml", "--out", tmp_path / "out", "--set",
+            "simulation.formulation=one_body", "--set", "tyres.relaxation_length_rear=0.4")
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "tyres.relaxation_length_rear = 0.4" in lines[0], p.stderr
+    assert "one-body" in lines[0] and not (tmp_path / "out").exists()

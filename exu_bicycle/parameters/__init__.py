@@ -260,6 +260,13 @@ class Scenario:
             raise ScenarioError("expected a manoeuvre (exu_bicycle.manoeuvres)", key="steer",
                                 value=self.steer)
         self.steer.check_timing(self.simulation.end_time)
+        if self.simulation.formulation == "one_body" and self.tyres.lagged:
+            axle = "front" if self.tyres.relaxation_length_front != 0.0 else "rear"
+            raise ScenarioError("the one-body formulation does not carry the tyre lag (its "
+                                "explicit solver cannot hold the lag states); use "
+                                "simulation.formulation = three_block or set 0",
+                                key=f"tyres.relaxation_length_{axle}",
+                                value=getattr(self.tyres, f"relaxation_length_{axle}"))
 
     @staticmethod
     def tables() -> dict[str, type]:
