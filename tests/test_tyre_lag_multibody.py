@@ -47,6 +47,19 @@ def test_lagged_multibody_is_the_ode_with_lag_states(make, sigma):
             assert np.abs(force - expected).max() < 0.01 * np.abs(expected).max()
 
 
+@pytest.mark.parametrize("make", [_car, _sine], ids=["step", "sine_1hz"])
+def test_lagged_multibody_at_held_speed_is_the_ode(make):
+    """Constant speed: the drive holds the pull of the lagged front force F(α'_f) sin δ within
+    the traction limit (forces.lagged_drive, an ObjectGenericODE2 on the body and the front
+    rotor); the 5° step is traction-limited (the speed falls to 31.4 m/s). Yaw rate and speed
+    within 0.05 °/s and 0.01 m/s of the ODE."""
+    scenario = make((0.4, 0.4), **{"speed.mode": "constant"})
+    result = simulate(scenario)
+    reference = solve_reference(scenario, lags=(0.4, 0.4))
+    assert np.abs(result["yaw_rate_deg_s"] - reference["yaw_rate_deg_s"]).max() < 0.05
+    assert np.abs(result["forward_speed_m_s"] - reference["forward_speed_m_s"]).max() < 0.01
+
+
 def test_a_vanishing_relaxation_length_is_the_run_without_lag():
     """σ = 1e-4 m (pole −3e5 1/s) against σ = 0 at the fixed 0.01 s step: ≤ 0.01 °/s."""
     fixed = {"simulation.step_schedule": "fixed"}

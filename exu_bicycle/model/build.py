@@ -218,6 +218,11 @@ def _loads(mbs, scenario: Scenario, ground: int, parts: dict[str, int], steer_it
         other = ground_frame
         if name in laws and laws[name].states:  # the axle's lag rotor (.lag) instead of ground
             parts[f"lag_{name}"], other = lag_rotor(mbs, ground)
+        if name == "drive" and "lagged_drive" in functions:  # it reads the front rotor (.lag)
+            nodes = [mbs.GetObject(parts[p])["nodeNumber"] for p in ("body", "lag_front")]
+            item = mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=nodes))
+            kept.append(attach(mbs, item, "forceUserFunction", functions["lagged_drive"], symbolic))
+            continue
         item = mbs.AddObject(items.ObjectConnectorRigidBodySpringDamper(
             markerNumbers=[frame, other], stiffness=zero, damping=zero))
         kept.append(attach(mbs, item, "springForceTorqueUserFunction", functions[name], symbolic))

@@ -136,7 +136,7 @@ def user_functions(scenario: Scenario, laws: dict[str, AxleLaw], ops,
     or ramped speed holds the front tyre's pull F_y,f sin δ, F_y,f from the front axle's law
     at the front axle's velocity from the body state (u, v, r) and δ
     (:func:`exu_bicycle.physics.tyres.axle_velocity`); with a lagged front axle the pull is
-    cancelled in the front connector instead, where α' is known (:func:`lagged_tyre`).
+    that of F(α'_f), and the drive is :func:`lagged_drive` (``lagged_drive``), which sees α'_f.
 
     Returns
     -------
@@ -158,7 +158,7 @@ def user_functions(scenario: Scenario, laws: dict[str, AxleLaw], ops,
 
     def tyre(law):
         if law.states:
-            return lagged_tyre(law, ops, steer_at if held and law.axle == "front" else None)
+            return lagged_tyre(law, ops)
 
         def force(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
                   stiffness, damping, rotJ0, rotJ1, offset):
@@ -169,18 +169,21 @@ def user_functions(scenario: Scenario, laws: dict[str, AxleLaw], ops,
               stiffness, damping, rotJ0, rotJ1, offset):
         u, v, r = -velocity[0], -velocity[1], -angularVelocity[2]
         pull = 0.0
-        if held and not front.states:  # the front tyre's pull, from the body state
+        if held:  # the front tyre's pull, from the body state
             delta = steer_at(t)
             front_x, front_y = axle_velocity(u, v, r, a, delta, ops)
             pull = front.lateral(front_x, front_y, ops) * ops.sin(delta)
         force = longitudinal_force(speed, mass, u, v, r, pull, ops, force_limit=limit, t=t)
         return [force, 0.0, 0.0, 0.0, 0.0, 0.0]
 
-    return {"steer": steer_offset, "front": tyre(laws["front"]), "rear": tyre(laws["rear"]),
-            "drive": drive}
+    functions = {"steer": steer_offset, "front": tyre(laws["front"]), "rear": tyre(laws["rear"]),
+                 "drive": drive}
+    if held and front.states:  # the pull of the lagged force: the drive reads the rotor
+        functions["lagged_drive"] = lagged_drive(scenario, front, ops, steer_at)
+    return functions
 
 
-def lagged_tyre(law: AxleLaw, ops, steer=None) -> Callable:
+def lagged_tyre(law: AxleLaw, ops) -> Callable:
     """The connector function of an axle with a relaxation lag (:mod:`exu_bicycle.model.lag`).
 
     The connector joins the tyre block (marker 0) and the axle's lag rotor (marker 1), a
@@ -193,10 +196,7 @@ def lagged_tyre(law: AxleLaw, ops, steer=None) -> Callable:
               \\qquad s = C_\\alpha / u_0,
 
     which the massless rotor holds at zero: the solver meets σ/u dα'/dt + α' = α at every
-    step (:meth:`AxleLaw.lag_rate`) and the block gets no moment. With ``steer`` (δ(t): the
-    front axle at held speed) the force is turned so that its component along the body's
-    heading is zero, (F sin δ cos δ, F cos² δ): the pull −F sin δ that the drive otherwise
-    cancels (:func:`user_functions`) is cancelled at the axle, where α' is known.
+    step (:meth:`AxleLaw.lag_rate`) and the block gets no moment.
     """
     sigma, scale = law.relaxation_length, law.scale
 
@@ -204,13 +204,32 @@ def lagged_tyre(law: AxleLaw, ops, steer=None) -> Callable:
               stiffness, damping, rotJ0, rotJ1, offset):
         lagged, rate = rotation[2], angularVelocity[2]
         residual = scale * sigma * (rate - law.lag_rate(-velocity[0], -velocity[1], lagged, ops))
-        lateral = law.force(lagged, ops)
-        if steer is None:
-            return [0.0, lateral, 0.0, 0.0, 0.0, residual]
-        delta = steer(t)
-        turned = lateral * ops.cos(delta)
-        return [turned * ops.sin(delta), turned * ops.cos(delta), 0.0, 0.0, 0.0, residual]
+        return [0.0, law.force(lagged, ops), 0.0, 0.0, 0.0, residual]
     return force
+
+
+def lagged_drive(scenario: Scenario, front: AxleLaw, ops, steer_at) -> Callable:
+    """The drive at held speed with a lagged front axle, as the force function of an
+    ``ObjectGenericODE2`` on the body's node and the front lag rotor's node.
+
+    A connector sees only relative quantities, so none gives both the body's yaw rate and the
+    rotor's yaw; this function gets the coordinates q = (x, y, ψ, x_L, y_L, φ_L) and their
+    rates of both nodes (their reference values are 0). From them u, v = R(ψ)ᵀ (ẋ, ẏ),
+    r = ψ̇, α'_f = φ_L − ψ − δ, the pull F(α'_f) sin δ and the drive of
+    :func:`exu_bicycle.physics.speed_control.longitudinal_force` as without lag; returned as
+    the generalized force (D cos ψ, D sin ψ) on the body's x, y and nothing on the rotor.
+    """
+    speed, mass = scenario.speed, scenario.vehicle.mass
+    limit = traction_limit(scenario)
+
+    def forces(mbs, t, itemNumber, q, q_t):
+        heading, cos, sin = q[2], ops.cos(q[2]), ops.sin(q[2])
+        u, v, r = cos * q_t[0] + sin * q_t[1], -sin * q_t[0] + cos * q_t[1], q_t[2]
+        delta = steer_at(t)
+        pull = front.force(q[5] - heading - delta, ops) * ops.sin(delta)
+        drive = longitudinal_force(speed, mass, u, v, r, pull, ops, force_limit=limit, t=t)
+        return [drive * cos, drive * sin, 0.0, 0.0, 0.0, 0.0]
+    return forces
 
 
 def body_forces(scenario: Scenario, laws: dict[str, AxleLaw], ops, command=None) -> Callable:
