@@ -7,7 +7,7 @@ on how busy the machine is): each case under callgrind with a warm-up run and th
 ``--runs`` runs; the difference over ``--runs`` is one ``exu_bicycle.simulate``.
 
     python -m benchmarks.bench_lag [--repeat 5]
-    python -m benchmarks.bench_lag --instructions [--runs 3]
+    python -m benchmarks.bench_lag --instructions [--runs 3] [--car NAME ...]
 """
 from __future__ import annotations
 
@@ -75,6 +75,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--instructions", action="store_true")
     parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--car", action="append", choices=CARS, help="only these cars")
     parser.add_argument("--case", help=argparse.SUPPRESS)
     parser.add_argument("--sigma", type=float, help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -85,7 +86,7 @@ def main() -> None:
     print(f"| car | σ [m] | instructions of one run (callgrind, {args.runs} runs after a warm-up) |")
     print("|---|---|---|")
     with tempfile.TemporaryDirectory() as folder:
-        for name in CARS:
+        for name in args.car or CARS:
             for sigma in LENGTHS:
                 counts = [instructions(name, sigma, n, pathlib.Path(folder)) for n in (0, args.runs)]
                 print(f"| {name} | {sigma:g} | {(counts[1] - counts[0]) / args.runs / 1e6:.1f} M |")
