@@ -21,6 +21,9 @@ front tyre block, revolute + MOTION    planar rigid body a ahead; revolute joint
 LAT_F_LEAD_TYRE / LAT_F_REAR_TYRE      user-defined force on each block from the axle's force
                                        law (:func:`exu_bicycle.model.forces.axle_law`)
 ACCELERATION_F - RETARDING_F           user-defined force on the body along its heading
+(no ADAMS counterpart)                 a tyre relaxation length: the axle's connector goes to
+                                       a massless lag rotor pinned to ground instead of to
+                                       ground (:mod:`.lag`)
 =====================================  ========================================================
 
 Each user-defined force is the user function (:mod:`exu_bicycle.model.forces`) of a
@@ -49,6 +52,7 @@ from .driver import DriverCommand, closed_loop, driver_pre_step
 from .engine import exu
 from .forces import SYMBOLIC, axle_laws, user_functions
 from .graphics import part_graphics
+from .lag import lag_rotor, lag_settings, rotor_sensors
 from .settings import solver_settings
 
 #: Sensors recorded at every output step: name -> (part, output variable).
@@ -137,6 +141,9 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
     scheduled = segments != fixed_schedule(scenario)
     bounds = response_bounds(scenario, scales) if scheduled else None
     sensors = _sensors(mbs, parts, KINEMATICS if scheduled else SENSORS)
+    for axle in ("front", "rear"):
+        if f"lag_{axle}" in parts:  # the lagged slip angle: the rotor's yaw less the block's
+            sensors.update(rotor_sensors(mbs, axle, parts[f"lag_{axle}"]))
     if driven:  # the applied steer: the front block's yaw relative to the body
         sensors["steer"] = mbs.AddSensor(items.SensorObject(
             objectNumber=steer_item, storeInternal=True, writeToFile=False,
@@ -144,6 +151,8 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
         kept.append(driver_pre_step(mbs, scenario, parts["body"], command))
     mbs.Assemble()
     settings = solver_settings(scenario, scheduled and bounds.response is None)
+    if any(name.startswith("lag_") for name in parts):
+        lag_settings(settings)
     return Model(scenario=scenario, system=system, mbs=mbs, settings=settings,
                  parts=parts, sensors=sensors, build_time_s=time.perf_counter() - started,
                  user_functions=kept, segments=segments, scheduled=scheduled, bounds=bounds)
@@ -201,18 +210,22 @@ def _loads(mbs, scenario: Scenario, ground: int, parts: dict[str, int], steer_it
     from the seam (:func:`exu_bicycle.model.forces.axle_laws`). Returns the functions (kept
     alive with the model)."""
     laws = axle_laws(scenario)
-    extra = {axle: law.states for axle, law in laws.items() if law.states}
-    if extra:
-        raise NotImplementedError(
-            f"axle force laws with their own states are not built yet: {extra}")
     functions = user_functions(scenario, laws, SYMBOLIC if symbolic else MATH, command)
     kept = [attach(mbs, steer_item, "offsetUserFunction", functions["steer"], symbolic)]
     ground_frame = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=ground))
     zero = np.zeros((6, 6))
     for name, target in (("front", "front"), ("rear", "rear"), ("drive", "body")):
         frame = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=parts[target]))
+        other = ground_frame
+        if name in laws and laws[name].states:  # the axle's lag rotor (.lag) instead of ground
+            parts[f"lag_{name}"], other = lag_rotor(mbs, ground)
+        if name == "drive" and "lagged_drive" in functions:  # it reads the front rotor (.lag)
+            nodes = [mbs.GetObject(parts[p])["nodeNumber"] for p in ("body", "lag_front")]
+            item = mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=nodes))
+            kept.append(attach(mbs, item, "forceUserFunction", functions["lagged_drive"], symbolic))
+            continue
         item = mbs.AddObject(items.ObjectConnectorRigidBodySpringDamper(
-            markerNumbers=[frame, ground_frame], stiffness=zero, damping=zero))
+            markerNumbers=[frame, other], stiffness=zero, damping=zero))
         kept.append(attach(mbs, item, "springForceTorqueUserFunction", functions[name], symbolic))
     return kept
 
