@@ -9,6 +9,10 @@ shape                   input (module)
 ``pulse``               triangular pulse, ISO 7401 (:mod:`.pulse`)
 ``swept_sine``          constant-amplitude chirp, ISO 7401 (:mod:`.swept_sine`)
 ``sine_with_dwell``     FMVSS 126 / UN R140 ESC input (:mod:`.sine_with_dwell`)
+``fishhook``            NHTSA fishhook: ramp, dwell, reverse, hold (:mod:`.fishhook`)
+``braking_in_turn``     held steer + brake step, ISO 7975 (:mod:`.in_turn`)
+``lift_off_in_turn``    held steer + lift-off, ISO 9816 (:mod:`.in_turn`)
+``straight_stop``       no steer + brake step (:mod:`.straight_stop`)
 ``table``               steer record from a CSV file (:mod:`.table`)
 ``path``                closed loop: a driver follows a circle or a polyline (:mod:`.path`)
 ``lane_change``         closed loop: ISO 3888-1 double lane change (:mod:`.lane_change`)
@@ -30,6 +34,8 @@ from typing import Any, Mapping
 
 from ..errors import ScenarioError
 from .base import ClosedLoop, Manoeuvre, OpenLoop
+from .fishhook import Fishhook
+from .in_turn import BrakingInTurn, LiftOffInTurn
 from .lane_change import LaneChange
 from .path import Path
 from .pulse import Pulse
@@ -37,6 +43,7 @@ from .ramp import Ramp
 from .sine import Sine
 from .sine_with_dwell import SineWithDwell
 from .step import Step
+from .straight_stop import StraightStop
 from .swept_sine import SweptSine
 from .table import Table
 
@@ -59,7 +66,8 @@ def unregister(shape: str) -> None:
     SHAPES.pop(shape, None)
 
 
-for _cls in (Step, Ramp, Sine, Pulse, SweptSine, SineWithDwell, Table, Path, LaneChange):
+for _cls in (Step, Ramp, Sine, Pulse, SweptSine, SineWithDwell, Table, Path, LaneChange,
+             Fishhook, BrakingInTurn, LiftOffInTurn, StraightStop):
     register(_cls)
 
 
@@ -115,7 +123,7 @@ class Steer:
         return [(shape, key) for shape, cls in SHAPES.items() for key in cls.KEYS]
 
 
-__all__ = ["Steer", "DEFAULT_SHAPE", "ClosedLoop", "LaneChange", "Manoeuvre", "OpenLoop", "Path",
-           "Pulse", "Ramp", "SHAPES", "Sine", "SineWithDwell", "Step", "SweptSine", "Table",
+__all__ = ["Steer", "DEFAULT_SHAPE", "BrakingInTurn", "ClosedLoop", "Fishhook", "LaneChange", "LiftOffInTurn", "Manoeuvre", "OpenLoop", "Path",
+           "Pulse", "Ramp", "SHAPES", "Sine", "SineWithDwell", "Step", "StraightStop", "SweptSine", "Table",
            "allowed_keys", "manoeuvre_class", "register", "steer_from_file_values",
            "unregister"]

@@ -94,6 +94,11 @@ class Manoeuvre(KeyTable):
             raise ScenarioError(f"the steer input must begin before simulation.end_time = "
                                 f"{end_time:g} s", key="steer.start", value=tidy(self.start))
 
+    def check_speed(self, speed) -> None:
+        """Raise :class:`ScenarioError` if the input needs another speed control (the
+        scenario's ``[speed]`` table, a :class:`exu_bicycle.parameters.Speed`); most shapes
+        take any."""
+
     def file_values(self) -> dict[str, Any]:
         """The table as file keys and file-unit values, ``shape`` first."""
         return {"shape": self.SHAPE, **super().file_values()}

@@ -38,7 +38,11 @@ class Speed(KeyTable):
         ACCELERATION_F and RETARDING_F); ``"constant"``: a controller holds u at ``initial``;
         ``"ramp"``: the same controller makes u follow a ramp from ``initial`` at
         ``ramp_rate`` from ``ramp_start`` up to ``ramp_end_speed``, then holds it
-        (:func:`exu_bicycle.physics.speed_control.reference_speed`).
+        (:func:`exu_bicycle.physics.speed_control.reference_speed`); ``"brake"``: the same
+        controller holds ``initial`` until ``brake_start``, then makes u fall at
+        ``deceleration`` down to ``brake_end_speed`` and holds that; ``"lift_off"``: the
+        controller holds ``initial`` until ``lift_off_time``, then no drive force: the car
+        coasts against ``coast_force + coast_drag_coefficient*u*|u|`` (and its tyres).
     initial : float
         Forward speed at t = 0 [m/s].
     drive_force : float
@@ -51,9 +55,22 @@ class Speed(KeyTable):
         Time the ramp begins [s] (mode ramp).
     ramp_end_speed : float
         Speed at which the ramp stops and is held [m/s] (mode ramp); above ``initial``.
+    brake_start : float
+        Time the brake step begins [s] (mode brake).
+    deceleration : float
+        Target deceleration -du/dt of the brake step [m/s^2] (mode brake), > 0.
+    brake_end_speed : float
+        Speed at which the braking stops and is held [m/s] (mode brake); below ``initial``.
+    lift_off_time : float
+        Time the drive force is cut [s] (mode lift_off).
+    coast_force : float
+        Constant retarding force after lift-off [N] (engine braking and rolling resistance).
+    coast_drag_coefficient : float
+        Aerodynamic drag per speed squared after lift-off [N s^2/m^2].
     """
 
-    mode: str = key_field("drive", "", "speed control", choices=("drive", "constant", "ramp"))
+    mode: str = key_field("drive", "", "speed control", choices=("drive", "constant", "ramp",
+                                                                 "brake", "lift_off"))
     initial: float = key_field(33.3, "m/s", "forward speed at t = 0 (slip angles and the linear "
                                "theory divide by it)", minimum=1.0, maximum=150.0)
     drive_force: float = key_field(60000.0, "N", "drive force (mode drive)", minimum=0.0)
@@ -66,6 +83,23 @@ class Speed(KeyTable):
                                   minimum=0.0)
     ramp_end_speed: float = key_field(40.0, "m/s", "speed at which the ramp stops and is held "
                                       "(mode ramp); > speed.initial", minimum=1.0, maximum=150.0)
+    brake_start: float = key_field(3.0, "s", "time the brake step begins (mode brake)",
+                                   minimum=0.0)
+    deceleration: float = key_field(4.0, "m/s^2", "target deceleration of the brake step "
+                                    "(mode brake); at most friction_coefficient * g is "
+                                    "transmitted", minimum=0.0, open_minimum=True, maximum=15.0)
+    brake_end_speed: float = key_field(1.0, "m/s", "speed at which the braking ends and is "
+                                       "held (mode brake; the slip angles divide by u, so not "
+                                       "0); < speed.initial", minimum=0.5, maximum=150.0)
+    lift_off_time: float = key_field(3.0, "s", "time the drive force is cut (mode lift_off)",
+                                     minimum=0.0)
+    coast_force: float = key_field(400.0, "N", "retarding force after lift-off: engine "
+                                   "braking and rolling resistance (mode lift_off)",
+                                   minimum=0.0, maximum=100000.0)
+    coast_drag_coefficient: float = key_field(0.4, "N s^2/m^2", "aerodynamic drag = "
+                                              "coefficient * u * abs(u) after lift-off (mode "
+                                              "lift_off; 0.4: 1/2 rho c_d A of a small car)",
+                                              minimum=0.0, maximum=1000.0)
 
     TABLE: ClassVar[str] = "speed"
 
@@ -74,6 +108,15 @@ class Speed(KeyTable):
             raise ScenarioError(f"the speed ramp must rise: ramp_end_speed > speed.initial = "
                                 f"{self.initial:g} m/s", key="speed.ramp_end_speed",
                                 value=tidy(self.ramp_end_speed))
+        if self.mode == "brake" and self.brake_end_speed >= self.initial:
+            raise ScenarioError(f"the brake step must slow the car: brake_end_speed < "
+                                f"speed.initial = {self.initial:g} m/s",
+                                key="speed.brake_end_speed", value=tidy(self.brake_end_speed))
+
+    @property
+    def brake_end(self) -> float:
+        """Time the brake step reaches ``brake_end_speed`` [s] (mode brake)."""
+        return self.brake_start + (self.initial - self.brake_end_speed) / self.deceleration
 
     @property
     def ramp_end(self) -> float:
@@ -260,6 +303,7 @@ class Scenario:
             raise ScenarioError("expected a manoeuvre (exu_bicycle.manoeuvres)", key="steer",
                                 value=self.steer)
         self.steer.check_timing(self.simulation.end_time)
+        self.steer.check_speed(self.speed)
 
     @staticmethod
     def tables() -> dict[str, type]:

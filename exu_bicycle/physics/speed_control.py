@@ -33,6 +33,26 @@ with the ramp's own acceleration u̇_0 fed forward, so that u follows u_0 withou
 u̇_0/k_u of feedback alone (u_i = ``initial``, u̇_0 = ``ramp_rate``, t_0 = ``ramp_start``,
 u_e = ``ramp_end_speed``).
 
+``brake``: the same controller and bound on a reference speed that is held at u_i until
+t_b = ``brake_start``, then falls at d = ``deceleration`` down to u_e = ``brake_end_speed``
+(the brake step of ISO 7975 braking in a turn and of a straight-line stop):
+
+.. math:: u_0(t) = u_i - \min(d\,\max(t - t_b, 0),\; u_i - u_e), \qquad
+          \dot u_0 = -d \text{ for } t_b < t < t_b + (u_i - u_e)/d
+
+fed forward like the ramp's, so u(t) = u_i - d (t - t_b) while the tyres can transmit m d
+(d <= μ g). The braking force acts on the body like every controller force here (no brake
+force distribution, no load transfer: the planar model of today).
+
+``lift_off``: the constant-speed controller until t_l = ``lift_off_time``, then no drive
+force at all (ISO 9816 power-off in a turn): the car coasts against a constant retarding
+force F_c (``coast_force``: engine braking, rolling resistance) and aerodynamic drag,
+
+.. math:: F_x = -F_c - c_a\,u\,|u| \quad (t > t_l)
+
+with c_a = ``coast_drag_coefficient``; the tyres' own drag (the front force's component
+F_yf sin δ against the motion) acts through the tyre block, as in every mode.
+
 The tyres are the car's only contact with the road: whatever
 drives or brakes it goes through them, and a tyre transmits at most μ times its load
 (Coulomb friction: the same μ F_z that is the Magic Formula's peak, :mod:`.tyres`), μ m g
@@ -42,7 +62,8 @@ force held u (tens of kN) and was pushed on to thousands of m/s. The bound uses 
 longitudinal force alone; with the lateral force the tyres carry at the same time (the
 friction circle) they could transmit less, so it is an upper bound, not a combined-slip
 model. On the study's cars at 5° the demand stays below it (tested), so the bound changes
-nothing there. ``drive`` is the study's prescribed force and is not bounded.
+nothing there. ``drive`` is the study's prescribed force and is not bounded, nor is the coasting force of
+``lift_off``.
 """
 from __future__ import annotations
 
@@ -55,6 +76,9 @@ from ..schema import GRAVITY, tidy
 SPEED_GAIN = 20.0
 """k_u [1/s] of the constant-speed controller: a 0.05 s time constant for drift."""
 
+CONTROLLED_MODES = ("constant", "ramp", "brake", "lift_off")
+"""The modes in which the speed controller acts (in ``lift_off`` until ``lift_off_time``)."""
+
 
 def traction_limit(scenario: Scenario) -> float:
     """μ m g [N]: the largest longitudinal force the tyres can transmit.
@@ -66,14 +90,23 @@ def traction_limit(scenario: Scenario) -> float:
 
 
 def reference_speed(speed: Speed, t, ops=NUMPY):
-    """The speed the controller holds, u_0(t) [m/s]: ``initial`` in mode ``constant``; in mode
-    ``ramp`` u_i + min(u̇_0 max(t - t_0, 0), u_e - u_i) (module docstring).
+    """The speed the controller holds, u_0(t) [m/s]: ``initial`` in modes ``constant`` and
+    ``lift_off``; in mode ``ramp`` u_i + min(u̇_0 max(t - t_0, 0), u_e - u_i), in mode
+    ``brake`` u_i - min(d max(t - t_b, 0), u_i - u_e) (module docstring).
 
     >>> from exu_bicycle.parameters import Speed
     >>> ramp = Speed(mode="ramp", initial=10.0, ramp_rate=0.5, ramp_start=2.0, ramp_end_speed=20.0)
     >>> [float(reference_speed(ramp, t)) for t in (0.0, 2.0, 12.0, 22.0, 40.0)]
     [10.0, 10.0, 15.0, 20.0, 20.0]
+    >>> brake = Speed(mode="brake", initial=20.0, brake_start=1.0, deceleration=4.0,
+    ...               brake_end_speed=2.0)
+    >>> [float(reference_speed(brake, t)) for t in (0.0, 1.0, 3.0, 5.5, 9.0)]
+    [20.0, 20.0, 12.0, 2.0, 2.0]
     """
+    if speed.mode == "brake":
+        fall = ops.minimum(speed.deceleration * ops.maximum(t - speed.brake_start, 0.0),
+                           speed.initial - speed.brake_end_speed)
+        return speed.initial - fall
     if speed.mode != "ramp":
         return speed.initial + 0.0 * t
     rise = ops.minimum(speed.ramp_rate * ops.maximum(t - speed.ramp_start, 0.0),
@@ -83,19 +116,29 @@ def reference_speed(speed: Speed, t, ops=NUMPY):
 
 def speed_breakpoints(speed: Speed) -> tuple[float, ...]:
     """Times [s] where the reference speed's slope jumps: the ramp's start and end (mode
-    ``ramp``); none in the other modes. The solver's schedule lands on them as on the steer's
-    (:mod:`exu_bicycle.schedule`): the fed-forward acceleration jumps there.
+    ``ramp``), the brake step's start and end (mode ``brake``), the lift-off (mode
+    ``lift_off``); none in the other modes. The solver's schedule lands on them as on the
+    steer's (:mod:`exu_bicycle.schedule`): the fed-forward acceleration or the force jumps
+    there.
 
     >>> from exu_bicycle.parameters import Speed
     >>> speed_breakpoints(Speed(mode="ramp", initial=10.0, ramp_rate=0.5, ramp_start=2.0,
     ...                         ramp_end_speed=20.0))
     (2.0, 22.0)
     """
+    if speed.mode == "brake":
+        return (speed.brake_start, speed.brake_end)
+    if speed.mode == "lift_off":
+        return (speed.lift_off_time,)
     return (speed.ramp_start, speed.ramp_end) if speed.mode == "ramp" else ()
 
 
 def reference_acceleration(speed: Speed, t, ops=NUMPY):
-    """du_0/dt [m/s^2]: ``ramp_rate`` while the ramp rises (t_0 < t < its end), else 0."""
+    """du_0/dt [m/s^2]: ``ramp_rate`` while the ramp rises (t_0 < t < its end), -``deceleration``
+    while the brake step lasts (t_b < t < its end), else 0."""
+    if speed.mode == "brake":
+        falling = ops.where(t < speed.brake_end, -speed.deceleration + 0.0 * t, 0.0 * t)
+        return ops.where(t > speed.brake_start, falling, 0.0 * t)
     if speed.mode != "ramp":
         return 0.0 * t
     rising = ops.where(t < speed.ramp_end, speed.ramp_rate + 0.0 * t, 0.0 * t)
@@ -114,6 +157,11 @@ def speed_demand(speed: Speed, mass: float, forward_speed, lateral_speed, yaw_ra
     feedforward = reference_acceleration(speed, t, ops)
     return (mass * (feedforward + SPEED_GAIN * (target - forward_speed) - yaw_rate * lateral_speed)
             + front_pull)
+
+
+def coast_force(speed: Speed, forward_speed, ops=NUMPY):
+    """-F_c - c_a u |u| [N]: the force on a car after lift-off (module docstring)."""
+    return -speed.coast_force - speed.coast_drag_coefficient * forward_speed * ops.abs(forward_speed)
 
 
 def longitudinal_force(speed: Speed, mass: float, forward_speed, lateral_speed, yaw_rate,
@@ -135,16 +183,19 @@ def longitudinal_force(speed: Speed, mass: float, forward_speed, lateral_speed, 
     ops : namespace, optional
         Math functions (:mod:`exu_bicycle.mathops`).
     force_limit : float
-        μ m g [N] (:func:`traction_limit`): ``constant`` and ``ramp`` apply the demand
-        clipped to ±force_limit; ``drive`` ignores it.
+        μ m g [N] (:func:`traction_limit`): the controller's modes (:data:`CONTROLLED_MODES`)
+        apply the demand clipped to ±force_limit; ``drive`` and a lifted-off car ignore it.
     t : float
-        Time [s] (the ramp's reference speed).
+        Time [s] (the reference speed, the lift-off).
     """
     if speed.mode == "drive":
         return speed.drive_force - speed.drag_coefficient * forward_speed * ops.abs(forward_speed)
-    if speed.mode in ("constant", "ramp"):
+    if speed.mode in CONTROLLED_MODES:
         demand = speed_demand(speed, mass, forward_speed, lateral_speed, yaw_rate, front_pull, t, ops)
-        return ops.minimum(ops.maximum(demand, -force_limit), force_limit)
+        held = ops.minimum(ops.maximum(demand, -force_limit), force_limit)
+        if speed.mode != "lift_off":
+            return held
+        return ops.where(t < speed.lift_off_time, held, coast_force(speed, forward_speed, ops))
     raise ValueError(f"unknown speed mode {speed.mode!r}")
 
 
@@ -168,7 +219,7 @@ def force_limit_record(scenario: Scenario, columns: dict) -> dict:
         ``speed_force_limit_time_s`` (the first such sample's time [s], to 12 digits; None
         if none).
     """
-    if scenario.speed.mode not in ("constant", "ramp"):
+    if scenario.speed.mode not in CONTROLLED_MODES:
         return {"speed_force_limit_N": None, "speed_force_limited": False,
                 "speed_force_limit_time_s": None}
     limit = traction_limit(scenario)
@@ -176,6 +227,8 @@ def force_limit_record(scenario: Scenario, columns: dict) -> dict:
     demand = speed_demand(scenario.speed, scenario.vehicle.mass, columns["forward_speed_m_s"],
                           columns["lateral_speed_m_s"], np.radians(columns["yaw_rate_deg_s"]), pull,
                           columns["time_s"])
-    beyond = np.flatnonzero(np.abs(demand) > limit)
+    acting = (columns["time_s"] < scenario.speed.lift_off_time if scenario.speed.mode == "lift_off"
+              else np.ones(len(demand), dtype=bool))
+    beyond = np.flatnonzero((np.abs(demand) > limit) & acting)
     return {"speed_force_limit_N": tidy(limit), "speed_force_limited": bool(beyond.size),
             "speed_force_limit_time_s": tidy(float(columns["time_s"][beyond[0]])) if beyond.size else None}
