@@ -14,7 +14,7 @@ from exu_bicycle.schema import DEG, Key, KeyTable, key_field, keys_from_fields, 
 
 TABLES = {name: cls for name, cls in Scenario.tables().items() if name != "steer"}
 
-NOT_KEYS = {"table": ("times", "angles"), "path": ("start", "points"),
+NOT_KEYS = {"table": ("times", "angles"), "path": ("start", "points"), "straight_stop": ("angle",),
             "lane_change": ("start", "radius", "file", "points"),
             "tyres": ("front_tyre", "rear_tyre")}
 """The fields no scenario file sets: the rows read from the steer or path file, the path's

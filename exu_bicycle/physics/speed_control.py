@@ -37,8 +37,8 @@ u_e = ``ramp_end_speed``).
 t_b = ``brake_start``, then falls at d = ``deceleration`` down to u_e = ``brake_end_speed``
 (the brake step of ISO 7975 braking in a turn and of a straight-line stop):
 
-.. math:: u_0(t) = u_i - \min(d\,\max(t - t_b, 0),\; u_i - u_e), \qquad
-          \dot u_0 = -d \text{ for } t_b < t < t_b + (u_i - u_e)/d
+.. math:: u_0(t) = u_i - \\min(d\\,\\max(t - t_b, 0),\\; u_i - u_e), \\qquad
+          \\dot u_0 = -d \\text{ for } t_b < t < t_b + (u_i - u_e)/d
 
 fed forward like the ramp's, so u(t) = u_i - d (t - t_b) while the tyres can transmit m d
 (d <= μ g). The braking force acts on the body like every controller force here (no brake
@@ -48,7 +48,7 @@ force distribution, no load transfer: the planar model of today).
 force at all (ISO 9816 power-off in a turn): the car coasts against a constant retarding
 force F_c (``coast_force``: engine braking, rolling resistance) and aerodynamic drag,
 
-.. math:: F_x = -F_c - c_a\,u\,|u| \quad (t > t_l)
+.. math:: F_x = -F_c - c_a\\,u\\,|u| \\quad (t > t_l)
 
 with c_a = ``coast_drag_coefficient``; the tyres' own drag (the front force's component
 F_yf sin δ against the motion) acts through the tyre block, as in every mode.
