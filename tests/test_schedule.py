@@ -152,7 +152,8 @@ def test_the_study_tyre_needs_the_response_check(monkeypatch):
 
 # --- the rules ------------------------------------------------------------------------------
 
-MANOEUVRE_FILES = ["critical", "ramp", "sine", "pulse", "swept_sine", "sine_with_dwell", "table"]
+MANOEUVRE_FILES = ["critical", "ramp", "sine", "pulse", "swept_sine", "sine_with_dwell", "table",
+                   "fishhook", "braking_in_turn", "lift_off_in_turn", "straight_stop"]
 
 
 def test_every_shape_states_its_breakpoints():

@@ -2,7 +2,7 @@
 
 - ``peak_yaw_rate_deg_s``, ``peak_lateral_acceleration_m_s2``, ``peak_sideslip_deg`` — the
   largest-magnitude values (signed) from the start of the input to the end of the run or the
-  spin;
+  last sample before the spin;
 - ``peak_yaw_rate_after_reversal_deg_s`` — the largest yaw rate of the reversed sign after
   the steer starts to reverse (t_s + T + t_d);
 - ``spun_out``, ``spin_time_s`` — the spin detector of :mod:`exu_bicycle.physics.spin` on the
@@ -65,7 +65,7 @@ def fishhook_metrics(steer: Fishhook, result) -> dict[str, Any]:
     time = result.time
     threshold = result.scenario.simulation.spin_sideslip
     spin = spin_index(np.radians(result["sideslip_deg"]), threshold)
-    end = float(time[-1]) if spin is None else float(time[spin])
+    end = float(time[-1]) if spin is None else float(time[max(spin - 1, 0)])  # before the spin
     out: dict[str, Any] = {
         name: extremum(time, result[column], steer.start, end)[1]
         for name, column in (("peak_yaw_rate_deg_s", "yaw_rate_deg_s"),
