@@ -260,6 +260,7 @@ def test_each_new_manoeuvre_runs_through_run_compare_report_sweep_and_animate(st
     metrics = {row["metric"]: row for row in _rows(out / f"{stem}_metrics.csv")}
     first = next(iter(metrics))
     assert metrics[first]["multibody"] != "" and metrics[first]["theory"] != ""
+    assert (out / f"{stem}_{'stop' if stem == 'straight_stop' else 'instants'}.png").exists()
     vary = {"fishhook": "steer.angle_deg=2,3", "straight_stop": "speed.deceleration=6,7"}.get(
         stem, "steer.angle_deg=0.8,1.2")
     assert main(["sweep", str(path), "--vary", vary, "--workers", "1", "--out", str(out), "--quiet"]) == 0

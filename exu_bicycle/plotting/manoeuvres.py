@@ -5,7 +5,11 @@
   the angle at 0.3 g;
 - the sine with dwell: steer and yaw rate against time with the standard's instants (BOS,
   COS, COS + 1.00 s, COS + 1.75 s) and ψ̇_peak, and the lateral displacement with its 1.07 s
-  instant.
+  instant;
+- the fishhook: steer and yaw rate with the reversal, and the sideslip with the spin threshold;
+- braking and power-off in a turn: the yaw rate against that of a car that stays on the
+  initial circle, with t0, t0 + 0.5 s and t0 + 1 s, and the path against the initial circle;
+- the straight-line stop: the speed against the brake's target u_0(t) and the distance.
 
 Each function takes the multibody and theory Results of one scenario and returns a Figure;
 the numbers are the manoeuvre's own metrics (no physics here). :data:`FIGURES` registers them by
@@ -20,7 +24,9 @@ import numpy as np
 from ..analysis.dwell_metrics import DISPLACEMENT_LIMIT_M, DISPLACEMENT_TIME_S, lateral_offset
 from ..analysis.input_metrics import GRADIENT_FIT_M_S2, REFERENCE_FIT_G, understeer_curve
 from ..analysis.manoeuvre_metrics import measure
-from ..manoeuvres import Ramp, SineWithDwell
+from ..analysis.braking_metrics import INSTANTS_S
+from ..manoeuvres import BrakingInTurn, Fishhook, LiftOffInTurn, Ramp, SineWithDwell, StraightStop
+from ..physics.speed_control import reference_speed
 from ..manoeuvres.registry import ByManoeuvre
 from ..schema import GRAVITY
 from ..theory.bicycle import understeer_gradient
@@ -122,11 +128,124 @@ def sine_with_dwell_run_figure(multibody, theory):
     return figure
 
 
+def fishhook_figure(multibody, theory):
+    """A fishhook run: steering-wheel angle and yaw rate with the reversal; sideslip with the
+    spin threshold."""
+    scenario, steer = multibody.scenario, multibody.scenario.steer
+    metrics = measure(steer, multibody)
+    figure, (top, bottom) = new_figure(4.6, nrows=2, sharex=True)
+    top.plot(multibody.time, multibody["yaw_rate_deg_s"], label="yaw rate, multibody")
+    top.plot(theory.time, theory["yaw_rate_deg_s"], "--", label="yaw rate, linear theory")
+    twin = top.twinx()
+    twin.plot(multibody.time, multibody["steering_wheel_deg"], color="0.5", linewidth=0.9,
+              label="steering wheel")
+    twin.set_ylabel("steering-wheel angle [deg]")
+    for ax in (top, bottom):
+        ax.axvline(steer.reversal_time, color="0.6", linestyle=":", linewidth=0.8)
+    top.set_ylabel("yaw rate r [°/s]")
+    handles, labels = top.get_legend_handles_labels()
+    more, more_labels = twin.get_legend_handles_labels()
+    top.legend(handles + more, labels + more_labels, loc="best", fontsize=7)
+    bottom.plot(multibody.time, multibody["sideslip_deg"], color="C2", label="multibody")
+    bottom.plot(theory.time, theory["sideslip_deg"], "--", color="C1", label="linear theory")
+    limit = math.degrees(scenario.simulation.spin_sideslip)
+    for sign in (1.0, -1.0):
+        bottom.axhline(sign * limit, color="C3", linestyle=":", linewidth=0.8,
+                       label=f"spin threshold ±{limit:g}°" if sign > 0 else None)
+    spun = (f"spun out at {metrics['spin_time_s']:.2f} s" if metrics["spun_out"] else "no spin")
+    bottom.set_title(spun, fontsize=8)
+    bottom.set_ylabel("sideslip β [deg]")
+    bottom.set_xlabel("time [s]")
+    bottom.legend(loc="best", fontsize=7)
+    top.set_title(f"{scenario.name}: {steer.describe()}")
+    return figure
+
+
+def _turn_instant(scenario) -> float:
+    speed = scenario.speed
+    return speed.brake_start if speed.mode == "brake" else speed.lift_off_time
+
+
+def turn_figure(multibody, theory):
+    """Braking or power-off in a turn: the yaw rate against the circle's ψ̇(t0) V(t)/V(t0)
+    with the instants, and the path against the initial circle."""
+    scenario, steer = multibody.scenario, multibody.scenario.steer
+    t0 = _turn_instant(scenario)
+    metrics = measure(steer, multibody)
+    figure, (left, right) = new_figure(3.6, ncols=2)
+    for kind, result, style in (("multibody", multibody, "-"), ("theory", theory, "--")):
+        left.plot(result.time, result["yaw_rate_deg_s"], style, label=f"yaw rate, {kind}")
+    yaw0 = float(np.interp(t0, multibody.time, multibody["yaw_rate_deg_s"]))
+    speed0 = float(np.interp(t0, multibody.time, multibody["speed_m_s"]))
+    after = multibody.time >= t0
+    left.plot(multibody.time[after], yaw0 * multibody["speed_m_s"][after] / speed0, ":", color="k",
+              label="on the initial circle, ψ̇(t0)·V/V(t0)")
+    for instant in (t0, *(t0 + t for t in INSTANTS_S)):
+        left.axvline(instant, color="0.6", linestyle=":", linewidth=0.8)
+    left.set_xlim(max(0.0, t0 - 1.0), min(multibody.time[-1], t0 + 2.0))
+    left.set_xlabel("time [s]")
+    left.set_ylabel("yaw rate r [°/s]")
+    ratio = metrics["yaw_rate_ratio_1_0_s"]
+    left.set_title(f"t0 = {t0:g} s; ψ̇(t0 + 1 s)/ψ̇(t0) = {ratio:.3f}" if math.isfinite(ratio)
+                   else f"t0 = {t0:g} s", fontsize=8)
+    left.legend(loc="best", fontsize=7)
+    radius = metrics["initial_radius_m"]
+    window = (multibody.time >= t0 - 1.0) & (multibody.time <= t0 + 2.0)
+    right.plot(multibody["x_m"][window], multibody["y_m"][window], label="CoG, multibody")
+    if math.isfinite(radius):
+        course = math.radians(float(np.interp(t0, multibody.time, multibody["heading_deg"]
+                                              + multibody["sideslip_deg"])))
+        signed = math.copysign(radius, yaw0)
+        x0, y0 = (float(np.interp(t0, multibody.time, multibody[c])) for c in ("x_m", "y_m"))
+        centre = (x0 - signed * math.sin(course), y0 + signed * math.cos(course))
+        angle = np.linspace(0.0, 2.0 * math.pi, 721)
+        right.plot(centre[0] + radius * np.cos(angle), centre[1] + radius * np.sin(angle), ":",
+                   color="k", label=f"initial circle, R0 = {radius:.1f} m")
+        right.plot([x0], [y0], "o", color="0.4", label="t0")
+        deviation = metrics["path_deviation_1_0_s_m"]
+        right.set_title(f"path deviation at t0 + 1 s: {deviation:.3f} m (+ inside)", fontsize=8)
+    xs, ys = multibody["x_m"][window], multibody["y_m"][window]
+    pad = 0.1 * max(np.ptp(xs), np.ptp(ys), 1.0)
+    right.set_xlim(xs.min() - pad, xs.max() + pad)
+    right.set_ylim(ys.min() - pad, ys.max() + pad)
+    right.set_aspect("equal", adjustable="datalim")
+    right.set_xlabel("x [m]")
+    right.set_ylabel("y [m]")
+    right.legend(loc="best", fontsize=7)
+    figure.suptitle(f"{scenario.name}: {steer.describe()}", fontsize=9)
+    return figure
+
+
+def stop_figure(multibody, theory):
+    """A straight-line stop: the speed against the brake's target u_0(t), and the distance."""
+    scenario = multibody.scenario
+    metrics = measure(scenario.steer, multibody)
+    figure, (left, right) = new_figure(3.4, ncols=2)
+    left.plot(multibody.time, multibody["speed_m_s"], label="multibody")
+    left.plot(multibody.time, reference_speed(scenario.speed, multibody.time), ":", color="k",
+              label="target u0 − d·(t − t_b)")
+    left.set_xlabel("time [s]")
+    left.set_ylabel("speed [m/s]")
+    left.legend(loc="best", fontsize=7)
+    right.plot(multibody.time, multibody["x_m"], label="multibody")
+    right.set_xlabel("time [s]")
+    right.set_ylabel("distance x [m]")
+    right.set_title(f"stopping distance {metrics['stopping_distance_m']:.2f} m, MFDD "
+                    f"{metrics['mean_fully_developed_deceleration_m_s2']:.2f} m/s²", fontsize=8)
+    right.legend(loc="best", fontsize=7)
+    figure.suptitle(f"{scenario.name}: {scenario.steer.describe()}", fontsize=9)
+    return figure
+
+
 FIGURES: ByManoeuvre[dict] = ByManoeuvre("figures", default={})
 """Manoeuvre class -> its own figures, name -> function(multibody, theory) -> Figure (none by
 default)."""
 FIGURES.register(Ramp, {"handling": ramp_figure})
 FIGURES.register(SineWithDwell, {"instants": sine_with_dwell_run_figure})
+FIGURES.register(Fishhook, {"instants": fishhook_figure})
+FIGURES.register(BrakingInTurn, {"instants": turn_figure})
+FIGURES.register(LiftOffInTurn, {"instants": turn_figure})
+FIGURES.register(StraightStop, {"stop": stop_figure})
 
 
 def figure_names(steer) -> list[str]:

@@ -116,6 +116,7 @@ def _figures_section(comparisons: list[Comparison]) -> list[str]:
                      c.scenario.speed.initial) for c in comparisons})
     speed_text = "; ".join(
         f"{mode} mode" + (f", {force / 1e3:g} kN drive against {drag:g}·u·|u| drag" if mode == "drive"
+                          else f", from {v0:g} m/s" if mode in ("brake", "lift_off")
                           else f", held at {v0:g} m/s") for mode, force, drag, v0 in modes)
     theory_speeds = ", ".join(sorted({f"{c.scenario.speed.initial:g} m/s" for c in comparisons}))
     lines = ["## Figures", "", "![speed](fig2_speed.png)", "",
