@@ -23,11 +23,12 @@ NEW = ["fishhook", "braking_in_turn", "lift_off_in_turn", "straight_stop"]
 # --- the speed modes against closed forms --------------------------------------------------
 
 def test_the_braked_car_follows_u0_minus_d_t_and_stops_in_u0_squared_over_2d():
-    """u(t) = u0 - d (t - t_b) while the controller holds the target (it feeds -d forward, so
-    its lag is only the solver's step at the brake instant, decaying at k = 20 1/s): at most
-    d/k = 0.35 m/s by the controller's own bound, measured 0.032 m/s at 10 ms steps (test:
-    0.05); 0.3 s (6/k) after the brake's start or end 8e-5 (test: 1e-3). The distance to the brake's end is
-    u0 t_b + (u0^2 - u_e^2)/(2d) within the lag's d/k^2 = 0.0175 m (measured 0.0017)."""
+    """u(t) = u0 - d (t - t_b) while the controller holds the target (it feeds -d forward from
+    t_b on, so it has no lag of its own; the bound d/k = 0.35 m/s is what feedback alone would
+    lag). Measured: 1e-10 m/s at the solver's steps, 0.0095 m/s at the output sample after the
+    brake's end (interpolated across the kink, d h / 8 at h = 0.01 s; test 0.05), 6e-11 m/s
+    0.3 s from the kinks (test 1e-3). The distance to the brake's end is
+    u0 t_b + (u0^2 - u_e^2)/(2d) within d/k^2 = 0.0175 m (measured 5e-5)."""
     scenario = exu_bicycle.load_scenario(SCENARIOS / "straight_stop.toml")
     speed = scenario.speed
     result = exu_bicycle.simulate(scenario)
@@ -75,8 +76,8 @@ def test_the_lifted_off_car_coasts_on_the_closed_form():
 def test_the_multibody_turn_and_the_varying_speed_theory_agree_on_linear_tyres(stem):
     """Two implementations of the same equations (linear tyres, the speed law): the Exudyn
     three-block model and the theory's RK4 of the linear bicycle at the varying speed. Measured
-    0.005 °/s and 0.018 m/s (the model's controller does not get the front pull in these modes:
-    0.0024 m/s, and the solver's step at the brake instant); test 0.05 °/s, 0.05 m/s."""
+    0.0018 °/s and 0.0021 m/s (the model's controller does not get the front pull in these
+    modes, the theory's does: 0.0024 m/s on the circle); test 0.05 °/s, 0.05 m/s."""
     scenario = exu_bicycle.load_scenario(SCENARIOS / f"{stem}.toml", {"tyres.model": "linear"})
     multibody, theory = exu_bicycle.simulate(scenario), linear_theory(scenario)
     assert np.abs(multibody["yaw_rate_deg_s"] - theory["yaw_rate_deg_s"]).max() < 0.05

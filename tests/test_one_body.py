@@ -42,6 +42,11 @@ ONE_BODY = {"simulation.formulation": "one_body"}
 FINE = {"simulation.step_schedule": "fixed", "simulation.max_solver_step": 0.001}
 YAW_RATE_BAR = 0.001  # deg/s against the ODE (module docstring)
 SPEED_BAR = 0.002  # m/s
+SPEED_BARS = {"straight_stop": 0.012}
+"""Wider speed bars [m/s]: the straight stop's output sample just after the brake's end (the
+kink of u(t), where du/dt jumps from -7 m/s^2 to 0) is interpolated from the solver's steps
+with the slope before the kink, about d h / 8 = 0.009 m/s at h = 0.01 s (measured 0.0095, the
+same in both formulations); every other sample is within 1e-8 m/s."""
 
 
 def _scenario(name: str, overrides: dict | None = None) -> Scenario:
@@ -59,7 +64,8 @@ def test_every_manoeuvre_shape_is_shipped():
     shapes = {_scenario(name).steer.shape for name in SHIPPED}
     assert shapes >= {"step", "ramp", "sine", "pulse", "swept_sine", "sine_with_dwell", "table",
                       "path", "lane_change"}, shapes
-    assert {_scenario(name).speed.mode for name in SHIPPED} == {"drive", "constant", "ramp"}
+    assert {_scenario(name).speed.mode for name in SHIPPED} == {"drive", "constant", "ramp", "brake",
+                                                                "lift_off"}
 
 
 @pytest.mark.parametrize("name", SHIPPED)
@@ -73,7 +79,7 @@ def test_one_body_matches_the_independent_ode_on_every_shipped_scenario(name):
           f"{one.info['solver_steps']} steps")
     assert one.info["solver"].startswith("Exudyn RK44")
     assert yaw <= YAW_RATE_BAR, yaw
-    assert speed <= SPEED_BAR, speed
+    assert speed <= SPEED_BARS.get(name, SPEED_BAR), speed
 
 
 @pytest.mark.parametrize("name", ["critical", "under", "over"])

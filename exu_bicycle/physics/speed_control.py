@@ -135,10 +135,12 @@ def speed_breakpoints(speed: Speed) -> tuple[float, ...]:
 
 def reference_acceleration(speed: Speed, t, ops=NUMPY):
     """du_0/dt [m/s^2]: ``ramp_rate`` while the ramp rises (t_0 < t < its end), -``deceleration``
-    while the brake step lasts (t_b < t < its end), else 0."""
+    while the brake step lasts (t_b <= t < its end), else 0."""
     if speed.mode == "brake":
+        # on from t_b itself (t >= t_b): a solver step that starts at the brake instant sees
+        # the deceleration at its first stage, as it sees the held speed after t_e
         falling = ops.where(t < speed.brake_end, -speed.deceleration + 0.0 * t, 0.0 * t)
-        return ops.where(t > speed.brake_start, falling, 0.0 * t)
+        return ops.where(t < speed.brake_start, 0.0 * t, falling)
     if speed.mode != "ramp":
         return 0.0 * t
     rising = ops.where(t < speed.ramp_end, speed.ramp_rate + 0.0 * t, 0.0 * t)

@@ -30,7 +30,11 @@ F_x = M (k (u0 - u) - r v - c r^2) + F_yf sin(delta), clipped to +-mu m g: the t
 transmit more (k = 20 1/s as docs/scenarios.md states). The speed ramp (docs/scenarios.md,
 "Speed control") is that controller following u_0(t) = u_i + min(rate max(t - t_r, 0),
 u_end - u_i) with du_0/dt fed forward: F_x = M (du_0/dt + k (u_0 - u) - r v - c r^2) +
-F_yf sin(delta), clipped the same way.
+F_yf sin(delta), clipped the same way. The brake step (mode brake, docs/scenarios.md) is the
+same controller on u_0(t) = u_i - min(d max(t - t_b, 0), u_i - u_e) with -d fed forward; mode
+lift_off holds u_i until t_l, then F_x = -F_c - c_a u |u|. In brake and lift_off the model
+passes the controller no front pull (model/forces.py adds F_yf sin(delta) in constant and ramp
+only), and neither does this reference, so both solve the same equations.
 Only the scenario's numbers are read from the package. The benchmark uses the same
 function as "a user's own scipy ODE" (RK45, one call, no break points).
 """
@@ -104,7 +108,12 @@ def body_accelerations(m, iz, a, b, tyre_block_mass, u, v, r, fx, fy, n):
 
 def speed_reference(spd, t):
     """u_0(t) [m/s] and du_0/dt [m/s^2] the speed controller follows (module docstring):
-    the initial speed held, or the speed ramp."""
+    the initial speed held, the speed ramp, or the brake step."""
+    if spd.mode == "brake":
+        fall = spd.deceleration * max(t - spd.brake_start, 0.0)
+        if fall >= spd.initial - spd.brake_end_speed:
+            return spd.brake_end_speed, 0.0
+        return spd.initial - fall, (-spd.deceleration if t >= spd.brake_start else 0.0)
     if spd.mode != "ramp":
         return spd.initial, 0.0
     rise = spd.ramp_rate * max(t - spd.ramp_start, 0.0)
@@ -122,6 +131,7 @@ def right_hand_side(scenario, delta):
     m_t = veh.tyre_block_mass
     big_m, c = m + 2.0 * m_t, m_t * (a - b) / (m + 2.0 * m_t)  # for the constant-speed force
     drive = spd.mode == "drive"
+    pulled = spd.mode in ("constant", "ramp")  # as the model (module docstring)
     traction = scenario.tyres.friction_coefficient * m * G  # mu m g, m the body mass
 
     def rhs(t, s):
@@ -134,9 +144,11 @@ def right_hand_side(scenario, delta):
         fyr = axle_force(scenario, False, atan2(v - b * r, abs(u)))
         if drive:
             fx = spd.drive_force - spd.drag_coefficient * u * abs(u)
+        elif spd.mode == "lift_off" and t >= spd.lift_off_time:
+            fx = -spd.coast_force - spd.coast_drag_coefficient * u * abs(u)
         else:  # hold u: the force that makes du/dt = k (u0 - u), within what friction allows
             target, rate = speed_reference(spd, t)
-            fx = big_m * (rate + SPEED_GAIN * (target - u) - r * v - c * r * r) + fyf * sd
+            fx = big_m * (rate + SPEED_GAIN * (target - u) - r * v - c * r * r) + (fyf * sd if pulled else 0.0)
             fx = min(max(fx, -traction), traction)
         u_dot, v_dot, r_dot = body_accelerations(m, iz, a, b, m_t, u, v, r, fx - fyf * sd,
                                                  fyf * cd + fyr, a * fyf * cd - b * fyr)
@@ -155,6 +167,11 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
     if spd.mode == "ramp":  # the speed ramp's corners: du_0/dt jumps
         corners = [*corners, spd.ramp_start,
                    spd.ramp_start + (spd.ramp_end_speed - spd.initial) / spd.ramp_rate]
+    if spd.mode == "brake":  # the brake step's corners
+        corners = [*corners, spd.brake_start,
+                   spd.brake_start + (spd.initial - spd.brake_end_speed) / spd.deceleration]
+    if spd.mode == "lift_off":  # the drive force jumps
+        corners = [*corners, spd.lift_off_time]
     rhs = right_hand_side(scenario, delta)
 
     grid = np.arange(sim.sample_count) * sim.output_step
