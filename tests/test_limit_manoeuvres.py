@@ -218,7 +218,8 @@ def test_fishhook_metrics_peaks_spin_and_wheel_loads():
     scenario = _fishhook({"vehicle.cog_height": h, "vehicle.roll_stiffness_front_share": share,
                           "vehicle.track_front": track, "vehicle.track_rear": track})
     t = np.linspace(0.0, 6.0, 601)
-    yaw = np.where(t < 1.5, 10.0 * np.sin(np.pi * (t - 1.0) / 0.5).clip(0), -30.0 * np.sin(np.pi * (t - 1.5) / 2.0).clip(0))
+    yaw = np.where(t < 1.5, 10.0 * np.sin(np.pi * (t - 1.0) / 0.5).clip(0),
+                   -30.0 * np.sin(np.pi * (t - 1.5) / 2.0).clip(0))
     yaw = np.where(t < 1.0, 0.0, yaw)
     sideslip = np.where(t >= 4.0, 40.0, 5.0 * np.sin(np.pi * t / 4.0))
     ay = np.where(t < 1.0, 0.0, 11.0)
@@ -234,7 +235,8 @@ def test_fishhook_metrics_peaks_spin_and_wheel_loads():
     weight = vehicle.mass * GRAVITY
     rear_half = weight * vehicle.cog_to_front_axle / vehicle.wheelbase / 2
     rear_inner = rear_half - vehicle.mass * 11.0 * h / track * (1 - share)
-    front_inner = weight * vehicle.cog_to_rear_axle / vehicle.wheelbase / 2 - vehicle.mass * 11.0 * h / track * share
+    front_inner = (weight * vehicle.cog_to_rear_axle / vehicle.wheelbase / 2
+                   - vehicle.mass * 11.0 * h / track * share)
     assert front_inner < 0.0 < rear_inner
     assert m["minimum_wheel_load_N"] == 0.0 and m["inner_wheels_lift"] is False
     planar = measure(scenario.steer, _result(_fishhook(), t, yaw_rate_deg_s=yaw, sideslip_deg=sideslip,
@@ -277,7 +279,8 @@ def test_each_new_manoeuvre_runs_through_run_compare_report_sweep_and_animate(st
     ({"steer.shape": "braking_in_turn"}, "speed.mode"),
     ({"steer.shape": "lift_off_in_turn", "speed.mode": "brake"}, "speed.mode"),
     ({"steer.shape": "straight_stop", "speed.mode": "constant"}, "speed.mode"),
-    ({"steer.shape": "braking_in_turn", "speed.mode": "brake", "speed.brake_start": 1.0}, "speed.brake_start"),
+    ({"steer.shape": "braking_in_turn", "speed.mode": "brake", "speed.brake_start": 1.0},
+     "speed.brake_start"),
     ({"speed.mode": "brake", "speed.brake_end_speed": 40.0}, "speed.brake_end_speed"),
 ])
 def test_a_shape_without_its_speed_mode_is_one_line_and_exit_2(overrides, key, cli):

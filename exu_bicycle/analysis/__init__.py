@@ -5,7 +5,8 @@
   them; the registrations are :mod:`.input_metrics` (step, ramp, sine, pulse, swept sine,
   table), :mod:`.dwell_metrics` (FMVSS 126 sine with dwell), :mod:`.limit_metrics` (NHTSA
   fishhook), :mod:`.braking_metrics` (ISO 7975, ISO 9816, straight-line stop) and
-  :mod:`.path_metrics` (path following, ISO 3888-1 lane change), imported here so that any use of the package has them;
+  :mod:`.path_metrics` (path following, ISO 3888-1 lane change), imported here so that any
+  use of the package has them;
 - :mod:`.metrics`: the step-steer metrics of ISO 7401; :mod:`.transient`: the peak response
   of a transient input (sine, pulse);
 - :mod:`.steady_state`: ISO 4138 steady-state circular driving: quasi-steady samples, the

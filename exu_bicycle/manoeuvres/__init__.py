@@ -123,7 +123,8 @@ class Steer:
         return [(shape, key) for shape, cls in SHAPES.items() for key in cls.KEYS]
 
 
-__all__ = ["Steer", "DEFAULT_SHAPE", "BrakingInTurn", "ClosedLoop", "Fishhook", "LaneChange", "LiftOffInTurn", "Manoeuvre", "OpenLoop", "Path",
+__all__ = ["Steer", "DEFAULT_SHAPE", "BrakingInTurn", "ClosedLoop", "Fishhook", "LaneChange",
+           "LiftOffInTurn", "Manoeuvre", "OpenLoop", "Path",
            "Pulse", "Ramp", "SHAPES", "Sine", "SineWithDwell", "Step", "StraightStop", "SweptSine", "Table",
            "allowed_keys", "manoeuvre_class", "register", "steer_from_file_values",
            "unregister"]

@@ -4,7 +4,8 @@ Both tests drive a steady circle, then change the longitudinal input with the st
 held: a brake deceleration step (ISO 7975) or the throttle released (ISO 9816). The steer is
 the same in both, a step to the circle's road-wheel angle (the ADAMS STEP cubic of
 :class:`~exu_bicycle.manoeuvres.step.Step`, then held to the end; not a subclass of it, so
-the step's registrations, its ISO 7401 metrics and the report's reconciliation, do not apply); the longitudinal input is
+the step's registrations, its ISO 7401 metrics and the report's reconciliation, do not
+apply); the longitudinal input is
 the scenario's ``[speed]`` table (mode ``brake`` at ``brake_start``, mode ``lift_off`` at
 ``lift_off_time``, :mod:`exu_bicycle.physics.speed_control`). A manoeuvre is the steer input
 here, and the speed control its own table, so these shapes are a held steer plus a speed mode

@@ -5,7 +5,8 @@ same code runs vectorised in numpy (results, plots, theory), as plain-Python Exu
 functions and as Exudyn symbolic (C++) functions (:mod:`exu_bicycle.model`).
 
 - :mod:`.tyres`: tyre kinematics, slip angle and the lateral-force models;
-- :mod:`.speed_control`: the longitudinal force of the drive, constant-speed and speed-ramp modes;
+- :mod:`.speed_control`: the longitudinal force of the drive, constant-speed, speed-ramp, brake-step
+  and lift-off modes;
 - :mod:`.spin`: when a run counts as spun out;
 - :mod:`.driver`: the path-following driver's steer law (a pure function of the state);
 - the limit's physics, not wired into the model yet: :mod:`.load_transfer` (wheel loads from

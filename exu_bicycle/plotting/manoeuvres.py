@@ -26,8 +26,8 @@ from ..analysis.input_metrics import GRADIENT_FIT_M_S2, REFERENCE_FIT_G, underst
 from ..analysis.manoeuvre_metrics import measure
 from ..analysis.braking_metrics import INSTANTS_S
 from ..manoeuvres import BrakingInTurn, Fishhook, LiftOffInTurn, Ramp, SineWithDwell, StraightStop
-from ..physics.speed_control import reference_speed
 from ..manoeuvres.registry import ByManoeuvre
+from ..physics.speed_control import reference_speed
 from ..schema import GRAVITY
 from ..theory.bicycle import understeer_gradient
 from . import new_figure

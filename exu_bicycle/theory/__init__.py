@@ -9,5 +9,7 @@ responses are :class:`~exu_bicycle.result.Result` objects like the multibody run
 - :mod:`.response`: the theory's Result columns from its state histories;
 - :mod:`.derivation`: the study's derivation table, its branch constants and damping class;
 - :mod:`.closed_loop`: the linear bicycle steered by the path-following driver (the theory of
-  a closed-loop run).
+  a closed-loop run);
+- :mod:`.varying_speed`: the linear bicycle at the varying speed of a brake step or a lift-off
+  (not time-invariant: integrated).
 """

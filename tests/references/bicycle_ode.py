@@ -148,7 +148,8 @@ def right_hand_side(scenario, delta):
             fx = -spd.coast_force - spd.coast_drag_coefficient * u * abs(u)
         else:  # hold u: the force that makes du/dt = k (u0 - u), within what friction allows
             target, rate = speed_reference(spd, t)
-            fx = big_m * (rate + SPEED_GAIN * (target - u) - r * v - c * r * r) + (fyf * sd if pulled else 0.0)
+            fx = (big_m * (rate + SPEED_GAIN * (target - u) - r * v - c * r * r)
+                  + (fyf * sd if pulled else 0.0))
             fx = min(max(fx, -traction), traction)
         u_dot, v_dot, r_dot = body_accelerations(m, iz, a, b, m_t, u, v, r, fx - fyf * sd,
                                                  fyf * cd + fyr, a * fyf * cd - b * fyr)
