@@ -21,10 +21,10 @@ import math
 
 import numpy as np
 
+from ..analysis.braking_metrics import INSTANTS_S
 from ..analysis.dwell_metrics import DISPLACEMENT_LIMIT_M, DISPLACEMENT_TIME_S, lateral_offset
 from ..analysis.input_metrics import GRADIENT_FIT_M_S2, REFERENCE_FIT_G, understeer_curve
 from ..analysis.manoeuvre_metrics import measure
-from ..analysis.braking_metrics import INSTANTS_S
 from ..manoeuvres import BrakingInTurn, Fishhook, LiftOffInTurn, Ramp, SineWithDwell, StraightStop
 from ..manoeuvres.registry import ByManoeuvre
 from ..physics.speed_control import reference_speed
