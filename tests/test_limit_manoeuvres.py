@@ -291,3 +291,20 @@ def test_a_shape_without_its_speed_mode_is_one_line_and_exit_2(overrides, key, c
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and key in lines[0] and "Traceback" not in p.stderr
+
+
+def test_the_fishhook_procedure_finds_a_first():
+    """A = 6.5 x the 0.3 g angle of the slowly increasing steer at 50 mph: the same number as
+    the shipped ramp.toml's fit at that speed on the same car (the fit range 0.1-0.375 g does
+    not depend on the ramp's end angle), and the shipped fishhook.toml's 6.79°."""
+    from exu_bicycle.study.fishhook import fishhook_scenario
+    shipped = exu_bicycle.load_scenario(SCENARIOS / "fishhook.toml")
+    fishhook, amplitude = fishhook_scenario(shipped)
+    ramp = exu_bicycle.load_scenario(SCENARIOS / "ramp.toml", {
+        "tyres.model": "magic_formula", "speed.initial": 50 * 1.609344 / 3.6})
+    at_0_3g = measure(ramp.steer, exu_bicycle.simulate(ramp))["steer_at_0_3g_deg"]
+    assert amplitude == pytest.approx(6.5 * at_0_3g, rel=1e-4)
+    assert math.degrees(fishhook.steer.angle) == pytest.approx(amplitude, rel=1e-12)
+    assert math.degrees(shipped.steer.angle) == pytest.approx(amplitude, abs=0.005)
+    assert math.degrees(fishhook.steer.rate) * fishhook.vehicle.steering_ratio == pytest.approx(720.0)
+    assert fishhook.simulation.end_time >= fishhook.steer.input_end + 1.0

@@ -170,8 +170,8 @@ def _modes(scenario, speeds, angles, settle, targets, quiet: bool = False) -> li
                 f"theory {kind.replace('_', ' ')}: {limit:.6g} m/s"]
     written = [write_table(targets["modes"], MODE_COLUMNS,
                            [[row[c] for c in MODE_COLUMNS] for row in rows], comments)]
-    cause = ("the controller's -k_u" if scenario.speed.mode == "constant"
-             else "the drag's -2 c_d u / m")
+    cause = ("the controller's -k_u" if scenario.speed.mode in ("constant", "brake", "lift_off")
+             else "the drag's -2 c_d u / m")  # linearised at t = 0: brake, lift_off still held
     print(f"  excluded: the speed mode {', '.join(f'{p:.4g}' for p in sorted(poles))} 1/s ({cause}), "
           "the rigid-body modes x, y, ψ (0)", flush=True)
     if "locus" in targets:
