@@ -84,6 +84,24 @@ def test_the_multibody_turn_and_the_varying_speed_theory_agree_on_linear_tyres(s
     assert np.abs(multibody["forward_speed_m_s"] - theory["forward_speed_m_s"]).max() < 0.05
 
 
+@pytest.mark.parametrize("user_functions", ["symbolic", "python"])
+@pytest.mark.parametrize("stem", NEW)
+def test_the_new_scenarios_match_the_independent_ode(stem, user_functions):
+    """The three-block model against tests/references/bicycle_ode.py (the equations written
+    out, the brake and lift-off modes included) on the shipped files, before any spin.
+    Measured: 0.016 °/s (the fishhook at 0.95 g, before its spin), 0.0007 °/s in the turns;
+    speed 0.0095 m/s (the straight stop's interpolated sample after the brake's end, see
+    test_one_body.SPEED_BARS), else 3e-4 m/s. Test: 0.05 °/s, 0.012 m/s."""
+    from tests.references.bicycle_ode import solve_reference
+    scenario = exu_bicycle.load_scenario(SCENARIOS / f"{stem}.toml",
+                                         {"simulation.user_functions": user_functions})
+    result, reference = exu_bicycle.simulate(scenario), solve_reference(scenario)
+    spin = result.info["spin_time_s"]
+    keep = result.time <= (spin if spin is not None else result.time[-1])
+    assert np.abs(result["yaw_rate_deg_s"] - reference["yaw_rate_deg_s"])[keep].max() < 0.05
+    assert np.abs(result["forward_speed_m_s"] - reference["forward_speed_m_s"])[keep].max() < 0.012
+
+
 # --- metrics on constructed histories ------------------------------------------------------
 
 def _result(scenario, time, **columns):
