@@ -58,8 +58,19 @@ def wheel_lift(result, stop: float) -> tuple[float, bool | None]:
     return float(np.min([fl, fr, rl, rr])), lift
 
 
+def _notes(steer, metrics, kind: str) -> list[str]:
+    lines = []
+    if metrics.get("inner_wheels_lift") is None:
+        lines.append(f"{kind}: minimum_wheel_load_N, inner_wheels_lift empty: no "
+                     "vehicle.cog_height, so no load transfer to judge wheel lift by (a planar "
+                     "model cannot judge NHTSA's two-wheel lift)")
+    if not metrics.get("spun_out"):
+        lines.append(f"{kind}: spin_time_s empty: no spin")
+    return lines
+
+
 @register(Fishhook, UNITS, reference=lambda steer: f"times from the start of the input "
-          f"({steer.start:g} s); the steer reverses at {steer.reversal_time:g} s")
+          f"({steer.start:g} s); the steer reverses at {steer.reversal_time:g} s", notes=_notes)
 def fishhook_metrics(steer: Fishhook, result) -> dict[str, Any]:
     """The :data:`UNITS` metrics of a Result (module docstring)."""
     time = result.time

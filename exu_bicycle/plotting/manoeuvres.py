@@ -205,10 +205,11 @@ def turn_figure(multibody, theory):
         deviation = metrics["path_deviation_1_0_s_m"]
         right.set_title(f"path deviation at t0 + 1 s: {deviation:.3f} m (+ inside)", fontsize=8)
     xs, ys = multibody["x_m"][window], multibody["y_m"][window]
-    pad = 0.1 * max(np.ptp(xs), np.ptp(ys), 1.0)
-    right.set_xlim(xs.min() - pad, xs.max() + pad)
-    right.set_ylim(ys.min() - pad, ys.max() + pad)
-    right.set_aspect("equal", adjustable="datalim")
+    half = 0.6 * max(np.ptp(xs), np.ptp(ys), 1.0)  # a square around the window's path
+    middle = (0.5 * (xs.min() + xs.max()), 0.5 * (ys.min() + ys.max()))
+    right.set_xlim(middle[0] - half, middle[0] + half)
+    right.set_ylim(middle[1] - half, middle[1] + half)
+    right.set_aspect("equal", adjustable="box")
     right.set_xlabel("x [m]")
     right.set_ylabel("y [m]")
     right.legend(loc="best", fontsize=7)
