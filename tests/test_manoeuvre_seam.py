@@ -108,7 +108,9 @@ def test_a_new_manoeuvre_runs_through_run_linear_compare_report_and_sweep(double
     assert "largest_yaw_rate_deg_s" in (out / "report" / "report.md").read_text()
 
 
-@pytest.mark.parametrize("shape", ["ramp", "sine", "pulse", "swept_sine", "sine_with_dwell", "table"])
+@pytest.mark.parametrize("shape", ["ramp", "sine", "pulse", "swept_sine", "sine_with_dwell", "table",
+                                   "fishhook", "braking_in_turn", "lift_off_in_turn",
+                                   "straight_stop"])
 def test_linear_writes_the_theory_of_every_shipped_manoeuvre(shape, tmp_path):
     from tests.conftest import SCENARIOS
     assert main(["linear", str(SCENARIOS / f"{shape}.toml"), "--out", str(tmp_path)]) == 0
