@@ -24,7 +24,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .analysis.modes import (Modes, body_frame_jacobian, body_frame_modes, ground_frame_matrix,
-                             pair_modes)
+                             lagged_body_frame_jacobian, lagged_body_frame_modes, pair_modes)
 from .parameters import Scenario
 from .theory.bicycle import state_matrices, state_space
 
@@ -47,10 +47,11 @@ class Linearised:
     modes : Modes
         The lateral pair in the body frame, the speed pole excluded.
     jacobian : numpy.ndarray
-        The 3×3 body-frame Jacobian in (u, v, r).
+        The 3×3 body-frame Jacobian in (u, v, r); with tyre lag (3 + n)×(3 + n) in
+        (u, v, r, α'...) (:func:`exu_bicycle.analysis.modes.lagged_body_frame_jacobian`).
     ground_eigenvalues : numpy.ndarray
         The six eigenvalues of the ground-frame first-order matrix (for comparison: the
-        modes only at straight running; docs/modes.md).
+        modes only at straight running; docs/modes.md); with tyre lag those of ``jacobian``.
     state : dict
         ``time_s``, ``forward_speed_m_s`` u, ``lateral_speed_m_s`` v, ``yaw_rate_rad_s`` r,
         ``lateral_acceleration_m_s2`` u r (the steady turn's a_y), ``sideslip_deg``.
@@ -62,13 +63,24 @@ class Linearised:
     state: dict
 
 
-def _modes(linearisation) -> Linearised:
+def _modes(linearisation, scenario: Scenario | None = None) -> Linearised:
     heading = float(linearisation.position[2])
-    jacobian = body_frame_jacobian(linearisation.mass, linearisation.damping, heading,
-                                   linearisation.velocity)
     c, s = math.cos(heading), math.sin(heading)
     xd, yd, r = linearisation.velocity
     u, v = c * xd + s * yd, -s * xd + c * yd
+    if linearisation.lags:  # tyre lag states (model.lag): the pair nearest the theory's
+        jacobian = lagged_body_frame_jacobian(linearisation.mass, linearisation.stiffness,
+                                              linearisation.damping, heading,
+                                              linearisation.velocity)
+        near = np.linalg.eigvals(state_matrices(scenario, max(abs(float(u)), 0.1))[0])
+        state = {"time_s": linearisation.time, "forward_speed_m_s": float(u),
+                 "lateral_speed_m_s": float(v), "yaw_rate_rad_s": float(r),
+                 "lateral_acceleration_m_s2": float(u * r),
+                 "sideslip_deg": math.degrees(math.atan2(v, u))}
+        return Linearised(modes=lagged_body_frame_modes(jacobian, near), jacobian=jacobian,
+                          ground_eigenvalues=np.linalg.eigvals(jacobian), state=state)
+    jacobian = body_frame_jacobian(linearisation.mass, linearisation.damping, heading,
+                                   linearisation.velocity)
     ground = np.linalg.eigvals(ground_frame_matrix(linearisation.mass, linearisation.stiffness,
                                                    linearisation.damping))
     state = {"time_s": linearisation.time, "forward_speed_m_s": float(u),
@@ -87,7 +99,7 @@ def straight_running(scenario: Scenario, speed: float | None = None) -> Linearis
     if speed is not None:
         overrides["speed.initial"] = speed
     model = build_model(scenario.updated(overrides))
-    return _modes(linearise(model, "initial", 0.0))
+    return _modes(linearise(model, "initial", 0.0), model.scenario)
 
 
 def linearised_at_start(model):
@@ -105,12 +117,15 @@ def linearised_at_start(model):
     are made and N from ``numpy.linalg.svd``; the model's initial values, current state and
     time and the static solver's start time are as before afterwards.
 
+    The body's coordinates (and the lag rotors' yaws, as φ = ψ + α') are taken from z as
+    :func:`exu_bicycle.model.linearise` takes them.
+
     Returns
     -------
     exu_bicycle.model.Linearisation
     """
     from .model.engine import exu
-    from .model.linear import Linearisation
+    from .model.linear import Linearisation, _rotor_yaws
     mbs, configuration = model.mbs, exu.ConfigurationType
     initial = mbs.systemData.GetSystemState(configuration.Initial)
     current = mbs.systemData.GetSystemState(configuration.Current)  # the solver resets it
@@ -128,13 +143,19 @@ def linearised_at_start(model):
         mbs.systemData.SetTime(current_time, configuration.Current)
     node = mbs.GetObject(model.parts["body"])["nodeNumber"]
     body = list(mbs.systemData.GetNodeLTGODE2(node))
-    to_body = np.linalg.inv(nullspace[:, body])  # N_b^-1: z in the body's own coordinates
+    rotors, yaws = _rotor_yaws(model)
+    to_body = np.linalg.inv(nullspace[:, body + yaws])  # N_b^-1: z in the body's own coordinates
+    if yaws:  # as model.linear: phi = psi_block + alpha', delta phi = delta psi + delta alpha'
+        lagged = np.eye(3 + len(yaws))
+        lagged[3:, 2] = 1.0
+        to_body = lagged.T @ to_body
     reference = np.asarray(mbs.GetNode(node)["referenceCoordinates"], dtype=float)
     return Linearisation(time=0.0, mass=to_body @ mass @ to_body.T,
                          stiffness=to_body @ stiffness @ to_body.T,
                          damping=to_body @ damping @ to_body.T,
                          position=reference + np.asarray(initial[0], dtype=float)[body],
-                         velocity=np.asarray(initial[1], dtype=float)[body])
+                         velocity=np.asarray(initial[1], dtype=float)[body],
+                         lags=tuple(name[len("lag_"):] for name in rotors))
 
 
 def _projected_matrices(exu, mbs, settings):
@@ -184,7 +205,7 @@ def straight_running_of(model) -> Linearised | None:
     from .model.driver import closed_loop
     if not closed_loop(model.scenario) and float(model.scenario.steer.steer_angle(0.0)) != 0.0:
         return None  # closed loop: the driver's command is 0 until its first step
-    return _modes(linearised_at_start(model))
+    return _modes(linearised_at_start(model), model.scenario)
 
 
 def steady_turn(scenario: Scenario, steer_deg: float, settle_time: float = SETTLE_TIME) -> Linearised:
@@ -208,7 +229,7 @@ def steady_turn(scenario: Scenario, steer_deg: float, settle_time: float = SETTL
     model = build_model(scenario.updated(overrides))
     histories, _ = solve(model)
     time, rate = histories["time"], histories["body_angular_velocity"][:, 2]
-    linearised = _modes(linearise(model, "current"))
+    linearised = _modes(linearise(model, "current"), model.scenario)
     # per 1 s: the rows are the output samples (fixed step) or every solver step (a schedule)
     settling = abs(rate[-1] - np.interp(time[-1] - 1.0, time, rate))
     return Linearised(modes=linearised.modes, jacobian=linearised.jacobian,

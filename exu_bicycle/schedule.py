@@ -67,7 +67,7 @@ import numpy as np
 from .mathops import MATH, NUMPY
 from .manoeuvres import ClosedLoop
 from .physics.speed_control import SPEED_GAIN, speed_breakpoints
-from .theory.bicycle import state_matrices  # the linear bicycle's (beta, r) matrix
+from .theory.bicycle import lag_poles, state_matrices  # the linear bicycle's (β, r) matrix
 
 CAR_STEP = 0.1
 """h·max|λ| just after a breakpoint (rule 4)."""
@@ -180,6 +180,8 @@ def step_schedule(scenario, scales: dict | None = None) -> tuple[Segment, ...]:
             if abs(speed - modes_speed) > 0.01 * modes_speed:  # the modes at the speed then
                 modes, modes_speed = time_scales(scenario, left)["modes"], speed
             pieces = _mode_steps(modes, left, left, right, largest, grow=scales["decaying"])
+            if len(scales.get("lag_modes", ())):  # the tyre lags' transient (rule 4, grows)
+                pieces = _finest(pieces, _mode_steps(scales["lag_modes"], left, left, right, largest, True))
         if any(abs(left - t) <= tolerance for t in speed_knots):  # the controller's transient
             pieces = _finest(pieces, _mode_steps(scales["controller_modes"], left, left, right,
                                                  largest, grow=True))
@@ -354,7 +356,7 @@ def time_scales(scenario, at: float = 0.0) -> dict:
     :func:`straight_speed`: a coasting car's modes quicken as it slows), ``speed_modes``
     (the speed mode alone: empty at constant speed, which starts at its target and whose
     controller, at k = 20 1/s, follows the turn within 1e-4 m/s at 0.1 s steps) and
-    ``decaying`` (linear tyres and every car mode decays)."""
+    ``decaying`` (linear tyres and every car mode decays); ``lag_modes`` (theory.bicycle.lag_poles)."""
     vehicle, speed = scenario.vehicle, scenario.speed
     u = max(straight_speed(scenario, at), 0.1)
     A, _ = state_matrices(scenario, u)
@@ -373,7 +375,7 @@ def time_scales(scenario, at: float = 0.0) -> dict:
     if speed.mode == "drive" and speed.drag_coefficient > 0.0:
         offset = abs(math.sqrt(speed.drive_force / speed.drag_coefficient) - speed.initial) / speed.initial
     return {"modes": modes, "speed_modes": speed_modes, "controller_modes": controller_modes,
-            "speed_offset": offset,
+            "lag_modes": lag_poles(scenario, u), "speed_offset": offset,
             "decaying": stable and scenario.tyres.model == "linear"}
 
 

@@ -283,7 +283,8 @@ def test_a_failed_point_is_run_again_on_resume_and_its_newest_row_counts(base, t
     simulate_module = sys.modules["exu_bicycle.sweeps.point"]  # patched where it is used
     real = simulate_module.simulate
     path = tmp_path / "s.csv"
-    monkeypatch.setattr(simulate_module, "simulate", lambda *a: (_ for _ in ()).throw(RuntimeError("transient")))
+    monkeypatch.setattr(simulate_module, "simulate",
+                        lambda *a: (_ for _ in ()).throw(RuntimeError("transient")))
     first = run_sweep(base, {"vehicle.cog_to_front_axle": [0.9, 1.0]}, path=path)
     assert {r["status"] for r in first} == {"failed"}
     monkeypatch.setattr(simulate_module, "simulate", real)
@@ -575,8 +576,11 @@ def test_the_own_models_linearisation_holds_for_tables_drivers_and_the_study_tyr
     assert np.array_equal(own.ground_eigenvalues, separate.ground_eigenvalues)
 
 
-@pytest.mark.parametrize("formulation", ["three_block", "one_body"])
-@pytest.mark.parametrize("overrides", OWN_MODEL_POINTS[:3] + OWN_MODEL_POINTS[5:6])
+@pytest.mark.parametrize("overrides, formulation", [
+    *[(point, formulation) for point in OWN_MODEL_POINTS[:3] + OWN_MODEL_POINTS[5:6]
+      for formulation in ("three_block", "one_body")],
+    # the tyre lag's rotors (three-block only: the one-body model refuses a lag)
+    ({"tyres.relaxation_length_front": 0.45, "tyres.relaxation_length_rear": 0.6}, "three_block")])
 def test_the_numpy_linearisation_is_exudyns_to_the_last_bit(base, overrides, formulation):
     # the mode row's nullspace by numpy's SVD (no scipy.linalg in a worker) against Exudyn's
     # ComputeLinearizedSystem, whose SVD is scipy's
@@ -586,7 +590,7 @@ def test_the_numpy_linearisation_is_exudyns_to_the_last_bit(base, overrides, for
     mine, exudyns = linearised_at_start(model), linearise(model, "initial", 0.0)
     for name in ("mass", "stiffness", "damping", "position", "velocity"):
         assert np.array_equal(getattr(mine, name), getattr(exudyns, name)), name
-    assert mine.time == exudyns.time == 0.0
+    assert mine.time == exudyns.time == 0.0 and mine.lags == exudyns.lags
 
 
 def test_a_sweep_point_imports_neither_scipy_nor_matplotlib():

@@ -25,7 +25,8 @@ class Linearisation:
     time : float
         Time of the linearisation [s] (the steer offset is read at it).
     mass, stiffness, damping : numpy.ndarray
-        3×3 in x [m], y [m], ψ [rad] of the body (SI: kg, kg m², N/m, N m/rad, N s/m, ...).
+        3×3 in x [m], y [m], ψ [rad] of the body (SI: kg, kg m², N/m, N m/rad, N s/m, ...);
+        with tyre lag (``lags``) the lagged slip angles α' [rad] follow.
     position : numpy.ndarray
         (x [m], y [m], ψ [rad]) of the body at the linearisation.
     velocity : numpy.ndarray
@@ -38,6 +39,9 @@ class Linearisation:
     damping: np.ndarray
     position: np.ndarray
     velocity: np.ndarray
+    lags: tuple = ()
+    """The lagged axles (:mod:`exu_bicycle.model.lag`): then the matrices are (3 + n)×(3 + n)
+    in (x, y, ψ, α'_axle ...), the lagged slip angles' rows first order (no mass)."""
 
 
 def linearise(model, state: str | list = "initial", time: float | None = None) -> Linearisation:
@@ -52,9 +56,9 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     both are put back afterwards, as is the current state, which Exudyn's static solver
     overwrites with the initial values (the model solves and linearises as before). The result
     is expressed in the body's own coordinates, δq_body = N_bᵀ z (N_b the body's three
-    columns of N): M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D. The one-body model
-    (:mod:`exu_bicycle.model.one_body`) has no joints: Exudyn returns M, K, D in the body's
-    coordinates themselves (N = I).
+    columns of N): M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D (one body, no joints: N = I,
+    :mod:`exu_bicycle.model.one_body`). Lag rotors' yaws (:mod:`exu_bicycle.model.lag`) are
+    kept too, as φ = ψ + α': (x, y, ψ, α'_f, α'_r).
 
     Parameters
     ----------
@@ -83,8 +87,13 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     chosen, time = _state_and_time(mbs, state, time)
     node = mbs.GetObject(model.parts["body"])["nodeNumber"]
     body = list(mbs.systemData.GetNodeLTGODE2(node))
+    rotors, yaws = _rotor_yaws(model)
     mass, stiffness, damping, nullspace = _nullspace_matrices(model, chosen, time)
-    to_body = np.linalg.inv(np.asarray(nullspace)[:, body])  # N_b^-1
+    to_body = np.linalg.inv(np.asarray(nullspace)[:, body + yaws])  # N_b^-1
+    if yaws:  # phi = psi_block + alpha' (model.lag): delta phi = delta psi + delta alpha'
+        lagged = np.eye(3 + len(yaws))
+        lagged[3:, 2] = 1.0
+        to_body = lagged.T @ to_body
 
     def in_body(matrix):
         return to_body @ np.asarray(matrix) @ to_body.T
@@ -93,7 +102,17 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     return Linearisation(time=float(time), mass=in_body(mass), stiffness=in_body(stiffness),
                          damping=in_body(damping),
                          position=reference + np.asarray(chosen[0], dtype=float)[body],
-                         velocity=np.asarray(chosen[1], dtype=float)[body])
+                         velocity=np.asarray(chosen[1], dtype=float)[body],
+                         lags=tuple(name[len("lag_"):] for name in rotors))
+
+
+def _rotor_yaws(model) -> tuple[list[str], list[int]]:
+    """The lag rotors of ``model`` (:mod:`exu_bicycle.model.lag`) and their yaw's index among
+    the ODE2 coordinates (the front block's steer offset is not a coordinate)."""
+    mbs = model.mbs
+    rotors = [name for name in ("lag_front", "lag_rear") if name in model.parts]
+    return rotors, [list(mbs.systemData.GetNodeLTGODE2(mbs.GetObject(model.parts[name])["nodeNumber"]))[2]
+                    for name in rotors]
 
 
 def _nullspace_matrices(model, chosen, time: float):

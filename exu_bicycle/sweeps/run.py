@@ -11,7 +11,8 @@ import math
 import os
 import pathlib
 import warnings
-from typing import Any, Mapping, Sequence
+from typing import Any
+from collections.abc import Mapping, Sequence
 
 from ..parameters import Scenario
 from ..scenario import load_scenario
@@ -47,8 +48,8 @@ def run_sweep(base: Scenario | str | os.PathLike, variations: Mapping[str, Seque
     executor : concurrent.futures.Executor, optional
         Where the points run; None: in this process, one after another.
     path : path, optional
-        Sweep CSV (:class:`~exu_bicycle.sweeps.store.SweepFile`): rows are appended as chunks finish; points already
-        done in it are not run again and their rows are read back from it.
+        Sweep CSV (:class:`~exu_bicycle.sweeps.store.SweepFile`): rows are appended as chunks
+        finish; points already done in it are not run again and their rows are read back from it.
     progress : bool
         Show a tqdm bar (points done, rate, ETA).
     chunk_size : int, optional
