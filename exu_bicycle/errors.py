@@ -52,6 +52,12 @@ class ScenarioError(InputError):
     that cannot be used."""
 
 
+class LogError(InputError):
+    """A logged run (``fit LOG.csv``, ``compare --against FILE``) or its column mapping that
+    cannot be used: no time column, times not increasing, text in a channel, an unknown unit,
+    too short."""
+
+
 class OptionError(InputError):
     """A command-line option value that cannot be used (``--out``, ``--workers``,
     ``--timeout``, ``--name``, ``--speed-kmh``, ``--executor``, ``--scheduler``)."""
@@ -156,6 +162,6 @@ def is_stopping() -> bool:
     return bool(_STOPPING)
 
 
-__all__ = ["InputError", "MissingExtraError", "OptionError", "OutputError", "ScenarioError",
+__all__ = ["InputError", "LogError", "MissingExtraError", "OptionError", "OutputError", "ScenarioError",
            "SweepDefinitionError", "SweepFileError", "Terminated", "cause_of", "forget_interrupts",
            "is_stopping", "note_interrupt", "noted_interrupt", "stopping"]

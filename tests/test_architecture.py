@@ -46,6 +46,9 @@ LAYERS = [
     "exu_bicycle.theory",
     "exu_bicycle.linearisation",
     "exu_bicycle.export",
+    # fitting a car to a log: the theory's and the multibody model's predictions of the log
+    # (read by export.log_file), least squares; the command and its figures build on it
+    "exu_bicycle.fit",
     "exu_bicycle.plotting",
     "exu_bicycle.sweeps",
     "exu_bicycle.study",
@@ -68,7 +71,7 @@ a method of an upstream data object that hands its work to the downstream part t
 ``read_sweep`` in the package's ``__init__`` import upstream: no facade needed.)"""
 
 SUBPACKAGES = ["manoeuvres", "physics", "theory", "analysis", "sweeps", "study", "export",
-               "plotting"]
+               "plotting", "fit"]
 
 
 def _fresh(code: str) -> str:

@@ -16,6 +16,8 @@ Commands (one function each, registered in :data:`COMMANDS`):
   with the path-following driver.
 - ``animate RESULT.csv|SCENARIO.toml ... [--speed-up X] [--fps N]``: the top-view animation
   of a run (GIF; MP4 too with ffmpeg), from its result CSV or by running the scenario.
+- ``fit LOG.csv --scenario BASE.toml [--params KEY,...] [--validate LOG2.csv] [--column
+  CHANNEL=COL:UNIT]``: the car's parameters from a logged run, with 95 % intervals.
 - ``replay SCENARIO.toml [--out DIR] [--set ...]``: Exudyn's SolutionViewer on the solution
   file of ``run --exudyn-solution`` (needs a display).
 - ``sweep SCENARIO.toml --vary table.key=... [--workers N] [--executor local|mpi|dask]``:
@@ -48,7 +50,7 @@ from typing import Callable
 from ..errors import InputError, cause_of, forget_interrupts, noted_interrupt
 from ..program import finish
 from ..result import SolverFailure
-from . import animate, frequency, lane_change, modes, run, steady_state, study, sweep
+from . import animate, fit, frequency, lane_change, modes, run, steady_state, study, sweep
 from .common import (EXIT_BROKEN_PIPE, EXIT_FAILURE, EXIT_INPUT, EXIT_INTERRUPTED, EXIT_OK,
                      EXIT_TERMINATED, Terminated, raise_interrupted, raise_terminated,
                      scenario_arguments)
@@ -71,6 +73,7 @@ class Command:
     description: str
     many: bool = True
     arguments: Callable | None = None  # adds the command's own options
+    scenario_positional: bool = True  # SCENARIO.toml ..., --out, --set (else: all its own)
 
 
 #: command name -> Command
@@ -148,6 +151,14 @@ COMMANDS: dict[str, Command] = {
         "trace): from a result CSV as written by `run` (nothing is run again) or from a "
         "scenario (run first); writes DIR/<name>.gif (the CSV's file stem or the scenario's "
         "name) and DIR/<name>.mp4 when ffmpeg is on the PATH.", arguments=animate.animate_arguments),
+    "fit": Command(
+        fit.fit_command, "fit the car's parameters to a logged run, with 95 % intervals",
+        "Fit scenario keys (default the cornering stiffnesses and the yaw inertia) to a logged "
+        "run driven by its own steer, by weighted least squares; print the values with 95 % "
+        "intervals, the correlations and NRMSE per channel (and of --validate); write "
+        "DIR/<log>_fit.csv, DIR/<log>_fit_correlation.csv, DIR/<log>_fit_traces.csv, "
+        "DIR/<log>_fit.png and the fitted scenario DIR/<log>_fitted.toml.", many=False,
+        arguments=fit.fit_arguments, scenario_positional=False),
     "replay": Command(
         animate.replay_command, "replay run --exudyn-solution's file in Exudyn's SolutionViewer",
         "Open Exudyn's SolutionViewer on DIR/<name>_exudyn_solution.txt (written by `run "
@@ -163,7 +174,8 @@ def _parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name, command in COMMANDS.items():
         sub = commands.add_parser(name, help=command.help, description=command.description)
-        scenario_arguments(sub, command.many)
+        if command.scenario_positional:
+            scenario_arguments(sub, command.many)
         if command.arguments:
             command.arguments(sub)
     return parser
