@@ -15,7 +15,8 @@ region reflective, within the bounds of :mod:`~exu_bicycle.fit.parameters`) mini
 is what σ says). The correlation r_{jk} = cov_{jk}/sqrt(cov_jj cov_kk); |r| > :data:`CORRELATED`
 means two parameters cannot be told apart from the log. A direction of J^T J (columns scaled
 to unit length) with an eigenvalue below :data:`SINGULAR` of the largest carries no information:
-the parameters in it are not identifiable, their intervals are infinite.
+the parameters in it are not identifiable, their intervals are infinite; so is a parameter whose
+column of J is below sqrt(:data:`SINGULAR`) of the longest (the channels do not change with it).
 
 NRMSE of a channel: sqrt(mean((y - y_log)²)) / (max y_log - min y_log).
 """
@@ -108,45 +109,58 @@ def channel_noise(log, given: dict | None = None) -> dict:
     return out
 
 
-def _interval_stats(jac: np.ndarray, ssr: float, samples: int, names: list[str]):
-    """(covariance in x, correlation, unidentifiable mask, s²) from the scaled Jacobian."""
+def _interval_stats(jac: np.ndarray, ssr: float, samples: int):
+    """(95 % half-widths in x, correlation, s², the parameters the channels do not change with,
+    the groups of parameters of which only a combination is determined) from the scaled
+    Jacobian (module docstring)."""
     from scipy.stats import t as student
     count = jac.shape[1]
     dof = max(samples - count, 1)
     s2 = ssr / dof
     norms = np.linalg.norm(jac, axis=0)
-    safe = np.where(norms > 0.0, norms, 1.0)
+    flat = norms <= SINGULAR ** 0.5 * norms.max()
+    safe = np.where(flat, 1.0, norms)
     normal = (jac / safe).T @ (jac / safe)
+    normal[flat, :] = normal[:, flat] = 0.0
     eigenvalues, vectors = np.linalg.eigh(normal)
     weak = eigenvalues < SINGULAR * max(eigenvalues.max(), 1e-300)
-    lost = (norms == 0.0) | (np.abs(vectors[:, weak]) > 0.1).any(axis=1)
+    groups = [tuple(np.flatnonzero((np.abs(vectors[:, k]) > 0.1) & ~flat))
+              for k in np.flatnonzero(weak)]
+    groups = [g for g in groups if len(g) > 1]
+    lost = flat.copy()
+    for group in groups:
+        lost[list(group)] = True
     cov = np.full((count, count), np.nan)
     keep = ~lost
     if keep.any():
         sub = np.linalg.inv(normal[np.ix_(keep, keep)])
-        scale = safe[keep]
-        cov[np.ix_(keep, keep)] = s2 * sub / np.outer(scale, scale)
+        cov[np.ix_(keep, keep)] = s2 * sub / np.outer(safe[keep], safe[keep])
     sd = np.sqrt(np.diag(cov))
     correlation = cov / np.outer(sd, sd)
     factor = float(student.ppf(0.975, dof))
-    return np.where(lost, math.inf, factor * sd), correlation, lost, s2
+    return np.where(lost, math.inf, factor * sd), correlation, s2, flat, groups
 
 
-def _warnings(parameters, values, half, correlation, lost) -> list[str]:
+def _warnings(parameters, values, half, correlation, flat, groups) -> list[str]:
     out = []
-    for p, value, width, gone in zip(parameters, values, half, lost):
+    for p, gone in zip(parameters, flat):
         if gone:
-            out.append(f"{p.key} is not identifiable from this log (the channels do not change "
-                       "with it; a steady turn says nothing of the yaw inertia): its interval "
-                       "is unbounded")
-        elif width > LOOSE * abs(value):
+            out.append(f"{p.key} is not identifiable from this log: the channels do not change "
+                       "with it (a steady turn says nothing of the yaw inertia); its interval is "
+                       "unbounded")
+    for group in groups:
+        names = " and ".join(parameters[k].key for k in group)
+        out.append(f"only a combination of {names} is determined by this log: each alone is "
+                   "not identifiable, their intervals are unbounded")
+    for p, value, width in zip(parameters, values, half):
+        if math.isfinite(width) and width > LOOSE * abs(value):
             out.append(f"{p.key} is poorly determined: +-{width:.3g} on {value:.4g} {p.unit}")
     for j in range(len(parameters)):
         for k in range(j + 1, len(parameters)):
             r = correlation[j, k]
             if np.isfinite(r) and abs(r) > CORRELATED:
                 out.append(f"{parameters[j].key} and {parameters[k].key} are correlated "
-                           f"(r = {r:+.3f}): this log cannot tell them apart")
+                           f"(r = {r:+.3f}): this log barely tells them apart")
     return out
 
 
@@ -199,14 +213,14 @@ def fit_log(scenario, log, keys=DEFAULT_KEYS, model: str = "theory", noise: dict
     solution = least_squares(residuals, x0, bounds=(lower, upper), method="trf",
                              diff_step=1e-6 if model == "theory" else 1e-3, x_scale=1.0)
     samples = solution.fun.size
-    half_x, correlation, lost, s2 = _interval_stats(solution.jac, 2.0 * solution.cost, samples,
-                                                    [p.key for p in parameters])
+    half_x, correlation, s2, flat, groups = _interval_stats(solution.jac, 2.0 * solution.cost,
+                                                            samples)
     values = solution.x * scale
     half = half_x * scale
     fitted = with_values(scenario, parameters, values)
     prediction = predict(with_values(base, parameters, values))
     return Fit(parameters, values, half, correlation, sigma, nrmse(log, prediction), prediction,
-               fitted, model, _warnings(parameters, values, half, correlation, lost),
+               fitted, model, _warnings(parameters, values, half, correlation, flat, groups),
                counter[0], s2)
 
 

@@ -87,7 +87,7 @@ def theory_prediction(scenario, log, speed: float | None = None) -> dict:
 
 def write_steer_table(log, path: pathlib.Path) -> pathlib.Path:
     """The log's steer as a steer table (``time_s, steer_deg``), for the multibody model."""
-    lines = ["time_s,steer_deg"] + [f"{t!r},{math.degrees(d)!r}" for t, d in zip(log.time, log.steer)]
+    lines = ["time_s,steer_deg"] + [f"{float(t)!r},{math.degrees(d)!r}" for t, d in zip(log.time, log.steer)]
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
 

@@ -1,0 +1,155 @@
+"""``exu-bicycle fit``: identifiability on logs of an independent simulation, validation on a
+held-out run, a log of a richer car, and bad logs.
+
+The logs are made by the independent ODE of the car (tests/references/bicycle_ode.py, written
+from the equations) sampled like a logger: 97 Hz with +-30 % jitter on each interval, noise
+0.2 deg/s on the yaw rate and 0.05 m/s^2 on a_y (tests/references/synthetic_log.py). The
+identifiability tests fit the linear theory (milliseconds an evaluation, so 20 seeds are
+affordable); the ODE is the nonlinear planar car at constant speed, so the theory is a close but
+not an identical model of it at 2 deg. The multibody fit is checked on one seed.
+"""
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+from exu_bicycle import load_scenario
+from exu_bicycle.export.log_file import read_log
+from exu_bicycle.fit.estimate import fit_log, predict_log
+from exu_bicycle.fit.models import hold_response
+from exu_bicycle.fit.noise import noise_level
+from exu_bicycle.fit.parameters import DEFAULT_KEYS
+from tests.references.synthetic_log import (LATERAL_NOISE, YAW_NOISE_DEG_S, clean_log,
+                                            logger_times, noisy, write_log)
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+TRUE = {DEFAULT_KEYS[0]: 1068.0, DEFAULT_KEYS[1]: 890.0, DEFAULT_KEYS[2]: 1556.0}
+GUESS = {DEFAULT_KEYS[0]: 1300.0, DEFAULT_KEYS[1]: 700.0, DEFAULT_KEYS[2]: 2000.0}
+STABLE_GUESS = {DEFAULT_KEYS[0]: 1150.0, DEFAULT_KEYS[1]: 950.0, DEFAULT_KEYS[2]: 2000.0}
+"""GUESS makes the critical car at 33.3 m/s oversteer past its critical speed: a steady circle
+says nothing that would bring it back, so that test starts from a stable car."""
+
+
+def sine_car(seconds=10.0, cycles=3):
+    """The study's default car (C_f 1068, C_r 890 N/deg, I_z 1556 kg m^2), 2 deg sine steer."""
+    return load_scenario(ROOT / "scenarios" / "sine.toml").updated(
+        {"steer.cycles": cycles, "simulation.end_time": seconds, "steer.angle_deg": 2.0})
+
+
+def make_log(tmp_path, scenario, seconds, seed, name="log"):
+    columns = noisy(clean_log(scenario, logger_times(seconds, seed=seed)), seed)
+    return read_log(write_log(tmp_path / f"{name}{seed}.csv", columns))
+
+
+@pytest.fixture(scope="module")
+def sine_fits(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("seeds")
+    car = sine_car()
+    base = car.updated(GUESS)
+    return [fit_log(base, make_log(folder, car, 10.0, seed)) for seed in range(20)]
+
+
+def test_true_values_inside_the_95_percent_intervals_in_19_of_20_seeds(sine_fits):
+    for key, true in TRUE.items():
+        inside = sum(fit.contains(key, true) for fit in sine_fits)
+        assert inside >= 19, (key, inside)
+
+
+def test_weights_are_the_noise_the_log_was_made_with(sine_fits):
+    for fit in sine_fits:  # within 15 %: the median estimator of ~1000 samples has a 5 % spread
+        assert math.degrees(fit.noise["yaw_rate"]) == pytest.approx(YAW_NOISE_DEG_S, rel=0.15)
+        assert fit.noise["lateral_acceleration"] == pytest.approx(LATERAL_NOISE, rel=0.15)
+        assert 0.8 < fit.residual_variance < 1.25
+
+
+def test_intervals_shrink_as_the_log_lengthens(tmp_path):
+    widths = []
+    for seconds, cycles in ((5.0, 1), (10.0, 3), (20.0, 8)):
+        car = sine_car(seconds, cycles)
+        fit = fit_log(car.updated(GUESS), make_log(tmp_path, car, seconds, 3))
+        widths.append(fit.half_widths)
+    widths = np.array(widths)
+    assert (np.diff(widths, axis=0) < 0.0).all(), widths
+    assert (widths[2] < 0.6 * widths[0]).all(), widths  # four times the log: about half
+
+
+def test_a_steady_circle_cannot_identify_the_yaw_inertia(tmp_path):
+    car = load_scenario(ROOT / "scenarios" / "critical.toml").updated(
+        {"speed.mode": "constant", "steer.angle_deg": 1.0, "steer.start": 0.1,
+         "simulation.end_time": 20.0})
+    columns = clean_log(car, logger_times(20.0, seed=1))
+    steady = {k: v[columns["time_s"] >= 10.0] for k, v in columns.items()}  # the transient gone
+    log = read_log(write_log(tmp_path / "circle.csv", noisy(steady, 1)))
+    fit = fit_log(car.updated(STABLE_GUESS), log)
+    assert math.isinf(fit.half_widths[2])
+    assert any(w.startswith("vehicle.yaw_inertia is not identifiable") for w in fit.warnings)
+    # r and a_y = u r of one steady turn fix the understeer gradient alone: C_f with C_r
+    assert any(w.startswith("only a combination of tyres.cornering_stiffness_front_N_per_deg "
+                            "and tyres.cornering_stiffness_rear_N_per_deg") for w in fit.warnings)
+
+
+def test_a_car_fitted_on_a_sine_predicts_a_held_out_step_within_its_noise(tmp_path):
+    car = sine_car()
+    fit = fit_log(car.updated(GUESS), make_log(tmp_path, car, 10.0, 5))
+    step = car.updated({"steer.shape": "step", "steer.start": 1.0, "steer.duration": 0.2,
+                        "steer.angle_deg": 1.5, "simulation.end_time": 6.0})
+    held_out = make_log(tmp_path, step, 6.0, 6, "step")
+    predicted = predict_log(fit.scenario, held_out)
+    for name, sigma in (("yaw_rate", math.radians(YAW_NOISE_DEG_S)),
+                        ("lateral_acceleration", LATERAL_NOISE)):
+        rms = np.sqrt(np.mean((predicted[name] - held_out.channels[name]) ** 2))
+        assert rms < 1.1 * sigma, (name, rms / sigma)  # the noise alone gives 1.0
+
+
+def test_the_multibody_fit_finds_the_true_values_too(tmp_path):
+    car = sine_car().updated({"simulation.formulation": "one_body"})
+    fit = fit_log(car.updated(GUESS), make_log(tmp_path, car, 10.0, 0), model="multibody",
+                  folder=tmp_path)
+    for key, true in TRUE.items():
+        assert fit.contains(key, true), (key, fit.values, fit.half_widths)
+
+
+def test_a_tir_car_at_small_lateral_acceleration_gives_its_axle_stiffness(tmp_path):
+    """The richer log: the multibody sedan on its PAC2002 .tir tyres (nonlinear, load-dependent
+    K_y; no load transfer, which the model does not have yet), 0.5 deg sine at 100 km/h
+    (|a_y| < 1.6 m/s^2, 0.16 g), fitted with the linear theory. The fitted axle stiffnesses are the
+    file's slope at the static axle load, within 2 % (the secant at |alpha| < 0.3 deg)."""
+    from exu_bicycle import simulate
+    from exu_bicycle.physics.tyres import slope_at_zero
+    sedan = load_scenario(ROOT / "scenarios" / "tir_sedan.toml").updated(
+        {"steer.shape": "sine", "steer.start": 1.0, "steer.frequency_hz": 0.7,
+         "steer.angle_deg": 0.5, "steer.cycles": 4, "simulation.end_time": 8.0})
+    run = simulate(sedan)
+    times = logger_times(8.0, seed=2)
+    columns = {"time_s": times}
+    for name in ("steer_deg", "forward_speed_m_s", "yaw_rate_deg_s", "lateral_acceleration_m_s2"):
+        columns[name] = np.interp(times, run.time, run[name])
+    assert np.abs(columns["lateral_acceleration_m_s2"]).max() < 1.6
+    log = read_log(write_log(tmp_path / "sedan.csv", noisy(columns, 2)))
+    linear = sedan.updated({"tyres.model": "linear", "tyres.front_file": "", "tyres.rear_file": "",
+                            "tyres.cornering_stiffness_front_N_per_deg": 2000.0,
+                            "tyres.cornering_stiffness_rear_N_per_deg": 2000.0})
+    fit = fit_log(linear, log)
+    for k, axle in enumerate(("front", "rear")):
+        expected = math.radians(slope_at_zero(sedan.tyres, axle, sedan.vehicle))  # N/deg
+        assert fit.values[k] == pytest.approx(expected, rel=0.02), (axle, fit.values[k], expected)
+
+
+def test_noise_level_of_white_noise_on_a_smooth_signal():
+    rng = np.random.default_rng(4)
+    t = logger_times(20.0, seed=4)
+    signal = 5.0 * np.sin(2.0 * t) + np.where(t > 3.0, 2.0, 0.0)  # a step too
+    assert noise_level(t, signal + rng.normal(0.0, 0.3, t.size)) == pytest.approx(0.3, rel=0.08)
+
+
+def test_hold_response_is_lsim():
+    from scipy.signal import StateSpace, lsim
+    from exu_bicycle.theory.bicycle import state_space
+    car = sine_car().updated({"tyres.relaxation_length_front": 0.4})
+    A, B, C, D = state_space(car, 22.0)
+    t = np.arange(2001) * 0.0025
+    u = 0.02 + 0.03 * np.sin(3.0 * t)
+    _, expected, _ = lsim(StateSpace(A, B, C, D), u, t, X0=-np.linalg.solve(A, B[:, 0] * u[0]))
+    np.testing.assert_allclose(hold_response(A, B, C, D, u, 0.0025), expected,
+                               atol=1e-8 * np.abs(expected).max())
