@@ -5,7 +5,8 @@ Commands (one function each, registered in :data:`COMMANDS`):
 - ``run SCENARIO.toml ... [--out DIR] [--set table.key=value ...] [--exudyn-solution]``:
   multibody runs, CSV and ADAMS-style files (and Exudyn's own solution file).
 - ``linear SCENARIO.toml ...``: the linear theory's derivation table and response.
-- ``compare SCENARIO.toml ...``: multibody vs theory, metrics and the study's figures.
+- ``compare SCENARIO.toml ... [--against FILE]``: multibody vs theory (and an external run),
+  metrics and the study's figures.
 - ``report SCENARIO.toml ...``: all of it plus the reconciliation runs and report.md.
 - ``sine-with-dwell SCENARIO.toml [--speed-kmh KMH]``: the FMVSS 126 procedure.
 - ``tyre-curve SCENARIO.toml [--out DIR] [--set ...]``: lateral force vs slip angle of each
@@ -91,7 +92,9 @@ COMMANDS: dict[str, Command] = {
         study.compare_command, "multibody vs linear theory: metrics, CSV and the study's figures",
         "Run multibody and theory; write DIR/<name>_compare.csv, DIR/<name>_metrics.csv, "
         "DIR/<name>_overlay.png, DIR/<name>_path.png and the figures fig2_speed.png, "
-        "fig3_yaw_rate_multibody.png, fig4_yaw_rate_theory.png."),
+        "fig3_yaw_rate_multibody.png, fig4_yaw_rate_theory.png; with --against FILE the "
+        "external run's metrics beside them, DIR/<name>_against.csv and "
+        "DIR/<name>_against.png (the difference traces).", arguments=study.compare_arguments),
     "report": Command(
         study.report_command, "the whole study: runs, theory, comparison, figures and report.md",
         "Run multibody and theory for each scenario, the reconciliation runs (constant vs "

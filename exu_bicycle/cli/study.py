@@ -6,7 +6,7 @@ import argparse
 import pathlib
 import sys
 
-from ..errors import ScenarioError
+from ..errors import OptionError, ScenarioError
 from ..export.atomic import OutputSet
 from .common import (EXIT_OK, check_output_directory, check_workers, derived_error, load_all,
                      parse_speed)
@@ -15,17 +15,40 @@ from .common import (EXIT_OK, check_output_directory, check_workers, derived_err
 def compare_command(args) -> int:
     from ..study.compare import compare, comparison_lines, write_comparison, write_figures
     comparisons, written = [], []
-    scenarios = load_all(args)
+    scenarios = load_all(args, make_out=False)
+    if args.against is not None:
+        from ..export.external import read_external
+        if len(scenarios) != 1:
+            raise OptionError("lays one external run over one scenario: give one SCENARIO.toml",
+                              key="--against", value=str(args.against))
+        read_external(args.against, args.column, scenarios[0].vehicle.steering_ratio)  # checked first
+    check_output_directory(args.out)
     with OutputSet([], directory=args.out):  # every file in place together at the end, or none
         for scenario in scenarios:
             comparison = compare(scenario)
             comparisons.append(comparison)
-            written.append("  -> " + ", ".join(map(str, write_comparison(comparison, args.out))))
-            print("\n".join(comparison_lines(comparison)), flush=True)
+            run = None
+            if args.against is not None:
+                from ..study.against import against, write_against
+                run = against(comparison, args.against, args.column)
+            paths = write_comparison(comparison, args.out, run)
+            if run is not None:
+                paths += write_against(comparison, run, args.out)
+            written.append("  -> " + ", ".join(map(str, paths)))
+            print("\n".join(comparison_lines(comparison, run)), flush=True)
         figures = write_figures(comparisons, args.out)
     print("\n".join(written))
     print("figures -> " + ", ".join(map(str, figures.values())))
     return EXIT_OK
+
+
+def compare_arguments(command: argparse.ArgumentParser) -> None:
+    command.add_argument("--against", type=pathlib.Path, default=None, metavar="FILE",
+                         help="lay an external run over this one: exu_bicycle's CSV, its "
+                              "ADAMS-style .tab, or any CSV (map its columns with --column)")
+    command.add_argument("--column", action="append", default=[], metavar="CHANNEL=COL[:UNIT]",
+                         help="map a channel of the --against CSV to its column and unit, e.g. "
+                              "yaw_rate=r:rad/s; repeatable")
 
 
 def report_command(args) -> int:

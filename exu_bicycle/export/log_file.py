@@ -175,7 +175,7 @@ def _filled(time, values, name: str, notes: list) -> np.ndarray:
 
 
 def read_log(path, columns: dict[str, tuple[str, str]] | None = None,
-             steering_ratio: float = 1.0) -> Log:
+             steering_ratio: float = 1.0, need_steer: bool = True) -> Log:
     """The log at ``path`` (module docstring), channels mapped by ``columns`` (:func:`column_map`).
 
     Parameters
@@ -185,6 +185,9 @@ def read_log(path, columns: dict[str, tuple[str, str]] | None = None,
         channel -> (column, unit); default :func:`column_map` ().
     steering_ratio : float
         Steering-wheel angle / road-wheel angle [-], for a ``steering_wheel`` channel.
+    need_steer : bool
+        Refuse a log without a steer channel (a fit is driven by it); if False, such a log
+        has a steer of NaN (an external run laid over a model's, ``compare --against``).
     """
     path = pathlib.Path(path)
     columns = columns or column_map()
@@ -219,11 +222,13 @@ def read_log(path, columns: dict[str, tuple[str, str]] | None = None,
     steer = channel("steer")
     if steer is None:
         wheel = channel("steering_wheel")
-        if wheel is None:
+        if wheel is None and not need_steer:
+            wheel = np.full(time.size, math.nan)
+        elif wheel is None:
             raise LogError(f"no steer column ({columns['steer'][0]!r} or "
                            f"{columns['steering_wheel'][0]!r})", key="log", value=str(path))
         steer = wheel / steering_ratio
-    steer = _filled(time, steer, "steer", notes)
+    steer = _filled(time, steer, "steer", notes) if np.isfinite(steer).any() or need_steer else steer
     speed = channel("speed")
     speed = None if speed is None else _filled(time, speed, "speed", notes)
     measured = {name: values for name in MEASURED if (values := channel(name)) is not None}

@@ -40,9 +40,14 @@ class Comparison:
         eq = yaw_equation(self.scenario)
         return eq.damping_ratio if eq.stiffness > 0.0 else None
 
-    def metric_rows(self) -> list[tuple[str, float, float, str]]:
-        """(metric, multibody, theory, unit) rows of the metrics table."""
+    def metric_rows(self, external: dict | None = None) -> list[tuple]:
+        """(metric, multibody, theory, unit) rows of the metrics table; with ``external``
+        (an external run's metrics, ``compare --against``) (metric, multibody, theory,
+        external, unit)."""
         mb, th = self.multibody_metrics, self.theory_metrics
+        if external is not None:
+            return [(name, mb.get(name), th.get(name), external.get(name), unit)
+                    for name, unit in metric_units(self.scenario.steer).items()]
         return [(name, mb.get(name), th.get(name), unit)
                 for name, unit in metric_units(self.scenario.steer).items()]
 
@@ -82,13 +87,14 @@ def spin_note(result: Result) -> str | None:
             "after it, so metrics that need one (or a later peak) are empty")
 
 
-def write_comparison(comparison: Comparison, out: pathlib.Path) -> list[pathlib.Path]:
+def write_comparison(comparison: Comparison, out: pathlib.Path, against=None) -> list[pathlib.Path]:
     """``<name>_compare.csv`` (time, both yaw rates, difference) and ``<name>_metrics.csv``.
 
     The metrics file has one row per metric of the manoeuvre (its metric units), then ``spun_out``
     (True/False, as in the sweep CSV; empty for the theory, which has no spin criterion) and
     ``spin_time_s`` (empty if none); an empty metric does not exist (no peak; no steady state
-    after a spin or past the critical speed), and the comment lines say which."""
+    after a spin or past the critical speed), and the comment lines say which. With ``against``
+    (:class:`exu_bicycle.study.against.Against`) the metrics file has an ``external`` column."""
     name = comparison.scenario.name
     mb, th = comparison.multibody["yaw_rate_deg_s"], comparison.theory["yaw_rate_deg_s"]
     rows = zip(comparison.multibody.time, mb, th, mb - th)
@@ -106,8 +112,14 @@ def write_comparison(comparison: Comparison, out: pathlib.Path) -> list[pathlib.
                      "its metrics are empty")
     spin_rows = [("spun_out", bool(info.get("spun_out")), None, "-"),
                  ("spin_time_s", info.get("spin_time_s"), None, "s")]
-    metrics_csv = write_table(out / f"{name}_metrics.csv", ["metric", "multibody", "theory", "unit"],
-                              comparison.metric_rows() + spin_rows,
+    header = ["metric", "multibody", "theory", "unit"]
+    rows = comparison.metric_rows()
+    if against is not None:
+        header.insert(3, "external")
+        spin_rows = [(*row[:3], None, row[3]) for row in spin_rows]
+        rows = comparison.metric_rows(against.metrics)
+        comments = comments + [f"external: {against.source}"] + ([against.note] if against.note else [])
+    metrics_csv = write_table(out / f"{name}_metrics.csv", header, rows + spin_rows,
                               comments + [reference_text(scenario.steer)] + notes
                               + comparison.notes())
     return [compare_csv, metrics_csv]
@@ -146,9 +158,10 @@ def _metric_cell(value) -> str:
     return f"{format_metric(value):>11s}"
 
 
-def comparison_lines(comparison: Comparison) -> list[str]:
+def comparison_lines(comparison: Comparison, against=None) -> list[str]:
     """The metrics of one comparison side by side, as printed by ``exu-bicycle compare``; a "-"
-    is a metric that does not exist, and a note under the table says why."""
+    is a metric that does not exist, and a note under the table says why. With ``against`` a
+    third column, the external run's."""
     lines = []
     zeta = comparison.damping_ratio
     scenario = comparison.scenario
@@ -161,9 +174,17 @@ def comparison_lines(comparison: Comparison) -> list[str]:
     else:
         lines.append(f"{scenario.name}: {scenario.steer.describe()}; zeta = {round(zeta, 3)} "
                      f"({damping_class(zeta)})")
-    lines.append(f"  {'metric':38s} {'multibody':>11s} {'theory':>11s}  unit")
-    for name, mb, th, unit in comparison.metric_rows():
-        lines.append(f"  {name:38s} {_metric_cell(mb)} {_metric_cell(th)}  {unit}")
+    if against is None:
+        lines.append(f"  {'metric':38s} {'multibody':>11s} {'theory':>11s}  unit")
+        for name, mb, th, unit in comparison.metric_rows():
+            lines.append(f"  {name:38s} {_metric_cell(mb)} {_metric_cell(th)}  {unit}")
+    else:
+        lines.append(f"  {'metric':38s} {'multibody':>11s} {'theory':>11s} {'external':>11s}  unit")
+        for name, mb, th, ext, unit in comparison.metric_rows(against.metrics):
+            lines.append(f"  {name:38s} {_metric_cell(mb)} {_metric_cell(th)} "
+                         f"{_metric_cell(ext)}  {unit}")
+        if against.note:
+            lines.append(f"  note: {against.note}")
     spin = spin_note(comparison.multibody)
     if spin:
         lines.append(f"  note: the {spin.replace('spun out', 'SPUN OUT', 1)} (-)")
