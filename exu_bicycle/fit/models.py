@@ -85,21 +85,55 @@ def theory_prediction(scenario, log, speed: float | None = None) -> dict:
             if name in log.channels}
 
 
+STEER_TOLERANCE = 0.002
+"""The multibody model's steer table leaves out a logged sample that a straight line between the
+kept ones passes within this fraction of the largest |δ| (:func:`corner_samples`)."""
+
+
+def corner_samples(time, values, tolerance: float) -> np.ndarray:
+    """Indices of the samples that keep the polyline within ``tolerance`` of every sample
+    (Ramer 1972, Douglas & Peucker 1973: split each span at its farthest sample until none is
+    farther than the tolerance from the chord). The first and last are always kept."""
+    keep = {0, len(time) - 1}
+    spans = [(0, len(time) - 1)]
+    while spans:
+        lo, hi = spans.pop()
+        if hi - lo < 2:
+            continue
+        inner = np.arange(lo + 1, hi)
+        chord = values[lo] + (values[hi] - values[lo]) * (time[inner] - time[lo]) / (time[hi] - time[lo])
+        distance = np.abs(values[inner] - chord)
+        k = int(np.argmax(distance))
+        if distance[k] > tolerance:
+            keep.add(int(inner[k]))
+            spans += [(lo, int(inner[k])), (int(inner[k]), hi)]
+    return np.array(sorted(keep))
+
+
 def write_steer_table(log, path: pathlib.Path) -> pathlib.Path:
-    """The log's steer as a steer table (``time_s, steer_deg``), for the multibody model."""
-    lines = ["time_s,steer_deg"] + [f"{float(t)!r},{math.degrees(d)!r}" for t, d in zip(log.time, log.steer)]
+    """The log's steer as a steer table (``time_s, steer_deg``) for the multibody model: the
+    samples of :func:`corner_samples` at :data:`STEER_TOLERANCE` (each row is a breakpoint the
+    solver's schedule stops at, ~1 ms each; a sine of 1000 samples keeps about 100)."""
+    scale = float(np.abs(log.steer).max()) or 1.0
+    rows = corner_samples(log.time, log.steer, STEER_TOLERANCE * scale)
+    lines = ["time_s,steer_deg"] + [f"{float(log.time[i])!r},{math.degrees(log.steer[i])!r}"
+                                    for i in rows]
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
 
 
 def driven_scenario(scenario, log, table: pathlib.Path):
     """The base scenario driven by the log: the steer table ``table``, the constant log speed,
-    an end time that covers the log."""
+    an end time that covers the log, and the fixed step schedule at the output step (a
+    logged steer has a corner at every kept sample: the manoeuvre schedule would restart the
+    solver at each, 3-5 times slower here; the fixed 0.01 s step is within ~0.013 deg/s of a
+    tight ODE, a fifteenth of a yaw-rate gyro's noise)."""
     h = min(MULTIBODY_OUTPUT_STEP, scenario.simulation.output_step)
     end = math.ceil(log.time[-1] / h - 1e-9) * h
     return scenario.updated({"steer.shape": "table", "steer.file": str(table), "steer.start": 0.0,
                              "speed.mode": "constant", "speed.initial": log_speed(scenario, log),
-                             "simulation.output_step": h, "simulation.end_time": end})
+                             "simulation.output_step": h, "simulation.end_time": end,
+                             "simulation.step_schedule": "fixed", "simulation.max_solver_step": h})
 
 
 def multibody_prediction(driven, log) -> dict:
