@@ -47,6 +47,9 @@ FREQUENCY_CHIRP = ["--set", "speed.mode=constant", "--set", "steer.shape=swept_s
                    "steer.start=1", "--set", "steer.angle_deg=0.05", "--set",
                    "steer.frequency_start_hz=0.05", "--set", "steer.frequency_end_hz=5", "--set",
                    "steer.duration=80", "--set", "simulation.end_time=85"]
+FIT_COLUMNS = ["--column", "time=t:s", "--column", "steering_wheel=hand_wheel:deg", "--column",
+               "speed=v:km/h", "--column", "yaw_rate=gyro_z:deg/s", "--column",
+               "lateral_acceleration=acc_y:m/s2"]
 #: case -> (the command's arguments after exu-bicycle, the start of the printed lines that are
 #: examples, the pages that show them)
 EXAMPLES = {
@@ -61,6 +64,10 @@ EXAMPLES = {
                      ("critical:",), ["docs/steady_state.md"]),
     "frequency": (["frequency", SCENARIOS / "critical.toml", *FREQUENCY_CHIRP], ("critical:",),
                   ["docs/cli.md"]),
+    "fit": (["fit", ROOT / "data" / "logs" / "sine_log.csv", "--scenario", SCENARIOS / "sine.toml",
+             "--validate", ROOT / "data" / "logs" / "step_log.csv", *FIT_COLUMNS],
+            ("sine_log:", "  tyres.", "  vehicle.", "  noise:", "  NRMSE", "  warning:",
+             "  validate"), ["docs/fit.md", "docs/cli.md"]),
 }
 _TIMED = [(re.compile(r"solve \d+(\.\d+)? m?s\b"), "solve T"),
           (re.compile(r"; \d+\.\d+ s -> "), "; T -> "),
