@@ -75,7 +75,8 @@ def load_scenario(path: str | pathlib.Path,
         raise error.with_source(source) from None
 
 
-PATH_KEYS = (("steer", "file"), ("tyres", "front_file"), ("tyres", "rear_file"))
+PATH_KEYS = (("steer", "file"), ("tyres", "front_file"), ("tyres", "rear_file"),
+             ("speed", "file"))
 """The (table, key) of the keys that are paths: relative to the scenario file."""
 
 

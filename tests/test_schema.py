@@ -16,10 +16,10 @@ TABLES = {name: cls for name, cls in Scenario.tables().items() if name != "steer
 
 NOT_KEYS = {"table": ("times", "angles"), "path": ("start", "points"),
             "lane_change": ("start", "radius", "file", "points"),
-            "tyres": ("front_tyre", "rear_tyre")}
+            "tyres": ("front_tyre", "rear_tyre"), "speed": ("times", "speeds")}
 """The fields no scenario file sets: the rows read from the steer or path file, the path's
 start (the driver follows it from t = 0), the lane change's path (built from the car), the
-tyre property files as read."""
+tyre property files as read, the speed table's rows."""
 
 
 def _check_generated(name, cls, fields):

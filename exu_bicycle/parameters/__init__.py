@@ -21,7 +21,8 @@ from typing import Any, ClassVar, Mapping
 
 from ..errors import ScenarioError
 from ..manoeuvres import Manoeuvre, Steer, Step
-from ..schema import DEG, Key, KeyTable, key_field, keys_from_fields, tidy
+from ..schema import DEG, Key, KeyTable, key_field, keys_from_fields, not_a_key, tidy
+from .speed_table import FileKey, read_speed_table
 from .tyres import Tyres
 from .vehicle import Vehicle
 
@@ -38,7 +39,8 @@ class Speed(KeyTable):
         ACCELERATION_F and RETARDING_F); ``"constant"``: a controller holds u at ``initial``;
         ``"ramp"``: the same controller makes u follow a ramp from ``initial`` at
         ``ramp_rate`` from ``ramp_start`` up to ``ramp_end_speed``, then holds it
-        (:func:`exu_bicycle.physics.speed_control.reference_speed`).
+        (:func:`exu_bicycle.physics.speed_control.reference_speed`); ``"table"``: the same
+        controller follows the speed of a table (``file``: :mod:`.speed_table`).
     initial : float
         Forward speed at t = 0 [m/s].
     drive_force : float
@@ -51,9 +53,13 @@ class Speed(KeyTable):
         Time the ramp begins [s] (mode ramp).
     ramp_end_speed : float
         Speed at which the ramp stops and is held [m/s] (mode ramp); above ``initial``.
+    file : str
+        The speed table (mode table), absolute or relative to the scenario file.
+    times, speeds : tuple of float
+        Its rows [s, m/s], read from the file (mode table).
     """
 
-    mode: str = key_field("drive", "", "speed control", choices=("drive", "constant", "ramp"))
+    mode: str = key_field("drive", "", "speed control", choices=("drive", "constant", "ramp", "table"))
     initial: float = key_field(33.3, "m/s", "forward speed at t = 0 (slip angles and the linear "
                                "theory divide by it)", minimum=1.0, maximum=150.0)
     drive_force: float = key_field(60000.0, "N", "drive force (mode drive)", minimum=0.0)
@@ -66,6 +72,10 @@ class Speed(KeyTable):
                                   minimum=0.0)
     ramp_end_speed: float = key_field(40.0, "m/s", "speed at which the ramp stops and is held "
                                       "(mode ramp); > speed.initial", minimum=1.0, maximum=150.0)
+    file: str = key_field("", "", "CSV of time_s, speed_m_s the controller follows (mode table; "
+                          "relative to the scenario file)", choices=(), kind=FileKey)
+    times: tuple = not_a_key((), compare=False, repr=False)
+    speeds: tuple = not_a_key((), compare=False, repr=False)
 
     TABLE: ClassVar[str] = "speed"
 
@@ -74,6 +84,18 @@ class Speed(KeyTable):
             raise ScenarioError(f"the speed ramp must rise: ramp_end_speed > speed.initial = "
                                 f"{self.initial:g} m/s", key="speed.ramp_end_speed",
                                 value=tidy(self.ramp_end_speed))
+        if self.mode == "table" and not self.times:
+            times, speeds = read_speed_table(self.file)
+            object.__setattr__(self, "times", times)
+            object.__setattr__(self, "speeds", speeds)
+
+    def file_values(self) -> dict[str, Any]:
+        """The table as file keys, ``file`` only when set (mode table): the scenario written into
+        every result's metadata stays what it was before the speed table existed."""
+        values = super().file_values()
+        if not values["file"]:
+            del values["file"]
+        return values
 
     @property
     def ramp_end(self) -> float:

@@ -33,6 +33,21 @@ with the ramp's own acceleration u̇_0 fed forward, so that u follows u_0 withou
 u̇_0/k_u of feedback alone (u_i = ``initial``, u̇_0 = ``ramp_rate``, t_0 = ``ramp_start``,
 u_e = ``ramp_end_speed``).
 
+``table``: the same controller and bound following the speed of a table (t_k, u_k)
+(``speed.file``, :mod:`exu_bicycle.parameters.speed_table`), linear between rows and held
+outside them, its slope fed forward as the ramp's is:
+
+.. math:: u_0(t) = \\operatorname{interp}(t;\\ t_k, u_k), \\qquad
+          \\dot u_0(t) ≈ \\operatorname{interp}(t;\\ \\bar t_k, s_k), \\quad
+          s_k = \\frac{u_{k+1} - u_k}{t_{k+1} - t_k}, \\ \\bar t_k = \\frac{t_k + t_{k+1}}{2}
+
+(the feedforward interpolates the segments' slopes between their midpoints: the staircase of
+the exact slopes, smoothed over each segment; the feedback k_u takes the rest). The car starts
+at ``initial``: set it to the table's first speed. The model's front-tyre pull F_yf sin δ
+(the ``front_pull`` argument) is passed by the model in modes constant and ramp; in mode table
+the feedback alone takes it (a speed error of F_yf sin δ / (m k_u), 0.005 m/s for 90 N on
+906 kg).
+
 The tyres are the car's only contact with the road: whatever
 drives or brakes it goes through them, and a tyre transmits at most μ times its load
 (Coulomb friction: the same μ F_z that is the Magic Formula's peak, :mod:`.tyres`), μ m g
@@ -51,6 +66,9 @@ import numpy as np
 from ..mathops import NUMPY
 from ..parameters import Scenario, Speed
 from ..schema import GRAVITY, tidy
+
+CONTROLLED = ("constant", "ramp", "table")
+"""The modes of the bounded speed controller (``drive`` is a prescribed force)."""
 
 SPEED_GAIN = 20.0
 """k_u [1/s] of the constant-speed controller: a 0.05 s time constant for drift."""
@@ -74,6 +92,8 @@ def reference_speed(speed: Speed, t, ops=NUMPY):
     >>> [float(reference_speed(ramp, t)) for t in (0.0, 2.0, 12.0, 22.0, 40.0)]
     [10.0, 10.0, 15.0, 20.0, 20.0]
     """
+    if speed.mode == "table":
+        return ops.interp(t, speed.times, speed.speeds)
     if speed.mode != "ramp":
         return speed.initial + 0.0 * t
     rise = ops.minimum(speed.ramp_rate * ops.maximum(t - speed.ramp_start, 0.0),
@@ -91,15 +111,31 @@ def speed_breakpoints(speed: Speed) -> tuple[float, ...]:
     ...                         ramp_end_speed=20.0))
     (2.0, 22.0)
     """
+    if speed.mode == "table":
+        return tuple(speed.times)
     return (speed.ramp_start, speed.ramp_end) if speed.mode == "ramp" else ()
 
 
 def reference_acceleration(speed: Speed, t, ops=NUMPY):
-    """du_0/dt [m/s^2]: ``ramp_rate`` while the ramp rises (t_0 < t < its end), else 0."""
+    """du_0/dt [m/s^2]: ``ramp_rate`` while the ramp rises (t_0 < t < its end), else 0; in
+    mode ``table`` the segments' slopes interpolated between their midpoints (module
+    docstring)."""
+    if speed.mode == "table":
+        mids, slopes = table_slopes(speed)
+        return ops.interp(t, mids, slopes)
     if speed.mode != "ramp":
         return 0.0 * t
     rising = ops.where(t < speed.ramp_end, speed.ramp_rate + 0.0 * t, 0.0 * t)
     return ops.where(t > speed.ramp_start, rising, 0.0 * t)
+
+
+def table_slopes(speed: Speed) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The speed table's segment midpoints [s] and slopes [m/s^2] (module docstring); one
+    segment's slope is held before and after it."""
+    t, u = speed.times, speed.speeds
+    mids = tuple(0.5 * (t[k] + t[k + 1]) for k in range(len(t) - 1))
+    slopes = tuple((u[k + 1] - u[k]) / (t[k + 1] - t[k]) for k in range(len(t) - 1))
+    return mids, slopes
 
 
 def speed_demand(speed: Speed, mass: float, forward_speed, lateral_speed, yaw_rate,
@@ -142,7 +178,7 @@ def longitudinal_force(speed: Speed, mass: float, forward_speed, lateral_speed, 
     """
     if speed.mode == "drive":
         return speed.drive_force - speed.drag_coefficient * forward_speed * ops.abs(forward_speed)
-    if speed.mode in ("constant", "ramp"):
+    if speed.mode in CONTROLLED:
         demand = speed_demand(speed, mass, forward_speed, lateral_speed, yaw_rate, front_pull, t, ops)
         return ops.minimum(ops.maximum(demand, -force_limit), force_limit)
     raise ValueError(f"unknown speed mode {speed.mode!r}")
@@ -168,7 +204,7 @@ def force_limit_record(scenario: Scenario, columns: dict) -> dict:
         ``speed_force_limit_time_s`` (the first such sample's time [s], to 12 digits; None
         if none).
     """
-    if scenario.speed.mode not in ("constant", "ramp"):
+    if scenario.speed.mode not in CONTROLLED:
         return {"speed_force_limit_N": None, "speed_force_limited": False,
                 "speed_force_limit_time_s": None}
     limit = traction_limit(scenario)

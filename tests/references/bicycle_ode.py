@@ -104,7 +104,11 @@ def body_accelerations(m, iz, a, b, tyre_block_mass, u, v, r, fx, fy, n):
 
 def speed_reference(spd, t):
     """u_0(t) [m/s] and du_0/dt [m/s^2] the speed controller follows (module docstring):
-    the initial speed held, or the speed ramp."""
+    the initial speed held, the speed ramp, or a speed table."""
+    if spd.mode == "table":  # docs/scenarios.md: linear between rows, slopes between midpoints
+        t_k, u_k = np.asarray(spd.times), np.asarray(spd.speeds)
+        slopes = np.diff(u_k) / np.diff(t_k)
+        return float(np.interp(t, t_k, u_k)), float(np.interp(t, 0.5 * (t_k[1:] + t_k[:-1]), slopes))
     if spd.mode != "ramp":
         return spd.initial, 0.0
     rise = spd.ramp_rate * max(t - spd.ramp_start, 0.0)
@@ -155,6 +159,8 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
     if spd.mode == "ramp":  # the speed ramp's corners: du_0/dt jumps
         corners = [*corners, spd.ramp_start,
                    spd.ramp_start + (spd.ramp_end_speed - spd.initial) / spd.ramp_rate]
+    if spd.mode == "table":  # the table's rows: its slope changes there
+        corners = [*corners, *spd.times]
     rhs = right_hand_side(scenario, delta)
 
     grid = np.arange(sim.sample_count) * sim.output_step
