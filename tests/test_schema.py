@@ -40,7 +40,10 @@ def test_generated_keys_match_the_dataclass(table):
                                   if f.name not in NOT_KEYS.get(table, ())])
     # so building the table directly and loading an empty [table] give the same object
     assert cls() == cls.from_file_values({})
-    assert cls().file_values() == {key.name: key.default for key in cls.KEYS}
+    expected = {key.name: key.default for key in cls.KEYS}
+    if table == "speed":  # no speed table: no file key (Speed.file_values; result metadata unchanged)
+        del expected["file"]
+    assert cls().file_values() == expected
 
 
 @pytest.mark.parametrize("shape", sorted(SHAPES))
