@@ -153,3 +153,20 @@ def test_hold_response_is_lsim():
     _, expected, _ = lsim(StateSpace(A, B, C, D), u, t, X0=-np.linalg.solve(A, B[:, 0] * u[0]))
     np.testing.assert_allclose(hold_response(A, B, C, D, u, 0.0025), expected,
                                atol=1e-8 * np.abs(expected).max())
+
+
+def test_the_multibody_fit_follows_a_logged_speed_that_varies(tmp_path):
+    """The car speeds up from 20 to 24 m/s during the sine (speed.mode = table in the ODE and,
+    from the logged speed, in the fitted model); the theory has one speed and refuses the log."""
+    from exu_bicycle.errors import LogError
+    (tmp_path / "speed.csv").write_text("time_s,speed_m_s\n0,20\n2,20\n8,24\n10,24\n")
+    car = sine_car().updated({"speed.mode": "table", "speed.file": str(tmp_path / "speed.csv"),
+                              "speed.initial": 20.0, "simulation.formulation": "one_body"})
+    log = make_log(tmp_path, car, 10.0, 11)
+    assert np.ptp(log.speed) > 3.9
+    with pytest.raises(LogError, match="the theory has one speed"):
+        fit_log(car.updated(GUESS), log)
+    base = car.updated({**GUESS, "speed.mode": "constant"})
+    fit = fit_log(base, log, model="multibody", folder=tmp_path)
+    for key, true in TRUE.items():
+        assert fit.contains(key, true), (key, fit.values, fit.half_widths)

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import LogError
 from .models import driven_scenario, multibody_prediction, theory_prediction, write_steer_table
 from .noise import noise_level
 from .parameters import DEFAULT_KEYS, fit_parameters, with_values
@@ -177,7 +178,8 @@ def fit_log(scenario, log, keys=DEFAULT_KEYS, model: str = "theory", noise: dict
         Scenario keys (``table.key``; C_f, C_r, I_z for the defaults).
     model : str
         ``theory`` or ``multibody`` (:mod:`~exu_bicycle.fit.models`); a multibody fit of a car
-        with linear tyres starts from the theory's fit.
+        with linear tyres starts from the theory's fit (unless the log's speed varies too much
+        for the theory).
     noise : dict, optional
         σ per channel [SI]; estimated where not given.
     folder : pathlib.Path
@@ -192,7 +194,10 @@ def fit_log(scenario, log, keys=DEFAULT_KEYS, model: str = "theory", noise: dict
     names = list(log.channels)
     masks = {name: np.isfinite(log.channels[name]) for name in names}
     if model == "multibody" and start is None and scenario.tyres.model == "linear":
-        start = fit_log(scenario, log, keys, "theory", noise).values
+        try:
+            start = fit_log(scenario, log, keys, "theory", noise).values
+        except LogError:  # a speed that varies: the theory has one; start from the base
+            start = None
     if model == "theory":
         base, predict = scenario, (lambda s: theory_prediction(s, log))
     else:

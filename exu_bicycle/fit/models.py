@@ -11,11 +11,13 @@ SI units, channels of :data:`~exu_bicycle.export.log_file.MEASURED`):
   solution as ``scipy.signal.lsim``, faster). It starts in the steady state of the first
   sample's steer (straight running for δ(0) = 0, a steady turn otherwise). A few milliseconds per evaluation: the model of the identifiability tests.
 - ``multibody``: the Exudyn car (:func:`exu_bicycle.simulate`) with the logged steer as a
-  ``table`` steer (a CSV written once per fit) and the speed held at the log's mean speed
-  (``speed.mode = constant``), its output read at the log's times. It starts straight.
+  ``table`` steer (a CSV written once per fit), its output read at the log's times. It starts
+  straight. The speed is held at the log's mean (``speed.mode = constant``) when it varies by
+  less than :data:`TABLE_SPREAD` of it; otherwise the controller follows the logged speed
+  (``speed.mode = table``, the samples of :func:`corner_samples`).
 
-Both hold the speed constant: a log whose speed varies by more than :data:`SPEED_SPREAD` of its
-mean is refused (:func:`log_speed`).
+The theory has one speed: a log whose speed varies by more than :data:`SPEED_SPREAD` of its
+mean is refused for it (:func:`log_speed`).
 """
 from __future__ import annotations
 
@@ -29,7 +31,10 @@ from ..theory.bicycle import state_space
 from ..theory.forced import INPUT_STEP
 
 SPEED_SPREAD = 0.05
-"""Largest (max - min) / mean of the logged speed the constant-speed models accept."""
+"""Largest (max - min) / mean of the logged speed the theory accepts."""
+
+TABLE_SPREAD = 0.01
+"""(max - min) / mean of the logged speed above which the multibody car follows it."""
 
 MULTIBODY_OUTPUT_STEP = 0.01
 """[s] the multibody run's output grid (read at the log's times by interpolation)."""
@@ -43,9 +48,10 @@ def log_speed(scenario, log) -> float:
     mean = float(np.mean(log.speed))
     spread = float(np.ptp(log.speed)) / mean if mean > 0.0 else math.inf
     if spread > SPEED_SPREAD:
-        raise LogError(f"the speed varies by {100 * spread:.1f} % of its mean; the fit holds "
-                       f"the speed constant (at most {100 * SPEED_SPREAD:g} %)",
-                       key="channel speed", value=log.source)
+        raise LogError(f"the speed varies by {100 * spread:.1f} % of its mean; the theory has "
+                       f"one speed (at most {100 * SPEED_SPREAD:g} %): fit with --model "
+                       "multibody, which follows the logged speed", key="channel speed",
+                       value=log.source)
     return mean
 
 
@@ -122,16 +128,30 @@ def write_steer_table(log, path: pathlib.Path) -> pathlib.Path:
     return path
 
 
+def _speed_keys(scenario, log, table: pathlib.Path) -> dict:
+    """The speed keys of the driven scenario: constant at the mean, or a speed table."""
+    if log.speed is None:
+        return {"speed.mode": "constant", "speed.initial": scenario.speed.initial}
+    mean = float(np.mean(log.speed))
+    if float(np.ptp(log.speed)) <= TABLE_SPREAD * mean:
+        return {"speed.mode": "constant", "speed.initial": mean}
+    rows = corner_samples(log.time, log.speed, STEER_TOLERANCE * mean)
+    path = table.with_name(table.stem + "_speed.csv")
+    lines = ["time_s,speed_m_s"] + [f"{float(log.time[i])!r},{float(log.speed[i])!r}" for i in rows]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return {"speed.mode": "table", "speed.file": str(path), "speed.initial": float(log.speed[0])}
+
+
 def driven_scenario(scenario, log, table: pathlib.Path):
-    """The base scenario driven by the log: the steer table ``table``, the constant log speed,
-    an end time that covers the log, and the fixed step schedule at the output step (a
+    """The base scenario driven by the log: the steer table ``table``, the log's speed
+    (constant, or a speed table beside ``table``), an end time that covers the log, and the fixed step schedule at the output step (a
     logged steer has a corner at every kept sample: the manoeuvre schedule would restart the
     solver at each, 3-5 times slower here; the fixed 0.01 s step is within ~0.013 deg/s of a
     tight ODE, a fifteenth of a yaw-rate gyro's noise)."""
     h = min(MULTIBODY_OUTPUT_STEP, scenario.simulation.output_step)
     end = math.ceil(log.time[-1] / h - 1e-9) * h
     return scenario.updated({"steer.shape": "table", "steer.file": str(table), "steer.start": 0.0,
-                             "speed.mode": "constant", "speed.initial": log_speed(scenario, log),
+                             **_speed_keys(scenario, log, table),
                              "simulation.output_step": h, "simulation.end_time": end,
                              "simulation.step_schedule": "fixed", "simulation.max_solver_step": h})
 
