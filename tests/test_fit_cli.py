@@ -2,7 +2,6 @@
 log has (uneven sampling, a trailing partial row, NaNs), the files, and bad logs (one line,
 exit code 2)."""
 import math
-import pathlib
 
 import numpy as np
 import pytest

@@ -9,7 +9,8 @@ SI units, channels of :data:`~exu_bicycle.export.log_file.MEASURED`):
   :data:`~exu_bicycle.theory.forced.INPUT_STEP` (a first-order hold), and
   read at the log's own times by linear interpolation (:func:`hold_response`, the same
   solution as ``scipy.signal.lsim``, faster). It starts in the steady state of the first
-  sample's steer (straight running for δ(0) = 0, a steady turn otherwise). A few milliseconds per evaluation: the model of the identifiability tests.
+  sample's steer (straight running for δ(0) = 0, a steady turn otherwise). 10-20 ms an
+  evaluation: the model of the identifiability tests.
 - ``multibody``: the Exudyn car (:func:`exu_bicycle.simulate`) with the logged steer as a
   ``table`` steer (a CSV written once per fit), its output read at the log's times. It starts
   straight. The speed is held at the log's mean (``speed.mode = constant``) when it varies by
@@ -144,10 +145,11 @@ def _speed_keys(scenario, log, table: pathlib.Path) -> dict:
 
 def driven_scenario(scenario, log, table: pathlib.Path):
     """The base scenario driven by the log: the steer table ``table``, the log's speed
-    (constant, or a speed table beside ``table``), an end time that covers the log, and the fixed step schedule at the output step (a
-    logged steer has a corner at every kept sample: the manoeuvre schedule would restart the
-    solver at each, 3-5 times slower here; the fixed 0.01 s step is within ~0.013 deg/s of a
-    tight ODE, a fifteenth of a yaw-rate gyro's noise)."""
+    (constant, or a speed table beside ``table``), an end time that covers the log, and the
+    fixed step schedule at the output step (a logged steer has a corner at every kept sample:
+    the manoeuvre schedule would restart the solver at each, 2-3 times slower here; the fixed
+    0.01 s step is within ~0.013 deg/s of a tight ODE, a fifteenth of a yaw-rate gyro's
+    noise)."""
     h = min(MULTIBODY_OUTPUT_STEP, scenario.simulation.output_step)
     end = math.ceil(log.time[-1] / h - 1e-9) * h
     return scenario.updated({"steer.shape": "table", "steer.file": str(table), "steer.start": 0.0,

@@ -8,7 +8,6 @@ is the body-frame CoG acceleration a_y = dv/dt + r u, from the ODE's own right-h
 Gaussian noise is added per channel (defaults: 0.2 deg/s on the yaw rate, 0.05 m/s^2 on a_y,
 the issue's IMU figures); the steer and speed are written without noise.
 """
-import math
 
 import numpy as np
 from scipy.integrate import solve_ivp
