@@ -66,8 +66,8 @@ EXAMPLES = {
                   ["docs/cli.md"]),
     "fit": (["fit", ROOT / "data" / "logs" / "sine_log.csv", "--scenario", SCENARIOS / "sine.toml",
              "--validate", ROOT / "data" / "logs" / "step_log.csv", *FIT_COLUMNS],
-            ("sine_log:", "  tyres.", "  vehicle.", "  noise:", "  NRMSE", "  warning:",
-             "  validate"), ["docs/fit.md", "docs/cli.md"]),
+            ("sine_log:", "  tyres.", "  vehicle.", "  noise:", "  correlation", "  NRMSE",
+             "  warning:", "  validate"), ["docs/fit.md", "docs/cli.md"]),
 }
 _TIMED = [(re.compile(r"solve \d+(\.\d+)? m?s\b"), "solve T"),
           (re.compile(r"; \d+\.\d+ s -> "), "; T -> "),

@@ -102,6 +102,9 @@ GOOD_ROWS = "\n".join(f"{0.01 * i},{0.5},{1.0 + 0.01 * i},{0.1}" for i in range(
     ("unknown unit", "time_s,steer_deg,gyro,lateral_acceleration_m_s2\n" + GOOD_ROWS,
      ("--column", "yaw_rate=gyro:furlong/s"), "unknown unit for yaw_rate"),
     ("no file", None, (), "cannot read the log"),
+    ("a key that is not the scenario's",
+     "time_s,steer_deg,yaw_rate_deg_s,lateral_acceleration_m_s2\n" + GOOD_ROWS,
+     ("--params", "vehicle.colour"), "--params = 'vehicle.colour': not a key"),
 ])
 def test_a_bad_log_is_one_line_and_exit_code_2(tmp_path, capsys, case, text, extra, says):
     code, err = _bad(tmp_path, capsys, text, extra)

@@ -71,6 +71,10 @@ def fit_lines(name: str, fit, log) -> list[str]:
         lines.append(f"  {p.key:42s} {value:10.5g} +- {half:<9.3g} {p.unit:7s} (start {p.start:g})")
     noise = ", ".join(f"{n} {s * _PRINTED[n][1]:.3g} {_PRINTED[n][0]}" for n, s in fit.noise.items())
     lines.append(f"  noise: {noise}; s^2 = {fit.residual_variance:.3f}")
+    pairs = [f"r({j + 1},{k + 1}) = {fit.correlation[j, k]:+.3f}"
+             for j in range(len(fit.parameters)) for k in range(j + 1, len(fit.parameters))]
+    if pairs:
+        lines.append(f"  correlation (the parameters in the order above): {', '.join(pairs)}")
     lines.append(f"  NRMSE fit: {_nrmse_text(fit.nrmse)}")
     lines += [f"  note: {note}" for note in log.notes]
     lines += [f"  warning: {warning}" for warning in fit.warnings]
@@ -82,16 +86,18 @@ def fit_command(args) -> int:
     from ..export.fit_files import write_fit
     from ..export.log_file import column_map, read_log
     from ..fit.estimate import fit_log, nrmse, predict_log
+    from ..fit.parameters import fit_parameters
     from ..plotting import save
     from ..plotting.fit import fit_figure
     from ..scenario import load_scenario
     scenario = load_scenario(args.scenario, args.overrides)
+    keys = [key for key in args.params.split(",") if key.strip()]
+    fit_parameters(scenario, keys)  # the keys checked before the logs are read
     columns = column_map(args.column)
     noise = _noise(args.noise, columns)
     ratio = scenario.vehicle.steering_ratio
     log = read_log(args.log, columns, ratio)
     other = read_log(args.validate, columns, ratio) if args.validate else None
-    keys = [key for key in args.params.split(",") if key.strip()]
     check_output_directory(args.out)
     name = args.log.stem
     with tempfile.TemporaryDirectory() as folder:
