@@ -71,7 +71,7 @@ def test_cause_of_walks_the_chain():
         try:
             raise KeyboardInterrupt
         except KeyboardInterrupt:
-            raise SystemError("the solver was interrupted")
+            raise SystemError("the solver was interrupted")  # noqa: B904  (the context is under test)
     except SystemError as error:
         assert isinstance(cause_of(error, KeyboardInterrupt), KeyboardInterrupt)
         assert cause_of(error, ValueError) is None

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..analysis.frequency import CHARACTERISTIC_VALUES, characteristic_values as values
 from ..parameters import Scenario
-from .bicycle import state_space, theory_stable, yaw_equation
+from .bicycle import state_space, theory_stable
 
 QUANTITIES = ("yaw_rate", "sideslip", "lateral_acceleration")
 """The responses, in the order of the frequency-response CSV."""
@@ -102,5 +102,5 @@ def characteristic_values(scenario: Scenario, speed: float | None = None) -> dic
     return values(grid, yaw[1:], lateral[1:], abs(yaw[0]))
 
 
-__all__ = ["GAIN_UNITS", "QUANTITIES", "THEORY_GRID_HZ", "characteristic_values", "frequency_response", "steady_gains",
-           "systems"]
+__all__ = ["GAIN_UNITS", "QUANTITIES", "THEORY_GRID_HZ", "characteristic_values",
+           "frequency_response", "steady_gains", "systems"]
