@@ -114,12 +114,16 @@ def body_accelerations(m, iz, a, b, tyre_block_mass, u, v, r, fx, fy, n):
 
 def speed_reference(spd, t):
     """u_0(t) [m/s] and du_0/dt [m/s^2] the speed controller follows (module docstring):
-    the initial speed held, the speed ramp, or the brake step."""
+    the initial speed held, the speed ramp, the brake step or a speed table."""
     if spd.mode == "brake":
         fall = spd.deceleration * max(t - spd.brake_start, 0.0)
         if fall >= spd.initial - spd.brake_end_speed:
             return spd.brake_end_speed, 0.0
         return spd.initial - fall, (-spd.deceleration if t >= spd.brake_start else 0.0)
+    if spd.mode == "table":  # docs/scenarios.md: linear between rows, slopes between midpoints
+        t_k, u_k = np.asarray(spd.times), np.asarray(spd.speeds)
+        slopes = np.diff(u_k) / np.diff(t_k)
+        return float(np.interp(t, t_k, u_k)), float(np.interp(t, 0.5 * (t_k[1:] + t_k[:-1]), slopes))
     if spd.mode != "ramp":
         return spd.initial, 0.0
     rise = spd.ramp_rate * max(t - spd.ramp_start, 0.0)
@@ -193,6 +197,8 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
                    spd.brake_start + (spd.initial - spd.brake_end_speed) / spd.deceleration]
     if spd.mode == "lift_off":  # the drive force jumps
         corners = [*corners, spd.lift_off_time]
+    if spd.mode == "table":  # the table's rows: its slope changes there
+        corners = [*corners, *spd.times]
     rhs = right_hand_side(scenario, delta, lags)
     lagged = [axle for axle, length in zip(("front", "rear"), lags) if length > 0.0]
 
