@@ -76,8 +76,8 @@ def test_the_lifted_off_car_coasts_on_the_closed_form():
 def test_the_multibody_turn_and_the_varying_speed_theory_agree_on_linear_tyres(stem):
     """Two implementations of the same equations (linear tyres, the speed law): the Exudyn
     three-block model and the theory's RK4 of the linear bicycle at the varying speed. Measured
-    0.0018 °/s and 0.0021 m/s (the model's controller does not get the front pull in these
-    modes, the theory's does: 0.0024 m/s on the circle); test 0.05 °/s, 0.05 m/s."""
+    0.0029 °/s and 0.0017 m/s (braking), 0.0028 °/s and 0.0003 m/s (lift-off); test 0.05 °/s,
+    0.05 m/s (the model's step-size bar)."""
     scenario = exu_bicycle.load_scenario(SCENARIOS / f"{stem}.toml", {"tyres.model": "linear"})
     multibody, theory = exu_bicycle.simulate(scenario), linear_theory(scenario)
     assert np.abs(multibody["yaw_rate_deg_s"] - theory["yaw_rate_deg_s"]).max() < 0.05

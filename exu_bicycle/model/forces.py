@@ -35,7 +35,7 @@ from collections.abc import Callable
 
 from ..mathops import interp_bisection
 from ..parameters import Scenario
-from ..physics.speed_control import longitudinal_force, traction_limit
+from ..physics.speed_control import CONTROLLED_MODES, longitudinal_force, traction_limit
 from ..physics.tyres import (axle_velocity, lateral_force, relaxation_lengths, slip_angle,
                              slope_at_zero)
 from .engine import exu
@@ -154,7 +154,7 @@ def user_functions(scenario: Scenario, laws: dict[str, AxleLaw], ops,
     def steer_offset(mbs, t, itemNumber, lOffset):
         return steer_at(t)
 
-    held = speed.mode in ("constant", "ramp")  # the drive holds the front tyre's pull
+    held = speed.mode in CONTROLLED_MODES  # the controller holds the front tyre's pull
 
     def tyre(law):
         if law.states:
@@ -252,7 +252,7 @@ def body_forces(scenario: Scenario, laws: dict[str, AxleLaw], ops, command=None)
     mass, a, b = vehicle.mass, vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
     limit = traction_limit(scenario)
     front, rear = laws["front"], laws["rear"]
-    pulled = speed.mode in ("constant", "ramp")
+    pulled = speed.mode in CONTROLLED_MODES
 
     def forces(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
                stiffness, damping, rotJ0, rotJ1, offset):

@@ -63,10 +63,9 @@ outside them, its slope fed forward as the ramp's is:
 
 (the feedforward interpolates the segments' slopes between their midpoints: the staircase of
 the exact slopes, smoothed over each segment; the feedback k_u takes the rest). The car starts
-at ``initial``: set it to the table's first speed. The model's front-tyre pull F_yf sin δ
-(the ``front_pull`` argument) is passed by the model in modes constant and ramp; in mode table
-the feedback alone takes it (a speed error of F_yf sin δ / (m k_u), 0.005 m/s for 90 N on
-906 kg).
+at ``initial``: set it to the table's first speed. In every controlled mode
+(:data:`CONTROLLED_MODES`) the model passes the front tyre's pull F_yf sin δ (the
+``front_pull`` argument), so the controller holds it as well.
 
 The tyres are the car's only contact with the road: whatever
 drives or brakes it goes through them, and a tyre transmits at most μ times its load

@@ -32,9 +32,8 @@ transmit more (k = 20 1/s as docs/scenarios.md states). The speed ramp (docs/sce
 u_end - u_i) with du_0/dt fed forward: F_x = M (du_0/dt + k (u_0 - u) - r v - c r^2) +
 F_yf sin(delta), clipped the same way. The brake step (mode brake, docs/scenarios.md) is the
 same controller on u_0(t) = u_i - min(d max(t - t_b, 0), u_i - u_e) with -d fed forward; mode
-lift_off holds u_i until t_l, then F_x = -F_c - c_a u |u|. In brake and lift_off the model
-passes the controller no front pull (model/forces.py adds F_yf sin(delta) in constant and ramp
-only), and neither does this reference, so both solve the same equations.
+lift_off holds u_i until t_l, then F_x = -F_c - c_a u |u|. Every mode with the controller
+(constant, ramp, brake, lift_off before t_l, table) adds the front pull F_yf sin(delta).
 With relaxation lengths (sigma_f, sigma_r) > 0 (``lags``) each such axle carries one more state,
 its lagged slip angle alpha', and the force is the tyre law at alpha' instead of alpha:
 
@@ -142,7 +141,7 @@ def right_hand_side(scenario, delta, lags=(0.0, 0.0)):
     m_t = veh.tyre_block_mass
     big_m, c = m + 2.0 * m_t, m_t * (a - b) / (m + 2.0 * m_t)  # for the constant-speed force
     drive = spd.mode == "drive"
-    pulled = spd.mode in ("constant", "ramp")  # as the model (module docstring)
+    pulled = spd.mode in ("constant", "ramp", "brake", "lift_off", "table")  # the controller
     traction = scenario.tyres.friction_coefficient * m * G  # mu m g, m the body mass
 
     lagged = [i for i in (0, 1) if lags[i] > 0.0]
