@@ -47,9 +47,9 @@ def frequency_command(args) -> int:
         _check_stepped(scenario, frequencies, args)
     check_output_directory(args.out)
     if scenario.speed.mode != "constant":
-        print("exu-bicycle: note: speed.mode is drive: the theory runs at speed.initial, the "
-              "multibody car at its drive speed; add --set speed.mode=constant to compare like "
-              "with like", file=sys.stderr)
+        print(f"exu-bicycle: note: speed.mode is {scenario.speed.mode}: the theory runs at "
+              "speed.initial, the multibody car at the speed its mode gives; add --set "
+              "speed.mode=constant to compare like with like", file=sys.stderr)
     progress = not args.quiet and sys.stderr.isatty()
     with OutputSet(frequency_files(scenario.name, args.out)):  # checked now, in place together
         if args.method == "stepped":
