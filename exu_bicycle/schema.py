@@ -94,6 +94,24 @@ class Key:
             raise ScenarioError(f"expected {self.allowed()}", key=dotted, value=tidy(value))
 
 
+
+class PathKey(Key):
+    """A key whose value is the path of a file (text), not a number or a word from a list.
+
+    A subclass says what the file is (:attr:`ALLOWED`, for the message) and whether the key
+    may be empty (:attr:`OPTIONAL`: no file)."""
+
+    ALLOWED: ClassVar[str] = "a path to a file"
+    OPTIONAL: ClassVar[bool] = True
+
+    def allowed(self) -> str:
+        return self.ALLOWED
+
+    def check(self, table: str, si_value: Any) -> None:
+        if not isinstance(si_value, str) or not (self.OPTIONAL or si_value.strip()):
+            raise ScenarioError(f"expected {self.allowed()}", key=f"{table}.{self.name}",
+                                value=si_value)
+
 def tidy(value: float) -> float:
     """A value without the last-digit noise of unit conversion or i * h (5.0200000000000005
     -> 5.02): 12 significant digits."""

@@ -29,12 +29,12 @@ import functools
 import math
 import pathlib
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
 from ..errors import ScenarioError
-from ..schema import Key, key_field, keys_from_fields, not_a_key, tidy
+from ..schema import PathKey, key_field, keys_from_fields, not_a_key, tidy
 from .base import ClosedLoop
 from .pairs_file import PairsFile, read_pairs
 
@@ -190,16 +190,10 @@ class PolylinePath:
         return np.column_stack([self.x, self.y])
 
 
-class PathFileKey(Key):
+class PathFileKey(PathKey):
     """The ``file`` key of a path: a CSV path (text), or empty when ``radius`` is given."""
 
-    def allowed(self) -> str:
-        return "a path to a CSV file with columns x_m, y_m (or \"\" with radius)"
-
-    def check(self, table: str, si_value: Any) -> None:
-        if not isinstance(si_value, str):
-            raise ScenarioError(f"expected {self.allowed()}", key=f"{table}.{self.name}",
-                                value=si_value)
+    ALLOWED = "a path to a CSV file with columns x_m, y_m (or \"\" with radius)"
 
 
 def _path_row(x: float, y: float, xs: list, ys: list) -> str | None:

@@ -18,11 +18,11 @@ from __future__ import annotations
 import math
 import pathlib
 from dataclasses import dataclass, replace
-from typing import Any, ClassVar
+from typing import ClassVar
 
 from ..errors import ScenarioError
 from ..mathops import NUMPY
-from ..schema import Key, key_field, keys_from_fields, not_a_key
+from ..schema import PathKey, key_field, keys_from_fields, not_a_key
 from .base import OpenLoop
 from .pairs_file import PairsFile, read_pairs
 
@@ -30,16 +30,11 @@ MAX_ROWS = 100_000
 MAX_BYTES = 8 * 1024 * 1024
 
 
-class PathKey(Key):
-    """A key whose value is a path (text), not a number or a word from a list."""
+class SteerTableKey(PathKey):
+    """The steer table's ``file`` key: a CSV path, never empty."""
 
-    def allowed(self) -> str:
-        return "a path to a CSV file with columns time_s, steer_deg"
-
-    def check(self, table: str, si_value: Any) -> None:
-        if not isinstance(si_value, str) or not si_value.strip():
-            raise ScenarioError(f"expected {self.allowed()}", key=f"{table}.{self.name}",
-                                value=si_value)
+    ALLOWED = "a path to a CSV file with columns time_s, steer_deg"
+    OPTIONAL = False
 
 
 def _table_row(t: float, d: float, times: list, angles: list) -> str | None:
@@ -78,7 +73,7 @@ class Table(OpenLoop):
     """
 
     file: str = key_field("steer.csv", "", "CSV of time_s, steer_deg (relative to the scenario "
-                          "file; times from start)", choices=(), kind=PathKey)
+                          "file; times from start)", choices=(), kind=SteerTableKey)
     times: tuple = not_a_key((), compare=False, repr=False)
     angles: tuple = not_a_key((), compare=False, repr=False)
 

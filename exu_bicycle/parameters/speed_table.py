@@ -10,26 +10,19 @@ the scenario file.
 """
 from __future__ import annotations
 
-from typing import Any
 
 from ..errors import ScenarioError
 from ..manoeuvres.pairs_file import PairsFile, read_pairs
-from ..schema import Key
+from ..schema import PathKey
 
 MAX_ROWS = 100_000
 MAX_BYTES = 8 * 1024 * 1024
 
 
-class FileKey(Key):
-    """A key whose value is a path (text; empty: no file)."""
+class FileKey(PathKey):
+    """The speed table's ``file`` key: a CSV path (text; empty: no table)."""
 
-    def allowed(self) -> str:
-        return "a path to a CSV file with columns time_s, speed_m_s (or empty)"
-
-    def check(self, table: str, si_value: Any) -> None:
-        if not isinstance(si_value, str):
-            raise ScenarioError(f"expected {self.allowed()}", key=f"{table}.{self.name}",
-                                value=si_value)
+    ALLOWED = "a path to a CSV file with columns time_s, speed_m_s (or empty)"
 
 
 def _row(t: float, u: float, times: list, speeds: list) -> str | None:

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from ..errors import ScenarioError
-from ..schema import DEG, Key, KeyTable, key_field, keys_from_fields, not_a_key
+from ..schema import DEG, Key, KeyTable, PathKey, key_field, keys_from_fields, not_a_key
 from ..tyre_files import RELAXATION_KEYS, TyreFile, TyreFileError, read_tir
 
 FROM_FILE = "file"
@@ -27,16 +27,10 @@ MAX_RELAXATION_LENGTH = 5.0
 """Largest relaxation length accepted [m] (a car tyre's is 0.3-0.5 m, a truck tyre's ~1 m)."""
 
 
-class TyreFileKey(Key):
+class TyreFileKey(PathKey):
     """A key whose value is the path of a ``.tir`` file (text; "" when the model is not tir)."""
 
-    def allowed(self) -> str:
-        return "a path to a .tir tyre property file (relative to the scenario file)"
-
-    def check(self, table: str, si_value: Any) -> None:
-        if not isinstance(si_value, str):
-            raise ScenarioError(f"expected {self.allowed()}", key=f"{table}.{self.name}",
-                                value=si_value)
+    ALLOWED = "a path to a .tir tyre property file (relative to the scenario file)"
 
 
 class RelaxationKey(Key):
