@@ -11,12 +11,10 @@ from __future__ import annotations
 
 import math
 
-from ..analysis.manoeuvre_metrics import measure
 from ..errors import ScenarioError
 from ..manoeuvres.fishhook import STEERING_WHEEL_RATE_DEG_S
 from ..parameters import Scenario
-from ..simulate import simulate
-from .fmvss126 import START_S, procedure_scenarios
+from .fmvss126 import START_S, procedure_scenarios, reference_angle
 
 MULTIPLE_OF_REFERENCE = 6.5
 """NHTSA's fishhook amplitude in multiples of the 0.3 g angle."""
@@ -32,11 +30,7 @@ def fishhook_scenario(scenario: Scenario, speed_kmh: float = SPEED_KMH) -> tuple
     6.5 times it, 720 °/s / ``vehicle.steering_ratio``, 250 ms dwell, 3 s hold, constant speed.
     """
     ramp, _ = procedure_scenarios(scenario, speed_kmh)
-    reference = measure(ramp.steer, simulate(ramp))["steer_at_0_3g_deg"]
-    if not math.isfinite(reference) or reference <= 0.0:
-        raise ScenarioError("the slowly increasing steer did not reach 0.375 g before the end of "
-                            "its ramp (or the car spun): no reference angle A", key="scenario",
-                            value=scenario.name)
+    reference = reference_angle(ramp)
     amplitude = MULTIPLE_OF_REFERENCE * reference
     ratio = scenario.vehicle.steering_ratio
     if amplitude > 45.0:

@@ -131,16 +131,24 @@ COLUMNS = ["amplitude_steering_wheel_deg", "amplitude_road_wheel_deg", "multiple
 5A, where the standard does not ask for it."""
 
 
+def reference_angle(ramp: Scenario) -> float:
+    """The road-wheel angle [deg] at which the slowly increasing steer ``ramp`` (of
+    :func:`procedure_scenarios`) reaches 0.3 g (S7.6: the A of the sine with dwell and of the
+    fishhook, at the road wheels); ScenarioError when the run never gets there."""
+    reference = measure(ramp.steer, simulate(ramp))["steer_at_0_3g_deg"]
+    if not math.isfinite(reference) or reference <= 0.0:
+        raise ScenarioError("the slowly increasing steer did not reach 0.375 g before the end of "
+                            "its ramp (or the car spun): no reference angle A", key="scenario",
+                            value=ramp.name)
+    return reference
+
+
 def run_procedure(scenario: Scenario, out: pathlib.Path, executor=None, workers: int = 1,
                   speed_kmh: float = SPEED_KMH, progress: bool = False) -> Procedure:
     """Run the slowly increasing steer, then the series, through the sweep engine."""
     from ..sweeps.run import run_sweep
     ramp, dwell = procedure_scenarios(scenario, speed_kmh)
-    reference = measure(ramp.steer, simulate(ramp))["steer_at_0_3g_deg"]
-    if not math.isfinite(reference) or reference <= 0.0:
-        raise ScenarioError("the slowly increasing steer did not reach 0.375 g before the end of "
-                            "its ramp (or the car spun): no reference angle A", key="scenario",
-                            value=scenario.name)
+    reference = reference_angle(ramp)
     ratio = scenario.vehicle.steering_ratio
     reference_sw = reference * ratio
     series = amplitude_series(reference_sw)
