@@ -16,10 +16,10 @@ TABLES = {name: cls for name, cls in Scenario.tables().items() if name != "steer
 
 NOT_KEYS = {"table": ("times", "angles"), "path": ("start", "points"), "straight_stop": ("angle",),
             "lane_change": ("start", "radius", "file", "points"),
-            "tyres": ("front_tyre", "rear_tyre")}
+            "tyres": ("front_tyre", "rear_tyre"), "speed": ("times", "speeds")}
 """The fields no scenario file sets: the rows read from the steer or path file, the path's
 start (the driver follows it from t = 0), the lane change's path (built from the car), the
-tyre property files as read."""
+tyre property files as read, the speed table's rows."""
 
 
 def _check_generated(name, cls, fields):
@@ -40,7 +40,10 @@ def test_generated_keys_match_the_dataclass(table):
                                   if f.name not in NOT_KEYS.get(table, ())])
     # so building the table directly and loading an empty [table] give the same object
     assert cls() == cls.from_file_values({})
-    assert cls().file_values() == {key.name: key.default for key in cls.KEYS}
+    expected = {key.name: key.default for key in cls.KEYS}
+    if table == "speed":  # no speed table: no file key (Speed.file_values; result metadata unchanged)
+        del expected["file"]
+    assert cls().file_values() == expected
 
 
 @pytest.mark.parametrize("shape", sorted(SHAPES))

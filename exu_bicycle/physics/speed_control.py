@@ -53,6 +53,20 @@ force F_c (``coast_force``: engine braking, rolling resistance) and aerodynamic 
 with c_a = ``coast_drag_coefficient``; the tyres' own drag (the front force's component
 F_yf sin δ against the motion) acts through the tyre block, as in every mode.
 
+``table``: the same controller and bound following the speed of a table (t_k, u_k)
+(``speed.file``, :mod:`exu_bicycle.parameters.speed_table`), linear between rows and held
+outside them, its slope fed forward as the ramp's is:
+
+.. math:: u_0(t) = \\operatorname{interp}(t;\\ t_k, u_k), \\qquad
+          \\dot u_0(t) ≈ \\operatorname{interp}(t;\\ \\bar t_k, s_k), \\quad
+          s_k = \\frac{u_{k+1} - u_k}{t_{k+1} - t_k}, \\ \\bar t_k = \\frac{t_k + t_{k+1}}{2}
+
+(the feedforward interpolates the segments' slopes between their midpoints: the staircase of
+the exact slopes, smoothed over each segment; the feedback k_u takes the rest). The car starts
+at ``initial``: set it to the table's first speed. In every controlled mode
+(:data:`CONTROLLED_MODES`) the model passes the front tyre's pull F_yf sin δ (the
+``front_pull`` argument), so the controller holds it as well.
+
 The tyres are the car's only contact with the road: whatever
 drives or brakes it goes through them, and a tyre transmits at most μ times its load
 (Coulomb friction: the same μ F_z that is the Magic Formula's peak, :mod:`.tyres`), μ m g
@@ -77,8 +91,9 @@ from ..schema import GRAVITY, tidy
 SPEED_GAIN = 20.0
 """k_u [1/s] of the constant-speed controller: a 0.05 s time constant for drift."""
 
-CONTROLLED_MODES = ("constant", "ramp", "brake", "lift_off")
-"""The modes in which the speed controller acts (in ``lift_off`` until ``lift_off_time``)."""
+CONTROLLED_MODES = ("constant", "ramp", "brake", "lift_off", "table")
+"""The modes in which the bounded speed controller acts (in ``lift_off`` until
+``lift_off_time``; ``drive`` is a prescribed force)."""
 
 
 def traction_limit(scenario: Scenario) -> float:
@@ -108,6 +123,8 @@ def reference_speed(speed: Speed, t, ops=NUMPY):
         fall = ops.minimum(speed.deceleration * ops.maximum(t - speed.brake_start, 0.0),
                            speed.initial - speed.brake_end_speed)
         return speed.initial - fall
+    if speed.mode == "table":
+        return ops.interp(t, speed.times, speed.speeds)
     if speed.mode != "ramp":
         return speed.initial + 0.0 * t
     rise = ops.minimum(speed.ramp_rate * ops.maximum(t - speed.ramp_start, 0.0),
@@ -131,21 +148,36 @@ def speed_breakpoints(speed: Speed) -> tuple[float, ...]:
         return (speed.brake_start, speed.brake_end)
     if speed.mode == "lift_off":
         return (speed.lift_off_time,)
+    if speed.mode == "table":
+        return tuple(speed.times)
     return (speed.ramp_start, speed.ramp_end) if speed.mode == "ramp" else ()
 
 
 def reference_acceleration(speed: Speed, t, ops=NUMPY):
-    """du_0/dt [m/s^2]: ``ramp_rate`` while the ramp rises (t_0 < t < its end), -``deceleration``
-    while the brake step lasts (t_b <= t < its end), else 0."""
+    """du_0/dt [m/s^2]: ``ramp_rate`` while the ramp rises (t_0 < t < its end),
+    -``deceleration`` while the brake step lasts (t_b <= t < its end), else 0; in mode
+    ``table`` the segments' slopes interpolated between their midpoints (module docstring)."""
     if speed.mode == "brake":
         # on from t_b itself (t >= t_b): a solver step that starts at the brake instant sees
         # the deceleration at its first stage, as it sees the held speed after t_e
         falling = ops.where(t < speed.brake_end, -speed.deceleration + 0.0 * t, 0.0 * t)
         return ops.where(t < speed.brake_start, 0.0 * t, falling)
+    if speed.mode == "table":
+        mids, slopes = table_slopes(speed)
+        return ops.interp(t, mids, slopes)
     if speed.mode != "ramp":
         return 0.0 * t
     rising = ops.where(t < speed.ramp_end, speed.ramp_rate + 0.0 * t, 0.0 * t)
     return ops.where(t > speed.ramp_start, rising, 0.0 * t)
+
+
+def table_slopes(speed: Speed) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The speed table's segment midpoints [s] and slopes [m/s^2] (module docstring); one
+    segment's slope is held before and after it."""
+    t, u = speed.times, speed.speeds
+    mids = tuple(0.5 * (t[k] + t[k + 1]) for k in range(len(t) - 1))
+    slopes = tuple((u[k + 1] - u[k]) / (t[k + 1] - t[k]) for k in range(len(t) - 1))
+    return mids, slopes
 
 
 def speed_demand(speed: Speed, mass: float, forward_speed, lateral_speed, yaw_rate,
