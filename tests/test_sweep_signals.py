@@ -26,8 +26,9 @@ START_TIMEOUT_S = 120  # first finished chunk, on a loaded 2-core machine
 STOP_TIMEOUT_S = 60  # the command's exit after SIGTERM / SIGINT
 
 
-def _command(out, workers):
-    return [sys.executable, "-m", "exu_bicycle", "sweep", *map(str, ARGS), "--workers", str(workers),
+def _command(out, workers, points=POINTS):
+    args = [str(arg).replace(f":{POINTS}", f":{points}") for arg in ARGS]
+    return [sys.executable, "-m", "exu_bicycle", "sweep", *args, "--workers", str(workers),
             "--out", str(out)]
 
 
@@ -156,6 +157,8 @@ def test_a_signal_that_comes_back_from_exudyn_as_another_error_still_stops_the_s
 #: 0.5 s under load) is no program's to handle, so each delay counts from when the process
 #: catches SIGTERM (which Python itself never does).
 DELAYS_S = [0.0, 0.02, 0.1, 0.25, 0.5, 0.8, 1.2, 1.7, 2.3, 3.0, 4.0, 5.0]
+LONG_POINTS = 5 * POINTS
+"""The sweep the signals are sent to: longer than the last delay (its points are never all run)."""
 
 
 def _catches_sigterm(pid) -> bool:
@@ -199,7 +202,8 @@ def test_a_signal_at_any_moment_gives_the_exit_code_and_one_line(tmp_path):
     for number, delay in enumerate(DELAYS_S):
         sig = (signal.SIGINT, signal.SIGTERM)[number % 2]
         out = tmp_path / f"run{number}"
-        process = subprocess.Popen(_command(out, 2), cwd=ROOT, stdout=subprocess.PIPE,
+        # still running at the last delay on an idle machine (600 points took under 4 s)
+        process = subprocess.Popen(_command(out, 2, LONG_POINTS), cwd=ROOT, stdout=subprocess.PIPE,
                                    stderr=subprocess.PIPE, text=True)
         deadline = time.monotonic() + START_TIMEOUT_S
         while not _catches_sigterm(process.pid):
