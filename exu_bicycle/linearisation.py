@@ -12,12 +12,10 @@
 The method, the speed controller's pole and why the ground frame is wrong about a turn:
 docs/modes.md. Exudyn is imported (by :mod:`exu_bicycle.model`) when a model is built. The
 straight-running modes of a model (:func:`straight_running_of`, the sweep's mode row) use
-:func:`linearised_at_start`: Exudyn's matrices, the constraint nullspace by numpy's SVD.
+:func:`exu_bicycle.model.linearise`: Exudyn's matrices, the constraint nullspace by numpy's SVD.
 """
 from __future__ import annotations
 
-import contextlib
-import io
 import math
 from dataclasses import dataclass, replace
 
@@ -102,94 +100,6 @@ def straight_running(scenario: Scenario, speed: float | None = None) -> Linearis
     return _modes(linearise(model, "initial", 0.0), model.scenario)
 
 
-def linearised_at_start(model):
-    """:func:`exu_bicycle.model.linearise` of ``model`` at its initial state and t = 0, with the
-    constraint nullspace from numpy's SVD instead of scipy's.
-
-    Exudyn's ``ComputeLinearizedSystem(projectIntoConstraintNullspace=True)`` takes the
-    nullspace N of the joints' Jacobian C (∂g/∂q, 6 × 9) from ``scipy.linalg.svd``: the
-    rows of Uᵀ past the nonzero singular values (> 1e-12) of C = U Σ Vᵀ, and projects
-    M_z = N M Nᵀ (the same for K and D). Importing ``scipy.linalg`` costs a sweep worker
-    0.3-0.5 s (its array-API shim imports ``numpy.f2py``); numpy's ``linalg.svd`` is the same
-    LAPACK routine (gesdd) and gives the same matrices to the last bit (tests/test_modes.py
-    compares them with Exudyn's own function). Here the same calls of Exudyn's static solver
-    (mass matrix, the ODE2 Jacobians by position and velocity, the constraint Jacobian)
-    are made and N from ``numpy.linalg.svd``; the model's initial values, current state and
-    time and the static solver's start time are as before afterwards.
-
-    The body's coordinates (and the lag rotors' yaws, as φ = ψ + α') are taken from z as
-    :func:`exu_bicycle.model.linearise` takes them.
-
-    Returns
-    -------
-    exu_bicycle.model.Linearisation
-    """
-    from .model.engine import exu
-    from .model.linear import Linearisation, _rotor_yaws
-    mbs, configuration = model.mbs, exu.ConfigurationType
-    initial = mbs.systemData.GetSystemState(configuration.Initial)
-    current = mbs.systemData.GetSystemState(configuration.Current)  # the solver resets it
-    current_time = mbs.systemData.GetTime(configuration.Current)
-    statics = model.settings.staticSolver
-    start = statics.loadStepStart
-    try:
-        statics.loadStepStart = 0.0
-        with contextlib.redirect_stdout(io.StringIO()):  # as model.linear: Exudyn's messages
-            mass, stiffness, damping, nullspace = _projected_matrices(exu, mbs, model.settings)
-    finally:
-        statics.loadStepStart = start
-        mbs.systemData.SetSystemState(initial, configuration.Initial)
-        mbs.systemData.SetSystemState(current, configuration.Current)
-        mbs.systemData.SetTime(current_time, configuration.Current)
-    node = mbs.GetObject(model.parts["body"])["nodeNumber"]
-    body = list(mbs.systemData.GetNodeLTGODE2(node))
-    rotors, yaws = _rotor_yaws(model)
-    to_body = np.linalg.inv(nullspace[:, body + yaws])  # N_b^-1: z in the body's own coordinates
-    if yaws:  # as model.linear: phi = psi_block + alpha', delta phi = delta psi + delta alpha'
-        lagged = np.eye(3 + len(yaws))
-        lagged[3:, 2] = 1.0
-        to_body = lagged.T @ to_body
-    reference = np.asarray(mbs.GetNode(node)["referenceCoordinates"], dtype=float)
-    return Linearisation(time=0.0, mass=to_body @ mass @ to_body.T,
-                         stiffness=to_body @ stiffness @ to_body.T,
-                         damping=to_body @ damping @ to_body.T,
-                         position=reference + np.asarray(initial[0], dtype=float)[body],
-                         velocity=np.asarray(initial[1], dtype=float)[body],
-                         lags=tuple(name[len("lag_"):] for name in rotors))
-
-
-def _projected_matrices(exu, mbs, settings):
-    """M, K, D in the constraint nullspace and N (identity without joints) at the model's
-    initial values and the static solver's start time: the steps of Exudyn 1.13's
-    ``exudyn.solver.ComputeLinearizedSystem`` (``projectIntoConstraintNullspace=True``,
-    ``returnConstraintNullspace=True``) with ``numpy.linalg.svd``."""
-    from exudyn.solver import DeactivateWritingOfSolvers, RestoreSimulationSettings
-    store = DeactivateWritingOfSolvers(settings)
-    solver = exu.MainSolverStatic()
-    solver.InitializeSolver(mbs, settings)
-    n2, n1, constraints = solver.GetODE2size(), solver.GetODE1size(), solver.GetAEsize()
-    solver.ComputeMassMatrix(mbs)
-    mass = solver.GetSystemMassMatrix()[0:n2, 0:n2]
-    solver.ComputeJacobianODE2RHS(mbs, scalarFactor_ODE2=-1, scalarFactor_ODE2_t=0,
-                                  scalarFactor_ODE1=0)
-    if constraints:
-        solver.ComputeJacobianAE(mbs, scalarFactor_ODE2=1.0, scalarFactor_ODE2_t=0.0,
-                                 scalarFactor_ODE1=0.0, velocityLevel=False)
-    jacobian = solver.GetSystemJacobian()
-    stiffness = jacobian[0:n2, 0:n2]
-    solver.ComputeJacobianODE2RHS(mbs, scalarFactor_ODE2=0, scalarFactor_ODE2_t=-1,
-                                  scalarFactor_ODE1=0)
-    damping = solver.GetSystemJacobian()[0:n2, 0:n2]
-    solver.FinalizeSolver(mbs, settings)
-    RestoreSimulationSettings(settings, store)
-    if not constraints:  # the one-body formulation: the coordinates are the body's
-        return mass, stiffness, damping, np.eye(n2)
-    U, singular, _ = np.linalg.svd(jacobian[0:n2, n2 + n1:])
-    nullspace = U[:, int((abs(singular) > 1e-12).sum()):].T
-    return (nullspace @ mass @ nullspace.T, nullspace @ stiffness @ nullspace.T,
-            nullspace @ damping @ nullspace.T, nullspace)
-
-
 def straight_running_of(model) -> Linearised | None:
     """:func:`straight_running` of a scenario from the model of its own run, without a second
     build: Exudyn's linearisation of ``model`` (:func:`exu_bicycle.model.build.build_model` of the
@@ -202,10 +112,11 @@ def straight_running_of(model) -> Linearised | None:
     steer at t = 0 is not 0 (a table or path that starts turned): build the straight model
     then (:func:`straight_running`).
     """
+    from .model import linearise
     from .model.driver import closed_loop
     if not closed_loop(model.scenario) and float(model.scenario.steer.steer_angle(0.0)) != 0.0:
         return None  # closed loop: the driver's command is 0 until its first step
-    return _modes(linearised_at_start(model), model.scenario)
+    return _modes(linearise(model), model.scenario)
 
 
 def steady_turn(scenario: Scenario, steer_deg: float, settle_time: float = SETTLE_TIME) -> Linearised:
@@ -269,5 +180,5 @@ def theory_locus(scenario, low: float, high: float, samples: int = THEORY_LOCUS_
     return {"speed_m_s": speeds, "lateral_1": poles[:, 0], "lateral_2": poles[:, 1]}
 
 
-__all__ = ["Linearised", "SETTLE_TIME", "linearised_at_start", "STEER_RAMP", "THEORY_LOCUS_SAMPLES", "steady_turn",
+__all__ = ["Linearised", "SETTLE_TIME", "STEER_RAMP", "THEORY_LOCUS_SAMPLES", "steady_turn",
            "straight_running", "straight_running_of", "theory_locus", "theory_modes"]

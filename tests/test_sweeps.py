@@ -581,13 +581,24 @@ def test_the_own_models_linearisation_holds_for_tables_drivers_and_the_study_tyr
       for formulation in ("three_block", "one_body")],
     # the tyre lag's rotors (three-block only: the one-body model refuses a lag)
     ({"tyres.relaxation_length_front": 0.45, "tyres.relaxation_length_rear": 0.6}, "three_block")])
-def test_the_numpy_linearisation_is_exudyns_to_the_last_bit(base, overrides, formulation):
-    # the mode row's nullspace by numpy's SVD (no scipy.linalg in a worker) against Exudyn's
-    # ComputeLinearizedSystem, whose SVD is scipy's
-    from exu_bicycle.linearisation import linearised_at_start
-    from exu_bicycle.model import build_model, linearise
+def test_the_numpy_linearisation_is_exudyns_to_the_last_bit(base, overrides, formulation,
+                                                          monkeypatch):
+    # the linearisation's nullspace by numpy's SVD (no scipy.linalg in a worker) against
+    # Exudyn's own ComputeLinearizedSystem, whose SVD is scipy's
+    from exu_bicycle.model import build_model, linear, linearise
+
+    def exudyns_function(mbs, settings):
+        matrices = mbs.ComputeLinearizedSystem(settings, projectIntoConstraintNullspace=True,
+                                               returnConstraintNullspace=True)
+        if len(matrices) == 3:  # no joints: Exudyn returns no nullspace
+            return (*matrices, np.eye(mbs.systemData.ODE2Size()))
+        mass, stiffness, damping, _, nullspace = matrices
+        return mass, stiffness, damping, nullspace
+
     model = build_model(base.updated({**overrides, "simulation.formulation": formulation}))
-    mine, exudyns = linearised_at_start(model), linearise(model, "initial", 0.0)
+    mine = linearise(model, "initial", 0.0)
+    monkeypatch.setattr(linear, "_projected_matrices", exudyns_function)
+    exudyns = linearise(model, "initial", 0.0)
     for name in ("mass", "stiffness", "damping", "position", "velocity"):
         assert np.array_equal(getattr(mine, name), getattr(exudyns, name)), name
     assert mine.time == exudyns.time == 0.0 and mine.lags == exudyns.lags

@@ -1,6 +1,6 @@
-"""Exudyn's linearisation of the assembled model (``mbs.ComputeLinearizedSystem``) at a state
-and time, in the body's planar coordinates (:func:`linearise`). The modes from it:
-:mod:`exu_bicycle.linearisation`."""
+"""Exudyn's linearisation of the assembled model (the steps of ``mbs.ComputeLinearizedSystem``,
+with numpy's SVD) at a state and time, in the body's planar coordinates (:func:`linearise`).
+The modes from it: :mod:`exu_bicycle.linearisation`."""
 from __future__ import annotations
 
 import contextlib
@@ -128,12 +128,8 @@ def _nullspace_matrices(model, chosen, time: float):
     try:
         mbs.systemData.SetSystemState(chosen, configuration.Initial)
         statics.loadStepStart = float(time)
-        with contextlib.redirect_stdout(io.StringIO()):
-            matrices = mbs.ComputeLinearizedSystem(
-                model.settings, projectIntoConstraintNullspace=True, returnConstraintNullspace=True)
-        if len(matrices) == 3:  # no joints (the one-body formulation): the coordinates are z
-            matrices = (*matrices, None, np.eye(mbs.systemData.ODE2Size()))
-        mass, stiffness, damping, _, nullspace = matrices
+        with contextlib.redirect_stdout(io.StringIO()):  # Exudyn's messages
+            mass, stiffness, damping, nullspace = _projected_matrices(mbs, model.settings)
     finally:
         statics.loadStepStart = start
         mbs.systemData.SetSystemState(initial, configuration.Initial)
@@ -155,3 +151,42 @@ def _state_and_time(mbs, state, time):
     if time is None:
         time = 0.0 if state == "initial" else mbs.systemData.GetTime(configuration.Current)
     return chosen, time
+
+
+def _projected_matrices(mbs, settings):
+    """M, K, D in the constraint nullspace and N (identity without joints) at the model's
+    initial values and the static solver's start time: the steps of Exudyn 1.13's
+    ``exudyn.solver.ComputeLinearizedSystem`` (``projectIntoConstraintNullspace=True``,
+    ``returnConstraintNullspace=True``) with ``numpy.linalg.svd`` instead of scipy's.
+
+    Exudyn's function takes the nullspace of the joints' Jacobian C (∂g/∂q, 6 × 9) from
+    ``scipy.linalg.svd``: the rows of Uᵀ past the nonzero singular values (> 1e-12) of
+    C = U Σ Vᵀ, and projects M_z = N M Nᵀ (the same for K and D). Importing ``scipy.linalg``
+    costs a sweep worker 0.3-0.5 s (its array-API shim imports ``numpy.f2py``); numpy's
+    ``linalg.svd`` is the same LAPACK routine (gesdd) and gives the same matrices to the last
+    bit (tests/test_sweeps.py compares them with Exudyn's own function)."""
+    from exudyn.solver import DeactivateWritingOfSolvers, RestoreSimulationSettings
+    store = DeactivateWritingOfSolvers(settings)
+    solver = exu.MainSolverStatic()
+    solver.InitializeSolver(mbs, settings)
+    n2, n1, constraints = solver.GetODE2size(), solver.GetODE1size(), solver.GetAEsize()
+    solver.ComputeMassMatrix(mbs)
+    mass = solver.GetSystemMassMatrix()[0:n2, 0:n2]
+    solver.ComputeJacobianODE2RHS(mbs, scalarFactor_ODE2=-1, scalarFactor_ODE2_t=0,
+                                  scalarFactor_ODE1=0)
+    if constraints:
+        solver.ComputeJacobianAE(mbs, scalarFactor_ODE2=1.0, scalarFactor_ODE2_t=0.0,
+                                 scalarFactor_ODE1=0.0, velocityLevel=False)
+    jacobian = solver.GetSystemJacobian()
+    stiffness = jacobian[0:n2, 0:n2]
+    solver.ComputeJacobianODE2RHS(mbs, scalarFactor_ODE2=0, scalarFactor_ODE2_t=-1,
+                                  scalarFactor_ODE1=0)
+    damping = solver.GetSystemJacobian()[0:n2, 0:n2]
+    solver.FinalizeSolver(mbs, settings)
+    RestoreSimulationSettings(settings, store)
+    if not constraints:  # the one-body formulation: the coordinates are the body's
+        return mass, stiffness, damping, np.eye(n2)
+    U, singular, _ = np.linalg.svd(jacobian[0:n2, n2 + n1:])
+    nullspace = U[:, int((abs(singular) > 1e-12).sum()):].T
+    return (nullspace @ mass @ nullspace.T, nullspace @ stiffness @ nullspace.T,
+            nullspace @ damping @ nullspace.T, nullspace)
