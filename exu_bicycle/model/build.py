@@ -53,6 +53,7 @@ from .engine import exu
 from .forces import SYMBOLIC, axle_laws, user_functions
 from .graphics import part_graphics
 from .lag import lag_rotor, lag_settings, rotor_sensors
+from .loaded import STATES, loaded_forces, loaded_model
 from .settings import solver_settings
 
 #: Sensors recorded at every output step: name -> (part, output variable).
@@ -151,7 +152,7 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
         kept.append(driver_pre_step(mbs, scenario, parts["body"], command))
     mbs.Assemble()
     settings = solver_settings(scenario, scheduled and bounds.response is None)
-    if any(name.startswith("lag_") for name in parts):
+    if any(name.startswith("lag_") or name == "loaded" for name in parts):
         lag_settings(settings)
     return Model(scenario=scenario, system=system, mbs=mbs, settings=settings,
                  parts=parts, sensors=sensors, build_time_s=time.perf_counter() - started,
@@ -212,6 +213,10 @@ def _loads(mbs, scenario: Scenario, ground: int, parts: dict[str, int], steer_it
     laws = axle_laws(scenario)
     functions = user_functions(scenario, laws, SYMBOLIC if symbolic else MATH, command)
     kept = [attach(mbs, steer_item, "offsetUserFunction", functions["steer"], symbolic)]
+    if loaded_model(scenario):  # every force on the body, with the lagged accelerations
+        kept.append(_loaded(mbs, scenario, parts, command, SYMBOLIC if symbolic else MATH,
+                            symbolic))
+        return kept
     ground_frame = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=ground))
     zero = np.zeros((6, 6))
     for name, target in (("front", "front"), ("rear", "rear"), ("drive", "body")):
@@ -228,6 +233,23 @@ def _loads(mbs, scenario: Scenario, ground: int, parts: dict[str, int], steer_it
             markerNumbers=[frame, other], stiffness=zero, damping=zero))
         kept.append(attach(mbs, item, "springForceTorqueUserFunction", functions[name], symbolic))
     return kept
+
+
+def _loaded(mbs, scenario: Scenario, parts: dict[str, int], command, ops, symbolic: bool):
+    """The lag node of the accelerations (``parts["loaded"]``, :data:`.loaded.STATES`
+    coordinates without mass) and the ``ObjectGenericODE2`` on it and the body's node whose
+    force function is :func:`.loaded.loaded_forces`; returns that function."""
+    parts["loaded"] = mbs.AddNode(items.NodeGenericODE2(
+        referenceCoordinates=[0.0] * STATES, initialCoordinates=[0.0] * STATES,
+        initialCoordinates_t=[0.0] * STATES, numberOfODE2Coordinates=STATES))
+    steer = scenario.steer
+
+    def steer_at(t):
+        return steer.steer_angle(t, ops) if command is None else command.read(ops)
+
+    nodes = [mbs.GetObject(parts["body"])["nodeNumber"], parts["loaded"]]
+    item = mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=nodes))
+    return attach(mbs, item, "forceUserFunction", loaded_forces(scenario, ops, steer_at), symbolic)
 
 
 def _sensors(mbs, parts: dict[str, int], kinds: dict) -> dict[str, int]:

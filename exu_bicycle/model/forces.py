@@ -42,7 +42,7 @@ from .engine import exu
 
 _symbolic = exu.symbolic
 SYMBOLIC = SimpleNamespace(sin=_symbolic.sin, cos=_symbolic.cos, atan=_symbolic.atan,
-                           atan2=_symbolic.atan2, abs=_symbolic.abs, exp=_symbolic.exp,
+                           atan2=_symbolic.atan2, abs=_symbolic.abs, exp=_symbolic.exp, sqrt=_symbolic.sqrt,
                            minimum=_symbolic.min, maximum=_symbolic.max,
                            where=_symbolic.IfThenElse)
 SYMBOLIC.interp = interp_bisection(SYMBOLIC)

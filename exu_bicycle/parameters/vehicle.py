@@ -88,6 +88,12 @@ class Vehicle(KeyTable):
         0.7, "-", "front axle's share of a braking force (a typical passenger car's 0.7; the "
         "study has no brakes)", minimum=0.0, maximum=1.0)
 
+    load_transfer_time_constant: float = key_field(
+        0.05, "s", "tau of the first-order lag tau da'/dt + a' = a of the accelerations the "
+        "wheel loads are computed from (cog_height > 0 or a driven axle): it breaks the "
+        "algebraic loop loads -> forces -> accelerations; about a car's roll response time",
+        minimum=0.001, maximum=1.0)
+
     TABLE: ClassVar[str] = "vehicle"
 
     def _check_together(self) -> None:

@@ -46,7 +46,7 @@ from math import atan, atan2, cos, sin
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .pacejka_reference import axle_force as tir_axle_force
+from .pacejka_reference import axle_force as tir_axle_force, coefficients, reference, tyre_side
 
 
 def steer(t, start, duration, angle):
@@ -161,6 +161,155 @@ def right_hand_side(scenario, delta, lags=(0.0, 0.0)):
     return rhs
 
 
+LOAD_SENSITIVITY = -0.15  # k of the Magic Formula wheel's load-sensitivity law (below)
+ELLIPSE_EPSILON = 0.05  # the friction ellipse's smoothing (below)
+
+
+def loaded(scenario):
+    """Whether the car has load transfer (CoG height h > 0) or a driven axle."""
+    veh = scenario.vehicle
+    return veh.cog_height > 0.0 or veh.driven_axle != "body"
+
+
+def wheel_loads(veh, ax, ay):
+    """(front left, front right, rear left, rear right) [N] at the CoG accelerations a_x, a_y
+    (body frame): Milliken & Milliken ch. 18, quasi-static, written here from the equations.
+    Front load m g b / l - m a_x h / l, clipped to [0, m g]; per axle the lateral transfer
+    dF = m a_y / t (h_rc l_other / l + (h - h_r) K_share), h_r the roll axis under the CoG;
+    left = clip(F_axle / 2 - dF, 0, F_axle), right = F_axle - left."""
+    m, l, a, h = veh.mass, veh.wheelbase, veh.cog_to_front_axle, veh.cog_height
+    b, weight = l - a, veh.mass * G
+    front = min(max(weight * b / l - m * ax * h / l, 0.0), weight)
+    rear = weight - front
+    if h == 0.0:
+        transfer = (0.0, 0.0)
+    else:
+        hf, hr_ = veh.roll_centre_height_front, veh.roll_centre_height_rear
+        h_axis = hf + (hr_ - hf) * a / l
+        share = veh.roll_stiffness_front_share
+        transfer = (m * ay / veh.track_front * (hf * b / l + (h - h_axis) * share),
+                    m * ay / veh.track_rear * (hr_ * a / l + (h - h_axis) * (1.0 - share)))
+    out = []
+    for load, dfz in zip((front, rear), transfer):
+        left = min(max(0.5 * load - dfz, 0.0), load)
+        out += [left, load - left]
+    return out
+
+
+def loaded_axle_force(scenario, front, alpha, left, right):
+    """Pure-slip lateral force [N] of an axle whose tyres carry ``left``, ``right`` [N]:
+    tir: the file's tyres at their loads (the right ones mirrored), continuous to 0 below
+    1e-3 F'_z0; Magic Formula: per wheel D_w = mu (1 + k dfz) F_z, C_w = (C/2)(1 + k dfz)
+    F_z / F_z0 (same B), dfz = F_z / F_z0 - 1, F_z0 half the static axle load; linear and the
+    study's function: no load sensitivity (the static axle law)."""
+    veh, tyr = scenario.vehicle, scenario.tyres
+    if tyr.model == "magic_formula":
+        l, a = veh.wheelbase, veh.cog_to_front_axle
+        nominal = 0.5 * veh.mass * G * ((l - a) if front else a) / l
+        c = tyr.cornering_stiffness_front if front else tyr.cornering_stiffness_rear
+        total = 0.0
+        for fz in (left, right):
+            scale = 1.0 + LOAD_SENSITIVITY * (fz / nominal - 1.0)
+            d = tyr.friction_coefficient * scale * fz
+            bx = 0.5 * c * scale * fz / nominal / (tyr.shape_factor * d) * alpha
+            total += -d * sin(tyr.shape_factor * atan(bx - tyr.curvature_factor
+                                                      * (bx - atan(bx))))
+        return total
+    if tyr.model == "tir":
+        text = pathlib.Path(tyr.tyre("front" if front else "rear").path).read_text(
+            encoding="latin-1")
+        p, side = coefficients(text), tyre_side(text)
+        floor = 1e-3 * p["FNOMIN"] * p.get("LFZO", 1.0)
+
+        def tyre(fz, own):
+            f = float(reference(p, alpha, max(fz, floor))[0]) if own else \
+                -float(reference(p, -alpha, max(fz, floor))[0])
+            return f * min(fz / floor, 1.0)
+        n = veh.tyre_count
+        if n == 1:
+            return tyre(left + right, side == "left")
+        nl, nr = (n + 1) // 2, n // 2
+        return nl * tyre(left / nl, side == "left") + nr * tyre(right / nr, side == "right")
+    return axle_force(scenario, front, alpha)
+
+
+def longitudinal_friction(scenario, front):
+    """mu_x of an axle: the tyres' friction coefficient, or for a file (PDX1 + PDX2 dfz) LMUX
+    (PAC2002 (4.E13)) at the static wheel load ((PDY1 + PDY2 dfz) LMUY without PDX1)."""
+    veh, tyr = scenario.vehicle, scenario.tyres
+    if tyr.model != "tir":
+        return tyr.friction_coefficient
+    p = coefficients(pathlib.Path(tyr.tyre("front" if front else "rear").path).read_text(
+        encoding="latin-1"))
+    l, a = veh.wheelbase, veh.cog_to_front_axle
+    fz = veh.mass * G * ((l - a) if front else a) / l / veh.tyre_count
+    fz0 = p["FNOMIN"] * p.get("LFZO", 1.0)
+    dfz = (fz - fz0) / fz0
+    if "PDX1" in p:
+        return abs((p["PDX1"] + p.get("PDX2", 0.0) * dfz) * p.get("LMUX", 1.0))
+    return abs((p["PDY1"] + p["PDY2"] * dfz) * p.get("LMUY", 1.0))
+
+
+def combined(fy0, demand, fz, mu):
+    """(F_x, F_y) of an axle asked F_x = ``demand``: clipped to +-mu F_z, and F_y = F_y0 times
+    the friction ellipse sqrt(1 - (F_x / mu F_z)^2), the root smoothed as
+    (sqrt(w + e^2) - e) / (sqrt(1 + e^2) - e), e = 0.05 (F_z floored at 1 N)."""
+    fz = max(fz, 1.0)
+    fx = min(max(demand, -mu * fz), mu * fz)
+    w = 1.0 - (fx / (mu * fz)) ** 2
+    e = ELLIPSE_EPSILON
+    return fx, fy0 * ((w + e * e) ** 0.5 - e) / ((1.0 + e * e) ** 0.5 - e)
+
+
+def loaded_right_hand_side(scenario, delta):
+    """rhs(t, s), s = (x, y, psi, u, v, r, a~_x, a~_y): the bicycle with load transfer and the
+    driven axle's combined slip (massless tyre blocks), the loads at the lagged accelerations
+    tau da~/dt + a~ = a, a = (F_x, F_y) / m the body-frame force over the mass. The speed
+    controller's force (held speed: m (du_0/dt + k (u_0 - u) - r v) + F_y0f sin(delta), the
+    pure-slip front pull; clipped to +-mu m g) goes to the driven axle (all: shared by axle
+    load; a braking force: front share beta), each axle's (F_x, F_y) from ``combined``; a
+    front F_x acts along the front wheel."""
+    veh, spd = scenario.vehicle, scenario.speed
+    m, iz, a = veh.mass, veh.yaw_inertia, veh.cog_to_front_axle
+    b, tau = veh.wheelbase - a, veh.load_transfer_time_constant
+    traction = scenario.tyres.friction_coefficient * m * G
+    mu = (longitudinal_friction(scenario, True), longitudinal_friction(scenario, False))
+
+    def rhs(t, s):
+        _, _, psi, u, v, r, ax_lag, ay_lag = s
+        d = delta(t)
+        cd, sd = cos(d), sin(d)
+        fl, fr, rl, rr = wheel_loads(veh, ax_lag, ay_lag)
+        vx_f, vy_f = u * cd + (v + a * r) * sd, -u * sd + (v + a * r) * cd
+        fy0f = loaded_axle_force(scenario, True, atan2(vy_f, abs(vx_f)), fl, fr)
+        fy0r = loaded_axle_force(scenario, False, atan2(v - b * r, abs(u)), rl, rr)
+        if spd.mode == "drive":
+            fx = spd.drive_force - spd.drag_coefficient * u * abs(u)
+        else:
+            target, rate = speed_reference(spd, t)
+            fx = m * (rate + SPEED_GAIN * (target - u) - r * v) + fy0f * sd
+            fx = min(max(fx, -traction), traction)
+        body, front_share = 0.0, 0.0
+        drive, brake = max(fx, 0.0), min(fx, 0.0)
+        if veh.driven_axle == "body":
+            body, drive, brake = fx, 0.0, 0.0
+        elif veh.driven_axle == "front":
+            front_share = 1.0
+        elif veh.driven_axle == "all":
+            front_share = (fl + fr) / (m * G)
+        beta = veh.brake_front_share
+        fxf, fyf = combined(fy0f, front_share * drive + beta * brake, fl + fr, mu[0])
+        fxr, fyr = combined(fy0r, (1.0 - front_share) * drive + (1.0 - beta) * brake,
+                            rl + rr, mu[1])
+        side_f = fxf * sd + fyf * cd
+        force_x, force_y = body + fxf * cd - fyf * sd + fxr, side_f + fyr
+        u_dot, v_dot, r_dot = body_accelerations(m, iz, a, b, 0.0, u, v, r, force_x, force_y,
+                                                 a * side_f - b * fyr)
+        return [u * cos(psi) - v * sin(psi), u * sin(psi) + v * cos(psi), r, u_dot, v_dot,
+                r_dot, (force_x / m - ax_lag) / tau, (force_y / m - ay_lag) / tau]
+    return rhs
+
+
 def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_points=True,
                     lags=(0.0, 0.0)):
     """x, y [m], forward speed [m/s] and yaw rate [deg/s] on the scenario's output grid
@@ -177,6 +326,8 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
                    spd.ramp_start + (spd.ramp_end_speed - spd.initial) / spd.ramp_rate]
     rhs = right_hand_side(scenario, delta, lags)
     lagged = [axle for axle, length in zip(("front", "rear"), lags) if length > 0.0]
+    if loaded(scenario):  # the loads' two lagged accelerations in place of any tyre lag
+        rhs, lagged = loaded_right_hand_side(scenario, delta), ["a_x", "a_y"]
 
     grid = np.arange(sim.sample_count) * sim.output_step
     inside_run = sorted({c for c in corners if 0.0 < c < sim.end_time})
@@ -197,7 +348,10 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
     result = {"time_s": grid, "yaw_rate_deg_s": np.degrees(out[5]), "forward_speed_m_s": out[3],
               "x_m": out[0], "y_m": out[1], "sideslip_deg": np.degrees(np.arctan2(out[4], out[3]))}
     for k, axle in enumerate(lagged):
-        result[f"lagged_slip_{axle}_deg"] = np.degrees(out[6 + k])
+        if axle.startswith("a_"):
+            result[f"lagged_{axle}_m_s2"] = out[6 + k]
+        else:
+            result[f"lagged_slip_{axle}_deg"] = np.degrees(out[6 + k])
     return result
 
 

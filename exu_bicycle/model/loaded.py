@@ -1,0 +1,124 @@
+"""Load transfer and the driven axle's combined slip in the Exudyn model: every force on the
+body from one ``ObjectGenericODE2`` that also carries the two lagged accelerations.
+
+Used when the car has load transfer (``vehicle.cog_height > 0``) or a driven axle
+(``vehicle.driven_axle`` front / rear / all, :func:`loaded_model`); otherwise the model builds
+exactly as without this module.
+
+The loop and its lag
+--------------------
+The wheel loads follow the CoG accelerations a_x, a_y (:mod:`exu_bicycle.physics.load_transfer`),
+which follow the forces, which follow the loads: an algebraic loop. It is broken by a
+first-order lag of the accelerations the loads are computed from,
+
+.. math:: \\tau\\,\\dot{\\tilde a} + \\tilde a = a, \\qquad a_x = F_x / m,\\; a_y = F_y / m,
+
+τ = ``vehicle.load_transfer_time_constant`` (default 0.05 s, of the order of a car's roll
+response time: the loads of a real car also lag the lateral acceleration by its roll
+dynamics), F_x, F_y the forces on the body in its frame (massless tyre blocks: the CoG
+acceleration in the body frame is the force over the body mass).
+
+The states
+----------
+ã_x, ã_y are the two coordinates of a ``NodeGenericODE2`` without mass. The item's force
+function (:func:`loaded_forces`) gets q and q̇ of the body's node (x, y, ψ) and of that node:
+from them u, v, r, the loads at ã, the axles' forces, and it returns the forces on the body
+(global x, y and the moment) and, on the two state coordinates, the residuals
+
+.. math:: f_j = m\\,(a_j - \\tilde a_j - \\tau\\,\\dot{\\tilde a}_j),
+
+which the implicit solver holds at 0 (no mass on them): the lag equation met at every step,
+like F's tyre lag rotor (:mod:`.lag`) but with no body, pin or connector.
+
+The forces (body frame; front tyre frame turned by the steer δ)
+----------------------------------------------------------------
+Loads F_zfL, F_zfR, F_zrL, F_zrR = :func:`~exu_bicycle.physics.load_transfer.wheel_loads` (ã_x, ã_y);
+each axle's pure-slip F_y0 (:func:`~exu_bicycle.physics.loaded_axles.loaded_axle_force`) at
+its slip angle; the speed controller's force D (:func:`~exu_bicycle.physics.speed_control.longitudinal_force`,
+holding the front pull F_y0f sin δ at held speed, the pull of the pure-slip force: the combined
+one would need D first) split by :func:`~exu_bicycle.physics.force_distribution.axle_longitudinal_forces`
+into (D_body, D_f, D_r); each axle's (F_x, F_y) by :func:`~exu_bicycle.physics.loaded_axles.axle_force_pair`
+(bounded by μ_x F_z, the ellipse). The driven front axle's F_x acts along the front wheel:
+
+.. math::
+    F_x = D_{body} + F_{xf}\\cos\\delta - F_{yf}\\sin\\delta + F_{xr}, \\quad
+    F_y = F_{xf}\\sin\\delta + F_{yf}\\cos\\delta + F_{yr}, \\quad
+    M_z = a (F_{xf}\\sin\\delta + F_{yf}\\cos\\delta) - b F_{yr}.
+
+The tyre blocks keep their joints (and the steer MOTION) but carry no force of their own:
+with massless blocks the joints pass an axle's force to the body unchanged, so applying it to
+the body at the axle is the same model (as :func:`.forces.body_forces` for the one-body model).
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from ..errors import ScenarioError
+from ..parameters import Scenario
+from ..physics.force_distribution import axle_longitudinal_forces
+from ..physics.load_transfer import transfer_on, wheel_loads
+from ..physics.loaded_axles import axle_force_pair, loaded_axle_force, longitudinal_friction
+from ..physics.speed_control import longitudinal_force, traction_limit
+from ..physics.tyres import axle_velocity, relaxation_lengths, slip_angle
+
+STATES = 2
+"""Coordinates of the lag node: ã_x, ã_y [m/s²]."""
+
+
+def loaded_model(scenario: Scenario) -> bool:
+    """Whether the model runs :func:`loaded_forces`: load transfer or a driven axle is on.
+
+    Raises a :class:`~exu_bicycle.errors.ScenarioError` for what is not wired with it: a tyre
+    relaxation length, the one-body formulation."""
+    vehicle = scenario.vehicle
+    if not (transfer_on(vehicle) or vehicle.driven_axle != "body"):
+        return False
+    if any(length > 0.0 for length in relaxation_lengths(scenario.tyres, vehicle)):
+        raise ScenarioError("a tyre relaxation length is not wired with load transfer or a "
+                            "driven axle yet; expected 0", key="tyres.relaxation_length_front",
+                            value=str(scenario.tyres.relaxation_length_front))
+    if scenario.simulation.formulation != "three_block":
+        raise ScenarioError("load transfer and a driven axle are wired in the three-block "
+                            "model only", key="simulation.formulation",
+                            value=scenario.simulation.formulation)
+    return True
+
+
+def loaded_forces(scenario: Scenario, ops, steer_at: Callable) -> Callable:
+    """The force function of the ``ObjectGenericODE2`` on the body's node and the lag node
+    (module docstring): q = (x, y, ψ, ã_x, ã_y) and q̇ -> the generalized forces."""
+    vehicle, speed = scenario.vehicle, scenario.speed
+    mass, a, b = vehicle.mass, vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
+    tau = vehicle.load_transfer_time_constant
+    limit = traction_limit(scenario)
+    mu_front, mu_rear = (longitudinal_friction(scenario, axle) for axle in ("front", "rear"))
+    held = speed.mode in ("constant", "ramp")
+
+    def forces(mbs, t, itemNumber, q, q_t):
+        heading, cos, sin = q[2], ops.cos(q[2]), ops.sin(q[2])
+        u, v, r = cos * q_t[0] + sin * q_t[1], -sin * q_t[0] + cos * q_t[1], q_t[2]
+        front_left, front_right, rear_left, rear_right = wheel_loads(vehicle, q[3], q[4], ops)
+        front_load, rear_load = front_left + front_right, rear_left + rear_right
+        delta = steer_at(t)
+        cd, sd = ops.cos(delta), ops.sin(delta)
+        alpha_front = slip_angle(*axle_velocity(u, v, r, a, delta, ops), ops)
+        alpha_rear = slip_angle(*axle_velocity(u, v, r, -b, 0.0, ops), ops)
+        lateral_front = loaded_axle_force(scenario, "front", alpha_front, front_left,
+                                          front_right, ops)
+        lateral_rear = loaded_axle_force(scenario, "rear", alpha_rear, rear_left, rear_right, ops)
+        pull = lateral_front * sd if held else 0.0
+        demand = longitudinal_force(speed, mass, u, v, r, pull, ops, force_limit=limit, t=t)
+        body, demand_front, demand_rear = axle_longitudinal_forces(vehicle, demand, front_load,
+                                                                   rear_load, ops)
+        fxf, fyf = axle_force_pair(lateral_front, demand_front, front_load, mu_front, ops)
+        fxr, fyr = axle_force_pair(lateral_rear, demand_rear, rear_load, mu_rear, ops)
+        side_front = fxf * sd + fyf * cd
+        fx = body + fxf * cd - fyf * sd + fxr
+        fy = side_front + fyr
+        moment = a * side_front - b * fyr
+        return [fx * cos - fy * sin, fx * sin + fy * cos, moment,
+                fx - mass * (q[3] + tau * q_t[3]), fy - mass * (q[4] + tau * q_t[4])]
+    return forces
+
+
+__all__ = ["STATES", "loaded_forces", "loaded_model"]

@@ -1,0 +1,103 @@
+"""An axle of two tyres at their own loads, and the longitudinal force it can carry (pure
+functions on ``ops``, :mod:`exu_bicycle.mathops`): what the Exudyn model's load transfer and
+combined slip run (:mod:`exu_bicycle.model.loaded`).
+
+**Lateral force of the axle** at slip angle α with its left and right wheel loads F_zL, F_zR
+(:func:`loaded_axle_force`), by ``tyres.model``:
+
+- ``tir``: the file's F_y(α, F_z) (:func:`exu_bicycle.physics.pacejka.lateral_force`), the
+  left tyres (the odd one on the left) at F_zL shared, the right ones (mirrored) at F_zR;
+  below F_z = f = 10⁻³ F'_z0 a tyre's force is F_y(f) F_z / f (continuous to 0 at lift-off,
+  as :mod:`.axle_characteristics`);
+- ``magic_formula``: per wheel the Magic Formula with the load-sensitivity law of
+  :mod:`.axle_characteristics` (D_w = μ (1 + k df_z) F_z, C_αw = (C_α/2)(1 + k df_z) F_z/F_z0,
+  df_z = (F_z − F_z0)/F_z0, F_z0 the static wheel load, k = −0.15): at the static loads it is
+  the scenario's axle exactly;
+- ``linear`` and ``report``: the scenario's axle law at the static load. These tyres have no
+  load sensitivity, so the loads change nothing in their lateral force; the loads still bound
+  the longitudinal force and set the friction-ellipse reduction (:func:`axle_force_pair`).
+
+**Combined slip** (friction ellipse, :mod:`.combined_slip`): the axle's longitudinal force F_x
+[N] is shared by its tyres in proportion to their loads (each then uses the same share of its
+friction; the yaw moment of a left/right difference does not exist in the bicycle, which has
+one contact point per axle), so the ellipse is the axle's:
+
+.. math:: F_x = \\operatorname{clip}(F_x^{demand}, \\pm\\mu_x F_z), \\qquad
+          F_y = F_{y0}(\\alpha; F_{zL}, F_{zR})\\,\\sqrt{1 - (F_x / \\mu_x F_z)^2}
+
+(the square root smoothed, :func:`.combined_slip.ellipse_factor`), F_z = F_zL + F_zR. μ_x is
+a constant of the axle (:func:`longitudinal_friction`): ``tyres.friction_coefficient``, or for
+a tyre file |μ_x| (|μ_y| without longitudinal coefficients) at the static wheel load. The
+file's own combined-slip coefficients are not used: κ from F_x is a 60-step bisection
+(:func:`.combined_slip.slip_ratio`), too deep for a symbolic expression.
+"""
+from __future__ import annotations
+
+from ..mathops import NUMPY
+from ..parameters import Scenario
+from . import pacejka
+from .axle_characteristics import LIFT_FLOOR, LOAD_SENSITIVITY
+from .combined_slip import bounded_force, ellipse_factor
+from .load_transfer import static_axle_loads
+from .longitudinal_slip import friction_coefficient_x, has_longitudinal
+from .tyres import lateral_force, magic_formula
+
+AXLES = ("front", "rear")
+
+LOAD_FLOOR = 1.0
+"""The smallest axle load [N] the ellipse divides by (an axle lifted off: F_x is then 0)."""
+
+
+def _file_tyre(tyre, alpha, load, side: str, ops):
+    """The file tyre's F_y at ``load``, continuous down to 0 at lift-off (module docstring)."""
+    floor = LIFT_FLOOR * pacejka.nominal_load(tyre)
+    return (pacejka.lateral_force(tyre, alpha, ops.maximum(load, floor), ops, side)
+            * ops.minimum(load / floor, 1.0))
+
+
+def loaded_axle_force(scenario: Scenario, axle: str, alpha, left_load, right_load, ops=NUMPY):
+    """Lateral force F_y0 [N] of ``axle`` at slip angle α [rad] with its wheel loads [N]
+    (module docstring; pure slip)."""
+    tyres, vehicle = scenario.tyres, scenario.vehicle
+    if tyres.model == "tir":
+        tyre, count = tyres.tyre(axle), vehicle.tyre_count
+        if count == 1:
+            return _file_tyre(tyre, alpha, left_load + right_load, "left", ops)
+        left, right = (count + 1) // 2, count // 2
+        return (left * _file_tyre(tyre, alpha, left_load / left, "left", ops)
+                + right * _file_tyre(tyre, alpha, right_load / right, "right", ops))
+    if tyres.model == "magic_formula":
+        nominal = 0.5 * static_axle_loads(vehicle)[AXLES.index(axle)]
+        stiffness = getattr(tyres, f"cornering_stiffness_{axle}")
+        wheel = magic_formula(alpha, 0.5 * stiffness, tyres.friction_coefficient * nominal,
+                              tyres.shape_factor, tyres.curvature_factor, ops)
+        total = 0.0
+        for load in (left_load, right_load):
+            change = (load - nominal) / nominal
+            total = total + (1.0 + LOAD_SENSITIVITY * change) * load / nominal * wheel
+        return total
+    return lateral_force(tyres, axle, alpha, ops, vehicle)  # no load sensitivity
+
+
+def longitudinal_friction(scenario: Scenario, axle: str) -> float:
+    """μ_x of ``axle`` [-], a constant (module docstring)."""
+    tyres, vehicle = scenario.tyres, scenario.vehicle
+    if tyres.model != "tir":
+        return float(tyres.friction_coefficient)
+    tyre = tyres.tyre(axle)
+    load = static_axle_loads(vehicle)[AXLES.index(axle)] / vehicle.tyre_count
+    mu = (friction_coefficient_x(tyre, load) if has_longitudinal(tyre)
+          else pacejka.friction_coefficient(tyre, load))
+    return abs(float(mu))
+
+
+def axle_force_pair(lateral, demand, axle_load, mu_x: float, ops=NUMPY):
+    """(F_x, F_y) [N] of an axle asked the longitudinal force ``demand`` [N] with the pure-slip
+    lateral force ``lateral`` [N] at axle load F_z [N]: F_x bounded by μ_x F_z, F_y reduced by
+    the friction ellipse (module docstring)."""
+    load = ops.maximum(axle_load, LOAD_FLOOR)
+    fx = bounded_force(demand, load, mu_x, ops)
+    return fx, lateral * ellipse_factor(fx, load, mu_x, ops)
+
+
+__all__ = ["LOAD_FLOOR", "axle_force_pair", "loaded_axle_force", "longitudinal_friction"]
