@@ -40,6 +40,7 @@ its lagged slip angle alpha', and the force is the tyre law at alpha' instead of
 Only the scenario's numbers are read from the package. The benchmark uses the same
 function as "a user's own scipy ODE" (RK45, one call, no break points).
 """
+import functools
 import pathlib
 from math import atan, atan2, cos, sin
 
@@ -196,6 +197,13 @@ def wheel_loads(veh, ax, ay):
     return out
 
 
+@functools.lru_cache(maxsize=None)
+def _file(path):
+    """The test's own reading of a .tir file: (coefficients, its side)."""
+    text = pathlib.Path(path).read_text(encoding="latin-1")
+    return coefficients(text), tyre_side(text)
+
+
 def loaded_axle_force(scenario, front, alpha, left, right):
     """Pure-slip lateral force [N] of an axle whose tyres carry ``left``, ``right`` [N]:
     tir: the file's tyres at their loads (the right ones mirrored), continuous to 0 below
@@ -216,9 +224,7 @@ def loaded_axle_force(scenario, front, alpha, left, right):
                                                       * (bx - atan(bx))))
         return total
     if tyr.model == "tir":
-        text = pathlib.Path(tyr.tyre("front" if front else "rear").path).read_text(
-            encoding="latin-1")
-        p, side = coefficients(text), tyre_side(text)
+        p, side = _file(tyr.tyre("front" if front else "rear").path)
         floor = 1e-3 * p["FNOMIN"] * p.get("LFZO", 1.0)
 
         def tyre(fz, own):
@@ -239,8 +245,7 @@ def longitudinal_friction(scenario, front):
     veh, tyr = scenario.vehicle, scenario.tyres
     if tyr.model != "tir":
         return tyr.friction_coefficient
-    p = coefficients(pathlib.Path(tyr.tyre("front" if front else "rear").path).read_text(
-        encoding="latin-1"))
+    p, _ = _file(tyr.tyre("front" if front else "rear").path)
     l, a = veh.wheelbase, veh.cog_to_front_axle
     fz = veh.mass * G * ((l - a) if front else a) / l / veh.tyre_count
     fz0 = p["FNOMIN"] * p.get("LFZO", 1.0)
