@@ -123,6 +123,7 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
         With ``simulation.formulation = "one_body"`` the one-body model
         (:func:`exu_bicycle.model.one_body.build_one_body`).
     """
+    loaded = loaded_model(scenario)  # refuses the one-body formulation with load transfer
     if scenario.simulation.formulation == "one_body":
         from .one_body import build_one_body  # it builds on this module's helpers
         return build_one_body(scenario, graphics)
@@ -134,7 +135,7 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
     driven = closed_loop(scenario)
     symbolic = scenario.simulation.user_functions == "symbolic"
     command = DriverCommand(symbolic) if driven else None
-    kept = _loads(mbs, scenario, ground, parts, steer_item, command, symbolic)
+    kept = _loads(mbs, scenario, ground, parts, steer_item, command, symbolic, loaded)
 
     planned = scenario.simulation.step_schedule != "fixed" and not driven
     scales = time_scales(scenario) if planned else None  # computed once for both
@@ -205,7 +206,7 @@ def _joints(mbs, scenario: Scenario, parts: dict[str, int]) -> int:
 
 
 def _loads(mbs, scenario: Scenario, ground: int, parts: dict[str, int], steer_item: int,
-           command, symbolic: bool) -> list:
+           command, symbolic: bool, loaded: bool = False) -> list:
     """The steer offset on the MOTION and the three forces (each tyre block, the drive on the
     body) as user functions of zero-stiffness connectors to ground; the axles' force laws
     from the seam (:func:`exu_bicycle.model.forces.axle_laws`). Returns the functions (kept
@@ -213,7 +214,7 @@ def _loads(mbs, scenario: Scenario, ground: int, parts: dict[str, int], steer_it
     laws = axle_laws(scenario)
     functions = user_functions(scenario, laws, SYMBOLIC if symbolic else MATH, command)
     kept = [attach(mbs, steer_item, "offsetUserFunction", functions["steer"], symbolic)]
-    if loaded_model(scenario):  # every force on the body, with the lagged accelerations
+    if loaded:  # every force on the body, with the lagged accelerations
         kept.append(_loaded(mbs, scenario, parts, command, SYMBOLIC if symbolic else MATH,
                             symbolic))
         return kept

@@ -1,0 +1,162 @@
+"""Load transfer and the driven axle's combined slip in the multibody model (model/loaded.py: one
+ObjectGenericODE2 on the body and a massless node carrying the two lagged accelerations)
+against an independent ODE with the same loads, tyres, friction ellipse and lag states
+(tests/references/bicycle_ode.py, written from the equations); the lag's effect at its default;
+the sliding car at constant speed; the default car unchanged."""
+import pathlib
+
+import numpy as np
+import pytest
+
+import exu_bicycle
+from exu_bicycle.errors import ScenarioError
+from exu_bicycle.model import build_model
+from exu_bicycle.simulate import simulate
+from tests.references.bicycle_ode import solve_reference
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def _car(name, **overrides):
+    return exu_bicycle.load_scenario(ROOT / "scenarios" / f"{name}.toml", overrides)
+
+
+def _ramp(name, angle, end, **overrides):
+    """A steer ramp of 1 °/s from 1 s up to ``angle`` [deg], held to ``end`` [s]."""
+    return _car(name, **{"steer.shape": "ramp", "steer.start": 1.0, "steer.rate_deg_s": 1.0,
+                         "steer.angle_deg": angle, "simulation.end_time": end, **overrides})
+
+
+def _types(model):
+    mbs = model.mbs
+    return ([str(mbs.GetObject(i)["objectType"]) for i in range(mbs.systemData.NumberOfObjects())],
+            [str(mbs.GetNode(i)["nodeType"]) for i in range(mbs.systemData.NumberOfNodes())])
+
+
+@pytest.mark.parametrize("name", ["critical", "tyre_mf", "tir_sedan"])
+def test_the_default_car_gets_no_item(name):
+    """cog_height = 0 and driven_axle = "body" (the defaults): no lag node, no GenericODE2,
+    the tyre connectors as before; with h > 0 one node of 2 coordinates and one item more."""
+    objects, nodes = _types(build_model(_car(name)))
+    assert "loaded" not in build_model(_car(name)).parts
+    assert not any("GenericODE2" in kind for kind in objects + nodes)
+    loaded = build_model(_car(name, **{"vehicle.cog_height": 0.5}))
+    objects_h, nodes_h = _types(loaded)
+    assert [kind for kind in nodes_h if "GenericODE2" in kind] == ["GenericODE2"]
+    assert loaded.mbs.GetNode(loaded.parts["loaded"])["numberOfODE2Coordinates"] == 2
+    # the three force connectors give way to the one item on the body and the node
+    assert len(objects_h) == len(objects) - 3 + 1
+
+
+STEPS = {
+    "tir_h055": ("tir_sedan", {"vehicle.cog_height": 0.55}),
+    "tir_h055_rear": ("tir_sedan", {"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear"}),
+    "mf_h05_front": ("tyre_mf", {"vehicle.cog_height": 0.5, "vehicle.driven_axle": "front",
+                                 "steer.angle_deg": 2.0}),
+    "mf_h05_all": ("tyre_mf", {"vehicle.cog_height": 0.5, "vehicle.driven_axle": "all",
+                               "vehicle.roll_centre_height_front": 0.1, "steer.angle_deg": 2.0}),
+    "linear_h055": ("under", {"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear",
+                              "steer.angle_deg": 1.0}),
+}
+
+
+@pytest.mark.parametrize("case", list(STEPS))
+def test_a_step_is_the_ode_with_load_transfer(case):
+    """Yaw rate within 0.05 °/s of the ODE (DOP853, 1e-10) with the same wheel loads at the
+    same lagged accelerations, load-sensitive tyres and driven-axle friction ellipse; forward
+    speed within 0.03 m/s. Measured: 0.002 (tir), 0.0003 (tir rear-driven), 0.005 (MF front),
+    0.008 °/s (linear)."""
+    name, keys = STEPS[case]
+    scenario = _car(name, **keys)
+    result, reference = simulate(scenario), solve_reference(scenario)
+    assert np.abs(result["yaw_rate_deg_s"] - reference["yaw_rate_deg_s"]).max() <= 0.05
+    assert np.abs(result["forward_speed_m_s"] - reference["forward_speed_m_s"]).max() <= 0.03
+
+
+RAMPS = {
+    "tir_h055_rear": (("tir_sedan", 10.0, 11.0),
+                      {"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear"}),
+    "mf_h05_front": (("tyre_mf", 8.0, 9.0),
+                     {"vehicle.cog_height": 0.5, "vehicle.driven_axle": "front"}),
+}
+
+
+@pytest.mark.parametrize("case", list(RAMPS))
+def test_a_ramp_to_the_limit_is_the_ode_with_load_transfer(case):
+    """Steer ramp 1 °/s until the lateral acceleration stops rising (the limit: the front
+    axle saturates, a_y peaks and falls back as the steer grows, tir 8.70 m/s² at 9 s): the
+    yaw rate within 0.05 °/s of the ODE all the way (measured 0.0003 °/s)."""
+    (name, angle, end), keys = RAMPS[case]
+    scenario = _ramp(name, angle, end, **keys)
+    result, reference = simulate(scenario), solve_reference(scenario)
+    assert np.abs(result["yaw_rate_deg_s"] - reference["yaw_rate_deg_s"]).max() <= 0.05
+    ay = result["lateral_acceleration_m_s2"]
+    slope = np.gradient(ay, scenario.simulation.output_step)
+    assert slope[-int(1.0 / scenario.simulation.output_step):].max() < 0.15  # flat or falling
+
+
+def test_the_acceleration_lag_is_small_at_its_default():
+    """τ = 0.05 s against τ/2 on the tir sedan's 1° step with h = 0.55 m: the yaw rate moves
+    by at most 0.03 °/s (measured 0.018, of 8.76 °/s peak), less than a tenth of what the
+    load transfer itself does there (r at 5 s 8.973 °/s without, 8.469 with)."""
+    keys = {"vehicle.cog_height": 0.55}
+    runs = {tau: simulate(_car("tir_sedan", **keys,
+                               **{"vehicle.load_transfer_time_constant": tau}))
+            for tau in (0.05, 0.025)}
+    lag_effect = np.abs(runs[0.05]["yaw_rate_deg_s"] - runs[0.025]["yaw_rate_deg_s"]).max()
+    transfer_effect = abs(simulate(_car("tir_sedan"))["yaw_rate_deg_s"][-1]
+                          - runs[0.05]["yaw_rate_deg_s"][-1])
+    assert lag_effect <= 0.03
+    assert transfer_effect >= 0.3 and lag_effect < transfer_effect / 10.0
+
+
+SLIDES = {
+    "linear": ("over", {}),
+    "magic_formula": ("tyre_mf", {"simulation.end_time": 7.0, "speed.mode": "constant"}),
+    "tir": ("tir_sedan", {"steer.angle_deg": 8.0}),
+}
+
+
+@pytest.mark.parametrize("family", list(SLIDES))
+def test_a_sliding_rear_driven_car_at_constant_speed_never_ends_faster(family):
+    """At constant speed a rear-driven car that slides ends slower than it started (the drive
+    is bounded by μ_x F_z of the rear axle and eats its lateral grip), on the three tyre
+    families (docs/limit.md: all-wheel drive without load transfer does not hold this)."""
+    name, keys = SLIDES[family]
+    keys = {**keys, "speed.mode": "constant", "vehicle.driven_axle": "rear"}
+    speed = simulate(_car(name, **keys))["speed_m_s"]
+    assert speed[-1] < speed[0]
+
+
+def test_the_sliding_magic_formula_car_gained_speed_on_the_body_drive():
+    """The issue's defect, still there with the default driven_axle = "body" (tyre_mf at
+    constant speed, 7 s: 33.3 -> 39.4 m/s), gone with the rear axle driving (25.0 m/s) and
+    its first spin and recovery (to 5 s, r up to 229 °/s) within 0.05 °/s of the ODE
+    (measured 0.026 °/s; 0.061 °/s in the second spin, at 235 °/s near 7 s)."""
+    keys = {"simulation.end_time": 7.0, "speed.mode": "constant"}
+    assert simulate(_car("tyre_mf", **keys))["speed_m_s"][-1] > 39.0
+    scenario = _car("tyre_mf", **keys, **{"vehicle.driven_axle": "rear"})
+    result, reference = simulate(scenario), solve_reference(scenario)
+    assert result["speed_m_s"][-1] < 33.0
+    first_spin = result["time_s"] <= 5.0
+    error = np.abs(result["yaw_rate_deg_s"] - reference["yaw_rate_deg_s"])
+    assert error[first_spin].max() <= 0.05
+
+
+def test_linear_tyres_feel_the_loads_only_through_the_drive():
+    """Linear tyres have no load sensitivity: with the drive on the body, h = 0.55 m changes
+    the yaw rate only by the new formulation's solver difference (<= 0.015 °/s, measured 0.012
+    on the critical car's 5° step, where r reaches 190 °/s)."""
+    base = simulate(_car("critical"))["yaw_rate_deg_s"]
+    loaded = simulate(_car("critical", **{"vehicle.cog_height": 0.55}))["yaw_rate_deg_s"]
+    assert np.abs(base - loaded).max() <= 0.015
+
+
+@pytest.mark.parametrize("keys, key", [
+    ({"tyres.relaxation_length_front": 0.4}, "tyres.relaxation_length_front"),
+    ({"simulation.formulation": "one_body"}, "simulation.formulation"),
+])
+def test_what_is_not_wired_is_refused(keys, key):
+    with pytest.raises(ScenarioError) as error:
+        build_model(_car("critical", **{"vehicle.cog_height": 0.5, **keys}))
+    assert error.value.key == key
