@@ -84,8 +84,9 @@ RAMPS = {
 @pytest.mark.parametrize("case", list(RAMPS))
 def test_a_ramp_to_the_limit_is_the_ode_with_load_transfer(case):
     """Steer ramp 1 °/s until the lateral acceleration stops rising (the limit: the front
-    axle saturates, a_y peaks and falls back as the steer grows, tir 8.70 m/s² at 9 s): the
-    yaw rate within 0.05 °/s of the ODE all the way (measured 0.0003 °/s)."""
+    axle saturates: tir a_y peaks at 8.70 m/s² at 9 s and falls, the MF car's yaw rate peaks
+    at 15.6 °/s near 8 s): the yaw rate within 0.05 °/s of the ODE all the way (measured
+    0.0003 °/s on both)."""
     (name, angle, end), keys = RAMPS[case]
     scenario = _ramp(name, angle, end, **keys)
     result, reference = simulate(scenario), solve_reference(scenario)
@@ -146,7 +147,7 @@ def test_the_sliding_magic_formula_car_gained_speed_on_the_body_drive():
 def test_linear_tyres_feel_the_loads_only_through_the_drive():
     """Linear tyres have no load sensitivity: with the drive on the body, h = 0.55 m changes
     the yaw rate only by the new formulation's solver difference (<= 0.015 °/s, measured 0.012
-    on the critical car's 5° step, where r reaches 190 °/s)."""
+    on the critical car's 5° step, where r reaches 63 °/s)."""
     base = simulate(_car("critical"))["yaw_rate_deg_s"]
     loaded = simulate(_car("critical", **{"vehicle.cog_height": 0.55}))["yaw_rate_deg_s"]
     assert np.abs(base - loaded).max() <= 0.015
