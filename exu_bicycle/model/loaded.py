@@ -55,6 +55,7 @@ from collections.abc import Callable
 
 from ..errors import ScenarioError
 from ..parameters import Scenario
+from ..schema import tidy
 from ..physics.force_distribution import axle_longitudinal_forces
 from ..physics.load_transfer import transfer_on, wheel_loads
 from ..physics.loaded_axles import axle_force_pair, loaded_axle_force, longitudinal_friction
@@ -73,10 +74,11 @@ def loaded_model(scenario: Scenario) -> bool:
     vehicle = scenario.vehicle
     if not (transfer_on(vehicle) or vehicle.driven_axle != "body"):
         return False
-    if any(length > 0.0 for length in relaxation_lengths(scenario.tyres, vehicle)):
-        raise ScenarioError("a tyre relaxation length is not wired with load transfer or a "
-                            "driven axle yet; expected 0", key="tyres.relaxation_length_front",
-                            value=str(scenario.tyres.relaxation_length_front))
+    for axle, length in zip(("front", "rear"), relaxation_lengths(scenario.tyres, vehicle)):
+        if length > 0.0:
+            raise ScenarioError("a tyre relaxation length is not wired with load transfer or "
+                                "a driven axle yet; expected 0",
+                                key=f"tyres.relaxation_length_{axle}", value=tidy(length))
     if scenario.simulation.formulation != "three_block":
         raise ScenarioError("load transfer and a driven axle are wired in the three-block "
                             "model only", key="simulation.formulation",
