@@ -11,9 +11,9 @@ they need (``sin, cos, atan, atan2, abs, exp, sqrt, minimum, maximum, where, int
 ``where(condition, a, b)`` is a branch that also works on a symbolic condition (a Python
 ``if`` on a symbolic time would be decided once, when the function is recorded);
 ``interp(x, xs, ys)`` is linear interpolation clamped at both ends (``numpy.interp``).
-``sqrt`` is used only by the limit physics not wired yet (the friction ellipse of
-:mod:`exu_bicycle.physics.combined_slip`); the symbolic namespace gets Exudyn's
-``symbolic.sqrt`` when it is wired.
+``sqrt`` is used by the friction ellipse of :mod:`exu_bicycle.physics.combined_slip`
+(wired in :mod:`exu_bicycle.model.loaded`); the symbolic namespace has Exudyn's
+``symbolic.sqrt``.
 """
 from __future__ import annotations
 

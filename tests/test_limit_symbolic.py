@@ -1,8 +1,8 @@
 """The limit's pure functions (load transfer, the friction ellipse, the file's combined F_y at
 a given κ) run as Exudyn symbolic expressions and give numpy's values: written on ``ops``,
 with no Python ``if`` on a state value, they can be recorded once the model is wired. The
-symbolic namespace is the model's (exu_bicycle.model.forces.SYMBOLIC) plus Exudyn's sqrt,
-which the wiring adds (docs/limit.md)."""
+symbolic namespace is the model's (exu_bicycle.model.forces.SYMBOLIC), which has Exudyn's sqrt
+since the wiring (docs/limit.md)."""
 from types import SimpleNamespace
 
 import pytest
@@ -20,7 +20,8 @@ CAR = Vehicle(cog_height=0.9, track_front=1.40, track_rear=1.38, roll_centre_hei
 def symbolic():
     from exu_bicycle.model.engine import exu
     from exu_bicycle.model.forces import SYMBOLIC
-    ops = SimpleNamespace(**vars(SYMBOLIC), sqrt=exu.symbolic.sqrt)
+    assert SYMBOLIC.sqrt is exu.symbolic.sqrt  # the wiring added it (model/forces.py)
+    ops = SimpleNamespace(**vars(SYMBOLIC))
     return ops, exu.symbolic
 
 

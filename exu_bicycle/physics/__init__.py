@@ -8,8 +8,10 @@ functions and as Exudyn symbolic (C++) functions (:mod:`exu_bicycle.model`).
 - :mod:`.speed_control`: the longitudinal force of the drive, constant-speed and speed-ramp modes;
 - :mod:`.spin`: when a run counts as spun out;
 - :mod:`.driver`: the path-following driver's steer law (a pure function of the state);
-- the limit's physics, not wired into the model yet: :mod:`.load_transfer` (wheel loads from
-  a_x, a_y), :mod:`.force_distribution` (drive and brakes per axle), :mod:`.longitudinal_slip`
-  (a .tir file's F_x0), :mod:`.combined_slip` (the friction ellipse, the file's combined
-  slip), :mod:`.axle_characteristics` (axle characteristics and limits with load transfer).
+- the limit's physics: :mod:`.load_transfer` (wheel loads from a_x, a_y),
+  :mod:`.force_distribution` (drive and brakes per axle), :mod:`.loaded_axles` (an axle of two
+  load-sensitive tyres and its combined slip by the friction ellipse), wired into the model by
+  :mod:`exu_bicycle.model.loaded`; :mod:`.longitudinal_slip` (a .tir file's F_x0) and
+  :mod:`.combined_slip`'s file combined slip (not wired), :mod:`.axle_characteristics` (axle
+  characteristics and limits with load transfer, post-processing).
 """

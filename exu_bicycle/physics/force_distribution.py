@@ -1,8 +1,9 @@
 """Which axle carries the longitudinal force: the drive on the driven axle(s), a braking force
 shared by the brake force distribution (pure, on ``ops``).
 
-Not wired yet: today the speed controller's force acts on the body at the CoG
-(``vehicle.driven_axle = "body"``, the study's ACCELERATION_F), and no tyre carries it.
+With the default ``vehicle.driven_axle = "body"`` (the study's ACCELERATION_F) the speed
+controller's force acts on the body at the CoG and no tyre carries it; otherwise the model's
+:mod:`exu_bicycle.model.loaded` gives each axle its share from here.
 """
 from __future__ import annotations
 
