@@ -9,6 +9,7 @@ import numpy as np
 
 from .hermite import cubic_hermite
 from .parameters import Scenario
+from .physics.loaded_axles import car_forces
 from .physics.speed_control import force_limit_record
 from .physics.spin import spin_record
 from .physics.tyres import axle_velocity, lateral_force, slip_angle
@@ -248,6 +249,11 @@ def kinematics_on_grid(scenario: Scenario, histories: dict) -> dict:
             rate = histories[f"lag_{axle}_angular_velocity"][keep][:, 2:]
             lags[f"lag_{axle}_rotation"] = (cubic_hermite(t, yaw, rate, grid)[0] if t.size >= 2
                                             else yaw[:count])
+    if "loaded_accelerations" in histories:  # the lagged accelerations (model.loaded)
+        lagged = histories["loaded_accelerations"][keep]
+        lags["loaded_accelerations"] = (
+            cubic_hermite(t, lagged, histories["loaded_accelerations_t"][keep], grid)[0]
+            if t.size >= 2 else lagged[:count])
     return {**lags, "time": sample, **applied,
             "body_position": on_grid[:, 0:3],
             "body_rotation": heading.reshape(-1, 1),
@@ -292,6 +298,13 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
     for axle, block in (("front", heading + steer), ("rear", heading)):
         if f"lag_{axle}_rotation" in histories:  # the force follows the lagged slip angle
             applied[axle] = lagged_slip(histories[f"lag_{axle}_rotation"][:, -1], block)
+    forces = {axle: lateral_force(scenario.tyres, axle, applied[axle], vehicle=vehicle)
+              for axle in ("front", "rear")}
+    if "loaded_accelerations" in histories:  # the loaded model's forces (model.loaded)
+        lagged = histories["loaded_accelerations"]
+        car = car_forces(scenario, u, v, histories["body_angular_velocity"][:, 2], steer,
+                         lagged[:, 0], lagged[:, 1], time)
+        forces = {"front": car["front"][1], "rear": car["rear"][1]}
     return {
         "time_s": time,
         "steer_deg": np.degrees(steer),
@@ -306,10 +319,8 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
         "heading_deg": np.degrees(heading),
         "slip_angle_front_deg": np.degrees(alpha_front),
         "slip_angle_rear_deg": np.degrees(alpha_rear),
-        "lateral_force_front_N": lateral_force(scenario.tyres, "front", applied["front"],
-                                               vehicle=vehicle),
-        "lateral_force_rear_N": lateral_force(scenario.tyres, "rear", applied["rear"],
-                                              vehicle=vehicle),
+        "lateral_force_front_N": forces["front"],
+        "lateral_force_rear_N": forces["rear"],
         "steering_wheel_deg": np.degrees(steer) * vehicle.steering_ratio,
     }
 

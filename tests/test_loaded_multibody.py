@@ -161,3 +161,20 @@ def test_what_is_not_wired_is_refused(keys, key):
     with pytest.raises(ScenarioError) as error:
         build_model(_car("critical", **{"vehicle.cog_height": 0.5, **keys}))
     assert error.value.key == key
+
+
+@pytest.mark.parametrize("keys", [{}, {"vehicle.driven_axle": "rear", "steer.angle_deg": 6.0},
+                                  {"simulation.step_schedule": "fixed"}],
+                         ids=["h055", "h055_rear_6deg", "h055_fixed_step"])
+def test_the_force_columns_are_the_applied_forces(keys):
+    """With load transfer the lateral-force columns are the forces the model applied (at the
+    wheel loads of the lagged accelerations, after the ellipse), not the static-load law: in
+    the steady turn at the end F_yf cos δ + F_yr = m a_y within 1e-5 relative (measured 1e-8
+    to 1e-6; the static-load law at the same slip angles is 4.3 % off on the 1° step)."""
+    scenario = _car("tir_sedan", **{"vehicle.cog_height": 0.55, **keys})
+    result = simulate(scenario)
+    steer = np.radians(result["steer_deg"][-1])
+    lateral = (result["lateral_force_front_N"][-1] * np.cos(steer)
+               + result["lateral_force_rear_N"][-1])
+    inertial = scenario.vehicle.mass * result["lateral_acceleration_m_s2"][-1]
+    assert abs(lateral - inertial) <= 1e-5 * abs(inertial)

@@ -146,6 +146,12 @@ def build_model(scenario: Scenario, graphics: bool = False) -> Model:
     for axle in ("front", "rear"):
         if f"lag_{axle}" in parts:  # the lagged slip angle: the rotor's yaw less the block's
             sensors.update(rotor_sensors(mbs, axle, parts[f"lag_{axle}"]))
+    if "loaded" in parts:  # the lagged accelerations (.loaded) and their rates
+        for name, kind in (("loaded_accelerations", exu.OutputVariableType.Coordinates),
+                           ("loaded_accelerations_t", exu.OutputVariableType.Coordinates_t)):
+            sensors[name] = mbs.AddSensor(items.SensorNode(
+                nodeNumber=parts["loaded"], storeInternal=True, writeToFile=False,
+                outputVariableType=kind))
     if driven:  # the applied steer: the front block's yaw relative to the body
         sensors["steer"] = mbs.AddSensor(items.SensorObject(
             objectNumber=steer_item, storeInternal=True, writeToFile=False,

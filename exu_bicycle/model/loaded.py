@@ -56,11 +56,9 @@ from collections.abc import Callable
 from ..errors import ScenarioError
 from ..parameters import Scenario
 from ..schema import tidy
-from ..physics.force_distribution import axle_longitudinal_forces
-from ..physics.load_transfer import transfer_on, wheel_loads
-from ..physics.loaded_axles import axle_force_pair, loaded_axle_force, longitudinal_friction
-from ..physics.speed_control import longitudinal_force, traction_limit
-from ..physics.tyres import axle_velocity, relaxation_lengths, slip_angle
+from ..physics.load_transfer import transfer_on
+from ..physics.loaded_axles import car_forces
+from ..physics.tyres import relaxation_lengths
 
 STATES = 2
 """Coordinates of the lag node: ã_x, ã_y [m/s²]."""
@@ -88,34 +86,21 @@ def loaded_model(scenario: Scenario) -> bool:
 
 def loaded_forces(scenario: Scenario, ops, steer_at: Callable) -> Callable:
     """The force function of the ``ObjectGenericODE2`` on the body's node and the lag node
-    (module docstring): q = (x, y, ψ, ã_x, ã_y) and q̇ -> the generalized forces."""
-    vehicle, speed = scenario.vehicle, scenario.speed
+    (module docstring): q = (x, y, ψ, ã_x, ã_y) and q̇ -> the generalized forces; the car's
+    forces from :func:`~exu_bicycle.physics.loaded_axles.car_forces`."""
+    vehicle = scenario.vehicle
     mass, a, b = vehicle.mass, vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
     tau = vehicle.load_transfer_time_constant
-    limit = traction_limit(scenario)
-    mu_front, mu_rear = (longitudinal_friction(scenario, axle) for axle in ("front", "rear"))
-    held = speed.mode in ("constant", "ramp")
 
     def forces(mbs, t, itemNumber, q, q_t):
-        heading, cos, sin = q[2], ops.cos(q[2]), ops.sin(q[2])
+        cos, sin = ops.cos(q[2]), ops.sin(q[2])
         u, v, r = cos * q_t[0] + sin * q_t[1], -sin * q_t[0] + cos * q_t[1], q_t[2]
-        front_left, front_right, rear_left, rear_right = wheel_loads(vehicle, q[3], q[4], ops)
-        front_load, rear_load = front_left + front_right, rear_left + rear_right
         delta = steer_at(t)
         cd, sd = ops.cos(delta), ops.sin(delta)
-        alpha_front = slip_angle(*axle_velocity(u, v, r, a, delta, ops), ops)
-        alpha_rear = slip_angle(*axle_velocity(u, v, r, -b, 0.0, ops), ops)
-        lateral_front = loaded_axle_force(scenario, "front", alpha_front, front_left,
-                                          front_right, ops)
-        lateral_rear = loaded_axle_force(scenario, "rear", alpha_rear, rear_left, rear_right, ops)
-        pull = lateral_front * sd if held else 0.0
-        demand = longitudinal_force(speed, mass, u, v, r, pull, ops, force_limit=limit, t=t)
-        body, demand_front, demand_rear = axle_longitudinal_forces(vehicle, demand, front_load,
-                                                                   rear_load, ops)
-        fxf, fyf = axle_force_pair(lateral_front, demand_front, front_load, mu_front, ops)
-        fxr, fyr = axle_force_pair(lateral_rear, demand_rear, rear_load, mu_rear, ops)
+        car = car_forces(scenario, u, v, r, delta, q[3], q[4], t, ops)
+        (fxf, fyf), (fxr, fyr) = car["front"], car["rear"]
         side_front = fxf * sd + fyf * cd
-        fx = body + fxf * cd - fyf * sd + fxr
+        fx = car["body"] + fxf * cd - fyf * sd + fxr
         fy = side_front + fyr
         moment = a * side_front - b * fyr
         return [fx * cos - fy * sin, fx * sin + fy * cos, moment,

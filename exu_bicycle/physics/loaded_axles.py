@@ -38,9 +38,11 @@ from ..parameters import Scenario
 from . import pacejka
 from .axle_characteristics import LIFT_FLOOR, LOAD_SENSITIVITY
 from .combined_slip import bounded_force, ellipse_factor
-from .load_transfer import static_axle_loads
+from .force_distribution import axle_longitudinal_forces
+from .load_transfer import static_axle_loads, wheel_loads
 from .longitudinal_slip import friction_coefficient_x, has_longitudinal
-from .tyres import lateral_force, magic_formula
+from .speed_control import longitudinal_force, traction_limit
+from .tyres import axle_velocity, lateral_force, magic_formula, slip_angle
 
 AXLES = ("front", "rear")
 
@@ -100,4 +102,45 @@ def axle_force_pair(lateral, demand, axle_load, mu_x: float, ops=NUMPY):
     return fx, lateral * ellipse_factor(fx, load, mu_x, ops)
 
 
-__all__ = ["LOAD_FLOOR", "axle_force_pair", "loaded_axle_force", "longitudinal_friction"]
+def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay, t,
+               ops=NUMPY) -> dict:
+    """Every force of the car with its wheel loads at the accelerations a_x, a_y [m/s²] (the
+    model's lagged ones) from the body state u, v [m/s], r [rad/s] and the steer δ [rad].
+
+    The four loads (:func:`.load_transfer.wheel_loads`), each axle's pure-slip F_y0
+    (:func:`loaded_axle_force`) at its slip angle, the speed controller's force D
+    (:func:`.speed_control.longitudinal_force`; at held speed its pull is F_y0f sin δ, the
+    front axle's pure-slip force: the combined one would need D first), D split into (body,
+    front, rear) by :func:`.force_distribution.axle_longitudinal_forces`, and each axle's
+    (F_x, F_y) by :func:`axle_force_pair`.
+
+    Returns
+    -------
+    dict
+        ``loads`` (front left, front right, rear left, rear right) [N], ``body`` (D on the
+        body) and ``front``, ``rear``: (F_x, F_y) of each axle in its tyre frame [N].
+    """
+    vehicle, speed = scenario.vehicle, scenario.speed
+    a, b = vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
+    loads = wheel_loads(vehicle, ax, ay, ops)
+    front_load, rear_load = loads[0] + loads[1], loads[2] + loads[3]
+    alpha_front = slip_angle(*axle_velocity(forward_speed, lateral_speed, yaw_rate, a, steer,
+                                            ops), ops)
+    alpha_rear = slip_angle(*axle_velocity(forward_speed, lateral_speed, yaw_rate, -b, 0.0,
+                                           ops), ops)
+    lateral_front = loaded_axle_force(scenario, "front", alpha_front, loads[0], loads[1], ops)
+    lateral_rear = loaded_axle_force(scenario, "rear", alpha_rear, loads[2], loads[3], ops)
+    pull = lateral_front * ops.sin(steer) if speed.mode in ("constant", "ramp") else 0.0
+    demand = longitudinal_force(speed, vehicle.mass, forward_speed, lateral_speed, yaw_rate, pull,
+                                ops, force_limit=traction_limit(scenario), t=t)
+    body, demand_front, demand_rear = axle_longitudinal_forces(vehicle, demand, front_load,
+                                                               rear_load, ops)
+    return {"loads": loads, "body": body,
+            "front": axle_force_pair(lateral_front, demand_front, front_load,
+                                     longitudinal_friction(scenario, "front"), ops),
+            "rear": axle_force_pair(lateral_rear, demand_rear, rear_load,
+                                    longitudinal_friction(scenario, "rear"), ops)}
+
+
+__all__ = ["LOAD_FLOOR", "axle_force_pair", "car_forces", "loaded_axle_force",
+           "longitudinal_friction"]
