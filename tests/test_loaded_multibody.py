@@ -178,3 +178,16 @@ def test_the_force_columns_are_the_applied_forces(keys):
                + result["lateral_force_rear_N"][-1])
     inertial = scenario.vehicle.mass * result["lateral_acceleration_m_s2"][-1]
     assert abs(lateral - inertial) <= 1e-5 * abs(inertial)
+
+
+@pytest.mark.parametrize("name, keys", [
+    ("tyre_mf", {"vehicle.cog_height": 0.5, "vehicle.driven_axle": "front",
+                 "steer.angle_deg": 2.0}),
+    ("double_lane_change", {"vehicle.cog_height": 0.5, "vehicle.driven_axle": "rear"}),
+], ids=["mf_front", "driver_rear"])
+def test_both_user_function_paths_give_the_same_run(name, keys):
+    """The loaded force function recorded as an Exudyn symbolic function and run as Python
+    give the same yaw rate (within 1e-9 °/s; measured bit-identical), with a driver too."""
+    runs = [simulate(_car(name, **keys, **{"simulation.user_functions": path}))
+            for path in ("symbolic", "python")]
+    assert np.abs(runs[0]["yaw_rate_deg_s"] - runs[1]["yaw_rate_deg_s"]).max() <= 1e-9
