@@ -191,3 +191,14 @@ def test_both_user_function_paths_give_the_same_run(name, keys):
     runs = [simulate(_car(name, **keys, **{"simulation.user_functions": path}))
             for path in ("symbolic", "python")]
     assert np.abs(runs[0]["yaw_rate_deg_s"] - runs[1]["yaw_rate_deg_s"]).max() <= 1e-9
+
+
+@pytest.mark.parametrize("keys, key", [({"vehicle.cog_height": 0.5}, "vehicle.cog_height"),
+                                       ({"vehicle.driven_axle": "rear"}, "vehicle.driven_axle")])
+def test_the_modes_of_the_loaded_model_are_refused(keys, key):
+    """Exudyn's linearisation of the loaded model (two massless lag coordinates) is not
+    projected yet: a one-line error naming the key, not numpy's LinAlgError."""
+    from exu_bicycle.model import linearise
+    with pytest.raises(ScenarioError) as error:
+        linearise(build_model(_car("critical", **keys)))
+    assert error.value.key == key

@@ -9,6 +9,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import ScenarioError
+from ..schema import tidy
 from .engine import exu
 
 
@@ -83,6 +85,15 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     vanish in straight running. :func:`exu_bicycle.analysis.modes.body_frame_jacobian` needs
     only ``mass`` and ``damping`` (docs/modes.md).
     """
+    if "loaded" in model.parts:  # its two massless lag coordinates are not projected yet
+        vehicle = model.scenario.vehicle
+        if vehicle.cog_height > 0.0:
+            raise ScenarioError("the modes of a car with load transfer are not computed yet; "
+                                "expected 0", key="vehicle.cog_height",
+                                value=tidy(vehicle.cog_height))
+        raise ScenarioError("the modes of a car with a driven tyre axle are not computed yet; "
+                            "expected \"body\"", key="vehicle.driven_axle",
+                            value=vehicle.driven_axle)
     mbs = model.mbs
     chosen, time = _state_and_time(mbs, state, time)
     node = mbs.GetObject(model.parts["body"])["nodeNumber"]
