@@ -46,6 +46,19 @@ class Linearisation:
     in (x, y, ψ, α'_axle ...), the lagged slip angles' rows first order (no mass)."""
 
 
+def _refuse_loaded(model) -> None:
+    """A :class:`~exu_bicycle.errors.ScenarioError` for the loaded model
+    (:mod:`.loaded`): its two massless lag coordinates are not projected yet."""
+    if "loaded" not in model.parts:
+        return
+    vehicle = model.scenario.vehicle
+    if vehicle.cog_height > 0.0:
+        raise ScenarioError("the modes of a car with load transfer are not computed yet; "
+                            "expected 0", key="vehicle.cog_height", value=tidy(vehicle.cog_height))
+    raise ScenarioError("the modes of a car with a driven tyre axle are not computed yet; "
+                        "expected \"body\"", key="vehicle.driven_axle", value=vehicle.driven_axle)
+
+
 def linearise(model, state: str | list = "initial", time: float | None = None) -> Linearisation:
     """Linearise the Exudyn model at a state and time (``mbs.ComputeLinearizedSystem``).
 
@@ -85,15 +98,7 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     vanish in straight running. :func:`exu_bicycle.analysis.modes.body_frame_jacobian` needs
     only ``mass`` and ``damping`` (docs/modes.md).
     """
-    if "loaded" in model.parts:  # its two massless lag coordinates are not projected yet
-        vehicle = model.scenario.vehicle
-        if vehicle.cog_height > 0.0:
-            raise ScenarioError("the modes of a car with load transfer are not computed yet; "
-                                "expected 0", key="vehicle.cog_height",
-                                value=tidy(vehicle.cog_height))
-        raise ScenarioError("the modes of a car with a driven tyre axle are not computed yet; "
-                            "expected \"body\"", key="vehicle.driven_axle",
-                            value=vehicle.driven_axle)
+    _refuse_loaded(model)
     mbs = model.mbs
     chosen, time = _state_and_time(mbs, state, time)
     node = mbs.GetObject(model.parts["body"])["nodeNumber"]
