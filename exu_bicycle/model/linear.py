@@ -72,8 +72,7 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     overwrites with the initial values (the model solves and linearises as before). The result
     is expressed in the body's own coordinates, δq_body = N_bᵀ z (N_b the body's three
     columns of N): M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D (one body, no joints: N = I,
-    :mod:`exu_bicycle.model.one_body`). Lag rotors' yaws (:mod:`exu_bicycle.model.lag`) are
-    kept too, as φ = ψ + α': (x, y, ψ, α'_f, α'_r).
+    :mod:`exu_bicycle.model.one_body`). Lag rotors' yaws φ = ψ + α' (:mod:`.lag`) kept: (x, y, ψ, α'_f, α'_r).
 
     Parameters
     ----------
