@@ -9,6 +9,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import ScenarioError
+from ..schema import tidy
 from .engine import exu
 
 
@@ -44,6 +46,19 @@ class Linearisation:
     in (x, y, ψ, α'_axle ...), the lagged slip angles' rows first order (no mass)."""
 
 
+def _refuse_loaded(model) -> None:
+    """A :class:`~exu_bicycle.errors.ScenarioError` for the loaded model
+    (:mod:`.loaded`): its two massless lag coordinates are not projected yet."""
+    if "loaded" not in model.parts:
+        return
+    vehicle = model.scenario.vehicle
+    if vehicle.cog_height > 0.0:
+        raise ScenarioError("the modes of a car with load transfer are not computed yet; "
+                            "expected 0", key="vehicle.cog_height", value=tidy(vehicle.cog_height))
+    raise ScenarioError("the modes of a car with a driven tyre axle are not computed yet; "
+                        "expected \"body\"", key="vehicle.driven_axle", value=vehicle.driven_axle)
+
+
 def linearise(model, state: str | list = "initial", time: float | None = None) -> Linearisation:
     """Linearise the Exudyn model at a state and time (``mbs.ComputeLinearizedSystem``).
 
@@ -57,8 +72,7 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     overwrites with the initial values (the model solves and linearises as before). The result
     is expressed in the body's own coordinates, δq_body = N_bᵀ z (N_b the body's three
     columns of N): M_b = N_b⁻¹ M N_b⁻ᵀ, and the same for K and D (one body, no joints: N = I,
-    :mod:`exu_bicycle.model.one_body`). Lag rotors' yaws (:mod:`exu_bicycle.model.lag`) are
-    kept too, as φ = ψ + α': (x, y, ψ, α'_f, α'_r).
+    :mod:`exu_bicycle.model.one_body`). Lag rotors' yaws φ = ψ + α' (:mod:`.lag`) kept: (x, y, ψ, α'_f, α'_r).
 
     Parameters
     ----------
@@ -83,6 +97,7 @@ def linearise(model, state: str | list = "initial", time: float | None = None) -
     vanish in straight running. :func:`exu_bicycle.analysis.modes.body_frame_jacobian` needs
     only ``mass`` and ``damping`` (docs/modes.md).
     """
+    _refuse_loaded(model)
     mbs = model.mbs
     chosen, time = _state_and_time(mbs, state, time)
     node = mbs.GetObject(model.parts["body"])["nodeNumber"]
