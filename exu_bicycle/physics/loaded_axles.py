@@ -41,7 +41,7 @@ from .combined_slip import bounded_force, ellipse_factor
 from .force_distribution import axle_longitudinal_forces
 from .load_transfer import static_axle_loads, wheel_loads
 from .longitudinal_slip import friction_coefficient_x, has_longitudinal
-from .speed_control import longitudinal_force, traction_limit
+from .speed_control import CONTROLLED_MODES, longitudinal_force, traction_limit
 from .tyres import axle_velocity, lateral_force, magic_formula, slip_angle
 
 AXLES = ("front", "rear")
@@ -130,7 +130,7 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
                                            ops), ops)
     lateral_front = loaded_axle_force(scenario, "front", alpha_front, loads[0], loads[1], ops)
     lateral_rear = loaded_axle_force(scenario, "rear", alpha_rear, loads[2], loads[3], ops)
-    pull = lateral_front * ops.sin(steer) if speed.mode in ("constant", "ramp") else 0.0
+    pull = lateral_front * ops.sin(steer) if speed.mode in CONTROLLED_MODES else 0.0
     demand = longitudinal_force(speed, vehicle.mass, forward_speed, lateral_speed, yaw_rate, pull,
                                 ops, force_limit=traction_limit(scenario), t=t)
     body, demand_front, demand_rear = axle_longitudinal_forces(vehicle, demand, front_load,

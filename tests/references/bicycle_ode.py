@@ -213,7 +213,7 @@ def wheel_loads(veh, ax, ay):
     return out
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _file(path):
     """The test's own reading of a .tir file: (coefficients, its side)."""
     text = pathlib.Path(path).read_text(encoding="latin-1")
