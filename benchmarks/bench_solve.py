@@ -32,7 +32,6 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 import exu_bicycle
 from exu_bicycle import model as exudyn_model
 from exu_bicycle.simulate import columns_from_histories
-
 from tests.references.bicycle_ode import solve_reference
 
 

@@ -36,12 +36,12 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 def breakdown(scenario, repeat=21):
     """Median time [ms] of the parts of one point."""
-    from exu_bicycle.theory.derivation import derivation
-    from exu_bicycle.theory.step import simulate_linear
     from exu_bicycle.analysis.metrics import step_metrics
     from exu_bicycle.model import build_model, solve
-    from exu_bicycle.sweeps.point import evaluate
     from exu_bicycle.simulate import simulate
+    from exu_bicycle.sweeps.point import evaluate
+    from exu_bicycle.theory.derivation import derivation
+    from exu_bicycle.theory.step import simulate_linear
     parts = {
         "build": lambda: build_model(scenario),
         "build+solve": lambda: solve(build_model(scenario)),
@@ -117,8 +117,8 @@ def _cut_points(labels: list, measuring: list):
 def _measured_process(points: int, labels_file: str, settings: str = "") -> None:
     """What valgrind runs: a warm-up point, then ``points`` points, cut by markers;
     ``settings``: ``--set`` items (KEY=VALUE, comma-separated) on the baseline car."""
-    from exu_bicycle.sweeps.point import evaluate, evaluate_chunk
     from exu_bicycle.sweeps import grid as grids
+    from exu_bicycle.sweeps.point import evaluate, evaluate_chunk
     scenario = exu_bicycle.load_scenario(ROOT / "scenarios" / "baseline.toml")
     if settings:
         scenario = scenario.updated(dict(item.split("=", 1) for item in settings.split(",")))

@@ -19,7 +19,6 @@ import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 import exu_bicycle
-
 from tests.references.bicycle_ode import solve_reference
 
 STEPS_S = (0.01, 0.005, 0.002)

@@ -14,7 +14,6 @@ from scipy.optimize import minimize_scalar
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 import exu_bicycle
 from exu_bicycle.physics.tyres import lateral_force
-
 from tests.references.bicycle_ode import solve_reference
 
 SCENARIOS = ROOT / "scenarios"

@@ -8,8 +8,8 @@ Runs the study's baseline car through ``exu_bicycle.sweep`` on all local cores, 
 table at the study's three CoG positions and writes output/cog_study.csv and .png.
 """
 import argparse
-import sys
 import pathlib
+import sys
 
 import exu_bicycle
 from exu_bicycle.plotting import save

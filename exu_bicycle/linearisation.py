@@ -21,8 +21,15 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .analysis.modes import (Modes, body_frame_jacobian, body_frame_modes, ground_frame_matrix,
-                             lagged_body_frame_jacobian, lagged_body_frame_modes, pair_modes)
+from .analysis.modes import (
+    Modes,
+    body_frame_jacobian,
+    body_frame_modes,
+    ground_frame_matrix,
+    lagged_body_frame_jacobian,
+    lagged_body_frame_modes,
+    pair_modes,
+)
 from .parameters import Scenario
 from .theory.bicycle import state_matrices, state_space
 

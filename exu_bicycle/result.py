@@ -15,6 +15,7 @@ import numpy as np
 
 from .parameters import Scenario
 
+
 class SolverFailure(RuntimeError):
     """The Exudyn solver stopped before the end time.
 

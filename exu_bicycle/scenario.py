@@ -6,8 +6,8 @@ unknown table or key is an error, so a typo never falls back to a default silent
 from __future__ import annotations
 
 import pathlib
-from typing import Any
 from collections.abc import Iterable, Mapping
+from typing import Any
 
 try:
     import tomllib

@@ -64,8 +64,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .mathops import MATH, NUMPY
 from .manoeuvres import ClosedLoop
+from .mathops import MATH, NUMPY
 from .physics.speed_control import SPEED_GAIN, speed_breakpoints
 from .theory.bicycle import lag_poles, state_matrices  # the linear bicycle's (β, r) matrix
 

@@ -12,9 +12,9 @@ a file does not set (data read from a file, a value fixed by the table) says so 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, is_dataclass, replace
 from typing import Any, ClassVar
-from collections.abc import Mapping
 
 from .errors import ScenarioError
 

@@ -16,7 +16,6 @@ from PIL import Image
 import exu_bicycle
 from exu_bicycle.cli import main
 from exu_bicycle.export.tables import columns_text, csv_text
-
 from tests.conftest import ROOT, SCENARIOS
 
 SHORT = {"simulation.end_time": 3.0}
@@ -172,8 +171,11 @@ def test_animate_runs_a_scenario_first(tmp_path):
 # --- the path figure ----------------------------------------------------------------------------
 
 def test_path_figure_axes(short_run):
-    from exu_bicycle.geometry import (DRAWING_BODY_WIDTH_M, DRAWING_FRONT_OVERHANG_M,
-                                      DRAWING_REAR_OVERHANG_M)
+    from exu_bicycle.geometry import (
+        DRAWING_BODY_WIDTH_M,
+        DRAWING_FRONT_OVERHANG_M,
+        DRAWING_REAR_OVERHANG_M,
+    )
     from exu_bicycle.plotting.path import path_figure
     _, result = short_run
     figure = path_figure(result, spacing=20.0)
@@ -271,6 +273,7 @@ def test_replay_hands_the_file_to_the_solution_viewer(short_run, monkeypatch):
     """With Exudyn's viewer replaced by a recorder: it gets the model with graphics and every
     row of the file."""
     import exudyn.interactive
+
     from exu_bicycle import model
     seen = {}
     monkeypatch.setattr(exudyn.interactive, "SolutionViewer",

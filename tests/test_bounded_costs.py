@@ -117,6 +117,7 @@ def test_a_dense_table_matches_the_ode(tmp_path):
     δ(t) (DOP853, 1e-10): within the manoeuvre suite's 0.05 deg/s bar (the solver's
     discretisation error at h = 0.01 s is 0.001-0.014 deg/s on these inputs)."""
     from scipy.integrate import solve_ivp
+
     from exu_bicycle.mathops import MATH
     from tests.references.bicycle_ode import right_hand_side
     scenario = _dense_table(tmp_path, 4000)
@@ -133,14 +134,15 @@ def test_a_dense_table_matches_the_ode(tmp_path):
 def _on_a_terminal(tmp_path, *args):
     """``python -m exu_bicycle ARGS`` with stderr on a pseudo-terminal (as a user's shell
     has it; stdout to a file): (exit code, stdout, what the terminal showed)."""
+    import fcntl
     import os
     import pty
+    import struct
     import subprocess
     import sys
-    from tests.conftest import ROOT
-    import fcntl
-    import struct
     import termios
+
+    from tests.conftest import ROOT
     master, slave = pty.openpty()
     fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 120, 0, 0))  # 120 columns
     with open(tmp_path / "stdout.txt", "w") as stdout:

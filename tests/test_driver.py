@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import exu_bicycle
-from exu_bicycle.cli import main
 from exu_bicycle.analysis.manoeuvre_metrics import measure
+from exu_bicycle.cli import main
 from exu_bicycle.theory.manoeuvres import linear_theory
 from tests.conftest import ROOT, assert_bad_manoeuvre_file
 

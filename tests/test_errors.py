@@ -6,8 +6,16 @@ import sys
 import pytest
 
 import exu_bicycle
-from exu_bicycle.errors import (InputError, MissingExtraError, OptionError, OutputError,
-                                ScenarioError, SweepDefinitionError, SweepFileError, cause_of)
+from exu_bicycle.errors import (
+    InputError,
+    MissingExtraError,
+    OptionError,
+    OutputError,
+    ScenarioError,
+    SweepDefinitionError,
+    SweepFileError,
+    cause_of,
+)
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"

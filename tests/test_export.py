@@ -8,7 +8,6 @@ import exu_bicycle
 from exu_bicycle import read_adams, read_csv
 from exu_bicycle.errors import OutputError
 from exu_bicycle.export.adams import ADAMS_NAMES
-
 from tests.conftest import SCENARIOS
 
 

@@ -3,6 +3,7 @@ entries, what is drawn where), on small hand-made rows where the drawing is the 
 import numpy as np
 import pytest
 from matplotlib.contour import ContourSet
+
 from exu_bicycle.analysis.manoeuvre_metrics import measure
 from exu_bicycle.plotting.manoeuvres import manoeuvre_figure
 from exu_bicycle.theory.manoeuvres import linear_theory
@@ -82,8 +83,7 @@ def test_the_root_locus_theory_follows_the_poles_between_the_sampled_speeds(name
     """The theory line follows the poles (the exact 2x2 eigenvalues of tests/references) between
     the few linearised speeds, across the breakaway too, instead of a chord between them."""
     from exu_bicycle import load_scenario
-    from exu_bicycle.linearisation import theory_locus
-    from exu_bicycle.linearisation import theory_modes
+    from exu_bicycle.linearisation import theory_locus, theory_modes
     from exu_bicycle.plotting.modes import root_locus_figure
     from tests.conftest import SCENARIOS
     from tests.references.state_space import state_matrices
@@ -233,6 +233,7 @@ def test_the_sine_with_dwell_instants_stay_inside_the_panel():
 def _procedure():
     """A made-up FMVSS 126 series (A = 18.3°): ratios near 0 at small amplitudes, then a spin."""
     from types import SimpleNamespace
+
     from exu_bicycle.study.fmvss126 import amplitude_series
     runs = []
     for direction in ("counter-clockwise", "clockwise"):
@@ -248,8 +249,8 @@ def _procedure():
 
 
 def test_the_fmvss126_figure_labels_its_limits_and_keeps_its_note_off_the_points():
-    from exu_bicycle.plotting.fmvss126 import sine_with_dwell_figure
     from exu_bicycle.analysis.dwell_metrics import DISPLACEMENT_LIMIT_M
+    from exu_bicycle.plotting.fmvss126 import sine_with_dwell_figure
     figure = sine_with_dwell_figure(_procedure())
     renderer = _drawn(figure)
     top, bottom = figure.axes

@@ -20,8 +20,14 @@ from exu_bicycle.fit.estimate import fit_log, predict_log
 from exu_bicycle.fit.models import hold_response
 from exu_bicycle.fit.noise import noise_level
 from exu_bicycle.fit.parameters import DEFAULT_KEYS
-from tests.references.synthetic_log import (LATERAL_NOISE, YAW_NOISE_DEG_S, clean_log,
-                                            logger_times, noisy, write_log)
+from tests.references.synthetic_log import (
+    LATERAL_NOISE,
+    YAW_NOISE_DEG_S,
+    clean_log,
+    logger_times,
+    noisy,
+    write_log,
+)
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 TRUE = {DEFAULT_KEYS[0]: 1068.0, DEFAULT_KEYS[1]: 890.0, DEFAULT_KEYS[2]: 1556.0}
@@ -145,6 +151,7 @@ def test_noise_level_of_white_noise_on_a_smooth_signal():
 
 def test_hold_response_is_lsim():
     from scipy.signal import StateSpace, lsim
+
     from exu_bicycle.theory.bicycle import state_space
     car = sine_car().updated({"tyres.relaxation_length_front": 0.4})
     A, B, C, D = state_space(car, 22.0)

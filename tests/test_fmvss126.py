@@ -5,11 +5,10 @@ import numpy as np
 import pytest
 
 import exu_bicycle
+from exu_bicycle.analysis.manoeuvre_metrics import measure
 from exu_bicycle.cli import main
 from exu_bicycle.study.fmvss126 import COLUMNS, amplitude_series, procedure_scenarios
 from exu_bicycle.theory.forced import forced_response
-from exu_bicycle.analysis.manoeuvre_metrics import measure
-
 from tests.conftest import SCENARIOS
 from tests.conftest import csv_rows as _rows
 

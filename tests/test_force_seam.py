@@ -13,7 +13,6 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle.model import build, forces
-
 from tests.conftest import ROOT, SCENARIOS
 from tests.references.bicycle_ode import solve_reference
 

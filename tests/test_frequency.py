@@ -48,7 +48,9 @@ def test_theory_is_scipys_state_space_response():
     rounding in two exact evaluations, measured ~1e-15), and equal ``ss2tf`` + ``freqs`` (what
     they stand in for, to keep scipy.signal's import out of every sweep point) to the last bit."""
     import warnings
+
     from scipy.signal import BadCoefficients, freqresp, freqs, ss2tf
+
     from exu_bicycle.theory.bicycle import state_space
     from exu_bicycle.theory.frequency import OUTPUT_ROW, systems
     for name in ("over", "under"):

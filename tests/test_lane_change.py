@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 import exu_bicycle
-from exu_bicycle.cli import main
 from exu_bicycle.analysis.manoeuvre_metrics import measure
 from exu_bicycle.analysis.path_metrics import cones_touched
+from exu_bicycle.cli import main
 from exu_bicycle.manoeuvres.lane_change import CONE_RADIUS_M, CONES_PER_LIMIT, cones, layout
 from exu_bicycle.result import Result
 from tests.conftest import ROOT

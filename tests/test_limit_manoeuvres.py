@@ -13,7 +13,6 @@ from exu_bicycle.physics.speed_control import SPEED_GAIN
 from exu_bicycle.result import COLUMNS, Result
 from exu_bicycle.schema import GRAVITY
 from exu_bicycle.theory.manoeuvres import linear_theory
-
 from tests.conftest import SCENARIOS
 from tests.conftest import csv_rows as _rows
 

@@ -7,15 +7,21 @@ from scipy.optimize import brentq
 
 import exu_bicycle
 from exu_bicycle.schema import GRAVITY
-from exu_bicycle.theory.bicycle import (characteristic_speed, steady_yaw_gain, understeer_gradient,
-                                        yaw_equation)
-from exu_bicycle.theory.derivation import (branch_yaw_rate, derivation, derivation_values,
-                                           printed_nr_stiffness)
+from exu_bicycle.theory.bicycle import (
+    characteristic_speed,
+    steady_yaw_gain,
+    understeer_gradient,
+    yaw_equation,
+)
+from exu_bicycle.theory.derivation import (
+    branch_yaw_rate,
+    derivation,
+    derivation_values,
+    printed_nr_stiffness,
+)
 from exu_bicycle.theory.step import simulate_linear, step_response
-
 from tests.conftest import SCENARIOS
-from tests.references.state_space import (augmented_matrix, eigen_states, exact_state,
-                                          expm_states)
+from tests.references.state_space import augmented_matrix, eigen_states, exact_state, expm_states
 
 V = 33.3
 

@@ -9,14 +9,13 @@ import numpy as np
 import pytest
 
 import exu_bicycle
-from exu_bicycle.cli import main
 from exu_bicycle.analysis.manoeuvre_metrics import METRIC_SETS
 from exu_bicycle.analysis.manoeuvre_metrics import register as register_metrics
 from exu_bicycle.analysis.signals import extremum
+from exu_bicycle.cli import main
 from exu_bicycle.manoeuvres import OpenLoop, register, unregister
 from exu_bicycle.mathops import NUMPY
 from exu_bicycle.schema import DEG, key_field, keys_from_fields
-
 from tests.conftest import csv_rows as _rows
 from tests.references.bicycle_ode import solve_reference
 

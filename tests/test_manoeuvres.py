@@ -14,17 +14,16 @@ import pytest
 from scipy.signal import StateSpace, lsim
 
 import exu_bicycle
-from exu_bicycle.theory.forced import forced_response
-from exu_bicycle.theory.bicycle import understeer_gradient
-from exu_bicycle.theory.step import simulate_linear
+from exu_bicycle.analysis.manoeuvre_metrics import measure
 from exu_bicycle.manoeuvres import SHAPES, ClosedLoop, OpenLoop, Path, SineWithDwell, SweptSine
 from exu_bicycle.mathops import MATH, NUMPY
 from exu_bicycle.result import Result
-from exu_bicycle.analysis.manoeuvre_metrics import measure
+from exu_bicycle.theory.bicycle import understeer_gradient
+from exu_bicycle.theory.forced import forced_response
 from exu_bicycle.theory.manoeuvres import linear_theory
-
-from tests.references.bicycle_ode import solve_reference
+from exu_bicycle.theory.step import simulate_linear
 from tests.conftest import SCENARIOS, STUDY, assert_bad_manoeuvre_file
+from tests.references.bicycle_ode import solve_reference
 
 SHIPPED = ["ramp", "sine", "pulse", "swept_sine", "sine_with_dwell", "table"]
 

@@ -7,10 +7,15 @@ import pytest
 from scipy.optimize import brentq
 
 import exu_bicycle
+from exu_bicycle.analysis.metrics import (
+    PEAK_FALLBACK_TOLERANCE,
+    crossing_time,
+    has_settled,
+    peak_value,
+    response_metrics,
+    step_metrics,
+)
 from exu_bicycle.theory.step import simulate_linear
-from exu_bicycle.analysis.metrics import (PEAK_FALLBACK_TOLERANCE, crossing_time, has_settled, peak_value,
-                                 response_metrics, step_metrics)
-
 from tests.conftest import SCENARIOS
 
 DT = 0.01  # the model's output step
@@ -93,6 +98,7 @@ def _exact_peak(scenario, step=1e-3):
     exponential, tests/references/state_space.py): the root of dr/dt near the largest sample of a grid of
     ``step`` [s]; None if r never rises above r_inf on the run."""
     from scipy.optimize import brentq
+
     from tests.references.state_space import exact_state, state_matrices
     A, b = state_matrices(scenario)
     span = scenario.simulation.end_time - scenario.steer.reference_time

@@ -344,6 +344,7 @@ def test_why_the_ground_frame_is_wrong_about_a_turn():
     Tolerances: 1e-5 for the ṙ entry and the zeros, 1e-3 for the others."""
     import contextlib
     import io
+
     from exu_bicycle import model
     from exu_bicycle.model.engine import exu
     scenario = constant("critical", **{"tyres.model": "magic_formula", "steer.angle_deg": 1.0,

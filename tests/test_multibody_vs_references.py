@@ -8,9 +8,8 @@ import pytest
 import exu_bicycle
 from exu_bicycle.theory.bicycle import yaw_equation
 from exu_bicycle.theory.step import yaw_rate_step_response
-
-from tests.references.bicycle_ode import body_accelerations, solve_reference
 from tests.conftest import SCENARIOS
+from tests.references.bicycle_ode import body_accelerations, solve_reference
 
 # ODE tolerance: the generalized-alpha solver at h = 0.01 s is measured 0.009-0.014 deg/s from
 # the converged ODE at 5 deg (0.002-0.003 deg/s at h = 0.001 s); 0.05 deg/s leaves margin for

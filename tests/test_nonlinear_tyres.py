@@ -8,9 +8,8 @@ import pytest
 import exu_bicycle
 from exu_bicycle import load_scenario, read_csv
 from exu_bicycle.result import SolverFailure
-
-from tests.references.bicycle_ode import solve_reference
 from tests.conftest import SCENARIOS
+from tests.references.bicycle_ode import solve_reference
 
 # Yaw-rate tolerance against the ODE [deg/s], per tyre law, over the whole 7 s run (which
 # includes the spin of tyre_mf.toml). Measured at h = 0.01 s: linear (under.toml) 0.009,

@@ -5,7 +5,6 @@ import pytest
 from exu_bicycle.cli import main
 from exu_bicycle.cli.common import parse_speed
 from exu_bicycle.errors import OptionError
-
 from tests.conftest import SCENARIOS
 
 

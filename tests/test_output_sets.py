@@ -8,7 +8,6 @@ import pytest
 
 from exu_bicycle.cli import main
 from exu_bicycle.export.atomic import OutputSet, write_text
-
 from tests.conftest import SCENARIOS
 
 

@@ -294,6 +294,7 @@ def test_relaxation_length_needs_its_coefficients(tmp_path):
 def _symbolic():
     """Exudyn's symbolic functions in the mathops layout, as exu_bicycle.model.forces builds them."""
     import types
+
     # through the package's engine, as the model imports it: an ``import exudyn`` here, first
     # in the process, would load Exudyn's regular module instead of the fast one the package
     # chooses, and every later model run of this process would differ in its last bits

@@ -11,9 +11,7 @@ import pytest
 
 from exu_bicycle.sweeps import executors
 from exu_bicycle.sweeps.executors import MAX_WORKERS_PER_CORE, open_engine
-
-from tests.conftest import SCENARIOS
-from tests.conftest import run_command
+from tests.conftest import SCENARIOS, run_command
 
 
 class _Recorder:

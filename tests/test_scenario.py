@@ -11,9 +11,8 @@ from hypothesis import strategies as st
 import exu_bicycle
 from exu_bicycle import Scenario, ScenarioError, load_scenario
 from exu_bicycle.parameters import keys_table
-from exu_bicycle.schema import DEG
 from exu_bicycle.scenario import parse_override
-
+from exu_bicycle.schema import DEG
 from tests.conftest import BAD_SCENARIOS, SCENARIOS, STUDY
 
 

@@ -18,7 +18,6 @@ from exu_bicycle import schedule
 from exu_bicycle.manoeuvres import SHAPES, ClosedLoop
 from exu_bicycle.physics import speed_control
 from exu_bicycle.result import COLUMNS, SolverFailure
-
 from tests.conftest import ROOT, SCENARIOS
 from tests.references.bicycle_ode import solve_reference
 

@@ -10,12 +10,11 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle import model as exudyn_model
-from exu_bicycle.model import fixed, settings
 from exu_bicycle.cli import main
 from exu_bicycle.errors import ScenarioError
-
-from tests.references.bicycle_ode import solve_reference
+from exu_bicycle.model import fixed, settings
 from tests.conftest import ROOT, SCENARIOS
+from tests.references.bicycle_ode import solve_reference
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
 from step_size_accuracy import observed_orders, yaw_rate_errors  # noqa: E402

@@ -5,8 +5,7 @@ import os
 
 import pytest
 
-from tests.conftest import SCENARIOS
-from tests.conftest import run_command
+from tests.conftest import SCENARIOS, run_command
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs os.mkfifo (POSIX)")
 TIMEOUT_S = 60  # the refusal itself takes the interpreter's start-up (~2 s on a loaded machine)

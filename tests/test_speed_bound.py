@@ -8,9 +8,8 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle.analysis.summary import summary_line
-
-from tests.references.bicycle_ode import solve_reference
 from tests.conftest import SCENARIOS
+from tests.references.bicycle_ode import solve_reference
 
 G = 9.81
 

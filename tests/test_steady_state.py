@@ -10,7 +10,6 @@ import exu_bicycle
 from exu_bicycle.analysis.steady_state import FIT_M_S2, METHODS
 from exu_bicycle.cli import main
 from exu_bicycle.study.steady_state import MethodOptions, method_scenario, run_method
-
 from tests.conftest import SCENARIOS
 from tests.conftest import csv_rows as _rows
 

@@ -5,11 +5,10 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle import plotting
+from exu_bicycle.analysis.metrics import StepMetrics
 from exu_bicycle.plotting.sweeps import SPUN_MARK_HEIGHT, sweep_figure
 from exu_bicycle.plotting.time import overlay_figure, speed_figure, yaw_rate_figure
 from exu_bicycle.study.compare import compare
-from exu_bicycle.analysis.metrics import StepMetrics
-
 from tests.conftest import SCENARIOS
 from tests.conftest import csv_rows as rows
 
@@ -58,6 +57,7 @@ def test_compare_command_writes_metrics_and_figures(tmp_path, cli):
 def _exact_overshoot(scenario):
     """Overshoot [%] of the linear step response from the matrix exponential and a root of r'."""
     from scipy.optimize import brentq
+
     from tests.references.state_space import exact_state, state_matrices
     A, b = state_matrices(scenario)
     taus = np.linspace(0.0, 5.0, 501)
@@ -78,8 +78,9 @@ def test_report_command_writes_the_study(study_report):
         assert f"]({name})" in report and (tmp_path / name).exists()
     assert "## Reconciliation" in report
     # the reconciliation table holds this run's numbers: theory = steady gain x steer
-    from exu_bicycle.theory.bicycle import steady_yaw_gain
     import math
+
+    from exu_bicycle.theory.bicycle import steady_yaw_gain
     for name in ("critical", "under", "over"):
         scenario = exu_bicycle.load_scenario(SCENARIOS / f"{name}.toml")
         theory = math.degrees(steady_yaw_gain(scenario) * scenario.steer.angle)
@@ -211,6 +212,7 @@ def test_no_nan_none_or_python_booleans_in_texts(tmp_path, monkeypatch, capsys, 
     # an unstable car (over.toml at 60 m/s, past its 41.4 m/s critical speed, spins) and a spun
     # one (tyre_mf.toml) through compare and report: every text a reader sees
     import matplotlib.text
+
     from exu_bicycle.cli import main
     texts = []
     real_save = plotting.save
@@ -248,6 +250,7 @@ def test_report_tables_of_a_spun_car(tmp_path):
 
 def test_sweep_table_and_plot_of_spun_points():
     import pathlib
+
     from exu_bicycle.study.report_sweep import SweepSection, sweep_lines
     base = exu_bicycle.load_scenario(SCENARIOS / "over.toml", {"speed.mode": "constant",
                                                                "speed.initial": 38.0})
@@ -284,6 +287,7 @@ def test_report_car_table_has_no_r_inf_for_inputs_that_return():
     change and the path, which return to straight ahead (issue 19, item 7)."""
     import math
     from types import SimpleNamespace
+
     from exu_bicycle.study.report import _cars_section
     from exu_bicycle.theory.bicycle import yaw_equation
     from tests.conftest import SCENARIOS

@@ -15,7 +15,6 @@ import pytest
 import exu_bicycle
 from exu_bicycle import read_sweep
 from exu_bicycle.sweeps import store as sweep_store
-
 from tests.conftest import ROOT, SCENARIOS
 
 POINTS = 600

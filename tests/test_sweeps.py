@@ -15,14 +15,14 @@ import pytest
 
 import exu_bicycle
 from exu_bicycle import ScenarioError
-from exu_bicycle.sweeps import run as sweep_run, store as sweep_store
 from exu_bicycle.cli import main
 from exu_bicycle.errors import SweepDefinitionError, SweepFileError
+from exu_bicycle.sweeps import run as sweep_run
+from exu_bicycle.sweeps import store as sweep_store
 from exu_bicycle.sweeps.executors import open_engine
 from exu_bicycle.sweeps.grid import grid, load_sweep, parse_vary, prepare
 from exu_bicycle.sweeps.run import run_sweep
 from exu_bicycle.sweeps.store import SweepFile, header, identity, read_sweep
-
 from tests.conftest import ROOT, SCENARIOS, mpiexec
 
 SHORT = {"simulation.end_time": 3.0}  # the steer is at 2 s; keeps each point ~6 ms
@@ -471,6 +471,7 @@ def test_unreachable_dask_scheduler_is_a_clear_error(tmp_path, monkeypatch, caps
     # the command in this process, the scheduler given 0.5 s to answer instead of the 10 s
     # default: a closed port on loopback never answers, Dask retries until the timeout
     import functools
+
     from exu_bicycle.sweeps import executors
     monkeypatch.setattr(executors, "open_engine",
                         functools.partial(executors.open_engine, connect_timeout_s=0.5))
@@ -483,6 +484,7 @@ def test_unreachable_dask_scheduler_is_a_clear_error(tmp_path, monkeypatch, caps
 
 def test_sweep_figure_holds_theory_lines_and_multibody_points(serial):
     import numpy as np
+
     from exu_bicycle.plotting.sweeps import sweep_figure
     figure = sweep_figure(serial, "vehicle.cog_to_front_axle", {"under": 0.9})
     axes = figure.axes

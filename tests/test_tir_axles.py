@@ -13,7 +13,6 @@ import exu_bicycle
 from exu_bicycle import load_scenario
 from exu_bicycle.physics.tyres import axle_load, lateral_force, relaxation_lengths, slope_at_zero
 from exu_bicycle.tyre_files import read_tir
-
 from tests.conftest import ROOT, SCENARIOS
 from tests.test_cli import _assert_clean_failure
 

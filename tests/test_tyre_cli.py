@@ -7,9 +7,8 @@ import pytest
 
 from exu_bicycle import load_scenario
 from exu_bicycle.cli import main
-
-from tests.references.bicycle_ode import axle_force
 from tests.conftest import SCENARIOS
+from tests.references.bicycle_ode import axle_force
 from tests.test_cli import _assert_clean_failure, run
 
 CURVE_COLUMNS = ["slip_angle_deg", "linear_front_N", "linear_rear_N", "report_front_N",
@@ -57,8 +56,8 @@ def test_tyre_curve_bad_input_exits_2_and_writes_nothing(tmp_path):
 
 @pytest.mark.parametrize("stem", ["tyre", "tyre_mf"])
 def test_tyre_curve_figure_shows_the_scenario_model_bold(stem):
-    from exu_bicycle.plotting.tyres import tyre_curve_figure
     from exu_bicycle.physics.tyres import tyre_curve_table
+    from exu_bicycle.plotting.tyres import tyre_curve_figure
     scenario = load_scenario(SCENARIOS / f"{stem}.toml")
     figure = tyre_curve_figure(tyre_curve_table(scenario), scenario)
     axes = figure.axes

@@ -14,7 +14,6 @@ from exu_bicycle.linearisation import theory_modes
 from exu_bicycle.physics.tyres import relaxation_lengths, slope_at_zero
 from exu_bicycle.theory.bicycle import lag_state_space, state_matrices, state_space
 from exu_bicycle.theory.frequency import frequency_response
-
 from tests.conftest import SCENARIOS
 
 

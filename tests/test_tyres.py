@@ -8,9 +8,16 @@ from scipy.optimize import minimize_scalar
 
 from exu_bicycle import Scenario, ScenarioError
 from exu_bicycle.mathops import MATH
+from exu_bicycle.physics.tyres import (
+    axle_load,
+    axle_mass,
+    force_curves,
+    lateral_force,
+    magic_formula,
+    report_force,
+    slope_at_zero,
+)
 from exu_bicycle.schema import DEG
-from exu_bicycle.physics.tyres import (axle_load, axle_mass, force_curves, lateral_force, magic_formula,
-                               report_force, slope_at_zero)
 
 # the study's BICYCLE_TYRE car, a = 0.89 m
 TYRE_CAR = Scenario(name="t").updated({"vehicle.cog_to_front_axle": 0.89})

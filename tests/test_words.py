@@ -3,13 +3,11 @@ not written, help texts that say what the options do (and what the docs say they
 import pytest
 
 from exu_bicycle import load_scenario
+from exu_bicycle.analysis.manoeuvre_metrics import summary_text
 from exu_bicycle.cli import main
 from exu_bicycle.errors import InputError
 from exu_bicycle.sweeps.grid import parse_vary
-from exu_bicycle.analysis.manoeuvre_metrics import summary_text
-
 from tests.conftest import ROOT, SCENARIOS
-
 
 
 def test_one_cone_hit_is_singular():

@@ -15,5 +15,10 @@
 - :mod:`.summary`: a multibody run in words (the command line's one-line summary, the
   drive-mode speed note).
 """
-from . import (braking_metrics, dwell_metrics, input_metrics, limit_metrics,  # noqa: F401
-               path_metrics)  # (the registrations)
+from . import (  # noqa: F401
+               braking_metrics,
+               dwell_metrics,
+               input_metrics,
+               limit_metrics,
+               path_metrics,  # (the registrations)
+)

@@ -13,9 +13,9 @@ the CSV writes it empty.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
-from collections.abc import Callable, Mapping
 
 from ..manoeuvres.registry import ByManoeuvre
 

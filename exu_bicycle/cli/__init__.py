@@ -45,16 +45,25 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from dataclasses import dataclass
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from ..errors import InputError, cause_of, forget_interrupts, noted_interrupt
 from ..program import finish
 from ..result import SolverFailure
 from . import animate, fit, frequency, lane_change, modes, run, steady_state, study, sweep
-from .common import (EXIT_BROKEN_PIPE, EXIT_FAILURE, EXIT_INPUT, EXIT_INTERRUPTED, EXIT_OK,
-                     EXIT_TERMINATED, Terminated, raise_interrupted, raise_terminated,
-                     scenario_arguments)
+from .common import (
+    EXIT_BROKEN_PIPE,
+    EXIT_FAILURE,
+    EXIT_INPUT,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_TERMINATED,
+    Terminated,
+    raise_interrupted,
+    raise_terminated,
+    scenario_arguments,
+)
 
 
 class _Parser(argparse.ArgumentParser):

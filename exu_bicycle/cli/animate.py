@@ -48,6 +48,7 @@ def load_result_csv(path: pathlib.Path):
     fewer than two rows, non-finite values in the animated columns, or times that do not
     run evenly from 0."""
     import numpy as np
+
     from ..plotting.animation import NEEDED
     source = str(path)
     try:
@@ -213,6 +214,7 @@ def _animate_one(result, gif: pathlib.Path, args, name: str):
     """:func:`exu_bicycle.plotting.animation.write_animation` with a tqdm bar of the frames on
     stderr (on a terminal, without ``--quiet``)."""
     from tqdm import tqdm
+
     from ..plotting.animation import ffmpeg_available, frame_plan, write_animation
     frames = len(frame_plan(result["time_s"], args.fps, args.speed_up))
     files = 2 if ffmpeg_available() else 1
@@ -226,7 +228,9 @@ def _check_frame_length(name: str, item, fps: int, speed_up: float) -> None:
     """Refuse a speed-up so slow that a frame would last longer than a GIF can hold
     (:data:`GIF_MAX_FRAME_S`): OptionError naming ``--speed-up`` and the slowest it allows."""
     import math
+
     import numpy as np
+
     from ..plotting.animation import MAX_FRAMES, frame_plan
     end = (float(item["time_s"][-1]) if hasattr(item, "columns")
            else item.simulation.end_time)

@@ -37,8 +37,14 @@ def _check_stepped(scenario, frequencies, args) -> None:
 
 
 def frequency_command(args) -> int:
-    from ..study.frequency import (check_method, frequency_files, parse_frequencies,
-                                   run_frequency, summary_text, write_frequency)
+    from ..study.frequency import (
+        check_method,
+        frequency_files,
+        parse_frequencies,
+        run_frequency,
+        summary_text,
+        write_frequency,
+    )
     frequencies = parse_frequencies(args.frequencies)
     check_workers(args.workers)
     (scenario,) = load_all(args, make_out=False)

@@ -34,8 +34,15 @@ DERIVED_FROM = {"speed.ramp_end_speed": ("speed_to", "radius"), "speed.initial":
 
 def steady_state_command(args) -> int:
     from ..analysis.steady_state import METHODS
-    from ..study.steady_state import (OPTION_NAMES, MethodOptions, method_scenario, run_method,
-                                      steady_state_files, summary_text, write_steady_state)
+    from ..study.steady_state import (
+        OPTION_NAMES,
+        MethodOptions,
+        method_scenario,
+        run_method,
+        steady_state_files,
+        summary_text,
+        write_steady_state,
+    )
     if args.method not in METHODS:
         raise OptionError("expected one of " + ", ".join(METHODS), key="--method", value=args.method)
     (path,) = args.scenarios

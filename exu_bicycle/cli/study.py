@@ -8,8 +8,14 @@ import sys
 
 from ..errors import OptionError, ScenarioError
 from ..export.atomic import OutputSet
-from .common import (EXIT_OK, check_output_directory, check_workers, derived_error, load_all,
-                     parse_speed)
+from .common import (
+    EXIT_OK,
+    check_output_directory,
+    check_workers,
+    derived_error,
+    load_all,
+    parse_speed,
+)
 
 
 def compare_command(args) -> int:
@@ -74,9 +80,15 @@ def report_arguments(command: argparse.ArgumentParser) -> None:
 
 
 def sine_with_dwell_command(args) -> int:
+    from ..study.fmvss126 import (
+        MAX_RUNS,
+        procedure_files,
+        procedure_scenarios,
+        run_procedure,
+        summary_text,
+        write_procedure,
+    )
     from ..sweeps.executors import open_engine
-    from ..study.fmvss126 import (MAX_RUNS, procedure_files, procedure_scenarios, run_procedure,
-                                  summary_text, write_procedure)
     speed_kmh = parse_speed(args.speed_kmh, "--speed-kmh", bare="km/h", to="km/h")
     check_workers(args.workers)
     (scenario,) = load_all(args, make_out=False)

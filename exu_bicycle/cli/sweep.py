@@ -7,8 +7,16 @@ import contextlib
 import sys
 
 from ..errors import OptionError, ScenarioError
-from .common import (EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK, EXIT_TERMINATED, Terminated,
-                     check_output_directory, check_workers, load_all)
+from .common import (
+    EXIT_FAILURE,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_TERMINATED,
+    Terminated,
+    check_output_directory,
+    check_workers,
+    load_all,
+)
 
 
 def sweep_arguments(command: argparse.ArgumentParser) -> None:
@@ -55,6 +63,7 @@ def _import_figures_early(engine):
     def load():
         with contextlib.suppress(Exception):
             import matplotlib  # noqa: F401  (the figure module's own imports follow)
+
             from ..plotting import sweeps  # noqa: F401
     thread = threading.Thread(target=load, daemon=True, name="exu_bicycle figure import")
     thread.start()
@@ -64,6 +73,7 @@ def _import_figures_early(engine):
 def sweep_command(args) -> int:
     import time
     import warnings
+
     from ..sweeps.executors import open_engine
     from ..sweeps.grid import parse_variations, prepare, shapes_of
     from ..sweeps.run import run_sweep

@@ -26,6 +26,7 @@ from ..parameters import scenario_from_mapping
 from ..result import COLUMNS, Result
 from .atomic import write_text
 
+
 def _metadata(result: Result) -> dict[str, Any]:
     meta = {"scenario_name": result.scenario.name,
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),

@@ -30,8 +30,8 @@ the recipe. No other module changes.
 """
 from __future__ import annotations
 
-from typing import Any
 from collections.abc import Mapping
+from typing import Any
 
 from ..errors import ScenarioError
 from .base import ClosedLoop, Manoeuvre, OpenLoop

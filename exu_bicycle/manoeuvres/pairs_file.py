@@ -11,8 +11,8 @@ import csv
 import functools
 import math
 import os
-from dataclasses import dataclass
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from ..errors import ScenarioError
 from ..files import NotRegularFile, read_regular

@@ -18,6 +18,7 @@ from ..mathops import NUMPY
 from ..schema import DEG, key_field, keys_from_fields
 from .base import OpenLoop, angle_field, degrees
 
+
 @keys_from_fields
 @dataclass(frozen=True)
 class Ramp(OpenLoop):

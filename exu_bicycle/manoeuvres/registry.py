@@ -7,8 +7,8 @@ A lookup takes a class or an instance and walks its method resolution order, so 
 """
 from __future__ import annotations
 
-from typing import Any, Generic, TypeVar
 from collections.abc import Iterator
+from typing import Any, Generic, TypeVar
 
 Value = TypeVar("Value")
 

@@ -36,9 +36,9 @@ Axes are ISO 8855: x forward, y left, z up; the car starts at the origin heading
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
-from collections.abc import Callable
 
 import exudyn.itemInterface as items
 import numpy as np

@@ -29,15 +29,20 @@ scenario's manoeuvre (:meth:`exu_bicycle.manoeuvres.Manoeuvre.steer_angle`).
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from types import SimpleNamespace
-from collections.abc import Callable
 
 from ..mathops import interp_bisection
 from ..parameters import Scenario
 from ..physics.speed_control import CONTROLLED_MODES, longitudinal_force, traction_limit
-from ..physics.tyres import (axle_velocity, lateral_force, relaxation_lengths, slip_angle,
-                             slope_at_zero)
+from ..physics.tyres import (
+    axle_velocity,
+    lateral_force,
+    relaxation_lengths,
+    slip_angle,
+    slope_at_zero,
+)
 from .engine import exu
 
 _symbolic = exu.symbolic

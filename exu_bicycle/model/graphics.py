@@ -5,8 +5,12 @@ from __future__ import annotations
 
 from exudyn import graphics
 
-from ..geometry import (DRAWING_BODY_HEIGHT_M, DRAWING_TYRE_LENGTH_M, DRAWING_TYRE_WIDTH_M,
-                        CarGeometry)
+from ..geometry import (
+    DRAWING_BODY_HEIGHT_M,
+    DRAWING_TYRE_LENGTH_M,
+    DRAWING_TYRE_WIDTH_M,
+    CarGeometry,
+)
 from ..parameters import Scenario
 
 GROUND_TILES = 40

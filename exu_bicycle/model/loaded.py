@@ -55,10 +55,10 @@ from collections.abc import Callable
 
 from ..errors import ScenarioError
 from ..parameters import Scenario
-from ..schema import tidy
 from ..physics.load_transfer import transfer_on
 from ..physics.loaded_axles import car_forces
 from ..physics.tyres import relaxation_lengths
+from ..schema import tidy
 
 STATES = 2
 """Coordinates of the lag node: ã_x, ã_y [m/s²]."""

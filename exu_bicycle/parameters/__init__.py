@@ -16,9 +16,9 @@ from __future__ import annotations
 import copy
 import math
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
-from collections.abc import Mapping
 
 from ..errors import ScenarioError
 from ..manoeuvres import Manoeuvre, Steer, Step

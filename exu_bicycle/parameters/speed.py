@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from ..errors import ScenarioError
-from ..schema import key_field, keys_from_fields, KeyTable, not_a_key, tidy
+from ..schema import KeyTable, key_field, keys_from_fields, not_a_key, tidy
 from .speed_table import FileKey, read_speed_table
 
 

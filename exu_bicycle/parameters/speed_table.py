@@ -10,7 +10,6 @@ the scenario file.
 """
 from __future__ import annotations
 
-
 from ..errors import ScenarioError
 from ..manoeuvres.pairs_file import PairsFile, read_pairs
 from ..schema import PathKey

@@ -65,8 +65,12 @@ from __future__ import annotations
 from ..mathops import MATH, NUMPY
 from ..tyre_files import TyreFile
 from . import pacejka
-from .longitudinal_slip import (friction_coefficient_x, has_longitudinal, longitudinal_force,
-                                peak_slip)
+from .longitudinal_slip import (
+    friction_coefficient_x,
+    has_longitudinal,
+    longitudinal_force,
+    peak_slip,
+)
 
 SMOOTHING = 0.05
 """ε of the smoothed square root of the friction ellipse [-] (module docstring)."""

@@ -10,6 +10,7 @@ from matplotlib.patches import Polygon
 
 from ..geometry import CarGeometry, car_shapes, force_vectors
 
+
 class CarDrawing:
     """The car as matplotlib patches on an axes, moved with :meth:`place`.
 

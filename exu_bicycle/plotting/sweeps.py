@@ -4,12 +4,22 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.lines import Line2D
-from matplotlib.ticker import MaxNLocator
 from matplotlib.patches import Patch
+from matplotlib.ticker import MaxNLocator
 
 from ..analysis.manoeuvre_metrics import metric_units
-from ..manoeuvres import (SHAPES, LaneChange, Path, Pulse, Ramp, Sine, SineWithDwell, Step,
-                          SweptSine, Table)
+from ..manoeuvres import (
+    SHAPES,
+    LaneChange,
+    Path,
+    Pulse,
+    Ramp,
+    Sine,
+    SineWithDwell,
+    Step,
+    SweptSine,
+    Table,
+)
 from ..manoeuvres.registry import ByManoeuvre
 from ..parameters import Scenario
 from . import new_figure, save

@@ -6,6 +6,7 @@ from matplotlib import rc_context
 from ..physics.tyres import axle_load
 from . import STYLE, new_figure
 
+
 def tyre_curve_figure(columns, scenario):
     """Lateral force vs slip angle, front and rear axle side by side.
 

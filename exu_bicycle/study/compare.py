@@ -14,11 +14,11 @@ from dataclasses import dataclass
 from ..analysis.manoeuvre_metrics import format_metric, measure, metric_units, reference_text
 from ..analysis.manoeuvre_metrics import notes as metric_notes
 from ..export.tables import write_table
-from ..theory.bicycle import characteristic_speed, yaw_equation
-from ..theory.derivation import damping_class, derivation
 from ..parameters import Scenario
 from ..result import Result
 from ..simulate import simulate
+from ..theory.bicycle import characteristic_speed, yaw_equation
+from ..theory.derivation import damping_class, derivation
 from ..theory.manoeuvres import linear_theory
 
 

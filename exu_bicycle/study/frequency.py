@@ -33,10 +33,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..analysis.frequency import (BANDWIDTH_BRACKET_RATIO, CHARACTERISTIC_VALUES, CHIRP, CHIRP_TOP,
-                                  PULSE, bandwidth_bracket, characteristic_values as values,
-                                  coarse_bracket, h1_estimate, phase_deg, principal_branch,
-                                  run_histories)
+from ..analysis.frequency import (
+    BANDWIDTH_BRACKET_RATIO,
+    CHARACTERISTIC_VALUES,
+    CHIRP,
+    CHIRP_TOP,
+    PULSE,
+    bandwidth_bracket,
+    coarse_bracket,
+    h1_estimate,
+    phase_deg,
+    principal_branch,
+    run_histories,
+)
+from ..analysis.frequency import characteristic_values as values
 from ..analysis.manoeuvre_metrics import format_metric
 from ..errors import OptionError, ScenarioError
 from ..export.tables import write_columns, write_table

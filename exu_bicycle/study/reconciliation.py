@@ -22,14 +22,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..theory.bicycle import characteristic_speed, steady_yaw_gain, yaw_equation
-from ..theory.derivation import derivation_values
-from ..theory.step import yaw_rate_step_response
 from ..analysis.metrics import has_settled, steady_value
 from ..manoeuvres import Step
 from ..parameters import Scenario
 from ..schema import GRAVITY
 from ..simulate import simulate
+from ..theory.bicycle import characteristic_speed, steady_yaw_gain, yaw_equation
+from ..theory.derivation import derivation_values
+from ..theory.step import yaw_rate_step_response
 
 RECONCILED: tuple[type, ...] = (Step,)
 """The manoeuvre classes the reconciliation applies to: a held input (steady states, steer

@@ -31,6 +31,7 @@ from .report_reconciliation import reconciliation_section
 from .report_steady_state import steady_state_section
 from .report_sweep import run_sweep_section, sweep_lines
 
+
 def write_outputs(scenarios: list[Scenario], out: pathlib.Path) -> tuple[list[Comparison], list]:
     """Every per-scenario file of the study and the figures. Returns comparisons and paths."""
     comparisons, paths = [], []

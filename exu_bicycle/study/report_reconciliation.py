@@ -5,6 +5,7 @@ from __future__ import annotations
 from .markdown import angle, number, percent, yaw_rate
 from .reconciliation import RAMPS_S, SETTLE_END_TIME_S, SMALL_STEER_DEG, Reconciliation
 
+
 def _tyres(r: Reconciliation) -> str:
     return "linear tyres" if r.tyre_model == "linear" else f"{r.tyre_model.replace('_', ' ')} tyres"
 

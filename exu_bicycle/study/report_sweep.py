@@ -11,6 +11,7 @@ from ..parameters import Scenario
 from ..sweeps.grid import load_sweep, prepare
 from .markdown import number
 
+
 @dataclass(frozen=True)
 class SweepSection:
     """A parameter study shown in the report: its rows, varied key, marks and files."""

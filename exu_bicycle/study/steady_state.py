@@ -25,8 +25,16 @@ import pathlib
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
-from ..analysis.steady_state import (COLUMNS, FIT_M_S2, METHODS, METRICS, describe, method_of,
-                                     steady_state, SteadyState)
+from ..analysis.steady_state import (
+    COLUMNS,
+    FIT_M_S2,
+    METHODS,
+    METRICS,
+    SteadyState,
+    describe,
+    method_of,
+    steady_state,
+)
 from ..errors import OptionError, ScenarioError
 from ..export.atomic import check_target
 from ..export.tables import write_columns, write_table

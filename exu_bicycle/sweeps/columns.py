@@ -15,15 +15,21 @@ them from the run.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
-from collections.abc import Callable
 
-from ..analysis.frequency import (CHIRP, CHIRP_TOP, characteristic_values, h1_estimate,
-                                  run_histories, settled_window, stepped_point)
+from ..analysis.frequency import (
+    CHIRP,
+    CHIRP_TOP,
+    characteristic_values,
+    h1_estimate,
+    run_histories,
+    settled_window,
+    stepped_point,
+)
 from ..analysis.manoeuvre_metrics import metric_units
-from ..manoeuvres import (LaneChange, Path, Pulse, Ramp, Sine, SineWithDwell, Step, SweptSine,
-                          Table)
+from ..manoeuvres import LaneChange, Path, Pulse, Ramp, Sine, SineWithDwell, Step, SweptSine, Table
 from ..manoeuvres.registry import ByManoeuvre
 
 FREQUENCY_VALUES = ["yaw_rate_resonance_frequency_hz", "yaw_rate_resonance_gain_ratio",

@@ -32,9 +32,9 @@ import signal
 import sys
 import threading
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
-from collections.abc import Iterator
 
 from .._version import __version__
 from ..errors import MissingExtraError, OptionError, stopping

@@ -8,8 +8,8 @@ import itertools
 import json
 import math
 import pathlib
-from typing import Any
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 

@@ -6,8 +6,8 @@ the package is installed.
 from __future__ import annotations
 
 import math
-from typing import Any
 from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
 
 from ..analysis.manoeuvre_metrics import measure, metric_units
 from ..analysis.steady_state import method_of, steady_state

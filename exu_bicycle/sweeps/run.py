@@ -11,14 +11,15 @@ import math
 import os
 import pathlib
 import warnings
-from typing import Any
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 from ..parameters import Scenario
 from ..scenario import load_scenario
 from .grid import prepare, shapes_of
 from .point import evaluate_chunk, failed_row
 from .store import SweepFile, SweepWarning, header, identity, read_sweep
+
 
 def _chunks(items: list, size: int) -> list[list]:
     return [items[i:i + size] for i in range(0, len(items), size)]

@@ -18,8 +18,8 @@ import pathlib
 import re
 import tempfile
 import warnings
-from typing import Any
 from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
 
 from ..errors import SweepFileError
 from ..export.tables import cell_text
@@ -27,6 +27,7 @@ from ..manoeuvres import Step
 from ..parameters import Scenario
 from .grid import input_hash
 from .point import columns as row_columns
+
 
 def header(keys: Iterable[str], shapes: Iterable[type] | None = None) -> list[str]:
     """CSV header of a sweep over ``keys`` of points with the manoeuvre classes ``shapes``

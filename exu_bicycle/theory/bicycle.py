@@ -43,8 +43,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..parameters import Scenario
-from ..schema import GRAVITY
 from ..physics.tyres import axle_load, relaxation_lengths, slope_at_zero
+from ..schema import GRAVITY
 
 
 @dataclass(frozen=True)

@@ -10,9 +10,13 @@ import numpy as np
 
 from ..parameters import Scenario
 from ..schema import GRAVITY
-from .bicycle import (characteristic_speed, stability_derivatives, steady_yaw_gain,
-                      understeer_gradient, yaw_equation)
-
+from .bicycle import (
+    characteristic_speed,
+    stability_derivatives,
+    steady_yaw_gain,
+    understeer_gradient,
+    yaw_equation,
+)
 
 CRITICAL_TOLERANCE = 1e-9
 """|ζ - 1| up to which a car counts as critically damped (branch constants and class)."""

@@ -27,7 +27,8 @@ import functools
 
 import numpy as np
 
-from ..analysis.frequency import CHARACTERISTIC_VALUES, characteristic_values as values
+from ..analysis.frequency import CHARACTERISTIC_VALUES
+from ..analysis.frequency import characteristic_values as values
 from ..parameters import Scenario
 from .bicycle import state_space, theory_stable
 

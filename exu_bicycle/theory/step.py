@@ -13,8 +13,14 @@ import numpy as np
 
 from ..parameters import Scenario
 from ..result import Result
-from .bicycle import (LAG_OUTPUTS, lagged, stability_derivatives, state_matrices, state_space,
-                      yaw_equation)
+from .bicycle import (
+    LAG_OUTPUTS,
+    lagged,
+    stability_derivatives,
+    state_matrices,
+    state_space,
+    yaw_equation,
+)
 from .response import finish_linear
 
 

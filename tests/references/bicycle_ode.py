@@ -50,7 +50,8 @@ from math import atan, atan2, cos, sin
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .pacejka_reference import axle_force as tir_axle_force, coefficients, reference, tyre_side
+from .pacejka_reference import axle_force as tir_axle_force
+from .pacejka_reference import coefficients, reference, tyre_side
 
 
 def steer(t, start, duration, angle):
