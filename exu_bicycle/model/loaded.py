@@ -38,7 +38,8 @@ its slip angle; the speed controller's force D (:func:`~exu_bicycle.physics.spee
 holding the front pull F_y0f sin δ at held speed, the pull of the pure-slip force: the combined
 one would need D first) split by :func:`~exu_bicycle.physics.force_distribution.axle_longitudinal_forces`
 into (D_body, D_f, D_r); each axle's (F_x, F_y) by :func:`~exu_bicycle.physics.loaded_axles.axle_force_pair`
-(bounded by μ_x F_z, the ellipse). The driven front axle's F_x acts along the front wheel:
+(bounded by what the friction ellipse leaves beside the axle's pure-slip F_y0, then
+reducing F_y by the ellipse). The driven front axle's F_x acts along the front wheel:
 
 .. math::
     F_x = D_{body} + F_{xf}\\cos\\delta - F_{yf}\\sin\\delta + F_{xr}, \\quad

@@ -20,14 +20,24 @@ combined slip run (:mod:`exu_bicycle.model.loaded`).
 **Combined slip** (friction ellipse, :mod:`.combined_slip`): the axle's longitudinal force F_x
 [N] is shared by its tyres in proportion to their loads (each then uses the same share of its
 friction; the yaw moment of a left/right difference does not exist in the bicycle, which has
-one contact point per axle), so the ellipse is the axle's:
+one contact point per axle), so the ellipse is the axle's. The longitudinal force is bounded by
+what the friction ellipse leaves beside the pure-slip lateral force the slip angle asks
+(:func:`axle_force_pair`; Milliken & Milliken, *Race Car Vehicle Dynamics*, 1995, ch. 2, the
+friction ellipse (F_x / μ_x F_z)² + (F_y / μ_y F_z)² <= 1; Pacejka, *Tire and Vehicle
+Dynamics*, 2nd ed., 2006, sec. 4.3: a tyre sliding at full friction has no force left along
+any other direction), and the longitudinal force then reduces the lateral one:
 
-.. math:: F_x = \\operatorname{clip}(F_x^{demand}, \\pm\\mu_x F_z), \\qquad
+.. math:: s_y = \\min\\left(\\frac{|F_{y0}|}{\\mu_y F_z}, 1\\right), \\quad
+          F_x = \\operatorname{clip}\\left(F_x^{demand},
+                \\pm\\mu_x F_z \\sqrt{1 - s_y^2}\\right), \\quad
           F_y = F_{y0}(\\alpha; F_{zL}, F_{zR})\\,\\sqrt{1 - (F_x / \\mu_x F_z)^2}
 
-(the square root smoothed, :func:`.combined_slip.ellipse_factor`), F_z = F_zL + F_zR. μ_x is
-a constant of the axle (:func:`longitudinal_friction`): ``tyres.friction_coefficient``, or for
-a tyre file |μ_x| (|μ_y| without longitudinal coefficients) at the static wheel load. The
+(both square roots smoothed, :func:`.combined_slip.smooth_root`: exact at 0 and 1), F_z =
+F_zL + F_zR. An axle whose slip angle alone takes its friction (s_y = 1: sliding, or a linear
+tyre past μ_y F_z / C_α) carries no drive or brake force; at small α the bound is μ_x F_z
+(s_y² ≈ 0). μ_x and μ_y are constants of the axle (:func:`longitudinal_friction`,
+:func:`lateral_friction`): ``tyres.friction_coefficient``, or for a tyre file |μ_x| (|μ_y|
+without longitudinal coefficients) and |μ_y| at the static wheel load. The
 file's own combined-slip coefficients are not used: κ from F_x is a 60-step bisection
 (:func:`.combined_slip.slip_ratio`), too deep for a symbolic expression.
 """
@@ -37,7 +47,7 @@ from ..mathops import NUMPY
 from ..parameters import Scenario
 from . import pacejka
 from .axle_characteristics import LIFT_FLOOR, LOAD_SENSITIVITY
-from .combined_slip import bounded_force, ellipse_factor
+from .combined_slip import bounded_force, ellipse_factor, smooth_root
 from .force_distribution import axle_longitudinal_forces
 from .load_transfer import static_axle_loads, wheel_loads
 from .longitudinal_slip import friction_coefficient_x, has_longitudinal
@@ -93,12 +103,23 @@ def longitudinal_friction(scenario: Scenario, axle: str) -> float:
     return abs(float(mu))
 
 
-def axle_force_pair(lateral, demand, axle_load, mu_x: float, ops=NUMPY):
+def lateral_friction(scenario: Scenario, axle: str) -> float:
+    """μ_y of ``axle`` [-], a constant: ``tyres.friction_coefficient``, or a file's |μ_y| at
+    the static wheel load (module docstring)."""
+    tyres, vehicle = scenario.tyres, scenario.vehicle
+    if tyres.model != "tir":
+        return float(tyres.friction_coefficient)
+    load = static_axle_loads(vehicle)[AXLES.index(axle)] / vehicle.tyre_count
+    return abs(float(pacejka.friction_coefficient(tyres.tyre(axle), load)))
+
+
+def axle_force_pair(lateral, demand, axle_load, mu_x: float, mu_y: float, ops=NUMPY):
     """(F_x, F_y) [N] of an axle asked the longitudinal force ``demand`` [N] with the pure-slip
-    lateral force ``lateral`` [N] at axle load F_z [N]: F_x bounded by μ_x F_z, F_y reduced by
-    the friction ellipse (module docstring)."""
+    lateral force ``lateral`` [N] at axle load F_z [N]: F_x bounded by μ_x F_z √(1 - s_y²),
+    s_y = min(|F_y0| / (μ_y F_z), 1), F_y reduced by the friction ellipse (module docstring)."""
     load = ops.maximum(axle_load, LOAD_FLOOR)
-    fx = bounded_force(demand, load, mu_x, ops)
+    used = ops.minimum(ops.abs(lateral) / (mu_y * load), 1.0)
+    fx = bounded_force(demand, load, mu_x * smooth_root(1.0 - used * used, ops), ops)
     return fx, lateral * ellipse_factor(fx, load, mu_x, ops)
 
 
@@ -137,10 +158,12 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
                                                                rear_load, ops)
     return {"loads": loads, "body": body,
             "front": axle_force_pair(lateral_front, demand_front, front_load,
-                                     longitudinal_friction(scenario, "front"), ops),
+                                     longitudinal_friction(scenario, "front"),
+                                     lateral_friction(scenario, "front"), ops),
             "rear": axle_force_pair(lateral_rear, demand_rear, rear_load,
-                                    longitudinal_friction(scenario, "rear"), ops)}
+                                    longitudinal_friction(scenario, "rear"),
+                                    lateral_friction(scenario, "rear"), ops)}
 
 
-__all__ = ["LOAD_FLOOR", "axle_force_pair", "car_forces", "loaded_axle_force",
-           "longitudinal_friction"]
+__all__ = ["LOAD_FLOOR", "axle_force_pair", "car_forces", "lateral_friction",
+           "loaded_axle_force", "longitudinal_friction"]

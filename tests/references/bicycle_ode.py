@@ -272,15 +272,36 @@ def longitudinal_friction(scenario, front):
     return abs((p["PDY1"] + p["PDY2"] * dfz) * p.get("LMUY", 1.0))
 
 
-def combined(fy0, demand, fz, mu):
-    """(F_x, F_y) of an axle asked F_x = ``demand``: clipped to +-mu F_z, and F_y = F_y0 times
-    the friction ellipse sqrt(1 - (F_x / mu F_z)^2), the root smoothed as
-    (sqrt(w + e^2) - e) / (sqrt(1 + e^2) - e), e = 0.05 (F_z floored at 1 N)."""
-    fz = max(fz, 1.0)
-    fx = min(max(demand, -mu * fz), mu * fz)
-    w = 1.0 - (fx / (mu * fz)) ** 2
+def _root(w):
+    """sqrt(w) smoothed as (sqrt(w + e^2) - e) / (sqrt(1 + e^2) - e), e = 0.05."""
     e = ELLIPSE_EPSILON
-    return fx, fy0 * ((w + e * e) ** 0.5 - e) / ((1.0 + e * e) ** 0.5 - e)
+    return ((w + e * e) ** 0.5 - e) / ((1.0 + e * e) ** 0.5 - e)
+
+
+def combined(fy0, demand, fz, mu, mu_y):
+    """(F_x, F_y) of an axle asked F_x = ``demand``: the friction ellipse
+    (F_x / mu F_z)^2 + (F_y / mu_y F_z)^2 <= 1 leaves |F_x| <= mu F_z sqrt(1 - s^2) beside the
+    pure-slip F_y0, s = min(|F_y0| / (mu_y F_z), 1) (a sliding tyre has nothing left), and F_x
+    then takes F_y = F_y0 sqrt(1 - (F_x / mu F_z)^2); both roots smoothed (``_root``), F_z
+    floored at 1 N."""
+    fz = max(fz, 1.0)
+    s = min(abs(fy0) / (mu_y * fz), 1.0)
+    limit = mu * fz * _root(1.0 - s * s)
+    fx = min(max(demand, -limit), limit)
+    return fx, fy0 * _root(1.0 - (fx / (mu * fz)) ** 2)
+
+
+def lateral_friction(scenario, front):
+    """mu_y of an axle: the tyres' friction coefficient, or for a file |(PDY1 + PDY2 dfz) LMUY|
+    (PAC2002 (4.E23)) at the static wheel load."""
+    veh, tyr = scenario.vehicle, scenario.tyres
+    if tyr.model != "tir":
+        return tyr.friction_coefficient
+    p, _ = _file(tyr.tyre("front" if front else "rear").path)
+    l, a = veh.wheelbase, veh.cog_to_front_axle
+    fz = veh.mass * G * ((l - a) if front else a) / l / veh.tyre_count
+    fz0 = p["FNOMIN"] * p.get("LFZO", 1.0)
+    return abs((p["PDY1"] + p["PDY2"] * (fz - fz0) / fz0) * p.get("LMUY", 1.0))
 
 
 def loaded_right_hand_side(scenario, delta):
@@ -289,13 +310,15 @@ def loaded_right_hand_side(scenario, delta):
     tau da~/dt + a~ = a, a = (F_x, F_y) / m the body-frame force over the mass. The speed
     controller's force (held speed: m (du_0/dt + k (u_0 - u) - r v) + F_y0f sin(delta), the
     pure-slip front pull; clipped to +-mu m g) goes to the driven axle (all: shared by axle
-    load; a braking force: front share beta), each axle's (F_x, F_y) from ``combined``; a
+    load; a braking force: front share beta), each axle's (F_x, F_y) from ``combined`` (the
+    drive bounded by what the ellipse leaves beside F_y0); a
     front F_x acts along the front wheel."""
     veh, spd = scenario.vehicle, scenario.speed
     m, iz, a = veh.mass, veh.yaw_inertia, veh.cog_to_front_axle
     b, tau = veh.wheelbase - a, veh.load_transfer_time_constant
     traction = scenario.tyres.friction_coefficient * m * G
     mu = (longitudinal_friction(scenario, True), longitudinal_friction(scenario, False))
+    mu_y = (lateral_friction(scenario, True), lateral_friction(scenario, False))
 
     def rhs(t, s):
         _, _, psi, u, v, r, ax_lag, ay_lag = s
@@ -320,9 +343,9 @@ def loaded_right_hand_side(scenario, delta):
         elif veh.driven_axle == "all":
             front_share = (fl + fr) / (m * G)
         beta = veh.brake_front_share
-        fxf, fyf = combined(fy0f, front_share * drive + beta * brake, fl + fr, mu[0])
+        fxf, fyf = combined(fy0f, front_share * drive + beta * brake, fl + fr, mu[0], mu_y[0])
         fxr, fyr = combined(fy0r, (1.0 - front_share) * drive + (1.0 - beta) * brake,
-                            rl + rr, mu[1])
+                            rl + rr, mu[1], mu_y[1])
         side_f = fxf * sd + fyf * cd
         force_x, force_y = body + fxf * cd - fyf * sd + fxr, side_f + fyr
         u_dot, v_dot, r_dot = body_accelerations(m, iz, a, b, 0.0, u, v, r, force_x, force_y,
