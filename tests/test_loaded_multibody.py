@@ -64,8 +64,8 @@ STEPS = {
 def test_a_step_is_the_ode_with_load_transfer(case):
     """Yaw rate within 0.05 °/s of the ODE (DOP853, 1e-10) with the same wheel loads at the
     same lagged accelerations, load-sensitive tyres and driven-axle friction ellipse; forward
-    speed within 0.03 m/s. Measured: 0.002 (tir), 0.0003 (tir rear-driven), 0.005 (MF front),
-    0.008 °/s (linear)."""
+    speed within 0.03 m/s. Measured: 0.002 (tir), 0.002 (tir rear-driven), 0.003 (MF front and
+    all), 0.0015 °/s (linear)."""
     name, keys = STEPS[case]
     scenario = _car(name, **keys)
     result, reference = simulate(scenario), solve_reference(scenario)
@@ -112,28 +112,32 @@ def test_the_acceleration_lag_is_small_at_its_default():
 
 
 SLIDES = {
-    "linear": ("over", {}),
-    "magic_formula": ("tyre_mf", {"simulation.end_time": 7.0, "speed.mode": "constant"}),
+    "linear": ("over", {"vehicle.cog_height": 0.5}),
+    "magic_formula": ("tyre_mf", {"simulation.end_time": 7.0}),
     "tir": ("tir_sedan", {"steer.angle_deg": 8.0}),
 }
 
 
+@pytest.mark.parametrize("axle", ["rear", "front", "all"])
 @pytest.mark.parametrize("family", list(SLIDES))
-def test_a_sliding_rear_driven_car_at_constant_speed_never_ends_faster(family):
-    """At constant speed a rear-driven car that slides ends slower than it started (the drive
-    is bounded by μ_x F_z of the rear axle and eats its lateral grip), on the three tyre
-    families (docs/limit.md: all-wheel drive without load transfer does not hold this)."""
+def test_a_sliding_car_at_constant_speed_never_ends_faster(family, axle):
+    """A big step at speed with the speed controller holding u: the car slides (spins or
+    ploughs) and its total speed hypot(u, v) ends no faster than it started (+ 1e-3 m/s), on
+    the three tyre families and each driven axle. Before the slip-angle bound on the drive
+    (docs/limit.md) all-wheel drive gained: tyre_mf 33.3 -> 33.9 m/s (peak 44.6), the linear
+    over car with h = 0.5 m 33.3 -> 37.6 m/s. Measured now: over 15.5, 15.4, 15.5; tyre_mf
+    12.2, 18.2, 14.1; tir_sedan 8° 21.9, 22.2, 23.7 m/s (rear, front, all)."""
     name, keys = SLIDES[family]
-    keys = {**keys, "speed.mode": "constant", "vehicle.driven_axle": "rear"}
+    keys = {**keys, "speed.mode": "constant", "vehicle.driven_axle": axle}
     speed = simulate(_car(name, **keys))["speed_m_s"]
-    assert speed[-1] < speed[0]
+    assert speed[-1] <= speed[0] + 1e-3
+    assert speed[-1] < 0.9 * speed[0]  # it did slide: a car that only turns keeps its u
 
 
 def test_the_sliding_magic_formula_car_gained_speed_on_the_body_drive():
     """The issue's defect, still there with the default driven_axle = "body" (tyre_mf at
-    constant speed, 7 s: 33.3 -> 39.4 m/s), gone with the rear axle driving (25.0 m/s) and
-    its first spin and recovery (to 5 s, r up to 229 °/s) within 0.05 °/s of the ODE
-    (measured 0.026 °/s; 0.061 °/s in the second spin, at 235 °/s near 7 s)."""
+    constant speed, 7 s: 33.3 -> 39.4 m/s), gone with the rear axle driving (12.2 m/s) and
+    its spin to 5 s within 0.05 °/s of the ODE (measured 0.0029 °/s; 0.057 °/s to 7 s)."""
     keys = {"simulation.end_time": 7.0, "speed.mode": "constant"}
     assert simulate(_car("tyre_mf", **keys))["speed_m_s"][-1] > 39.0
     scenario = _car("tyre_mf", **keys, **{"vehicle.driven_axle": "rear"})
