@@ -177,3 +177,59 @@ def test_the_multibody_fit_follows_a_logged_speed_that_varies(tmp_path):
     fit = fit_log(base, log, model="multibody", folder=tmp_path)
     for key, true in TRUE.items():
         assert fit.contains(key, true), (key, fit.values, fit.half_widths)
+
+
+def _effective_axle_stiffness(scenario, front):
+    """dF_y/dα [N/deg] of an axle at α = 0 with its wheel loads following the lateral
+    acceleration quasi-statically: F(α) = F_axle(α; F_zL(a_y), F_zR(a_y)), a_y = F / (m l_o / l)
+    (the axle's share of the mass in a turn), solved by fixed-point iteration and
+    differentiated by a central difference (h = 1e-5 rad). Written with the test's own PAC2002
+    reader and wheel loads (tests/references/bicycle_ode.py: Milliken ch. 18 transfer, the
+    file's coefficients), not the package's load_transfer / loaded_axles / pacejka."""
+    from tests.references.bicycle_ode import loaded_axle_force, wheel_loads
+    veh = scenario.vehicle
+    share = (veh.wheelbase - veh.cog_to_front_axle if front else veh.cog_to_front_axle) / veh.wheelbase
+
+    def force(alpha):
+        ay = 0.0
+        for _ in range(40):  # contraction: dF/dF_z * transfer per unit force << 1
+            loads = wheel_loads(veh, 0.0, ay)
+            fy = loaded_axle_force(scenario, front, alpha, *(loads[:2] if front else loads[2:]))
+            ay = fy / (veh.mass * share)
+        return fy
+    h = 1e-5
+    return -(force(h) - force(-h)) / (2.0 * h) * math.pi / 180.0  # the ODE's F = -C α
+
+
+def test_a_loaded_tir_car_at_small_lateral_acceleration_gives_its_effective_axle_stiffness(
+        tmp_path):
+    """Issue 23's richer log: the multibody sedan on its PAC2002 tyres with load transfer
+    (vehicle.cog_height = 0.55 m, rear-driven: model/loaded.py), a 0.5° sine at 100 km/h
+    (|a_y| < 1.6 m/s², mean ≈ 0), noise as the synthetic logs, fitted with the linear theory.
+    The fitted C_f, C_r lie within their 95 % intervals of the axle's effective stiffness at
+    the log's loads: the slope at α = 0 with the wheel loads following a_y
+    (:func:`_effective_axle_stiffness`). Measured: fit 2449.0 +- 33.4 and 2126.9 +- 28.8 N/deg;
+    effective 2459.2 and 2135.9 N/deg. At this a_y the load transfer moves the slope by < 0.5 %
+    (the same calculation at h = 0: 2455.7, 2127.2; it enters at α = 0 through the load
+    dependence of the file's offsets), less than the interval (+-1.4 %): this log cannot tell
+    the two apart; it shows the fit is right on the richer car."""
+    from exu_bicycle import simulate
+    sedan = load_scenario(ROOT / "scenarios" / "tir_sedan.toml").updated(
+        {"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear",
+         "steer.shape": "sine", "steer.start": 1.0, "steer.frequency_hz": 0.7,
+         "steer.angle_deg": 0.5, "steer.cycles": 4, "simulation.end_time": 8.0})
+    run = simulate(sedan)
+    times = logger_times(8.0, seed=2)
+    columns = {"time_s": times}
+    for name in ("steer_deg", "forward_speed_m_s", "yaw_rate_deg_s", "lateral_acceleration_m_s2"):
+        columns[name] = np.interp(times, run.time, run[name])
+    assert np.abs(columns["lateral_acceleration_m_s2"]).max() < 2.0
+    log = read_log(write_log(tmp_path / "loaded_sedan.csv", noisy(columns, 2)))
+    linear = sedan.updated({"tyres.model": "linear", "tyres.front_file": "", "tyres.rear_file": "",
+                            "tyres.cornering_stiffness_front_N_per_deg": 2000.0,
+                            "tyres.cornering_stiffness_rear_N_per_deg": 2000.0})
+    fit = fit_log(linear, log)
+    for k, front in enumerate((True, False)):
+        expected = _effective_axle_stiffness(sedan, front)
+        assert fit.contains(DEFAULT_KEYS[k], expected), (k, fit.values, fit.half_widths, expected)
+        assert fit.half_widths[k] < 0.02 * expected  # an interval that says something
