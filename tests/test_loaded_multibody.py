@@ -73,6 +73,22 @@ def test_a_step_is_the_ode_with_load_transfer(case):
     assert np.abs(result["forward_speed_m_s"] - reference["forward_speed_m_s"]).max() <= 0.03
 
 
+def test_braking_in_a_turn_is_the_ode_with_load_transfer():
+    """ISO 7975 braking in a turn (the shipped scenario: Magic Formula tyres, a 4 m/s² brake
+    step from the 103 m circle) with load transfer (h = 0.55 m) and the brakes shared by
+    vehicle.brake_front_share, the drive on the rear axle: the longitudinal transfer of the
+    deceleration loads the front axle, the brake forces reduce both axles' lateral forces.
+    Yaw rate within 0.05 °/s and forward speed within 0.03 m/s of the ODE (the steps' bars);
+    measured 0.0051 °/s and 0.0014 m/s."""
+    scenario = exu_bicycle.load_scenario(ROOT / "scenarios" / "braking_in_turn.toml",
+                                         {"vehicle.cog_height": 0.55,
+                                          "vehicle.driven_axle": "rear"})
+    result, reference = simulate(scenario), solve_reference(scenario)
+    assert result.info["spin_time_s"] is None
+    assert np.abs(result["yaw_rate_deg_s"] - reference["yaw_rate_deg_s"]).max() <= 0.05
+    assert np.abs(result["forward_speed_m_s"] - reference["forward_speed_m_s"]).max() <= 0.03
+
+
 RAMPS = {
     "tir_h055_rear": (("tir_sedan", 10.0, 11.0),
                       {"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear"}),
