@@ -10,6 +10,8 @@ from ..errors import OutputError
 from ..export import write_result_files
 from ..export.atomic import OutputSet, check_target
 from ..export.tables import write_columns
+from ..physics.axle_characteristics import CURVE_RANGE_DEG, axle_curve_table, axle_limits
+from ..physics.load_transfer import transfer_on
 from ..physics.tyre_file_curves import axle_lines, load_table, slip_table
 from ..physics.tyres import TYRE_CURVE_RANGE_DEG, tyre_curve_table
 from ..result import SolverFailure
@@ -128,7 +130,7 @@ def linear_command(args) -> int:
 
 def tyre_curve_command(args) -> int:
     from ..plotting import save
-    from ..plotting.tyres import tyre_curve_figure, tyre_file_figure
+    from ..plotting.tyres import axle_curve_figure, tyre_curve_figure, tyre_file_figure
     scenario = load_all(args)[0]
     columns = tyre_curve_table(scenario)
     stem = args.out / f"{scenario.name}_tyre_curve"
@@ -140,6 +142,11 @@ def tyre_curve_command(args) -> int:
     if on_files:
         files += [file_stem.with_name(f"{file_stem.name}_slip.csv"),
                   file_stem.with_name(f"{file_stem.name}_load.csv"), file_stem.with_suffix(".png")]
+    # the axle characteristics with load transfer: a CoG height and load-sensitive tyres
+    on_axles = transfer_on(scenario.vehicle) and scenario.tyres.model in ("tir", "magic_formula")
+    axle_stem = args.out / f"{scenario.name}_axle_curve"
+    axle_files = [axle_stem.with_suffix(".csv"), axle_stem.with_suffix(".png")]
+    files += axle_files if on_axles else []
     with OutputSet(files):  # all or none
         written = [write_columns(files[0], columns, "exu_bicycle tyre curve", meta),
                    save(tyre_curve_figure(columns, scenario), files[1])]
@@ -150,8 +157,17 @@ def tyre_curve_command(args) -> int:
                         write_columns(files[3], loads, "exu_bicycle tyre file: load laws of one "
                                       "tyre", meta),
                         save(tyre_file_figure(slip, loads, scenario), files[4])]
+        if on_axles:
+            table, limits = axle_curve_table(scenario), axle_limits(scenario)
+            axle_meta = {**meta, "slip_range_deg": CURVE_RANGE_DEG, "limit_ay_g": limits}
+            written += [write_columns(axle_files[0], table, "exu_bicycle axle characteristics "
+                                      "with load transfer", axle_meta),
+                        save(axle_curve_figure(table, limits, scenario), axle_files[1])]
     print(f"{scenario.name}: tyre model {scenario.tyres.model}, front and rear over "
           f"+-{TYRE_CURVE_RANGE_DEG:g} deg -> {', '.join(str(p) for p in written)}", flush=True)
     for line in axle_lines(scenario):
         print(f"  {line}", flush=True)
+    if on_axles:
+        print(f"  limit a_y with load transfer: front {limits['front']:.3f} g, rear "
+              f"{limits['rear']:.3f} g", flush=True)
     return EXIT_OK

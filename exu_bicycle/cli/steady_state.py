@@ -65,11 +65,37 @@ def steady_state_command(args) -> int:
     except ScenarioError as error:  # a --set value, or an option the scenario refuses
         raise (error if error.source else error.with_source(str(path))) from None
     check_output_directory(args.out)
+    if args.roll_share is not None:
+        return _roll_share(args, scenario, options, overrides, run)
     # write_steady_state's files: checked now, in place together after the run
     with OutputSet(steady_state_files(scenario.name, args.out)):
         state, _ = run_method(scenario, args.method, options, overrides)
         paths = write_steady_state(state, run, scenario.name, args.out)
     print(f"{summary_text(scenario.name, state, run)} -> " + ", ".join(map(str, paths)), flush=True)
+    return EXIT_OK
+
+
+def _roll_share(args, scenario, options, overrides, run) -> int:
+    """``--roll-share``: the limit balance per share (:mod:`exu_bicycle.study.roll_share`)."""
+    from ..study.roll_share import (
+        SHARE_KEY,
+        check_balance_car,
+        parse_shares,
+        roll_share_files,
+        roll_share_lines,
+        roll_share_table,
+        write_roll_share,
+    )
+    shares = parse_shares(args.roll_share)
+    refuse_set_keys(overrides, {SHARE_KEY: "--roll-share"}, "steady-state --roll-share")
+    check_balance_car(run)
+    with OutputSet(roll_share_files(run.name, args.out)):
+        columns, kinds = roll_share_table(scenario, args.method, options, shares, overrides)
+        paths = write_roll_share(columns, kinds, run, args.method, args.out)
+    print(f"{scenario.name}: ISO 4138 {args.method}, limit against the front roll-stiffness "
+          f"share -> " + ", ".join(map(str, paths)), flush=True)
+    for line in roll_share_lines(columns, kinds):
+        print(f"  {line}", flush=True)
     return EXIT_OK
 
 
@@ -94,3 +120,8 @@ def steady_state_arguments(command: argparse.ArgumentParser) -> None:
     command.add_argument("--speed", default=None, metavar="SPEED",
                          help="constant-speed: the constant speed, e.g. 80km/h, 22.22m/s or "
                               "22.22 (m/s) (default 22.22 m/s, 80 km/h)")
+    command.add_argument("--roll-share", default=None, metavar="LIST",
+                         help="front shares of the roll stiffness, e.g. 0.4,0.5,0.6,0.7: one run "
+                              "each, the axles' quasi-static limit a_y beside the run's; writes "
+                              "DIR/<name>_<method>_roll_share.csv and .png (needs "
+                              "vehicle.cog_height > 0 and tir or magic_formula tyres)")

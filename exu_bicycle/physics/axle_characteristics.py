@@ -158,6 +158,40 @@ def limit_lateral_acceleration(vehicle: Vehicle, law, axle: str, ceiling: float 
     return float(_bisect(excess, 0.0, ceiling, (1,), steps=50)[0])
 
 
-__all__ = ["LIFT_FLOOR", "LIMIT_SLIP_DEG", "LOAD_SENSITIVITY", "axle_characteristic", "axle_law",
-           "file_axle_force", "limit_lateral_acceleration", "magic_formula_axle_force",
-           "peak_axle_force"]
+CURVE_ACCELERATIONS_G = (0.0, 0.3, 0.6, 0.9)
+"""The lateral accelerations a_y / g [-] whose load transfer the axle-curve table draws."""
+CURVE_RANGE_DEG = 15.0
+"""The axle-curve table's slip range, 0 to this [deg] (past every shipped tyre's peak)."""
+
+
+def axle_curve_table(scenario: Scenario, accelerations=CURVE_ACCELERATIONS_G,
+                     range_deg: float = CURVE_RANGE_DEG, points: int = 301) -> dict:
+    """The axle characteristics as columns: ``slip_angle_deg`` |α| [deg], then per axle
+    ``<axle>_Fy_per_Fz_at_<y>g`` (F_yi / F_zi [-] with the two tyres at the loads of the fixed
+    a_y = y g, for each of ``accelerations``) and ``<axle>_characteristic_Fy_per_Fz`` (the
+    handling diagram's curve, the transfer of a_y = (F_yi / F_zi) g: :func:`axle_characteristic`).
+
+    Raises ValueError for tyres without load sensitivity (:func:`axle_law`)."""
+    vehicle = scenario.vehicle
+    alpha = np.radians(np.linspace(0.0, range_deg, points))
+    columns = {"slip_angle_deg": np.degrees(alpha)}
+    for axle in AXLES:
+        law, load = axle_law(scenario, axle), static_axle_loads(vehicle)[AXLES.index(axle)]
+        for ratio in accelerations:
+            left, right = _loads(vehicle, axle, ratio)
+            columns[f"{axle}_Fy_per_Fz_at_{ratio:g}g"] = law(-alpha, left, right) / load
+        columns[f"{axle}_characteristic_Fy_per_Fz"] = axle_characteristic(vehicle, law, axle, alpha)
+    return columns
+
+
+def axle_limits(scenario: Scenario) -> dict[str, float]:
+    """Each axle's limit a_y / g [-] (:func:`limit_lateral_acceleration`), ``{"front": ...,
+    "rear": ...}``; ValueError for tyres without load sensitivity."""
+    return {axle: limit_lateral_acceleration(scenario.vehicle, axle_law(scenario, axle), axle)
+            for axle in AXLES}
+
+
+__all__ = ["CURVE_ACCELERATIONS_G", "CURVE_RANGE_DEG", "LIFT_FLOOR", "LIMIT_SLIP_DEG",
+           "LOAD_SENSITIVITY", "axle_characteristic", "axle_curve_table", "axle_law",
+           "axle_limits", "file_axle_force", "limit_lateral_acceleration",
+           "magic_formula_axle_force", "peak_axle_force"]

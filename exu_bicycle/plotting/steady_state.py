@@ -142,4 +142,30 @@ def handling_diagrams_figure(cars: dict):
     return figure
 
 
-__all__ = ["handling_diagram_figure", "handling_diagrams_figure"]
+def roll_share_figure(columns: dict, kinds: list, run, method: str):
+    """The limit balance against the front roll-stiffness share: each axle's quasi-static limit
+    a_y (lines) and the multibody run's largest steady a_y (markers by limit kind,
+    :data:`LIMIT_MARKERS`); ``columns`` from
+    :func:`exu_bicycle.study.roll_share.roll_share_table`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    figure, ax = new_figure(3.2)
+    share = np.asarray(columns["roll_stiffness_front_share"])
+    for axle, colour in (("front", "C0"), ("rear", "C3")):
+        ax.plot(share, columns[f"{axle}_limit_ay_m_s2"], "-", color=colour, marker=".",
+                label=f"{axle} axle limit, quasi-static")
+    for kind in dict.fromkeys(kinds):
+        chosen = [i for i, k in enumerate(kinds) if k == kind]
+        ax.plot(share[chosen], np.asarray(columns["multibody_limit_ay_m_s2"])[chosen],
+                LIMIT_MARKERS[kind], color="k", linestyle="none", label=f"multibody: {kind}")
+    ax.set_xlabel("front share of the roll stiffness K_φf / K_φ [-]")
+    ax.set_ylabel("limit lateral acceleration a_y [m/s^2]")
+    ax.legend(fontsize="x-small")
+    ax.set_title(f"{run.name}: limit balance, {method}, h = {run.vehicle.cog_height:g} m")
+    return figure
+
+
+__all__ = ["handling_diagram_figure", "handling_diagrams_figure", "roll_share_figure"]

@@ -93,3 +93,48 @@ def tyre_file_figure(slip, loads, scenario):
                            color="0.6", linewidth=0.6, linestyle=styles[axle])
         figure.suptitle(f"{scenario.name}: tyre property files (one tyre; static loads marked)")
         return figure
+
+
+def axle_curve_figure(columns, limits, scenario):
+    """Axle characteristics with load transfer (Pacejka, *Tire and Vehicle Dynamics*, ch. 1):
+    F_yi / F_zi against |α|, front and rear side by side, at the fixed a_y of the table (thin)
+    and the handling diagram's curve (bold), each axle's limit a_y / g dotted.
+
+    Parameters
+    ----------
+    columns : dict
+        :func:`exu_bicycle.physics.axle_characteristics.axle_curve_table`.
+    limits : dict
+        :func:`~exu_bicycle.physics.axle_characteristics.axle_limits` (a_y / g per axle).
+    scenario : Scenario
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    with rc_context(STYLE):
+        figure, axes = new_figure(3.0, ncols=2, sharey=True)
+        slip = columns["slip_angle_deg"]
+        for ax, axle in zip(axes, ("front", "rear")):
+            fixed = [k for k in columns if k.startswith(f"{axle}_Fy_per_Fz_at_")]
+            for i, name in enumerate(fixed):
+                ax.plot(slip, columns[name], color=f"C{i}", linewidth=1.0,
+                        label=f"loads at a_y = {name[len(f'{axle}_Fy_per_Fz_at_'):-1]} g")
+            ax.plot(slip, columns[f"{axle}_characteristic_Fy_per_Fz"], color="k", linewidth=2.2,
+                    label="characteristic (a_y = F_y/F_z g)")
+            ax.axhline(limits[axle], color="k", linestyle=":", linewidth=1.0,
+                       label=f"limit a_y = {limits[axle]:.3f} g")
+            ax.set_title(f"{axle} axle, roll-stiffness share "
+                         f"{_share(scenario, axle):g}")
+            ax.set_xlabel("slip angle |α| [deg]")
+            ax.legend(fontsize="x-small", loc="lower right")
+        axes[0].set_ylabel("axle F_y / axle load F_z [-]")
+        figure.suptitle(f"{scenario.name}: axle characteristics with load transfer, "
+                        f"h = {scenario.vehicle.cog_height:g} m")
+        return figure
+
+
+def _share(scenario, axle: str) -> float:
+    """The axle's share of the roll stiffness [-]."""
+    front = scenario.vehicle.roll_stiffness_front_share
+    return front if axle == "front" else round(1.0 - front, 12)
