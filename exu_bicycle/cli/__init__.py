@@ -122,14 +122,18 @@ COMMANDS: dict[str, Command] = {
         run.tyre_curve_command, "plot and tabulate lateral force vs slip angle of the tyre models",
         "Lateral force vs slip angle over the study's +-12 deg, front and rear axle, for the "
         "scenario's tyre model (bold) and the others (faint); writes "
-        "DIR/<name>_tyre_curve.csv and DIR/<name>_tyre_curve.png.", many=False),
+        "DIR/<name>_tyre_curve.csv and DIR/<name>_tyre_curve.png; on a car with a CoG height "
+        "and tir or magic_formula tyres also the axle characteristics with load transfer, "
+        "DIR/<name>_axle_curve.csv and .png, and each axle's limit a_y.", many=False),
     "steady-state": Command(
         steady_state.steady_state_command,
         "ISO 4138 steady-state circular driving: handling diagram, understeer gradient",
         "Run one ISO 4138 method (constant radius, constant steer or constant speed) on the "
         "scenario's car, slowly enough to be quasi-static; write DIR/<name>_steady_state.csv "
         "(the quasi-steady samples), DIR/<name>_steady_state_metrics.csv (K against the linear "
-        "theory's, the limit) and DIR/<name>_handling_diagram.png.", many=False,
+        "theory's, the limit) and DIR/<name>_handling_diagram.png; --roll-share LIST: one run "
+        "per front roll-stiffness share, DIR/<name>_<method>_roll_share.csv and .png.",
+        many=False,
         arguments=steady_state.steady_state_arguments),
     "lane-change": Command(
         lane_change.lane_change_command,
