@@ -17,8 +17,16 @@ from tests.references.bicycle_ode import solve_reference
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
+FAST = {"simulation.user_functions": "python"}
+"""The loaded runs of these tests take the Python user functions: the loaded force function
+recorded as Exudyn symbolic code gives the same run to the last bit
+(test_both_user_function_paths_give_the_same_run, a tir car among them) but costs 20-40x the
+time (5-11 s of CPU a run against 0.26 s: Exudyn's recorded expression repeats every shared
+subexpression)."""
+
+
 def _car(name, **overrides):
-    return exu_bicycle.load_scenario(ROOT / "scenarios" / f"{name}.toml", overrides)
+    return exu_bicycle.load_scenario(ROOT / "scenarios" / f"{name}.toml", {**FAST, **overrides})
 
 
 def _ramp(name, angle, end, **overrides):
@@ -80,8 +88,7 @@ def test_braking_in_a_turn_is_the_ode_with_load_transfer():
     deceleration loads the front axle, the brake forces reduce both axles' lateral forces.
     Yaw rate within 0.05 °/s and forward speed within 0.03 m/s of the ODE (the steps' bars);
     measured 0.0051 °/s and 0.0014 m/s."""
-    scenario = exu_bicycle.load_scenario(ROOT / "scenarios" / "braking_in_turn.toml",
-                                         {"vehicle.cog_height": 0.55,
+    scenario = _car("braking_in_turn", **{"vehicle.cog_height": 0.55,
                                           "vehicle.driven_axle": "rear"})
     result, reference = simulate(scenario), solve_reference(scenario)
     assert result.info["spin_time_s"] is None
@@ -204,7 +211,8 @@ def test_the_force_columns_are_the_applied_forces(keys):
     ("tyre_mf", {"vehicle.cog_height": 0.5, "vehicle.driven_axle": "front",
                  "steer.angle_deg": 2.0}),
     ("double_lane_change", {"vehicle.cog_height": 0.5, "vehicle.driven_axle": "rear"}),
-], ids=["mf_front", "driver_rear"])
+    ("tir_sedan", {"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear"}),
+], ids=["mf_front", "driver_rear", "tir_rear"])
 def test_both_user_function_paths_give_the_same_run(name, keys):
     """The loaded force function recorded as an Exudyn symbolic function and run as Python
     give the same yaw rate (within 1e-9 °/s; measured bit-identical), with a driver too."""
