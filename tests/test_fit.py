@@ -216,6 +216,7 @@ def test_a_loaded_tir_car_at_small_lateral_acceleration_gives_its_effective_axle
     from exu_bicycle import simulate
     sedan = load_scenario(ROOT / "scenarios" / "tir_sedan.toml").updated(
         {"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear",
+         "simulation.user_functions": "python",  # the loaded model's fast path, same run
          "steer.shape": "sine", "steer.start": 1.0, "steer.frequency_hz": 0.7,
          "steer.angle_deg": 0.5, "steer.cycles": 4, "simulation.end_time": 8.0})
     run = simulate(sedan)
