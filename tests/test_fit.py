@@ -29,6 +29,9 @@ from tests.references.synthetic_log import (
     write_log,
 )
 
+#: one pytest-xdist worker computes the module's 20-seed fits once for every test that reads them
+pytestmark = pytest.mark.xdist_group("fit_seeds")
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 TRUE = {DEFAULT_KEYS[0]: 1068.0, DEFAULT_KEYS[1]: 890.0, DEFAULT_KEYS[2]: 1556.0}
 GUESS = {DEFAULT_KEYS[0]: 1300.0, DEFAULT_KEYS[1]: 700.0, DEFAULT_KEYS[2]: 2000.0}

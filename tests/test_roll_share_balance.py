@@ -36,6 +36,9 @@ from exu_bicycle.study.steady_state import MethodOptions
 from tests.conftest import SCENARIOS
 from tests.references.bicycle_ode import G, loaded_axle_force, wheel_loads
 
+#: one pytest-xdist worker computes the module's balance runs once for every test that reads them
+pytestmark = pytest.mark.xdist_group("roll_share")
+
 SHARES = (0.4, 0.55, 0.7)
 CAR = {"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear",
        "vehicle.roll_centre_height_front": 0.0, "vehicle.roll_centre_height_rear": 0.0,
