@@ -119,27 +119,34 @@ def test_the_multibody_fit_finds_the_true_values_too(tmp_path):
         assert fit.contains(key, true), (key, fit.values, fit.half_widths)
 
 
-def test_a_tir_car_at_small_lateral_acceleration_gives_its_axle_stiffness(tmp_path):
-    """The richer log: the multibody sedan on its PAC2002 .tir tyres (nonlinear, load-dependent
-    K_y; no load transfer, which the model does not have yet), 0.5 deg sine at 100 km/h
-    (|a_y| < 1.6 m/s^2, 0.16 g), fitted with the linear theory. The fitted axle stiffnesses are the
-    file's slope at the static axle load, within 2 % (the secant at |alpha| < 0.3 deg)."""
+
+def _sedan_fit(path, keys: dict, largest_ay: float):
+    """(the tir sedan with ``keys``, the fit of its log): its multibody run under a 0.5°, 0.7 Hz
+    sine at 100 km/h, read at the logger's times with noise (seed 2), its lateral acceleration
+    below ``largest_ay`` [m/s²], fitted with a linear-tyre base from 2000 N/deg."""
     from exu_bicycle import simulate
-    from exu_bicycle.physics.tyres import slope_at_zero
     sedan = load_scenario(ROOT / "scenarios" / "tir_sedan.toml").updated(
-        {"steer.shape": "sine", "steer.start": 1.0, "steer.frequency_hz": 0.7,
+        {**keys, "steer.shape": "sine", "steer.start": 1.0, "steer.frequency_hz": 0.7,
          "steer.angle_deg": 0.5, "steer.cycles": 4, "simulation.end_time": 8.0})
     run = simulate(sedan)
     times = logger_times(8.0, seed=2)
     columns = {"time_s": times}
     for name in ("steer_deg", "forward_speed_m_s", "yaw_rate_deg_s", "lateral_acceleration_m_s2"):
         columns[name] = np.interp(times, run.time, run[name])
-    assert np.abs(columns["lateral_acceleration_m_s2"]).max() < 1.6
-    log = read_log(write_log(tmp_path / "sedan.csv", noisy(columns, 2)))
+    assert np.abs(columns["lateral_acceleration_m_s2"]).max() < largest_ay
+    log = read_log(write_log(path, noisy(columns, 2)))
     linear = sedan.updated({"tyres.model": "linear", "tyres.front_file": "", "tyres.rear_file": "",
                             "tyres.cornering_stiffness_front_N_per_deg": 2000.0,
                             "tyres.cornering_stiffness_rear_N_per_deg": 2000.0})
-    fit = fit_log(linear, log)
+    return sedan, fit_log(linear, log)
+
+def test_a_tir_car_at_small_lateral_acceleration_gives_its_axle_stiffness(tmp_path):
+    """The richer log: the multibody sedan on its PAC2002 .tir tyres (nonlinear, load-dependent
+    K_y; no load transfer, which the model does not have yet), 0.5 deg sine at 100 km/h
+    (|a_y| < 1.6 m/s^2, 0.16 g), fitted with the linear theory. The fitted axle stiffnesses are the
+    file's slope at the static axle load, within 2 % (the secant at |alpha| < 0.3 deg)."""
+    from exu_bicycle.physics.tyres import slope_at_zero
+    sedan, fit = _sedan_fit(tmp_path / "sedan.csv", {}, largest_ay=1.6)
     for k, axle in enumerate(("front", "rear")):
         expected = math.radians(slope_at_zero(sedan.tyres, axle, sedan.vehicle))  # N/deg
         assert fit.values[k] == pytest.approx(expected, rel=0.02), (axle, fit.values[k], expected)
@@ -216,23 +223,10 @@ def test_a_loaded_tir_car_at_small_lateral_acceleration_gives_its_effective_axle
     (the same calculation at h = 0: 2455.7, 2127.2; it enters at α = 0 through the load
     dependence of the file's offsets), less than the interval (+-1.4 %): this log cannot tell
     the two apart; it shows the fit is right on the richer car."""
-    from exu_bicycle import simulate
-    sedan = load_scenario(ROOT / "scenarios" / "tir_sedan.toml").updated(
-        {"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear",
-         "simulation.user_functions": "python",  # the loaded model's fast path, same run
-         "steer.shape": "sine", "steer.start": 1.0, "steer.frequency_hz": 0.7,
-         "steer.angle_deg": 0.5, "steer.cycles": 4, "simulation.end_time": 8.0})
-    run = simulate(sedan)
-    times = logger_times(8.0, seed=2)
-    columns = {"time_s": times}
-    for name in ("steer_deg", "forward_speed_m_s", "yaw_rate_deg_s", "lateral_acceleration_m_s2"):
-        columns[name] = np.interp(times, run.time, run[name])
-    assert np.abs(columns["lateral_acceleration_m_s2"]).max() < 2.0
-    log = read_log(write_log(tmp_path / "loaded_sedan.csv", noisy(columns, 2)))
-    linear = sedan.updated({"tyres.model": "linear", "tyres.front_file": "", "tyres.rear_file": "",
-                            "tyres.cornering_stiffness_front_N_per_deg": 2000.0,
-                            "tyres.cornering_stiffness_rear_N_per_deg": 2000.0})
-    fit = fit_log(linear, log)
+    sedan, fit = _sedan_fit(tmp_path / "loaded_sedan.csv",
+                            {"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear",
+                             "simulation.user_functions": "python"},  # the fast path, same run
+                            largest_ay=2.0)
     for k, front in enumerate((True, False)):
         expected = _effective_axle_stiffness(sedan, front)
         assert fit.contains(DEFAULT_KEYS[k], expected), (k, fit.values, fit.half_widths, expected)
