@@ -259,17 +259,25 @@ def loaded_axle_force(scenario, front, alpha, left, right):
 def longitudinal_friction(scenario, front):
     """mu_x of an axle: the tyres' friction coefficient, or for a file (PDX1 + PDX2 dfz) LMUX
     (PAC2002 (4.E13)) at the static wheel load ((PDY1 + PDY2 dfz) LMUY without PDX1)."""
+    p, dfz = _static_wheel(scenario, front)
+    if p is None:
+        return scenario.tyres.friction_coefficient
+    if "PDX1" in p:
+        return abs((p["PDX1"] + p.get("PDX2", 0.0) * dfz) * p.get("LMUX", 1.0))
+    return abs((p["PDY1"] + p["PDY2"] * dfz) * p.get("LMUY", 1.0))
+
+
+def _static_wheel(scenario, front):
+    """(the axle's file coefficients, dfz at its static wheel load), (None, None) without a
+    file."""
     veh, tyr = scenario.vehicle, scenario.tyres
     if tyr.model != "tir":
-        return tyr.friction_coefficient
+        return None, None
     p, _ = _file(tyr.tyre("front" if front else "rear").path)
     l, a = veh.wheelbase, veh.cog_to_front_axle
     fz = veh.mass * G * ((l - a) if front else a) / l / veh.tyre_count
     fz0 = p["FNOMIN"] * p.get("LFZO", 1.0)
-    dfz = (fz - fz0) / fz0
-    if "PDX1" in p:
-        return abs((p["PDX1"] + p.get("PDX2", 0.0) * dfz) * p.get("LMUX", 1.0))
-    return abs((p["PDY1"] + p["PDY2"] * dfz) * p.get("LMUY", 1.0))
+    return p, (fz - fz0) / fz0
 
 
 def _root(w):
@@ -294,14 +302,10 @@ def combined(fy0, demand, fz, mu, mu_y):
 def lateral_friction(scenario, front):
     """mu_y of an axle: the tyres' friction coefficient, or for a file |(PDY1 + PDY2 dfz) LMUY|
     (PAC2002 (4.E23)) at the static wheel load."""
-    veh, tyr = scenario.vehicle, scenario.tyres
-    if tyr.model != "tir":
-        return tyr.friction_coefficient
-    p, _ = _file(tyr.tyre("front" if front else "rear").path)
-    l, a = veh.wheelbase, veh.cog_to_front_axle
-    fz = veh.mass * G * ((l - a) if front else a) / l / veh.tyre_count
-    fz0 = p["FNOMIN"] * p.get("LFZO", 1.0)
-    return abs((p["PDY1"] + p["PDY2"] * (fz - fz0) / fz0) * p.get("LMUY", 1.0))
+    p, dfz = _static_wheel(scenario, front)
+    if p is None:
+        return scenario.tyres.friction_coefficient
+    return abs((p["PDY1"] + p["PDY2"] * dfz) * p.get("LMUY", 1.0))
 
 
 def loaded_right_hand_side(scenario, delta):
