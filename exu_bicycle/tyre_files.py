@@ -30,7 +30,7 @@ import os
 import re
 import stat
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from .errors import InputError
@@ -120,6 +120,12 @@ class TyreFile:
     side: str
     sections: Mapping[str, Mapping[str, float | str]]
     tables: Mapping[str, tuple[str, tuple[tuple[float, ...], ...]]]
+    flat: Mapping[str, float | str] = field(init=False, repr=False, compare=False)
+    """Every key of every section, made once (:meth:`number` runs at every tyre evaluation)."""
+
+    def __post_init__(self):
+        object.__setattr__(self, "flat", MappingProxyType(
+            {key: value for keys in self.sections.values() for key, value in keys.items()}))
 
     def __reduce__(self):
         """Pickled as plain dicts (a read-only mapping does not pickle), for process pools."""
@@ -129,26 +135,20 @@ class TyreFile:
 
     def values(self) -> dict[str, float | str]:
         """Every key of every section in one mapping (a key is in one section only)."""
-        return {key: value for keys in self.sections.values() for key, value in keys.items()}
+        return dict(self.flat)
 
     def has(self, key: str) -> bool:
         """Whether the file has ``key`` (in any section)."""
-        return any(key in keys for keys in self.sections.values())
+        return key in self.flat
 
     def number(self, key: str, default: float | None = None) -> float:
-        """The value of ``key`` as a float; ``default`` when absent (an error if None).
-
-        Raises
-        ------
-        TyreFileError
-            The key is missing (and has no default) or holds a string.
-        """
-        for keys in self.sections.values():
-            if key in keys:
-                value = keys[key]
-                if isinstance(value, str):
-                    raise TyreFileError(f"{key} = {value!r}: expected a number", source=self.path)
-                return value
+        """The value of ``key`` as a float; ``default`` when absent. Raises TyreFileError if
+        the key is missing (and has no default) or holds a string."""
+        if key in self.flat:
+            value = self.flat[key]
+            if isinstance(value, str):
+                raise TyreFileError(f"{key} = {value!r}: expected a number", source=self.path)
+            return value
         if default is None:
             raise TyreFileError(f"{key} is missing", source=self.path)
         return default
