@@ -50,7 +50,7 @@ from ..parameters import Scenario
 from ..schedule import fixed_schedule, response_bounds, step_schedule, time_scales
 from .driver import DriverCommand, closed_loop, driver_pre_step
 from .engine import exu
-from .forces import SYMBOLIC, axle_laws, user_functions
+from .forces import SYMBOLIC, axle_laws, steer_function, user_functions
 from .graphics import part_graphics
 from .lag import lag_rotor, lag_settings, rotor_sensors
 from .loaded import STATES, loaded_forces, loaded_model
@@ -249,13 +249,9 @@ def _loaded(mbs, scenario: Scenario, parts: dict[str, int], command, ops, symbol
     parts["loaded"] = mbs.AddNode(items.NodeGenericODE2(
         referenceCoordinates=[0.0] * STATES, initialCoordinates=[0.0] * STATES,
         initialCoordinates_t=[0.0] * STATES, numberOfODE2Coordinates=STATES))
-    steer = scenario.steer
-
-    def steer_at(t):
-        return steer.steer_angle(t, ops) if command is None else command.read(ops)
-
     nodes = [mbs.GetObject(parts["body"])["nodeNumber"], parts["loaded"]]
     item = mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=nodes))
+    steer_at = steer_function(scenario, ops, command)
     return attach(mbs, item, "forceUserFunction", loaded_forces(scenario, ops, steer_at), symbolic)
 
 

@@ -126,6 +126,16 @@ def axle_laws(scenario: Scenario) -> dict[str, AxleLaw]:
     return {axle: axle_law(scenario, axle) for axle in AXLES}
 
 
+def steer_function(scenario: Scenario, ops, command=None) -> Callable:
+    """δ(t) [rad] as the user functions read it: the manoeuvre's
+    (:meth:`exu_bicycle.manoeuvres.OpenLoop.steer_angle` on ``ops``), or with a driver
+    (``command``, :class:`exu_bicycle.model.driver.DriverCommand`) its command."""
+    if command is None:
+        steer = scenario.steer
+        return lambda t: steer.steer_angle(t, ops)
+    return lambda t: command.read(ops)
+
+
 def user_functions(scenario: Scenario, laws: dict[str, AxleLaw], ops,
                    command=None) -> dict[str, Callable]:
     """The steer offset and the three forces, written once for any math namespace ``ops``.
@@ -137,8 +147,8 @@ def user_functions(scenario: Scenario, laws: dict[str, AxleLaw], ops,
     driver (``command``, :class:`exu_bicycle.model.driver.DriverCommand`) the steer is its
     command instead of the manoeuvre's δ(t).
 
-    The drive force (:func:`exu_bicycle.physics.speed_control.longitudinal_force`) at constant
-    or ramped speed holds the front tyre's pull F_y,f sin δ, F_y,f from the front axle's law
+    The drive force (:func:`exu_bicycle.physics.speed_control.longitudinal_force`) in every
+    controlled speed mode holds the front tyre's pull F_y,f sin δ, F_y,f from the front axle's law
     at the front axle's velocity from the body state (u, v, r) and δ
     (:func:`exu_bicycle.physics.tyres.axle_velocity`); with a lagged front axle the pull is
     that of F(α'_f), and the drive is :func:`lagged_drive` (``lagged_drive``), which sees α'_f.
@@ -148,13 +158,11 @@ def user_functions(scenario: Scenario, laws: dict[str, AxleLaw], ops,
     dict
         ``steer``, ``front``, ``rear``, ``drive``: Exudyn user functions.
     """
-    speed, steer = scenario.speed, scenario.steer
+    speed = scenario.speed
     mass, a = scenario.vehicle.mass, scenario.vehicle.cog_to_front_axle
     limit = traction_limit(scenario)
     front = laws["front"]
-
-    def steer_at(t):
-        return steer.steer_angle(t, ops) if command is None else command.read(ops)
+    steer_at = steer_function(scenario, ops, command)
 
     def steer_offset(mbs, t, itemNumber, lOffset):
         return steer_at(t)
@@ -248,21 +256,22 @@ def body_forces(scenario: Scenario, laws: dict[str, AxleLaw], ops, command=None)
     is :func:`exu_bicycle.physics.tyres.axle_velocity` (front at x = a turned by δ, rear at
     x = -b), its lateral force F_f, F_r the axle's law, and the drive D
     (:func:`exu_bicycle.physics.speed_control.longitudinal_force`, with the front pull
-    F_f sin δ at constant or ramped speed, as :func:`user_functions`). Returned in the body
+    F_f sin δ in every controlled speed mode, as :func:`user_functions`). Returned in the body
     frame (Newton-Euler of the planar body, the forces summed about the CoG):
 
         F_x = D - F_f sin δ,   F_y = F_f cos δ + F_r,   M_z = a F_f cos δ - b F_r.
     """
-    speed, steer, vehicle = scenario.speed, scenario.steer, scenario.vehicle
+    speed, vehicle = scenario.speed, scenario.vehicle
     mass, a, b = vehicle.mass, vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
     limit = traction_limit(scenario)
     front, rear = laws["front"], laws["rear"]
     pulled = speed.mode in CONTROLLED_MODES
+    steer_at = steer_function(scenario, ops, command)
 
     def forces(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
                stiffness, damping, rotJ0, rotJ1, offset):
         u, v, r = -velocity[0], -velocity[1], -angularVelocity[2]
-        delta = steer.steer_angle(t, ops) if command is None else command.read(ops)
+        delta = steer_at(t)
         cos, sin = ops.cos(delta), ops.sin(delta)
         front_force = front.lateral(*axle_velocity(u, v, r, a, delta, ops), ops)
         rear_force = rear.lateral(*axle_velocity(u, v, r, -b, 0.0, ops), ops)
