@@ -93,14 +93,14 @@ def turn_metrics(result, t0: float) -> dict[str, Any]:
           "t0 = speed.brake_start (ISO 7975)")
 def braking_in_turn_metrics(steer: BrakingInTurn, result) -> dict[str, Any]:
     """ISO 7975 characteristic values at t0 + 0.5 s and + 1 s (module docstring)."""
-    return turn_metrics(result, result.scenario.speed.brake_start)
+    return turn_metrics(result, steer.change_time(result.scenario.speed))
 
 
 @register(LiftOffInTurn, TURN_UNITS, reference=lambda steer: "times from the lift-off "
           "t0 = speed.lift_off_time (ISO 9816)")
 def lift_off_in_turn_metrics(steer: LiftOffInTurn, result) -> dict[str, Any]:
     """ISO 9816 characteristic values at t0 + 0.5 s and + 1 s (module docstring)."""
-    return turn_metrics(result, result.scenario.speed.lift_off_time)
+    return turn_metrics(result, steer.change_time(result.scenario.speed))
 
 
 def _crossing(time, values, level: float, after: float) -> float:

@@ -61,16 +61,28 @@ class HeldTurn(OpenLoop):
             raise ScenarioError(f"the steer ramp must end before simulation.end_time = "
                                 f"{end_time:g} s", key="steer.start", value=tidy(self.start))
 
+    # what the subclasses say: the speed mode they need, its key of the change's instant t0,
+    # and their words for describe()
+    SPEED_MODE: ClassVar[str] = ""
+    INSTANT_KEY: ClassVar[str] = ""
+    WORDS: ClassVar[str] = ""
 
-def _check_after_steer(steer: HeldTurn, speed, mode: str, instant_key: str) -> None:
-    if speed.mode != mode:
-        raise ScenarioError(f'steer.shape = "{steer.SHAPE}" needs speed.mode = "{mode}"',
-                            key="speed.mode", value=speed.mode)
-    instant = getattr(speed, instant_key)
-    if instant <= steer.start + steer.duration:
-        raise ScenarioError(f"the circle must be reached first: {instant_key} > steer.start + "
-                            f"steer.duration = {steer.start + steer.duration:g} s",
-                            key=f"speed.{instant_key}", value=tidy(instant))
+    def change_time(self, speed) -> float:
+        """t0 [s]: the instant the longitudinal input changes (``speed.<INSTANT_KEY>``)."""
+        return getattr(speed, self.INSTANT_KEY)
+
+    def check_speed(self, speed) -> None:
+        if speed.mode != self.SPEED_MODE:
+            raise ScenarioError(f'steer.shape = "{self.SHAPE}" needs speed.mode = '
+                                f'"{self.SPEED_MODE}"', key="speed.mode", value=speed.mode)
+        instant, reached = self.change_time(speed), self.start + self.duration
+        if instant <= reached:
+            raise ScenarioError(f"the circle must be reached first: {self.INSTANT_KEY} > "
+                                f"steer.start + steer.duration = {reached:g} s",
+                                key=f"speed.{self.INSTANT_KEY}", value=tidy(instant))
+
+    def describe(self) -> str:
+        return f"{self.WORDS}, {degrees(self.angle)} held from {self.start:g} s"
 
 
 @keys_from_fields
@@ -79,12 +91,9 @@ class BrakingInTurn(HeldTurn):
     """ISO 7975 braking in a turn: a held steer; the brake step is ``speed.brake_start``."""
 
     SHAPE: ClassVar[str] = "braking_in_turn"
-
-    def check_speed(self, speed) -> None:
-        _check_after_steer(self, speed, "brake", "brake_start")
-
-    def describe(self) -> str:
-        return f"braking in a turn, {degrees(self.angle)} held from {self.start:g} s"
+    SPEED_MODE: ClassVar[str] = "brake"
+    INSTANT_KEY: ClassVar[str] = "brake_start"
+    WORDS: ClassVar[str] = "braking in a turn"
 
 
 @keys_from_fields
@@ -93,9 +102,6 @@ class LiftOffInTurn(HeldTurn):
     """ISO 9816 power-off in a turn: a held steer; the lift-off is ``speed.lift_off_time``."""
 
     SHAPE: ClassVar[str] = "lift_off_in_turn"
-
-    def check_speed(self, speed) -> None:
-        _check_after_steer(self, speed, "lift_off", "lift_off_time")
-
-    def describe(self) -> str:
-        return f"power-off in a turn, {degrees(self.angle)} held from {self.start:g} s"
+    SPEED_MODE: ClassVar[str] = "lift_off"
+    INSTANT_KEY: ClassVar[str] = "lift_off_time"
+    WORDS: ClassVar[str] = "power-off in a turn"

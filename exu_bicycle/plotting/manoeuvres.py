@@ -162,16 +162,11 @@ def fishhook_figure(multibody, theory):
     return figure
 
 
-def _turn_instant(scenario) -> float:
-    speed = scenario.speed
-    return speed.brake_start if speed.mode == "brake" else speed.lift_off_time
-
-
 def turn_figure(multibody, theory):
     """Braking or power-off in a turn: the yaw rate against the circle's ψ̇(t0) V(t)/V(t0)
     with the instants, and the path against the initial circle."""
     scenario, steer = multibody.scenario, multibody.scenario.steer
-    t0 = _turn_instant(scenario)
+    t0 = steer.change_time(scenario.speed)
     metrics = measure(steer, multibody)
     figure, (left, right) = new_figure(3.6, ncols=2)
     for kind, result, style in (("multibody", multibody, "-"), ("theory", theory, "--")):
