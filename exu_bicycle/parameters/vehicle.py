@@ -87,7 +87,6 @@ class Vehicle(KeyTable):
     brake_front_share: float = key_field(
         0.7, "-", "front axle's share of a braking force (a typical passenger car's 0.7; the "
         "study has no brakes)", minimum=0.0, maximum=1.0)
-
     load_transfer_time_constant: float = key_field(
         0.05, "s", "tau of the first-order lag tau da'/dt + a' = a of the accelerations the "
         "wheel loads are computed from (cog_height > 0 or a driven axle): it breaks the "
@@ -122,7 +121,6 @@ class Vehicle(KeyTable):
     def cog_to_rear_axle(self) -> float:
         """b = l - a [m]."""
         return self.wheelbase - self.cog_to_front_axle
-
 
 
 __all__ = ["Vehicle"]
