@@ -20,9 +20,10 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 FAST = {"simulation.user_functions": "python"}
 """The loaded runs of these tests take the Python user functions: the loaded force function
 recorded as Exudyn symbolic code gives the same run to the last bit
-(test_both_user_function_paths_give_the_same_run, a tir car among them) but costs 20-40x the
-time (5-11 s of CPU a run against 0.26 s: Exudyn's recorded expression repeats every shared
-subexpression)."""
+(test_both_user_function_paths_give_the_same_run, a tir car among them) but costs 1.3-5x the
+time (0.22 s of CPU against 0.17 s for the tir sedan, 1.6 s against 0.34 s for braking in a
+turn: Exudyn's recorded expression repeats every shared subexpression that the node's
+coordinates do not hold)."""
 
 
 def _car(name, **overrides):
@@ -44,14 +45,15 @@ def _types(model):
 @pytest.mark.parametrize("name", ["critical", "tyre_mf", "tir_sedan"])
 def test_the_default_car_gets_no_item(name):
     """cog_height = 0 and driven_axle = "body" (the defaults): no lag node, no GenericODE2,
-    the tyre connectors as before; with h > 0 one node of 2 coordinates and one item more."""
+    the tyre connectors as before; with h > 0 one node of 4 coordinates (the two lagged
+    accelerations, the two axles' pure-slip forces) and one item more."""
     objects, nodes = _types(build_model(_car(name)))
     assert "loaded" not in build_model(_car(name)).parts
     assert not any("GenericODE2" in kind for kind in objects + nodes)
     loaded = build_model(_car(name, **{"vehicle.cog_height": 0.5}))
     objects_h, nodes_h = _types(loaded)
     assert [kind for kind in nodes_h if "GenericODE2" in kind] == ["GenericODE2"]
-    assert loaded.mbs.GetNode(loaded.parts["loaded"])["numberOfODE2Coordinates"] == 2
+    assert loaded.mbs.GetNode(loaded.parts["loaded"])["numberOfODE2Coordinates"] == 4
     # the three force connectors give way to the one item on the body and the node
     assert len(objects_h) == len(objects) - 3 + 1
 
@@ -230,3 +232,30 @@ def test_the_modes_of_the_loaded_model_are_refused(keys, key):
     with pytest.raises(ScenarioError) as error:
         linearise(build_model(_car("critical", **keys)))
     assert error.value.key == key
+
+
+@pytest.mark.parametrize("path", ["symbolic", "python"])
+def test_the_node_holds_the_pure_slip_forces_it_is_given(path):
+    """The node's two force coordinates (model/loaded.py: each axle's pure-slip F_y0, read by
+    the rest of the force function) are the pure-slip forces of the state at every output
+    sample, recomputed here on numpy from the body's sensors and the lagged accelerations:
+    within 2e-5 of the axle's peak force |F_y0| (the modified Newton iteration stops at a
+    relative residual of 1e-5, newton.relativeTolerance; measured 6e-6 front, 3e-6 rear, in
+    the step's transient, 3e-8 in the steady turn), on the rear-driven tir sedan's 6° step
+    (front axle near its limit)."""
+    from exu_bicycle.model import solve
+    from exu_bicycle.physics.loaded_axles import pure_slip
+    from exu_bicycle.simulate import on_output_grid
+    scenario = _car("tir_sedan", **{"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear",
+                                    "steer.angle_deg": 6.0, "simulation.step_schedule": "fixed",
+                                    "simulation.user_functions": path})
+    histories, _ = solve(build_model(scenario))
+    grid = on_output_grid(scenario, histories)[0]
+    held = grid["loaded_accelerations"]
+    u, v = grid["body_velocity_local"][:, 0], grid["body_velocity_local"][:, 1]
+    steer = scenario.steer.steer_angle(grid["time"])
+    state = pure_slip(scenario, u, v, grid["body_angular_velocity"][:, 2], steer, held[:, 0],
+                      held[:, 1])
+    for k, force in enumerate(state["lateral"]):
+        assert np.abs(held[:, 2 + k] - force).max() <= 2e-5 * np.abs(force).max()
+    assert np.abs(state["lateral"][0]).max() > 3000.0  # the step does load the tyres

@@ -53,7 +53,7 @@ from .engine import exu
 from .forces import SYMBOLIC, axle_laws, steer_function, user_functions
 from .graphics import part_graphics
 from .lag import lag_rotor, lag_settings, rotor_sensors
-from .loaded import STATES, loaded_forces, loaded_model
+from .loaded import STATES, initial_states, loaded_forces, loaded_model
 from .settings import solver_settings
 
 #: Sensors recorded at every output step: name -> (part, output variable).
@@ -243,11 +243,12 @@ def _loads(mbs, scenario: Scenario, ground: int, parts: dict[str, int], steer_it
 
 
 def _loaded(mbs, scenario: Scenario, parts: dict[str, int], command, ops, symbolic: bool):
-    """The lag node of the accelerations (``parts["loaded"]``, :data:`.loaded.STATES`
-    coordinates without mass) and the ``ObjectGenericODE2`` on it and the body's node whose
-    force function is :func:`.loaded.loaded_forces`; returns that function."""
+    """The node of the lagged accelerations and the axles' pure-slip forces
+    (``parts["loaded"]``, :data:`.loaded.STATES` coordinates without mass, starting at
+    :func:`.loaded.initial_states`) and the ``ObjectGenericODE2`` on it and the body's node
+    whose force function is :func:`.loaded.loaded_forces`; returns that function."""
     parts["loaded"] = mbs.AddNode(items.NodeGenericODE2(
-        referenceCoordinates=[0.0] * STATES, initialCoordinates=[0.0] * STATES,
+        referenceCoordinates=[0.0] * STATES, initialCoordinates=initial_states(scenario),
         initialCoordinates_t=[0.0] * STATES, numberOfODE2Coordinates=STATES))
     nodes = [mbs.GetObject(parts["body"])["nodeNumber"], parts["loaded"]]
     item = mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=nodes))

@@ -123,40 +123,66 @@ def axle_force_pair(lateral, demand, axle_load, mu_x: float, mu_y: float, ops=NU
     return fx, lateral * ellipse_factor(fx, load, mu_x, ops)
 
 
-def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay, t,
-               ops=NUMPY) -> dict:
-    """Every force of the car with its wheel loads at the accelerations a_x, a_y [m/s²] (the
-    model's lagged ones) from the body state u, v [m/s], r [rad/s] and the steer δ [rad].
-
-    The four loads (:func:`.load_transfer.wheel_loads`), each axle's pure-slip F_y0
-    (:func:`loaded_axle_force`) at its slip angle, the speed controller's force D
-    (:func:`.speed_control.longitudinal_force`; at held speed its pull is F_y0f sin δ, the
-    front axle's pure-slip force: the combined one would need D first), D split into (body,
-    front, rear) by :func:`.force_distribution.axle_longitudinal_forces`, and each axle's
-    (F_x, F_y) by :func:`axle_force_pair`.
+def pure_slip(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay,
+              ops=NUMPY) -> dict:
+    """The wheel loads at the accelerations a_x, a_y [m/s²] and each axle's pure-slip lateral
+    force F_y0 [N] (:func:`loaded_axle_force`) at its slip angle, from the body state u, v
+    [m/s], r [rad/s] and the steer δ [rad].
 
     Returns
     -------
     dict
-        ``loads`` (front left, front right, rear left, rear right) [N], ``body`` (D on the
-        body) and ``front``, ``rear``: (F_x, F_y) of each axle in its tyre frame [N].
+        ``loads`` (front left, front right, rear left, rear right) [N] and ``lateral``
+        (F_y0f, F_y0r) [N].
     """
-    vehicle, speed = scenario.vehicle, scenario.speed
+    vehicle = scenario.vehicle
     a, b = vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
     loads = wheel_loads(vehicle, ax, ay, ops)
-    front_load, rear_load = loads[0] + loads[1], loads[2] + loads[3]
     alpha_front = slip_angle(*axle_velocity(forward_speed, lateral_speed, yaw_rate, a, steer,
                                             ops), ops)
     alpha_rear = slip_angle(*axle_velocity(forward_speed, lateral_speed, yaw_rate, -b, 0.0,
                                            ops), ops)
-    lateral_front = loaded_axle_force(scenario, "front", alpha_front, loads[0], loads[1], ops)
-    lateral_rear = loaded_axle_force(scenario, "rear", alpha_rear, loads[2], loads[3], ops)
+    return {"loads": loads,
+            "lateral": (loaded_axle_force(scenario, "front", alpha_front, loads[0], loads[1], ops),
+                        loaded_axle_force(scenario, "rear", alpha_rear, loads[2], loads[3], ops))}
+
+
+def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay, t,
+               ops=NUMPY, lateral=None) -> dict:
+    """Every force of the car with its wheel loads at the accelerations a_x, a_y [m/s²] (the
+    model's lagged ones) from the body state u, v [m/s], r [rad/s] and the steer δ [rad].
+
+    The four loads and each axle's pure-slip F_y0 (:func:`pure_slip`), the speed controller's
+    force D (:func:`.speed_control.longitudinal_force`; at held speed its pull is F_y0f sin δ,
+    the front axle's pure-slip force: the combined one would need D first), D split into
+    (body, front, rear) by :func:`.force_distribution.axle_longitudinal_forces`, and each
+    axle's (F_x, F_y) by :func:`axle_force_pair`.
+
+    Parameters
+    ----------
+    lateral : tuple, optional
+        (F_y0f, F_y0r) [N] to use in place of the pure-slip forces of :func:`pure_slip` (the
+        model's coordinates that hold them, :mod:`exu_bicycle.model.loaded`); the returned
+        ``pure`` are still the forces at this state.
+
+    Returns
+    -------
+    dict
+        ``loads`` (front left, front right, rear left, rear right) [N], ``pure`` (F_y0f,
+        F_y0r) [N], ``body`` (D on the body) and ``front``, ``rear``: (F_x, F_y) of each axle in
+        its tyre frame [N].
+    """
+    vehicle, speed = scenario.vehicle, scenario.speed
+    state = pure_slip(scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay, ops)
+    loads = state["loads"]
+    front_load, rear_load = loads[0] + loads[1], loads[2] + loads[3]
+    lateral_front, lateral_rear = state["lateral"] if lateral is None else lateral
     pull = lateral_front * ops.sin(steer) if speed.mode in CONTROLLED_MODES else 0.0
     demand = longitudinal_force(speed, vehicle.mass, forward_speed, lateral_speed, yaw_rate, pull,
                                 ops, force_limit=traction_limit(scenario), t=t)
     body, demand_front, demand_rear = axle_longitudinal_forces(vehicle, demand, front_load,
                                                                rear_load, ops)
-    return {"loads": loads, "body": body,
+    return {"loads": loads, "pure": state["lateral"], "body": body,
             "front": axle_force_pair(lateral_front, demand_front, front_load,
                                      longitudinal_friction(scenario, "front"),
                                      lateral_friction(scenario, "front"), ops),
@@ -166,4 +192,4 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
 
 
 __all__ = ["LOAD_FLOOR", "axle_force_pair", "car_forces", "lateral_friction",
-           "loaded_axle_force", "longitudinal_friction"]
+           "loaded_axle_force", "longitudinal_friction", "pure_slip"]
