@@ -259,3 +259,24 @@ def test_the_node_holds_the_pure_slip_forces_it_is_given(path):
     for k, force in enumerate(state["lateral"]):
         assert np.abs(held[:, 2 + k] - force).max() <= 2e-5 * np.abs(force).max()
     assert np.abs(state["lateral"][0]).max() > 3000.0  # the step does load the tyres
+
+
+def test_a_symbolic_generic_item_is_recorded_with_sized_vectors():
+    """Exudyn records an ObjectGenericODE2 force function with q, q̇ as empty symbolic vectors;
+    model/build.py sizes them first, so the range-checked module records the loaded car
+    (before: 'VectorExpressionBase::operator[] index out of range', and the fast module read
+    past the vector's end; .ci/run runs the symbolic loaded tests on the range-checked module),
+    and refuses more coordinates than Exudyn 1.13's symbolic vectors survive (8 crash the
+    process) with a message instead of a crash."""
+    from exu_bicycle.model.build import SYMBOLIC_VECTOR_LIMIT, _sized
+    from exu_bicycle.model.engine import exu
+    seen = []
+
+    def record(mbs, t, item, q, q_t):
+        seen.append((q.NumberOfItems(), q_t.NumberOfItems()))
+        return [q[i] for i in range(7)]
+    q, q_t = exu.symbolic.Vector("sized_test_q", []), exu.symbolic.Vector("sized_test_q_t", [])
+    _sized(record, 7)(None, 0.0, 0, q, q_t)
+    assert seen == [(7, 7)]
+    with pytest.raises(RuntimeError, match="record this item as Python"):
+        _sized(record, SYMBOLIC_VECTOR_LIMIT + 1)

@@ -264,11 +264,46 @@ def _sensors(mbs, parts: dict[str, int], kinds: dict) -> dict[str, int]:
 
 
 def attach(mbs, item, name: str, function: Callable, symbolic: bool):
-    """Set a user function on an item, recorded as an Exudyn symbolic function if asked."""
+    """Set a user function on an item, recorded as an Exudyn symbolic function if asked.
+
+    Exudyn records an ``ObjectGenericODE2`` force function with q and q̇ as *empty* symbolic
+    vectors; an index into them is out of range while recording (Exudyn's range-checked module
+    raises, the fast one reads past the end: with 8 coordinates or more that corrupted the
+    heap, ``free(): invalid pointer``). The function is therefore recorded with both sized to
+    the item's coordinates (:func:`_sized`); the evaluation sets them to the state anyway."""
     if symbolic:
+        if str(mbs.GetObject(item)["objectType"]) == "GenericODE2":
+            function = _sized(function, _coordinates(mbs, mbs.GetObject(item)["nodeNumbers"]))
         function = CreateSymbolicUserFunction(mbs, function, name, item)
     mbs.SetObjectParameter(item, name, function)
     return function
+
+
+def _coordinates(mbs, nodes) -> int:
+    """The ODE2 coordinates of ``nodes`` (a planar rigid body's 3, a generic node's own)."""
+    return sum(len(mbs.GetNode(node)["referenceCoordinates"]) for node in nodes)
+
+
+SYMBOLIC_VECTOR_LIMIT = 7
+"""The most entries of a named Exudyn symbolic vector: in Exudyn 1.13.6 one of 8 or more
+crashes the process when it is read or freed (``esym.Vector("q", [0.0] * 8)``, then
+``NumberOfItems()``: ``free(): invalid pointer``; 7 works), so a symbolic ``ObjectGenericODE2``
+force function has at most 7 coordinates (the body's 3 and a node of 4)."""
+
+
+def _sized(function: Callable, count: int) -> Callable:
+    """``function`` (mbs, t, itemNumber, q, q_t) recorded with q, q̇ of ``count`` entries;
+    more than :data:`SYMBOLIC_VECTOR_LIMIT` is refused here rather than crash Exudyn."""
+    if count > SYMBOLIC_VECTOR_LIMIT:
+        raise RuntimeError(f"a symbolic ObjectGenericODE2 of {count} coordinates: Exudyn 1.13 "
+                           f"crashes on symbolic vectors of more than {SYMBOLIC_VECTOR_LIMIT}; "
+                           f"record this item as Python")
+
+    def sized(mbs, t, itemNumber, q, q_t):
+        q.SetVector([0.0] * count)
+        q_t.SetVector([0.0] * count)
+        return function(mbs, t, itemNumber, q, q_t)
+    return sized
 
 
 def track_body(model: Model) -> None:

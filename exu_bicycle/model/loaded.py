@@ -79,7 +79,9 @@ from ..schema import tidy
 from .driver import closed_loop
 
 STATES = 4
-"""Coordinates of the node: ã_x, ã_y [m/s²], F̃_y0f, F̃_y0r [N] (module docstring)."""
+"""Coordinates of the node: ã_x, ã_y [m/s²], F̃_y0f, F̃_y0r [N] (module docstring). With the
+body's 3 that is the most a symbolic ``ObjectGenericODE2`` may have in Exudyn 1.13.6
+(:data:`.build.SYMBOLIC_VECTOR_LIMIT`: a symbolic vector of 8 crashes the process)."""
 
 
 def loaded_model(scenario: Scenario) -> bool:
