@@ -9,7 +9,7 @@ import numpy as np
 
 from .hermite import cubic_hermite
 from .parameters import Scenario
-from .physics.loaded_axles import car_forces
+from .physics.loaded_axles import car_forces, node_layout
 from .physics.speed_control import force_limit_record
 from .physics.spin import spin_record
 from .physics.tyres import axle_velocity, lateral_force, slip_angle
@@ -301,9 +301,11 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
     forces = {axle: lateral_force(scenario.tyres, axle, applied[axle], vehicle=vehicle)
               for axle in ("front", "rear")}
     if "loaded_accelerations" in histories:  # the loaded model's forces (model.loaded)
-        lagged = histories["loaded_accelerations"]
+        node = dict(zip(node_layout(scenario), histories["loaded_accelerations"].T))
+        slips = {axle: node[f"slip_{axle}"] for axle in ("front", "rear")
+                 if f"slip_{axle}" in node}
         car = car_forces(scenario, u, v, histories["body_angular_velocity"][:, 2], steer,
-                         lagged[:, 0], lagged[:, 1], time)
+                         node["accel_x"], node["accel_y"], time, slips=slips)
         forces = {"front": car["front"][1], "rear": car["rear"][1]}
     return {
         "time_s": time,

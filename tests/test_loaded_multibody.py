@@ -182,8 +182,40 @@ def test_linear_tyres_feel_the_loads_only_through_the_drive():
     assert np.abs(base - loaded).max() <= 0.015
 
 
+LAGGED = {
+    "tir_h055": ("tir_sedan", {"vehicle.cog_height": 0.55, "tyres.relaxation_length_front": 0.4,
+                               "tyres.relaxation_length_rear": 0.4}),
+    "mf_h05_front_lag_front": ("tyre_mf", {"vehicle.cog_height": 0.5,
+                                           "vehicle.driven_axle": "front", "steer.angle_deg": 2.0,
+                                           "tyres.relaxation_length_front": 0.5}),
+    "braking_rear_lag_rear": ("braking_in_turn", {"vehicle.cog_height": 0.55,
+                                                  "vehicle.driven_axle": "rear",
+                                                  "tyres.relaxation_length_rear": 0.4}),
+}
+
+
+@pytest.mark.parametrize("case", list(LAGGED))
+@pytest.mark.parametrize("path", ["python", "symbolic"])
+def test_a_tyre_lag_with_load_transfer_is_the_ode(case, path):
+    """A relaxation length with load transfer: the node's coordinates after ã_x, ã_y are the
+    lagged slip angles (model/loaded.py; σ/|v_x| dα'/dt + α' = α, the axle's load-sensitive
+    pure-slip force at α'), against the ODE with the same lag states (DOP853, 1e-10): yaw rate
+    within 0.05 °/s (the bar of the loaded model's other runs; measured 0.0027, 0.0022,
+    0.0035 °/s, the same on both user-function paths), and the lag is in the run (the yaw
+    rate moves by more than 0.05 °/s against σ = 0; measured 0.37, 0.83, 0.44 °/s)."""
+    name, keys = LAGGED[case]
+    scenario = _car(name, **keys, **{"simulation.user_functions": path})
+    lags = (keys.get("tyres.relaxation_length_front", 0.0),
+            keys.get("tyres.relaxation_length_rear", 0.0))
+    result, reference = simulate(scenario), solve_reference(scenario, lags=lags)
+    error = np.abs(result["yaw_rate_deg_s"] - reference["yaw_rate_deg_s"]).max()
+    assert error <= 0.05
+    unlagged = simulate(_car(name, **{k: v for k, v in keys.items()
+                                      if not k.startswith("tyres.relaxation")}))
+    assert np.abs(result["yaw_rate_deg_s"] - unlagged["yaw_rate_deg_s"]).max() > 0.05
+
+
 @pytest.mark.parametrize("keys, key", [
-    ({"tyres.relaxation_length_front": 0.4}, "tyres.relaxation_length_front"),
     ({"simulation.formulation": "one_body"}, "simulation.formulation"),
 ])
 def test_what_is_not_wired_is_refused(keys, key):

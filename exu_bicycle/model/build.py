@@ -53,7 +53,7 @@ from .engine import exu
 from .forces import SYMBOLIC, axle_laws, steer_function, user_functions
 from .graphics import part_graphics
 from .lag import lag_rotor, lag_settings, rotor_sensors
-from .loaded import STATES, initial_states, loaded_forces, loaded_model
+from .loaded import initial_states, loaded_forces, loaded_model, node_layout
 from .settings import solver_settings
 
 #: Sensors recorded at every output step: name -> (part, output variable).
@@ -244,12 +244,13 @@ def _loads(mbs, scenario: Scenario, ground: int, parts: dict[str, int], steer_it
 
 def _loaded(mbs, scenario: Scenario, parts: dict[str, int], command, ops, symbolic: bool):
     """The node of the lagged accelerations and the axles' pure-slip forces
-    (``parts["loaded"]``, :data:`.loaded.STATES` coordinates without mass, starting at
+    (``parts["loaded"]``, the coordinates of :func:`.loaded.node_layout` without mass, at
     :func:`.loaded.initial_states`) and the ``ObjectGenericODE2`` on it and the body's node
     whose force function is :func:`.loaded.loaded_forces`; returns that function."""
+    count = len(node_layout(scenario))
     parts["loaded"] = mbs.AddNode(items.NodeGenericODE2(
-        referenceCoordinates=[0.0] * STATES, initialCoordinates=initial_states(scenario),
-        initialCoordinates_t=[0.0] * STATES, numberOfODE2Coordinates=STATES))
+        referenceCoordinates=[0.0] * count, initialCoordinates=initial_states(scenario),
+        initialCoordinates_t=[0.0] * count, numberOfODE2Coordinates=count))
     nodes = [mbs.GetObject(parts["body"])["nodeNumber"], parts["loaded"]]
     item = mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=nodes))
     steer_at = steer_function(scenario, ops, command)

@@ -31,19 +31,29 @@ from them u, v, r, the loads at ã, the axles' forces, and it returns the forces
 which the implicit solver holds at 0 (no mass on them): the lag equation met at every step,
 like F's tyre lag rotor (:mod:`.lag`) but with no body, pin or connector.
 
-Two more coordinates of the node, F̃_y0f and F̃_y0r, hold each axle's pure-slip lateral force
-(:func:`~exu_bicycle.physics.loaded_axles.pure_slip`) with the residuals
+The node's other coordinates (:func:`~exu_bicycle.physics.loaded_axles.node_layout`) are,
+for a car with a tyre relaxation length σ > 0 on an axle, that axle's lagged slip angle α'
+with the residual (:func:`node_residuals`)
+
+.. math:: f_k = s\\,(\\sigma\\,\\dot\\alpha' - |v_x|\\,(\\alpha - \\alpha')),
+          \\qquad s = C_\\alpha / u_0,
+
+the lag σ/|v_x| dα'/dt + α' = α of the lag rotors (:mod:`.lag`), the axle's pure-slip force
+then taken at α'; and for a car without a lag, F̃_y0f and F̃_y0r, each axle's pure-slip
+lateral force (:func:`~exu_bicycle.physics.loaded_axles.pure_slip`) with the residual
 
 .. math:: f_k = F_{y0,k}(\\alpha_k; F_{zL}, F_{zR}) - \\tilde F_{y0,k},
 
-and the rest of the force function (the speed controller's pull, the ellipse's bound and
-reduction, the forces on the body) reads the coordinates. The model is the same (the solver
-holds f_k at 0 to its Newton tolerance); what changes is the Exudyn symbolic expression: it is
-a tree, and Exudyn evaluates a subexpression again wherever it is used, so the tyre formula,
-used a dozen times downstream of F_y0, was evaluated a dozen times per call. With the
-coordinates it is evaluated once per axle (the recorded expression of the tir sedan's forces
-from 1.0 M to ~0.1 M characters; CPU time in docs/limit.md). The Python user function has the
-same coordinates, so both give the same run.
+the rest of the force function (the speed controller's pull, the ellipse's bound and
+reduction, the forces on the body) reading the coordinates. That changes nothing in the model
+(the solver holds f_k at 0 to its Newton tolerance); it changes the Exudyn symbolic
+expression: a tree, in which Exudyn evaluates a subexpression again wherever it is used, so
+the tyre formula, used a dozen times downstream of F_y0, was evaluated a dozen times per call.
+With the coordinates it is evaluated once per axle (the recorded expression of the tir
+sedan's forces from 1.1 M to 0.17 M characters; CPU time in docs/performance.md). The node
+has room for 4 coordinates (:data:`~exu_bicycle.physics.loaded_axles.NODE_LIMIT`: Exudyn
+1.13.6 crashes on a symbolic vector of 8), so a lagged car's node does not hold the forces.
+The Python user function has the same coordinates, so both give the same run.
 
 The forces (body frame; front tyre frame turned by the steer δ)
 ----------------------------------------------------------------
@@ -73,30 +83,19 @@ from ..errors import ScenarioError
 from ..mathops import MATH
 from ..parameters import Scenario
 from ..physics.load_transfer import transfer_on
-from ..physics.loaded_axles import car_forces, pure_slip
-from ..physics.tyres import relaxation_lengths
-from ..schema import tidy
+from ..physics.loaded_axles import AXLES, car_forces, node_layout, pure_slip
 from .driver import closed_loop
-
-STATES = 4
-"""Coordinates of the node: ã_x, ã_y [m/s²], F̃_y0f, F̃_y0r [N] (module docstring). With the
-body's 3 that is the most a symbolic ``ObjectGenericODE2`` may have in Exudyn 1.13.6
-(:data:`.build.SYMBOLIC_VECTOR_LIMIT`: a symbolic vector of 8 crashes the process)."""
+from .forces import axle_law
 
 
 def loaded_model(scenario: Scenario) -> bool:
     """Whether the model runs :func:`loaded_forces`: load transfer or a driven axle is on.
 
-    Raises a :class:`~exu_bicycle.errors.ScenarioError` for what is not wired with it: a tyre
-    relaxation length, the one-body formulation."""
+    Raises a :class:`~exu_bicycle.errors.ScenarioError` for what is not wired with it: the
+    one-body formulation."""
     vehicle = scenario.vehicle
     if not (transfer_on(vehicle) or vehicle.driven_axle != "body"):
         return False
-    for axle, length in zip(("front", "rear"), relaxation_lengths(scenario.tyres, vehicle)):
-        if length > 0.0:
-            raise ScenarioError("a tyre relaxation length is not wired with load transfer or "
-                                "a driven axle yet; expected 0",
-                                key=f"tyres.relaxation_length_{axle}", value=tidy(length))
     if scenario.simulation.formulation != "three_block":
         raise ScenarioError("load transfer and a driven axle are wired in the three-block "
                             "model only", key="simulation.formulation",
@@ -106,18 +105,23 @@ def loaded_model(scenario: Scenario) -> bool:
 
 def loaded_forces(scenario: Scenario, ops, steer_at: Callable) -> Callable:
     """The force function of the ``ObjectGenericODE2`` on the body's node and the lag node
-    (module docstring): q = (x, y, ψ, ã_x, ã_y, F̃_y0f, F̃_y0r) and q̇ -> the generalized
-    forces; the car's forces from :func:`~exu_bicycle.physics.loaded_axles.car_forces`."""
+    (module docstring): q = (x, y, ψ, then the node's :func:`node_layout`) and q̇ -> the
+    generalized forces; the car's forces from
+    :func:`~exu_bicycle.physics.loaded_axles.car_forces`."""
     vehicle = scenario.vehicle
     mass, a, b = vehicle.mass, vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
     tau = vehicle.load_transfer_time_constant
+    index = {name: 3 + k for k, name in enumerate(node_layout(scenario))}
+    laws = {axle: axle_law(scenario, axle) for axle in AXLES if f"slip_{axle}" in index}
 
     def forces(mbs, t, itemNumber, q, q_t):
         cos, sin = ops.cos(q[2]), ops.sin(q[2])
         u, v, r = cos * q_t[0] + sin * q_t[1], -sin * q_t[0] + cos * q_t[1], q_t[2]
         delta = steer_at(t)
         cd, sd = ops.cos(delta), ops.sin(delta)
-        car = car_forces(scenario, u, v, r, delta, q[3], q[4], t, ops, lateral=(q[5], q[6]))
+        held = (q[index["force_front"]], q[index["force_rear"]]) if not laws else None
+        car = car_forces(scenario, u, v, r, delta, q[3], q[4], t, ops, lateral=held,
+                         slips={axle: q[index[f"slip_{axle}"]] for axle in laws})
         (fxf, fyf), (fxr, fyr) = car["front"], car["rear"]
         side_front = fxf * sd + fyf * cd
         fx = car["body"] + fxf * cd - fyf * sd + fxr
@@ -125,17 +129,36 @@ def loaded_forces(scenario: Scenario, ops, steer_at: Callable) -> Callable:
         moment = a * side_front - b * fyr
         return [fx * cos - fy * sin, fx * sin + fy * cos, moment,
                 fx - mass * (q[3] + tau * q_t[3]), fy - mass * (q[4] + tau * q_t[4]),
-                car["pure"][0] - q[5], car["pure"][1] - q[6]]
+                *node_residuals(index, laws, car, q, q_t, ops)]
     return forces
 
 
+def node_residuals(index: dict, laws: dict, car: dict, q, q_t, ops) -> list:
+    """The residuals of the node's coordinates after ã_x, ã_y (module docstring): a held
+    pure-slip force F_y0 - F̃_y0, a lagged slip angle s (σ dα'/dt - |v_x| (α - α')) with
+    s = C_α / u_0 (:meth:`.forces.AxleLaw.lag_rate`, as the lag rotor's, :mod:`.lag`)."""
+    residuals = []
+    for name, k in index.items():
+        axle = name.split("_")[-1]
+        if name.startswith("force_"):
+            residuals.append(car["pure"][AXLES.index(axle)] - q[k])
+        elif name.startswith("slip_"):
+            law = laws[axle]
+            rate = law.lag_rate(*car["velocity"][AXLES.index(axle)], q[k], ops)
+            residuals.append(law.scale * law.relaxation_length * (q_t[k] - rate))
+    return residuals
+
+
 def initial_states(scenario: Scenario) -> list[float]:
-    """The node's coordinates at t = 0: no acceleration, and the pure-slip forces of the car
-    running straight at ``speed.initial`` with the steer δ(0) of an open-loop input (0 for a
-    driver, who starts from the straight line)."""
+    """The node's coordinates at t = 0: no acceleration, the kinematic slip angles as the
+    lagged ones, and the pure-slip forces of the car running straight at ``speed.initial``
+    with the steer δ(0) of an open-loop input (0 for a driver, who starts from the straight
+    line)."""
     steer = 0.0 if closed_loop(scenario) else float(scenario.steer.steer_angle(0.0))
     start = pure_slip(scenario, scenario.speed.initial, 0.0, 0.0, steer, 0.0, 0.0, MATH)
-    return [0.0, 0.0, *(float(force) for force in start["lateral"])]
+    values = {"force_front": start["lateral"][0], "force_rear": start["lateral"][1],
+              "slip_front": start["alpha"][0], "slip_rear": start["alpha"][1]}
+    return [float(values.get(name, 0.0)) for name in node_layout(scenario)]
 
 
-__all__ = ["STATES", "initial_states", "loaded_forces", "loaded_model"]
+__all__ = ["initial_states", "loaded_forces", "loaded_model", "node_residuals"]

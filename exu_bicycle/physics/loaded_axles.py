@@ -52,12 +52,40 @@ from .force_distribution import axle_longitudinal_forces
 from .load_transfer import static_axle_loads, wheel_loads
 from .longitudinal_slip import friction_coefficient_x, has_longitudinal
 from .speed_control import CONTROLLED_MODES, longitudinal_force, traction_limit
-from .tyres import axle_velocity, lateral_force, magic_formula, slip_angle
+from .tyres import (
+    axle_velocity,
+    lateral_force,
+    magic_formula,
+    relaxation_lengths,
+    slip_angle,
+)
 
 AXLES = ("front", "rear")
 
 LOAD_FLOOR = 1.0
 """The smallest axle load [N] the ellipse divides by (an axle lifted off: F_x is then 0)."""
+
+
+ACCELERATIONS = ("accel_x", "accel_y")
+"""The node's first two coordinates: ã_x, ã_y [m/s²]."""
+
+NODE_LIMIT = 4
+"""The most coordinates of the node: with the body's 3 the most a symbolic
+``ObjectGenericODE2`` may have in Exudyn 1.13.6
+(:data:`exu_bicycle.model.build.SYMBOLIC_VECTOR_LIMIT`: a symbolic vector of 8 crashes the
+process)."""
+
+
+def node_layout(scenario: Scenario) -> tuple[str, ...]:
+    """The coordinates of the loaded model's massless node by name
+    (:mod:`exu_bicycle.model.loaded`): :data:`ACCELERATIONS`, then
+    ``slip_<axle>`` (the lagged slip angle α' [rad]) for each axle with a relaxation length
+    σ > 0, or, without a lag, ``force_front``, ``force_rear`` (the pure-slip F̃_y0 [N], which
+    only make the symbolic expression smaller: the node has room for :data:`NODE_LIMIT`)."""
+    lagged = tuple(f"slip_{axle}" for axle, length
+                   in zip(AXLES, relaxation_lengths(scenario.tyres, scenario.vehicle))
+                   if length > 0.0)
+    return ACCELERATIONS + (lagged or ("force_front", "force_rear"))
 
 
 def _file_tyre(tyre, alpha, load, side: str, ops):
@@ -124,31 +152,38 @@ def axle_force_pair(lateral, demand, axle_load, mu_x: float, mu_y: float, ops=NU
 
 
 def pure_slip(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay,
-              ops=NUMPY) -> dict:
+              ops=NUMPY, slips=None) -> dict:
     """The wheel loads at the accelerations a_x, a_y [m/s²] and each axle's pure-slip lateral
     force F_y0 [N] (:func:`loaded_axle_force`) at its slip angle, from the body state u, v
     [m/s], r [rad/s] and the steer δ [rad].
 
+    Parameters
+    ----------
+    slips : dict, optional
+        Axle name -> the lagged slip angle α' [rad] the force of that axle follows (a tyre
+        relaxation lag, :mod:`exu_bicycle.model.loaded`) in place of the kinematic α.
+
     Returns
     -------
     dict
-        ``loads`` (front left, front right, rear left, rear right) [N] and ``lateral``
-        (F_y0f, F_y0r) [N].
+        ``loads`` (front left, front right, rear left, rear right) [N], ``lateral`` (F_y0f,
+        F_y0r) [N], the kinematic ``alpha`` (α_f, α_r) [rad] and ``velocity`` ((v_xf, v_yf),
+        (v_xr, v_yr)) [m/s], each axle's velocity in its tyre frame.
     """
-    vehicle = scenario.vehicle
+    vehicle, slips = scenario.vehicle, slips or {}
     a, b = vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
     loads = wheel_loads(vehicle, ax, ay, ops)
-    alpha_front = slip_angle(*axle_velocity(forward_speed, lateral_speed, yaw_rate, a, steer,
-                                            ops), ops)
-    alpha_rear = slip_angle(*axle_velocity(forward_speed, lateral_speed, yaw_rate, -b, 0.0,
-                                           ops), ops)
-    return {"loads": loads,
-            "lateral": (loaded_axle_force(scenario, "front", alpha_front, loads[0], loads[1], ops),
-                        loaded_axle_force(scenario, "rear", alpha_rear, loads[2], loads[3], ops))}
+    front = axle_velocity(forward_speed, lateral_speed, yaw_rate, a, steer, ops)
+    rear = axle_velocity(forward_speed, lateral_speed, yaw_rate, -b, 0.0, ops)
+    alpha = (slip_angle(*front, ops), slip_angle(*rear, ops))
+    follows = [slips.get(axle, kinematic) for axle, kinematic in zip(AXLES, alpha)]
+    return {"loads": loads, "alpha": alpha, "velocity": (front, rear),
+            "lateral": (loaded_axle_force(scenario, "front", follows[0], loads[0], loads[1], ops),
+                        loaded_axle_force(scenario, "rear", follows[1], loads[2], loads[3], ops))}
 
 
 def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay, t,
-               ops=NUMPY, lateral=None) -> dict:
+               ops=NUMPY, lateral=None, slips=None) -> dict:
     """Every force of the car with its wheel loads at the accelerations a_x, a_y [m/s²] (the
     model's lagged ones) from the body state u, v [m/s], r [rad/s] and the steer δ [rad].
 
@@ -164,16 +199,19 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
         (F_y0f, F_y0r) [N] to use in place of the pure-slip forces of :func:`pure_slip` (the
         model's coordinates that hold them, :mod:`exu_bicycle.model.loaded`); the returned
         ``pure`` are still the forces at this state.
+    slips : dict, optional
+        Lagged slip angles [rad] by axle name (:func:`pure_slip`).
 
     Returns
     -------
     dict
         ``loads`` (front left, front right, rear left, rear right) [N], ``pure`` (F_y0f,
-        F_y0r) [N], ``body`` (D on the body) and ``front``, ``rear``: (F_x, F_y) of each axle in
-        its tyre frame [N].
+        F_y0r) [N], ``alpha`` and ``velocity`` of :func:`pure_slip`, ``body`` (D on the body)
+        and ``front``, ``rear``: (F_x, F_y) of each axle in its tyre frame [N].
     """
     vehicle, speed = scenario.vehicle, scenario.speed
-    state = pure_slip(scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay, ops)
+    state = pure_slip(scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay, ops,
+                      slips)
     loads = state["loads"]
     front_load, rear_load = loads[0] + loads[1], loads[2] + loads[3]
     lateral_front, lateral_rear = state["lateral"] if lateral is None else lateral
@@ -182,7 +220,8 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
                                 ops, force_limit=traction_limit(scenario), t=t)
     body, demand_front, demand_rear = axle_longitudinal_forces(vehicle, demand, front_load,
                                                                rear_load, ops)
-    return {"loads": loads, "pure": state["lateral"], "body": body,
+    return {"loads": loads, "pure": state["lateral"], "alpha": state["alpha"],
+            "velocity": state["velocity"], "body": body,
             "front": axle_force_pair(lateral_front, demand_front, front_load,
                                      longitudinal_friction(scenario, "front"),
                                      lateral_friction(scenario, "front"), ops),
@@ -191,5 +230,6 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
                                     lateral_friction(scenario, "rear"), ops)}
 
 
-__all__ = ["LOAD_FLOOR", "axle_force_pair", "car_forces", "lateral_friction",
-           "loaded_axle_force", "longitudinal_friction", "pure_slip"]
+__all__ = ["ACCELERATIONS", "LOAD_FLOOR", "NODE_LIMIT", "axle_force_pair", "car_forces",
+           "lateral_friction", "loaded_axle_force", "longitudinal_friction", "node_layout",
+           "pure_slip"]

@@ -308,8 +308,10 @@ def lateral_friction(scenario, front):
     return abs((p["PDY1"] + p["PDY2"] * dfz) * p.get("LMUY", 1.0))
 
 
-def loaded_right_hand_side(scenario, delta):
-    """rhs(t, s), s = (x, y, psi, u, v, r, a~_x, a~_y): the bicycle with load transfer and the
+def loaded_right_hand_side(scenario, delta, lags=(0.0, 0.0)):
+    """rhs(t, s), s = (x, y, psi, u, v, r, a~_x, a~_y, then the lagged slip angle of each axle
+    with a relaxation length sigma = ``lags`` > 0: sigma / |v_x| dalpha'/dt + alpha' = alpha,
+    the axle's pure-slip force at alpha'): the bicycle with load transfer and the
     driven axle's combined slip (massless tyre blocks), the loads at the lagged accelerations
     tau da~/dt + a~ = a, a = (F_x, F_y) / m the body-frame force over the mass. The speed
     controller's force (held speed: m (du_0/dt + k (u_0 - u) - r v) + F_y0f sin(delta), the
@@ -324,14 +326,20 @@ def loaded_right_hand_side(scenario, delta):
     mu = (longitudinal_friction(scenario, True), longitudinal_friction(scenario, False))
     mu_y = (lateral_friction(scenario, True), lateral_friction(scenario, False))
 
+    lagged = [k for k, length in enumerate(lags) if length > 0.0]
+
     def rhs(t, s):
-        _, _, psi, u, v, r, ax_lag, ay_lag = s
+        _, _, psi, u, v, r, ax_lag, ay_lag = s[:8]
         d = delta(t)
         cd, sd = cos(d), sin(d)
         fl, fr, rl, rr = wheel_loads(veh, ax_lag, ay_lag)
         vx_f, vy_f = u * cd + (v + a * r) * sd, -u * sd + (v + a * r) * cd
-        fy0f = loaded_axle_force(scenario, True, atan2(vy_f, abs(vx_f)), fl, fr)
-        fy0r = loaded_axle_force(scenario, False, atan2(v - b * r, abs(u)), rl, rr)
+        slips = [atan2(vy_f, abs(vx_f)), atan2(v - b * r, abs(u))]
+        rolling, follows = [abs(vx_f), abs(u)], list(slips)
+        for j, k in enumerate(lagged):
+            follows[k] = s[8 + j]
+        fy0f = loaded_axle_force(scenario, True, follows[0], fl, fr)
+        fy0r = loaded_axle_force(scenario, False, follows[1], rl, rr)
         if spd.mode == "drive":
             fx = spd.drive_force - spd.drag_coefficient * u * abs(u)
         else:
@@ -355,7 +363,8 @@ def loaded_right_hand_side(scenario, delta):
         u_dot, v_dot, r_dot = body_accelerations(m, iz, a, b, 0.0, u, v, r, force_x, force_y,
                                                  a * side_f - b * fyr)
         return [u * cos(psi) - v * sin(psi), u * sin(psi) + v * cos(psi), r, u_dot, v_dot,
-                r_dot, (force_x / m - ax_lag) / tau, (force_y / m - ay_lag) / tau]
+                r_dot, (force_x / m - ax_lag) / tau, (force_y / m - ay_lag) / tau,
+                *(rolling[k] / lags[k] * (slips[k] - s[8 + j]) for j, k in enumerate(lagged))]
     return rhs
 
 
@@ -382,8 +391,9 @@ def solve_reference(scenario, method="DOP853", rtol=1e-10, atol=1e-10, break_poi
         corners = [*corners, *spd.times]
     rhs = right_hand_side(scenario, delta, lags)
     lagged = [axle for axle, length in zip(("front", "rear"), lags) if length > 0.0]
-    if loaded(scenario):  # the loads' two lagged accelerations in place of any tyre lag
-        rhs, lagged = loaded_right_hand_side(scenario, delta), ["a_x", "a_y"]
+    if loaded(scenario):  # the loads' two lagged accelerations, then the lagged slips
+        rhs = loaded_right_hand_side(scenario, delta, lags)
+        lagged = ["a_x", "a_y", *lagged]
 
     grid = np.arange(sim.sample_count) * sim.output_step
     inside_run = sorted({c for c in corners if 0.0 < c < sim.end_time})
