@@ -56,6 +56,21 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "steering_wheel_deg": ("deg", "steering-wheel angle = steer_deg * vehicle.steering_ratio"),
 }
 
+#: Columns a run of the loaded model adds after :data:`COLUMNS` (load transfer or a driven
+#: axle, :mod:`exu_bicycle.model.loaded`): name -> (unit, meaning).
+LOADED_COLUMNS: dict[str, tuple[str, str]] = {
+    "wheel_load_front_left_N": ("N", "vertical load of the front left tyre(s), with load transfer"),
+    "wheel_load_front_right_N": ("N", "vertical load of the front right tyre(s)"),
+    "wheel_load_rear_left_N": ("N", "vertical load of the rear left tyre(s)"),
+    "wheel_load_rear_right_N": ("N", "vertical load of the rear right tyre(s)"),
+    "longitudinal_force_front_N": ("N", "front axle longitudinal force in the tyre frame, "
+                                        "+ forward (drive), - braking"),
+    "longitudinal_force_rear_N": ("N", "rear axle longitudinal force, + forward, - braking"),
+}
+
+#: Every column a result may hold: :data:`COLUMNS` and :data:`LOADED_COLUMNS`.
+ALL_COLUMNS: dict[str, tuple[str, str]] = {**COLUMNS, **LOADED_COLUMNS}
+
 
 @dataclass(frozen=True)
 class Result:

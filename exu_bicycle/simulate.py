@@ -13,7 +13,7 @@ from .physics.loaded_axles import car_forces, node_layout
 from .physics.speed_control import force_limit_record
 from .physics.spin import spin_record
 from .physics.tyres import axle_velocity, lateral_force, slip_angle
-from .result import Result, SolverFailure
+from .result import LOADED_COLUMNS, Result, SolverFailure
 
 
 def simulate(scenario: Scenario, built=None) -> Result:
@@ -307,7 +307,8 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
         car = car_forces(scenario, u, v, histories["body_angular_velocity"][:, 2], steer,
                          node["accel_x"], node["accel_y"], time, slips=slips)
         forces = {"front": car["front"][1], "rear": car["rear"][1]}
-    return {
+    columns = {
+
         "time_s": time,
         "steer_deg": np.degrees(steer),
         "yaw_rate_deg_s": np.degrees(histories["body_angular_velocity"][:, 2]),
@@ -325,6 +326,11 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
         "lateral_force_rear_N": forces["rear"],
         "steering_wheel_deg": np.degrees(steer) * vehicle.steering_ratio,
     }
+    if "loaded_accelerations" in histories:  # result.LOADED_COLUMNS
+        values = (*car["loads"], car["front"][0], car["rear"][0])
+        columns.update((name, np.zeros_like(time) + value)  # a constant load (h = 0) too
+                       for name, value in zip(LOADED_COLUMNS, values))
+    return columns
 
 
 def lagged_slip(rotor_yaw, block_yaw):

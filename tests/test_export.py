@@ -62,7 +62,8 @@ def test_adams_layout(result, tmp_path):
     names = head[-1].split("\t")
     assert names[2] == ".BICYCLE_UNDER.Last_Run.yaw_rate.Q"
     assert all(re.fullmatch(r"\.BICYCLE_UNDER\.Last_Run\.[A-Za-z_]+\.[A-Z]+", n) for n in names)
-    assert len(set(names)) == len(names) == len(ADAMS_NAMES)
+    assert len(set(names)) == len(names) == len(result.columns)
+    assert set(result.columns) <= set(ADAMS_NAMES)  # every column has its ADAMS name
     for line in data:
         fields = line.split("\t")
         assert len(fields) == len(names)

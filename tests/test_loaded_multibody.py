@@ -312,3 +312,33 @@ def test_a_symbolic_generic_item_is_recorded_with_sized_vectors():
     assert seen == [(7, 7)]
     with pytest.raises(RuntimeError, match="record this item as Python"):
         _sized(record, SYMBOLIC_VECTOR_LIMIT + 1)
+
+
+@pytest.mark.parametrize("keys", [{"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear"},
+                                  {"vehicle.driven_axle": "front"}], ids=["h055_rear", "h0_front"])
+def test_the_loaded_columns(keys, tmp_path):
+    """A loaded run adds the four wheel loads and the two axles' longitudinal forces
+    (result.LOADED_COLUMNS) after the usual columns, in the CSV (with their units) and the ADAMS
+    file: the loads sum to m g at every sample (within 1e-9 relative: the transfer moves load,
+    never makes it), and in the steady turn at the end the right wheels (outer: a left turn)
+    carry more than the left ones with h > 0 and the same without; the rear axle drives
+    (F_x > 0, the front's 0) when the rear is driven. Plain cars have none of the columns."""
+    from exu_bicycle.result import COLUMNS, LOADED_COLUMNS
+    scenario = _car("tir_sedan", **keys)
+    result = simulate(scenario)
+    assert list(result.columns) == [*COLUMNS, *LOADED_COLUMNS]
+    loads = np.array([result[name] for name in list(LOADED_COLUMNS)[:4]])
+    weight = scenario.vehicle.mass * 9.81  # the study's g (schema.GRAVITY)
+    assert np.abs(loads.sum(axis=0) - weight).max() <= 1e-9 * weight
+    front_left, front_right, rear_left, rear_right = loads[:, -1]
+    if scenario.vehicle.cog_height > 0.0:
+        assert front_right > front_left + 100.0 and rear_right > rear_left + 100.0
+        assert result["longitudinal_force_rear_N"][-1] > 0.0
+        assert result["longitudinal_force_front_N"][-1] == 0.0
+    else:
+        assert front_right == pytest.approx(front_left) and rear_right == pytest.approx(rear_left)
+    header = [line for line in result.to_csv(tmp_path / "run.csv").read_text().splitlines()
+              if not line.startswith("#")][0]
+    assert header.split(",")[-6:] == list(LOADED_COLUMNS)
+    assert "wheel_load.FRONT_LEFT" in result.to_adams(tmp_path / "run.tab").read_text()
+    assert list(simulate(_car("tir_sedan")).columns) == list(COLUMNS)

@@ -24,7 +24,7 @@ import re
 import numpy as np
 
 from .._version import __version__
-from ..result import COLUMNS, Result
+from ..result import ALL_COLUMNS, Result
 from .atomic import write_text
 
 ANALYSIS = "Last_Run"
@@ -47,6 +47,12 @@ ADAMS_NAMES: dict[str, tuple[str, str]] = {
     "lateral_force_front_N": ("LAT_F_LEAD_TYRE", "Q"),
     "lateral_force_rear_N": ("LAT_F_REAR_TYRE", "Q"),
     "steering_wheel_deg": ("steering_wheel_angle", "Q"),
+    "wheel_load_front_left_N": ("wheel_load", "FRONT_LEFT"),
+    "wheel_load_front_right_N": ("wheel_load", "FRONT_RIGHT"),
+    "wheel_load_rear_left_N": ("wheel_load", "REAR_LEFT"),
+    "wheel_load_rear_right_N": ("wheel_load", "REAR_RIGHT"),
+    "longitudinal_force_front_N": ("LONG_F_LEAD_TYRE", "Q"),
+    "longitudinal_force_rear_N": ("LONG_F_REAR_TYRE", "Q"),
 }
 _UNIT_SUFFIX = re.compile(r"_(s|deg|deg_s|m_s|m_s2|m|N|percent|1_s)$")
 
@@ -81,7 +87,7 @@ def adams_text(result: Result) -> str:
              quoted(f"Scenario:   {result.scenario.name}: {result.scenario.description}"),
              f'"Result set: {prefix}"']
     for name, header in zip(names, headers):
-        unit, meaning = COLUMNS.get(name, ("", ""))
+        unit, meaning = ALL_COLUMNS.get(name, ("", ""))
         lines.append(f'"  {header}  [{unit}]  {meaning}"')
     lines += ['""', "\t".join(headers)]
     table = np.column_stack([np.asarray(result.columns[n], dtype=float) for n in names])

@@ -23,7 +23,7 @@ import numpy as np
 
 from .._version import __version__
 from ..parameters import scenario_from_mapping
-from ..result import COLUMNS, Result
+from ..result import ALL_COLUMNS, Result
 from .atomic import write_text
 
 
@@ -32,7 +32,8 @@ def _metadata(result: Result) -> dict[str, Any]:
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "exu_bicycle_version": __version__}
     meta.update(result.info)
-    meta["units"] = {name: COLUMNS[name][0] for name in result.columns if name in COLUMNS}
+    meta["units"] = {name: ALL_COLUMNS[name][0] for name in result.columns
+                     if name in ALL_COLUMNS}
     meta["scenario"] = result.scenario.to_mapping()
     return meta
 
