@@ -172,7 +172,7 @@ COMMANDS: dict[str, Command] = {
         "scenario (run first); writes DIR/<name>.gif (the CSV's file stem or the scenario's "
         "name) and DIR/<name>.mp4 when ffmpeg is on the PATH.", arguments=animate.animate_arguments),
     "fit": Command(
-        fit.fit_command, "fit the car's parameters to a logged run, with 95 % intervals",
+        fit.fit_command, "fit the car's parameters to a logged run, with 95 %% intervals",
         "Fit scenario keys (default the cornering stiffnesses and the yaw inertia) to a logged "
         "run driven by its own steer, by weighted least squares; print the values with 95 % "
         "intervals, the correlations and NRMSE per channel (and of --validate); write "
