@@ -78,20 +78,24 @@ class Key:
 
     def check(self, table: str, si_value: Any) -> None:
         """Raise :class:`ScenarioError` unless ``si_value`` is allowed for this key."""
-        dotted = f"{table}.{self.name}" if table else self.name
         if self.choices is not None:
             if not isinstance(si_value, str) or si_value not in self.choices:
-                raise ScenarioError(f"expected {self.allowed()}", key=dotted, value=si_value)
+                raise self._refused(table, si_value)
             return
         if isinstance(si_value, bool) or not isinstance(si_value, (int, float)):
-            raise ScenarioError(f"expected {self.allowed()}", key=dotted, value=si_value)
+            raise self._refused(table, si_value)
         value = si_value / self.scale
         too_low = self.minimum is not None and (
             value <= self.minimum if self.open_minimum else value < self.minimum)
         too_high = self.maximum is not None and (
             value >= self.maximum if self.open_maximum else value > self.maximum)
         if not math.isfinite(value) or too_low or too_high:
-            raise ScenarioError(f"expected {self.allowed()}", key=dotted, value=tidy(value))
+            raise self._refused(table, tidy(value))
+
+    def _refused(self, table: str, value: Any) -> ScenarioError:
+        """The error of a value this key does not allow (the key named as ``table.name``)."""
+        dotted = f"{table}.{self.name}" if table else self.name
+        return ScenarioError(f"expected {self.allowed()}", key=dotted, value=value)
 
 
 
@@ -210,10 +214,9 @@ class KeyTable:
 
     def __post_init__(self) -> None:
         for key in self.KEYS:
-            key.check(self.TABLE, getattr(self, key.attribute))
-        for key in self.KEYS:  # store plain floats, so int input and numpy scalars compare alike
             value = getattr(self, key.attribute)
-            if key.choices is None:
+            key.check(self.TABLE, value)
+            if key.choices is None:  # plain floats, so int input and numpy scalars compare alike
                 object.__setattr__(self, key.attribute, float(value))
         self._check_together()
 

@@ -13,7 +13,6 @@ the scenario file keys whose names say so (``angle_deg``,
 """
 from __future__ import annotations
 
-import copy
 import math
 import re
 from collections.abc import Mapping
@@ -258,8 +257,14 @@ def keys_table() -> list[tuple[str, Key]]:
 
 
 def merge_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
-    """A copy of the nested scenario mapping with dotted keys replaced (not yet validated)."""
-    merged = copy.deepcopy(dict(data))
+    """A copy of the nested scenario mapping with dotted keys replaced (not yet validated).
+
+    Each table is copied (the replaced keys never reach ``data``); the values themselves are
+    shared, as nothing here or in :func:`scenario_from_mapping` changes one in place (a sweep
+    merges once per point: a deep copy of the whole mapping was a third of the point's
+    preparation)."""
+    merged = {table: dict(section) if isinstance(section, Mapping) else section
+              for table, section in data.items()}
     for dotted, value in overrides.items():
         table, dot, key = str(dotted).partition(".")
         if not dot:
