@@ -38,10 +38,16 @@ def test_a_count_panel_has_whole_number_ticks():
 def test_the_sweep_legend_has_no_entry_for_what_is_not_drawn():
     from exu_bicycle.plotting.sweeps import sweep_figure
     figure = sweep_figure(_lane_change_rows(), "speed.initial", metrics=LANE_CHANGE_PANELS)
-    legend = figure.axes[1].get_legend()
+    assert len(figure.legends) == 1  # one legend, under the panels
+    assert all(ax.get_legend() is None for ax in figure.axes)
+    legend = figure.legends[0]
     labels = [text.get_text() for text in legend.get_texts()]
     # all three points underdamped, none spun: no overdamped, unstable or spun-out entry
     assert sorted(labels) == ["linear theory", "multibody", "underdamped"]
+    # below every panel: it covers neither points nor the marks' labels
+    figure.canvas.draw()
+    box = legend.get_window_extent()
+    assert all(box.y1 <= ax.get_window_extent().y0 for ax in figure.axes if ax.get_visible())
 
 
 def test_the_zeta_panel_shows_the_multibody_damping_ratio():

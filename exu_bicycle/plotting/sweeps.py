@@ -40,6 +40,9 @@ laid out the same whatever the data, so matplotlib's constrained layout, a third
 of drawing the figure, is not needed); between panels ``SWEEP_SPACING``."""
 SWEEP_SPACING = {"wspace": 0.36, "hspace": 0.1}
 """Space between the sweep figure's panels, as a fraction of a panel's width and height."""
+SWEEP_LEGEND_IN = 0.42
+"""Height [in] of the band under the panels that holds the sweep figure's legend (outside
+the panels: inside one it covered the marks' labels and, near a stability limit, points)."""
 
 MULTIBODY_ZETA = "linearised_damping_ratio"
 """The row column of the multibody car's damping ratio (Exudyn's linearisation at the point),
@@ -117,12 +120,13 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
     panels = [("ζ [-]", "zeta", zeta_points)] + [(metric_label(name, unit), f"theory_{name}", name)
                                          for name, unit in list(metrics.items())[:3]]
     rows_of_panels = 1 if len(panels) <= 2 else 2  # the bottom row carries the x labels
-    height = 2.9 * rows_of_panels - 0.6 * (rows_of_panels - 1)
+    height = 2.9 * rows_of_panels - 0.6 * (rows_of_panels - 1) + SWEEP_LEGEND_IN
     figure, axes = new_figure(height, nrows=rows_of_panels, ncols=2, sharex=True, squeeze=False)
     figure.set_layout_engine(None)  # fixed margins (SWEEP_MARGINS_IN)
     width, margins = figure.get_figwidth(), SWEEP_MARGINS_IN
+    bottom = margins["bottom"] + SWEEP_LEGEND_IN
     figure.subplots_adjust(left=margins["left"] / width, right=1.0 - margins["right"] / width,
-                           bottom=margins["bottom"] / height, top=1.0 - margins["top"] / height,
+                           bottom=bottom / height, top=1.0 - margins["top"] / height,
                            **SWEEP_SPACING)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
@@ -154,8 +158,11 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
             ax.set_xlim(-0.5, len(rows) - 0.5)
         for name, value in (marks or {}).items():
             ax.axvline(value, color="k", linewidth=0.8, zorder=2)
-            ax.annotate(name, (value, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
-                        textcoords="offset points", fontsize=7)
+            # along the line, from the top: neighbouring marks (0.12 m apart on the CoG
+            # sweep) cannot run into each other
+            ax.annotate(name, (value, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -3),
+                        textcoords="offset points", fontsize=7, rotation=90, ha="left",
+                        va="top")
     for ax in axes[-1]:
         ax.set_xlabel(f"{key} [{_unit_of(key)}]")
     handles = {}  # one entry per thing drawn somewhere: no empty entries
@@ -166,7 +173,8 @@ def sweep_figure(rows, key: str, marks: dict[str, float] | None = None,
                 handles.setdefault(line.get_label(), line)
     shown = {_region(r) for r in rows}
     handles.update({k: Patch(color=c, label=k) for k, c in _REGIONS.items() if k in shown})
-    axes.flat[min(1, len(panels) - 1)].legend(handles=list(handles.values()), loc="best", fontsize=7)
+    figure.legend(handles=list(handles.values()), loc="lower center", ncol=3, fontsize=7,
+                  frameon=False, bbox_to_anchor=(0.5, 0.0))
     figure.suptitle(f"Sweep of {key}: theory ({'lines' if numeric else 'dashes'}) and multibody (points)")
     return figure
 
