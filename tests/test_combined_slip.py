@@ -13,62 +13,14 @@ import pytest
 
 from exu_bicycle.mathops import MATH, NUMPY
 from exu_bicycle.physics import combined_slip, longitudinal_slip, pacejka
-from tests.test_pacejka import _public, reference
+from tests.references.pacejka_reference import combined_reference as reference_combined
+from tests.references.pacejka_reference import longitudinal_reference as reference_fx0
+from tests.test_pacejka import _public
 
 VAN = "mf_185_80R14.tir"  # the public file with combined-slip coefficients
 ALPHA = np.radians(np.linspace(-12.0, 12.0, 25))
 KAPPA = np.linspace(-0.3, 0.3, 25)
 LOADS = np.array([0.4, 0.8, 1.0, 1.3, 1.8])  # x FNOMIN
-
-
-def reference_fx0(p, kappa, fz):
-    """F_x0 [N], (4.E9)-(4.E18), gamma = 0, zeta = 1."""
-    lam = lambda key: p.get(key, 1.0)  # noqa: E731
-    fz0 = p["FNOMIN"] * lam("LFZO")
-    dfz = (fz - fz0) / fz0
-    shx = (p["PHX1"] + p["PHX2"] * dfz) * lam("LHX")                          # (4.E17)
-    kx = kappa + shx                                                          # (4.E10)
-    cx = p["PCX1"] * lam("LCX")                                               # (4.E11)
-    mux = (p["PDX1"] + p["PDX2"] * dfz) * lam("LMUX")                         # (4.E13)
-    dx = mux * fz                                                             # (4.E12)
-    ex = np.minimum((p["PEX1"] + p["PEX2"] * dfz + p["PEX3"] * dfz ** 2)
-                    * (1 - p["PEX4"] * np.sign(kx)) * lam("LEX"), 1.0)        # (4.E14)
-    kxk = fz * (p["PKX1"] + p["PKX2"] * dfz) * np.exp(p["PKX3"] * dfz) * lam("LKX")  # (4.E15)
-    bx = kxk / (cx * dx)                                                      # (4.E16)
-    svx = fz * (p["PVX1"] + p["PVX2"] * dfz) * lam("LVX") * lam("LMUX")       # (4.E18)
-    return dx * np.sin(cx * np.arctan(bx * kx - ex * (bx * kx - np.arctan(bx * kx)))) + svx
-
-
-def reference_combined(p, alpha, kappa, fz):
-    """(F_x, F_y) [N] with combined slip, (4.E50)-(4.E67), gamma = 0, zeta = 1."""
-    lam = lambda key: p.get(key, 1.0)  # noqa: E731
-    r = lambda key: p.get(key, 0.0)  # noqa: E731
-    fz0 = p["FNOMIN"] * lam("LFZO")
-    dfz = (fz - fz0) / fz0
-    # longitudinal
-    shxa = r("RHX1")                                                          # (4.E57)
-    alpha_s = alpha + shxa                                                    # (4.E53)
-    bxa = r("RBX1") * np.cos(np.arctan(r("RBX2") * kappa)) * lam("LXAL")      # (4.E54)
-    cxa = r("RCX1")                                                           # (4.E55)
-    exa = np.minimum(r("REX1") + r("REX2") * dfz, 1.0)                        # (4.E56)
-
-    def g(b, c, e, x):
-        return np.cos(c * np.arctan(b * x - e * (b * x - np.arctan(b * x))))
-    gxa = g(bxa, cxa, exa, alpha_s) / g(bxa, cxa, exa, shxa)                  # (4.E51, 52)
-    fx = gxa * reference_fx0(p, kappa, fz)                                    # (4.E50)
-    # lateral
-    shyk = r("RHY1") + r("RHY2") * dfz                                        # (4.E65)
-    kappa_s = kappa + shyk                                                    # (4.E61)
-    byk = r("RBY1") * np.cos(np.arctan(r("RBY2") * (alpha - r("RBY3")))) * lam("LYKA")  # (4.E62)
-    cyk = r("RCY1")                                                           # (4.E63)
-    eyk = np.minimum(r("REY1") + r("REY2") * dfz, 1.0)                        # (4.E64)
-    gyk = g(byk, cyk, eyk, kappa_s) / g(byk, cyk, eyk, shyk)                  # (4.E59, 60)
-    fy0, parts = reference(p, alpha, fz)
-    muy = parts["dy"] / fz
-    dvyk = (muy * fz * (r("RVY1") + r("RVY2") * dfz)
-            * np.cos(np.arctan(r("RVY4") * alpha)))                           # (4.E67)
-    svyk = dvyk * np.sin(r("RVY5") * np.arctan(r("RVY6") * kappa)) * lam("LVYKA")          # (4.E66)
-    return fx, gyk * fy0 + svyk                                               # (4.E58)
 
 
 @pytest.fixture(scope="module")

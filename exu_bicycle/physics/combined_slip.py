@@ -190,12 +190,14 @@ def combined_longitudinal_force(tyre: TyreFile, alpha, kappa, fz, ops=NUMPY, sid
 
 
 def slip_ratio(tyre: TyreFile, fx, alpha, fz, ops=NUMPY, side: str = "left",
-               steps: int = BISECTION_STEPS):
+               steps: int = BISECTION_STEPS, bracket: tuple[float, float] | None = None):
     """The slip ratio κ at which the combined F_x(α, κ, F_z) is the demand F_x [N], on the
-    rising branch [κ_p-, κ_p+] (module docstring); the bracket's end where the demand is more
-    than the tyre gives there."""
-    low = peak_slip(tyre, fz, -1.0, ops) + 0.0 * fx + 0.0 * alpha
-    high = peak_slip(tyre, fz, 1.0, ops) + 0.0 * fx + 0.0 * alpha
+    rising branch [κ_p-, κ_p+] (module docstring), or on ``bracket`` = (κ_-, κ_+) if given;
+    the bracket's end where the demand is more than the tyre gives there."""
+    if bracket is None:
+        bracket = (peak_slip(tyre, fz, -1.0, ops), peak_slip(tyre, fz, 1.0, ops))
+    low = bracket[0] + 0.0 * fx + 0.0 * alpha + 0.0 * fz
+    high = bracket[1] + 0.0 * fx + 0.0 * alpha + 0.0 * fz
     for _ in range(steps):
         middle = 0.5 * (low + high)
         below = combined_longitudinal_force(tyre, alpha, middle, fz, ops, side) < fx

@@ -50,6 +50,7 @@ from math import atan, atan2, cos, sin
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from . import combined_axle
 from .pacejka_reference import axle_force as tir_axle_force
 from .pacejka_reference import coefficients, reference, tyre_side
 
@@ -308,6 +309,15 @@ def lateral_friction(scenario, front):
     return abs((p["PDY1"] + p["PDY2"] * dfz) * p.get("LMUY", 1.0))
 
 
+def _combined_file(scenario, front):
+    """(coefficients, side) of the axle's file if it has its own combined slip
+    (``combined_axle.has_combined``), else None (the friction ellipse)."""
+    if scenario.tyres.model != "tir":
+        return None
+    p, side = _file(scenario.tyres.tyre("front" if front else "rear").path)
+    return (p, side) if combined_axle.has_combined(p) else None
+
+
 def loaded_right_hand_side(scenario, delta, lags=(0.0, 0.0)):
     """rhs(t, s), s = (x, y, psi, u, v, r, a~_x, a~_y, then the lagged slip angle of each axle
     with a relaxation length sigma = ``lags`` > 0: sigma / |v_x| dalpha'/dt + alpha' = alpha,
@@ -317,14 +327,26 @@ def loaded_right_hand_side(scenario, delta, lags=(0.0, 0.0)):
     controller's force (held speed: m (du_0/dt + k (u_0 - u) - r v) + F_y0f sin(delta), the
     pure-slip front pull; clipped to +-mu m g) goes to the driven axle (all: shared by axle
     load; a braking force: front share beta), each axle's (F_x, F_y) from ``combined`` (the
-    drive bounded by what the ellipse leaves beside F_y0); a
-    front F_x acts along the front wheel."""
+    drive bounded by what the ellipse leaves beside F_y0), or for a file with its own combined
+    slip from ``combined_axle.axle`` (the slip ratio of each tyre by brentq); a front F_x acts
+    along the front wheel."""
     veh, spd = scenario.vehicle, scenario.speed
     m, iz, a = veh.mass, veh.yaw_inertia, veh.cog_to_front_axle
     b, tau = veh.wheelbase - a, veh.load_transfer_time_constant
     traction = scenario.tyres.friction_coefficient * m * G
     mu = (longitudinal_friction(scenario, True), longitudinal_friction(scenario, False))
     mu_y = (lateral_friction(scenario, True), lateral_friction(scenario, False))
+    files = (_combined_file(scenario, True), _combined_file(scenario, False))
+
+    def axle_pair(front, alpha, fy0, demand, left, right):
+        """(F_x, F_y) of an axle: the file's own combined slip where it has it
+        (``combined_axle``), else the friction ellipse (``combined``)."""
+        k = 0 if front else 1
+        if files[k] is None:
+            return combined(fy0, demand, left + right, mu[k], mu_y[k])
+        p, side = files[k]
+        static = m * G * (b if front else a) / veh.wheelbase / veh.tyre_count
+        return combined_axle.axle(p, side, alpha, demand, left, right, veh.tyre_count, static)
 
     lagged = [k for k, length in enumerate(lags) if length > 0.0]
 
@@ -355,9 +377,10 @@ def loaded_right_hand_side(scenario, delta, lags=(0.0, 0.0)):
         elif veh.driven_axle == "all":
             front_share = (fl + fr) / (m * G)
         beta = veh.brake_front_share
-        fxf, fyf = combined(fy0f, front_share * drive + beta * brake, fl + fr, mu[0], mu_y[0])
-        fxr, fyr = combined(fy0r, (1.0 - front_share) * drive + (1.0 - beta) * brake,
-                            rl + rr, mu[1], mu_y[1])
+        fxf, fyf = axle_pair(True, follows[0], fy0f,
+                             front_share * drive + beta * brake, fl, fr)
+        fxr, fyr = axle_pair(False, follows[1], fy0r,
+                             (1.0 - front_share) * drive + (1.0 - beta) * brake, rl, rr)
         side_f = fxf * sd + fyf * cd
         force_x, force_y = body + fxf * cd - fyf * sd + fxr, side_f + fyr
         u_dot, v_dot, r_dot = body_accelerations(m, iz, a, b, 0.0, u, v, r, force_x, force_y,

@@ -1,9 +1,11 @@
 """The pure-slip lateral force of a tyre property file, written by the tests from the published
 equations (not from the package): Pacejka, *Tire and Vehicle Dynamics*, 2nd ed., sec. 4.3.2
 (4.E19-4.E28, PAC2002 / MF 5.2) and the MF 6.1 set (Besselink, Schmeitz & Pacejka 2010;
-Pacejka 3rd ed. (4.E25): p_Ky4, the pressure terms, the degressive friction scaling (4.E8)),
-at zero camber and zero turn slip, in plain numpy; the coefficients read with its own regular
-expression (not the package's reader). ISO signs: the file's own F_y(alpha) for a tyre on its
+Pacejka 3rd ed. (4.E25): p_Ky4, the pressure terms, the degressive friction scaling (4.E8));
+below it the PAC2002 / MF 5.2 pure longitudinal force (4.E9)-(4.E18) and combined slip
+(4.E50)-(4.E67) (``longitudinal_reference``, ``combined_reference``); at zero camber and
+zero turn slip, in plain numpy; the coefficients read with its own regular expression (not
+the package's reader). ISO signs: the file's own F_y(alpha) for a tyre on its
 own side (``TYRESIDE``), the mirror image -F_y(-alpha) on the other.
 """
 import re
@@ -67,3 +69,53 @@ def axle_force(text: str, alpha: float, axle_load: float, tyres: int = 2) -> flo
     mirrored = -float(reference(p, -alpha, fz)[0])
     left, right = (tyres + 1) // 2, tyres // 2
     return (left * own + right * mirrored) if side == "left" else (left * mirrored + right * own)
+
+
+def longitudinal_reference(p, kappa, fz):
+    """F_x0 [N], (4.E9)-(4.E18), gamma = 0, zeta = 1."""
+    lam = lambda key: p.get(key, 1.0)  # noqa: E731
+    fz0 = p["FNOMIN"] * lam("LFZO")
+    dfz = (fz - fz0) / fz0
+    shx = (p["PHX1"] + p["PHX2"] * dfz) * lam("LHX")                          # (4.E17)
+    kx = kappa + shx                                                          # (4.E10)
+    cx = p["PCX1"] * lam("LCX")                                               # (4.E11)
+    mux = (p["PDX1"] + p["PDX2"] * dfz) * lam("LMUX")                         # (4.E13)
+    dx = mux * fz                                                             # (4.E12)
+    ex = np.minimum((p["PEX1"] + p["PEX2"] * dfz + p["PEX3"] * dfz ** 2)
+                    * (1 - p["PEX4"] * np.sign(kx)) * lam("LEX"), 1.0)        # (4.E14)
+    kxk = fz * (p["PKX1"] + p["PKX2"] * dfz) * np.exp(p["PKX3"] * dfz) * lam("LKX")  # (4.E15)
+    bx = kxk / (cx * dx)                                                      # (4.E16)
+    svx = fz * (p["PVX1"] + p["PVX2"] * dfz) * lam("LVX") * lam("LMUX")       # (4.E18)
+    return dx * np.sin(cx * np.arctan(bx * kx - ex * (bx * kx - np.arctan(bx * kx)))) + svx
+
+
+def combined_reference(p, alpha, kappa, fz):
+    """(F_x, F_y) [N] with combined slip, (4.E50)-(4.E67), gamma = 0, zeta = 1."""
+    lam = lambda key: p.get(key, 1.0)  # noqa: E731
+    r = lambda key: p.get(key, 0.0)  # noqa: E731
+    fz0 = p["FNOMIN"] * lam("LFZO")
+    dfz = (fz - fz0) / fz0
+    # longitudinal
+    shxa = r("RHX1")                                                          # (4.E57)
+    alpha_s = alpha + shxa                                                    # (4.E53)
+    bxa = r("RBX1") * np.cos(np.arctan(r("RBX2") * kappa)) * lam("LXAL")      # (4.E54)
+    cxa = r("RCX1")                                                           # (4.E55)
+    exa = np.minimum(r("REX1") + r("REX2") * dfz, 1.0)                        # (4.E56)
+
+    def g(b, c, e, x):
+        return np.cos(c * np.arctan(b * x - e * (b * x - np.arctan(b * x))))
+    gxa = g(bxa, cxa, exa, alpha_s) / g(bxa, cxa, exa, shxa)                  # (4.E51, 52)
+    fx = gxa * longitudinal_reference(p, kappa, fz)                           # (4.E50)
+    # lateral
+    shyk = r("RHY1") + r("RHY2") * dfz                                        # (4.E65)
+    kappa_s = kappa + shyk                                                    # (4.E61)
+    byk = r("RBY1") * np.cos(np.arctan(r("RBY2") * (alpha - r("RBY3")))) * lam("LYKA")  # (4.E62)
+    cyk = r("RCY1")                                                           # (4.E63)
+    eyk = np.minimum(r("REY1") + r("REY2") * dfz, 1.0)                        # (4.E64)
+    gyk = g(byk, cyk, eyk, kappa_s) / g(byk, cyk, eyk, shyk)                  # (4.E59, 60)
+    fy0, parts = reference(p, alpha, fz)
+    muy = parts["dy"] / fz
+    dvyk = (muy * fz * (r("RVY1") + r("RVY2") * dfz)
+            * np.cos(np.arctan(r("RVY4") * alpha)))                           # (4.E67)
+    svyk = dvyk * np.sin(r("RVY5") * np.arctan(r("RVY6") * kappa)) * lam("LVYKA")          # (4.E66)
+    return fx, gyk * fy0 + svyk                                               # (4.E58)
