@@ -32,7 +32,10 @@ of its pure-slip peak (a light wheel at 0.25 of the static load, Chrono's 185/80
 
 **The slip ratio.** κ_i is the root of F_x(α, κ_i, F_z) = d̂ on [κ_-, κ_+]. The model carries
 each κ_i as a coordinate whose residual F_x(α, κ_i, F_z) - d̂ [N] the solver holds at 0
-(:func:`axle_forces` with ``kappas``: no bisection in the recorded expression); on numpy and
+(:func:`axle_forces` with ``kappas``: no bisection in the recorded expression; outside the
+bracket the residual goes on as F_x(α, κ_±) + K (κ - κ_±), K the slip stiffness at the static
+load, so that a Newton iterate that leaves the bracket meets a rising residual, never the flat
+top of F_x past its peak and a singular Jacobian); on numpy and
 floats (``kappas=None``: the output columns, the initial κ) it is found by the bisection of
 :func:`.combined_slip.slip_ratio` on the same bracket. The axle gives F_x = Σ n_i d̂_i (what
 its tyres give at the root) and F_y = Σ n_i F_y(α, κ_i, F_z,i), the file's combined F_y
@@ -56,7 +59,7 @@ from .combined_slip import (
     slip_ratio,
 )
 from .load_transfer import static_axle_loads
-from .longitudinal_slip import peak_slip
+from .longitudinal_slip import peak_slip, slip_stiffness
 
 AXLES = ("front", "rear")
 
@@ -88,35 +91,47 @@ def static_tyre_load(scenario: Scenario, axle: str) -> float:
     return static_axle_loads(scenario.vehicle)[AXLES.index(axle)] / scenario.vehicle.tyre_count
 
 
-_BRACKETS: dict[tuple[int, float], tuple[TyreFile, tuple[float, float]]] = {}
-"""(id of the file, static load) -> (the file, its bracket): :func:`slip_bracket` runs at every
+_CONSTANTS: dict[tuple[int, float], tuple[TyreFile, tuple[float, float, float]]] = {}
+"""(id of the file, static load) -> (the file, :func:`axle_constants`): they are asked at every
 evaluation of a Python user function; the file is kept so its id is not reused."""
 
 
-def slip_bracket(scenario: Scenario, axle: str) -> tuple[float, float]:
-    """(κ_-, κ_+) [-] of the axle (module docstring): the largest braking and the smallest
-    driving pure-slip peak over :data:`BRACKET_LOADS` x the static tyre load."""
+def axle_constants(scenario: Scenario, axle: str) -> tuple[float, float, float]:
+    """(κ_-, κ_+, K) of the axle, Python floats (module docstring): the largest braking and the
+    smallest driving pure-slip peak over :data:`BRACKET_LOADS` x the static tyre load, and the
+    slope K [N] of the residual outside that bracket: the slip stiffness K_xκ at the static
+    tyre load (:func:`.longitudinal_slip.slip_stiffness`)."""
     tyre, static = scenario.tyres.tyre(axle), static_tyre_load(scenario, axle)
-    kept = _BRACKETS.get((id(tyre), static))
+    kept = _CONSTANTS.get((id(tyre), static))
     if kept is None or kept[0] is not tyre:
         loads = [share * static for share in BRACKET_LOADS]
         kept = (tyre, (max(float(peak_slip(tyre, load, -1.0, MATH)) for load in loads),
-                       min(float(peak_slip(tyre, load, 1.0, MATH)) for load in loads)))
-        _BRACKETS[(id(tyre), static)] = kept
+                       min(float(peak_slip(tyre, load, 1.0, MATH)) for load in loads),
+                       float(slip_stiffness(tyre, static, MATH))))
+        _CONSTANTS[(id(tyre), static)] = kept
     return kept[1]
 
 
-def _tyre(tyre, side: str, alpha, load, share, bracket, kappa, ops):
+def slip_bracket(scenario: Scenario, axle: str) -> tuple[float, float]:
+    """(κ_-, κ_+) [-] of the axle (:func:`axle_constants`)."""
+    return axle_constants(scenario, axle)[:2]
+
+
+def _tyre(tyre, side: str, alpha, load, share, constants, kappa, ops):
     """(F_x, F_y, κ, residual) of one tyre of a group at ``load`` [N] asked ``share`` x the
     axle's demand at its evaluated load (module docstring); ``kappa`` None: the bisection."""
+    low_slip, high_slip, outside = constants
     floor = LIFT_FLOOR * pacejka.nominal_load(tyre)
     evaluated, scale = ops.maximum(load, floor), ops.minimum(load / floor, 1.0)
-    low = combined_longitudinal_force(tyre, alpha, bracket[0], evaluated, ops, side)
-    high = combined_longitudinal_force(tyre, alpha, bracket[1], evaluated, ops, side)
+    low = combined_longitudinal_force(tyre, alpha, low_slip, evaluated, ops, side)
+    high = combined_longitudinal_force(tyre, alpha, high_slip, evaluated, ops, side)
     ask = ops.minimum(ops.maximum(share * evaluated, low), high)
     if kappa is None:
-        kappa = slip_ratio(tyre, ask, alpha, evaluated, ops, side, bracket=bracket)
-    residual = combined_longitudinal_force(tyre, alpha, kappa, evaluated, ops, side) - ask
+        kappa = slip_ratio(tyre, ask, alpha, evaluated, ops, side,
+                           bracket=(low_slip, high_slip))
+    inside = ops.minimum(ops.maximum(kappa, low_slip), high_slip)
+    residual = (combined_longitudinal_force(tyre, alpha, inside, evaluated, ops, side)
+                + outside * (kappa - inside) - ask)
     lateral = combined_lateral_force(tyre, alpha, kappa, evaluated, ops, side)
     return scale * ask, scale * lateral, kappa, residual
 
@@ -140,14 +155,14 @@ def axle_forces(scenario: Scenario, axle: str, alpha, demand, left_load, right_l
         ``residuals``: F_x(α, κ_i, F_z) - d̂_i [N] (0 with ``kappas=None``, to the bisection's
         accuracy).
     """
-    tyre, bracket = scenario.tyres.tyre(axle), slip_bracket(scenario, axle)
+    tyre, constants = scenario.tyres.tyre(axle), axle_constants(scenario, axle)
     share = demand / ops.maximum(left_load + right_load, LOAD_FLOOR)
     loads = {"left": left_load, "right": right_load, "both": left_load + right_load}
     fx = fy = 0.0
     found, residuals = [], []
     for k, (count, side, which) in enumerate(tyre_groups(scenario, axle)):
         tyre_fx, tyre_fy, kappa, residual = _tyre(
-            tyre, side, alpha, loads[which] / count, share, bracket,
+            tyre, side, alpha, loads[which] / count, share, constants,
             None if kappas is None else kappas[k], ops)
         fx, fy = fx + count * tyre_fx, fy + count * tyre_fy
         found.append(kappa)
@@ -155,5 +170,5 @@ def axle_forces(scenario: Scenario, axle: str, alpha, demand, left_load, right_l
     return {"force": (fx, fy), "kappas": found, "residuals": residuals}
 
 
-__all__ = ["BRACKET_LOADS", "LOAD_FLOOR", "axle_forces", "file_combined_axles", "slip_bracket",
-           "static_tyre_load", "tyre_groups"]
+__all__ = ["BRACKET_LOADS", "LOAD_FLOOR", "axle_constants", "axle_forces", "file_combined_axles",
+           "slip_bracket", "static_tyre_load", "tyre_groups"]
