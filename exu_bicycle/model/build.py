@@ -53,7 +53,14 @@ from .engine import exu
 from .forces import SYMBOLIC, axle_laws, steer_function, user_functions
 from .graphics import part_graphics
 from .lag import lag_rotor, lag_settings, rotor_sensors
-from .loaded import initial_states, loaded_forces, loaded_model, node_layout
+from .loaded import (
+    initial_rates,
+    initial_states,
+    loaded_forces,
+    loaded_model,
+    node_layout,
+    symbolic_fits,
+)
 from .settings import solver_settings
 
 #: Sensors recorded at every output step: name -> (part, output variable).
@@ -246,14 +253,19 @@ def _loaded(mbs, scenario: Scenario, parts: dict[str, int], command, ops, symbol
     """The node of the lagged accelerations and the axles' pure-slip forces
     (``parts["loaded"]``, the coordinates of :func:`.loaded.node_layout` without mass, at
     :func:`.loaded.initial_states`) and the ``ObjectGenericODE2`` on it and the body's node
-    whose force function is :func:`.loaded.loaded_forces`; returns that function."""
+    whose force function is :func:`.loaded.loaded_forces`; returns that function. A node too
+    large for a symbolic function (:func:`.loaded.symbolic_fits`) gets the Python one."""
     count = len(node_layout(scenario))
     parts["loaded"] = mbs.AddNode(items.NodeGenericODE2(
         referenceCoordinates=[0.0] * count, initialCoordinates=initial_states(scenario),
-        initialCoordinates_t=[0.0] * count, numberOfODE2Coordinates=count))
+        initialCoordinates_t=initial_rates(scenario), numberOfODE2Coordinates=count))
     nodes = [mbs.GetObject(parts["body"])["nodeNumber"], parts["loaded"]]
     item = mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=nodes))
     steer_at = steer_function(scenario, ops, command)
+    if symbolic and not symbolic_fits(scenario):  # Exudyn's symbolic vector limit
+        symbolic, ops = False, MATH
+        steer_at = (steer_function(scenario, ops) if command is None
+                    else lambda t: command.value)  # the driver's float, set every step
     return attach(mbs, item, "forceUserFunction", loaded_forces(scenario, ops, steer_at), symbolic)
 
 

@@ -83,7 +83,7 @@ from ..errors import ScenarioError
 from ..mathops import MATH
 from ..parameters import Scenario
 from ..physics.load_transfer import transfer_on
-from ..physics.loaded_axles import AXLES, car_forces, node_layout, pure_slip
+from ..physics.loaded_axles import AXLES, NODE_LIMIT, car_forces, node_layout, pure_slip
 from .driver import closed_loop
 from .forces import axle_law
 
@@ -119,9 +119,11 @@ def loaded_forces(scenario: Scenario, ops, steer_at: Callable) -> Callable:
         u, v, r = cos * q_t[0] + sin * q_t[1], -sin * q_t[0] + cos * q_t[1], q_t[2]
         delta = steer_at(t)
         cd, sd = ops.cos(delta), ops.sin(delta)
-        held = (q[index["force_front"]], q[index["force_rear"]]) if not laws else None
+        held = ((q[index["force_front"]], q[index["force_rear"]]) if "force_front" in index
+                else None)
         car = car_forces(scenario, u, v, r, delta, q[3], q[4], t, ops, lateral=held,
-                         slips={axle: q[index[f"slip_{axle}"]] for axle in laws})
+                         slips={axle: q[index[f"slip_{axle}"]] for axle in laws},
+                         slip_ratios=slip_ratios(index, q_t))
         (fxf, fyf), (fxr, fyr) = car["front"], car["rear"]
         side_front = fxf * sd + fyf * cd
         fx = car["body"] + fxf * cd - fyf * sd + fxr
@@ -136,17 +138,61 @@ def loaded_forces(scenario: Scenario, ops, steer_at: Callable) -> Callable:
 def node_residuals(index: dict, laws: dict, car: dict, q, q_t, ops) -> list:
     """The residuals of the node's coordinates after ã_x, ã_y (module docstring): a held
     pure-slip force F_y0 - F̃_y0, a lagged slip angle s (σ dα'/dt - |v_x| (α - α')) with
-    s = C_α / u_0 (:meth:`.forces.AxleLaw.lag_rate`, as the lag rotor's, :mod:`.lag`)."""
+    s = C_α / u_0 (:meth:`.forces.AxleLaw.lag_rate`, as the lag rotor's, :mod:`.lag`), a slip
+    ratio's F_x(α, κ_i) - d̂_i [N] (:func:`slip_ratios`)."""
     residuals = []
     for name, k in index.items():
         axle = name.split("_")[-1]
-        if name.startswith("force_"):
+        if name.startswith("kappa_"):
+            _, axle, group = name.split("_")
+            residuals.append(car["slip_residuals"][axle][int(group)])
+        elif name.startswith("force_"):
             residuals.append(car["pure"][AXLES.index(axle)] - q[k])
         elif name.startswith("slip_"):
             law = laws[axle]
             rate = law.lag_rate(*car["velocity"][AXLES.index(axle)], q[k], ops)
             residuals.append(law.scale * law.relaxation_length * (q_t[k] - rate))
     return residuals
+
+
+def slip_ratios(index: dict, q_t) -> dict | None:
+    """Axle name -> its slip ratios κ_i (``kappa_<axle>_<i>`` of :func:`node_layout`): the
+    *rates* of those coordinates (module docstring); None on a car without them."""
+    kappas: dict = {}
+    for name, k in index.items():
+        if name.startswith("kappa_"):
+            kappas.setdefault(name.split("_")[1], []).append(q_t[k])
+    return kappas or None
+
+
+def initial_rates(scenario: Scenario) -> list[float]:
+    """The node's coordinate rates at t = 0: 0, but each slip ratio's (module docstring), where
+    its tyre gives its share of the longitudinal force asked at the start (the straight run of
+    :func:`initial_states`; κ by bisection on floats)."""
+    steer = 0.0 if closed_loop(scenario) else float(scenario.steer.steer_angle(0.0))
+    start = car_forces(scenario, scenario.speed.initial, 0.0, 0.0, steer, 0.0, 0.0, 0.0, MATH,
+                       slips=_initial_slips(scenario, steer))
+    rates = []
+    for name in node_layout(scenario):
+        _, axle, group = (name.split("_") + ["", ""])[:3]
+        rates.append(float(start["slip_ratios"][axle][int(group)])
+                     if name.startswith("kappa_") else 0.0)
+    return rates
+
+
+def _initial_slips(scenario: Scenario, steer: float) -> dict:
+    """The lagged slip angles at t = 0 (:func:`initial_states`): the kinematic ones."""
+    start = pure_slip(scenario, scenario.speed.initial, 0.0, 0.0, steer, 0.0, 0.0, MATH)
+    return {axle: start["alpha"][k] for k, axle in enumerate(AXLES)
+            if f"slip_{axle}" in node_layout(scenario)}
+
+
+def symbolic_fits(scenario: Scenario) -> bool:
+    """Whether the loaded item can be an Exudyn symbolic function: its node has at most
+    :data:`~exu_bicycle.physics.loaded_axles.NODE_LIMIT` coordinates (module docstring); a
+    larger one (the slip ratios of a file's combined slip on two tyres an axle) runs as
+    Python whatever ``simulation.user_functions`` says."""
+    return len(node_layout(scenario)) <= NODE_LIMIT
 
 
 def initial_states(scenario: Scenario) -> list[float]:
@@ -161,4 +207,5 @@ def initial_states(scenario: Scenario) -> list[float]:
     return [float(values.get(name, 0.0)) for name in node_layout(scenario)]
 
 
-__all__ = ["initial_states", "loaded_forces", "loaded_model", "node_residuals"]
+__all__ = ["initial_rates", "initial_states", "loaded_forces", "loaded_model", "node_residuals",
+           "slip_ratios", "symbolic_fits"]

@@ -48,6 +48,7 @@ from ..parameters import Scenario
 from . import pacejka
 from .axle_characteristics import LIFT_FLOOR, LOAD_SENSITIVITY
 from .combined_slip import bounded_force, ellipse_factor, smooth_root
+from .file_combined_axles import axle_forces, file_combined_axles, tyre_groups
 from .force_distribution import axle_longitudinal_forces
 from .load_transfer import static_axle_loads, wheel_loads
 from .longitudinal_slip import friction_coefficient_x, has_longitudinal
@@ -80,12 +81,22 @@ def node_layout(scenario: Scenario) -> tuple[str, ...]:
     """The coordinates of the loaded model's massless node by name
     (:mod:`exu_bicycle.model.loaded`): :data:`ACCELERATIONS`, then
     ``slip_<axle>`` (the lagged slip angle α' [rad]) for each axle with a relaxation length
-    σ > 0, or, without a lag, ``force_front``, ``force_rear`` (the pure-slip F̃_y0 [N], which
-    only make the symbolic expression smaller: the node has room for :data:`NODE_LIMIT`)."""
+    σ > 0, then :func:`slip_ratio_names` (a file's combined slip: the slip ratios κ_i, which
+    the coordinates' rates carry); with neither, ``force_front``, ``force_rear`` (the
+    pure-slip F̃_y0 [N], which only make the symbolic expression smaller: the node has room
+    for :data:`NODE_LIMIT`)."""
     lagged = tuple(f"slip_{axle}" for axle, length
                    in zip(AXLES, relaxation_lengths(scenario.tyres, scenario.vehicle))
                    if length > 0.0)
-    return ACCELERATIONS + (lagged or ("force_front", "force_rear"))
+    states = lagged + slip_ratio_names(scenario)
+    return ACCELERATIONS + (states or ("force_front", "force_rear"))
+
+
+def slip_ratio_names(scenario: Scenario) -> tuple[str, ...]:
+    """``kappa_<axle>_<group>`` for each tyre group (:func:`.file_combined_axles.tyre_groups`)
+    of each axle whose file has its own combined slip (:func:`.file_combined_axles.file_combined_axles`)."""
+    return tuple(f"kappa_{axle}_{k}" for axle in file_combined_axles(scenario)
+                 for k in range(len(tyre_groups(scenario, axle))))
 
 
 def _file_tyre(tyre, alpha, load, side: str, ops):
@@ -167,8 +178,9 @@ def pure_slip(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer,
     -------
     dict
         ``loads`` (front left, front right, rear left, rear right) [N], ``lateral`` (F_y0f,
-        F_y0r) [N], the kinematic ``alpha`` (α_f, α_r) [rad] and ``velocity`` ((v_xf, v_yf),
-        (v_xr, v_yr)) [m/s], each axle's velocity in its tyre frame.
+        F_y0r) [N], the kinematic ``alpha`` (α_f, α_r) [rad], ``follows`` (the slip angles the
+        forces follow: α or α') [rad] and ``velocity`` ((v_xf, v_yf), (v_xr, v_yr)) [m/s], each
+        axle's velocity in its tyre frame.
     """
     vehicle, slips = scenario.vehicle, slips or {}
     a, b = vehicle.cog_to_front_axle, vehicle.cog_to_rear_axle
@@ -177,13 +189,13 @@ def pure_slip(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer,
     rear = axle_velocity(forward_speed, lateral_speed, yaw_rate, -b, 0.0, ops)
     alpha = (slip_angle(*front, ops), slip_angle(*rear, ops))
     follows = [slips.get(axle, kinematic) for axle, kinematic in zip(AXLES, alpha)]
-    return {"loads": loads, "alpha": alpha, "velocity": (front, rear),
+    return {"loads": loads, "alpha": alpha, "velocity": (front, rear), "follows": follows,
             "lateral": (loaded_axle_force(scenario, "front", follows[0], loads[0], loads[1], ops),
                         loaded_axle_force(scenario, "rear", follows[1], loads[2], loads[3], ops))}
 
 
 def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay, t,
-               ops=NUMPY, lateral=None, slips=None) -> dict:
+               ops=NUMPY, lateral=None, slips=None, slip_ratios=None) -> dict:
     """Every force of the car with its wheel loads at the accelerations a_x, a_y [m/s²] (the
     model's lagged ones) from the body state u, v [m/s], r [rad/s] and the steer δ [rad].
 
@@ -191,7 +203,8 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
     force D (:func:`.speed_control.longitudinal_force`; at held speed its pull is F_y0f sin δ,
     the front axle's pure-slip force: the combined one would need D first), D split into
     (body, front, rear) by :func:`.force_distribution.axle_longitudinal_forces`, and each
-    axle's (F_x, F_y) by :func:`axle_force_pair`.
+    axle's (F_x, F_y) by :func:`axle_force_pair`, or where the axle's file has its own combined
+    slip by :func:`.file_combined_axles.axle_forces` (its tyres' slip ratios κ).
 
     Parameters
     ----------
@@ -201,13 +214,19 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
         ``pure`` are still the forces at this state.
     slips : dict, optional
         Lagged slip angles [rad] by axle name (:func:`pure_slip`).
+    slip_ratios : dict, optional
+        Axle name -> its κ_i (:func:`.file_combined_axles.tyre_groups`) for each axle of
+        :func:`.file_combined_axles.file_combined_axles` (the model's coordinates; its keys
+        name those axles); None: found by bisection (numpy and floats only).
 
     Returns
     -------
     dict
         ``loads`` (front left, front right, rear left, rear right) [N], ``pure`` (F_y0f,
         F_y0r) [N], ``alpha`` and ``velocity`` of :func:`pure_slip`, ``body`` (D on the body)
-        and ``front``, ``rear``: (F_x, F_y) of each axle in its tyre frame [N].
+        and ``front``, ``rear``: (F_x, F_y) of each axle in its tyre frame [N];
+        ``slip_ratios``, ``slip_residuals``: axle name -> κ_i and the residuals
+        F_x(α, κ_i) - d̂_i [N] of the axles with the file's combined slip.
     """
     vehicle, speed = scenario.vehicle, scenario.speed
     state = pure_slip(scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay, ops,
@@ -220,16 +239,36 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
                                 ops, force_limit=traction_limit(scenario), t=t)
     body, demand_front, demand_rear = axle_longitudinal_forces(vehicle, demand, front_load,
                                                                rear_load, ops)
-    return {"loads": loads, "pure": state["lateral"], "alpha": state["alpha"],
-            "velocity": state["velocity"], "body": body,
-            "front": axle_force_pair(lateral_front, demand_front, front_load,
-                                     longitudinal_friction(scenario, "front"),
-                                     lateral_friction(scenario, "front"), ops),
-            "rear": axle_force_pair(lateral_rear, demand_rear, rear_load,
-                                    longitudinal_friction(scenario, "rear"),
-                                    lateral_friction(scenario, "rear"), ops)}
+    forces = {"loads": loads, "pure": state["lateral"], "alpha": state["alpha"],
+              "velocity": state["velocity"], "body": body}
+    forces.update(_axles(scenario, state, (lateral_front, lateral_rear),
+                         (demand_front, demand_rear), slip_ratios, ops))
+    return forces
+
+
+def _axles(scenario: Scenario, state: dict, lateral, demands, slip_ratios, ops) -> dict:
+    """``front``, ``rear``, ``slip_ratios``, ``slip_residuals`` of :func:`car_forces`: each
+    axle by the friction ellipse (:func:`axle_force_pair`) or by its file's combined slip
+    (:func:`.file_combined_axles.axle_forces`)."""
+    loads = state["loads"]
+    wheels = {"front": (loads[0], loads[1]), "rear": (loads[2], loads[3])}
+    combined = file_combined_axles(scenario) if slip_ratios is None else slip_ratios
+    out = {"slip_ratios": {}, "slip_residuals": {}}
+    for k, axle in enumerate(AXLES):
+        if axle in combined:
+            given = None if slip_ratios is None else slip_ratios[axle]
+            tyres = axle_forces(scenario, axle, state["follows"][k], demands[k], *wheels[axle],
+                                given, ops)
+            out[axle] = tyres["force"]
+            out["slip_ratios"][axle] = tyres["kappas"]
+            out["slip_residuals"][axle] = tyres["residuals"]
+        else:
+            out[axle] = axle_force_pair(lateral[k], demands[k], wheels[axle][0] + wheels[axle][1],
+                                        longitudinal_friction(scenario, axle),
+                                        lateral_friction(scenario, axle), ops)
+    return out
 
 
 __all__ = ["ACCELERATIONS", "LOAD_FLOOR", "NODE_LIMIT", "axle_force_pair", "car_forces",
            "lateral_friction", "loaded_axle_force", "longitudinal_friction", "node_layout",
-           "pure_slip"]
+           "pure_slip", "slip_ratio_names"]
