@@ -7,16 +7,20 @@ physical checks: F_y(α, κ = 0) is the pure-slip F_y, |F_y| falls as |κ| grows
 at F_x = 0 is F_y0 and 0 at the limit, the slip ratio found gives back the force asked for.
 """
 import math
+import pathlib
 
 import numpy as np
 import pytest
 
+import exu_bicycle
 from exu_bicycle.mathops import MATH, NUMPY
-from exu_bicycle.physics import combined_slip, longitudinal_slip, pacejka
+from exu_bicycle.physics import combined_slip, file_combined_axles, longitudinal_slip, pacejka
+from tests.references import combined_axle
 from tests.references.pacejka_reference import combined_reference as reference_combined
 from tests.references.pacejka_reference import longitudinal_reference as reference_fx0
 from tests.test_pacejka import _public
 
+ROOT = pathlib.Path(__file__).resolve().parents[1]
 VAN = "mf_185_80R14.tir"  # the public file with combined-slip coefficients
 ALPHA = np.radians(np.linspace(-12.0, 12.0, 25))
 KAPPA = np.linspace(-0.3, 0.3, 25)
@@ -153,3 +157,71 @@ def test_the_planar_question_on_the_van_file(van):
               for fx in (0.0, 1000.0, 2000.0, 3000.0)]
     assert forces[0] == pytest.approx(float(pacejka.lateral_force(tyre, alpha, fz)), rel=1e-3)
     assert all(b < a for a, b in zip(forces, forces[1:]))
+
+
+def _van_car(count: int = 2):
+    """scenarios/van_tir.toml (both axles on the van file) with ``count`` tyres an axle."""
+    return exu_bicycle.load_scenario(ROOT / "scenarios" / "van_tir.toml",
+                                     {"vehicle.tyres_per_axle": count})
+
+
+@pytest.mark.parametrize("count", [1, 2, 4])
+def test_an_axle_with_the_files_combined_slip_is_the_reference(van, count):
+    """The model's axle (physics/file_combined_axles: the demand shared by load, clipped to the
+    tyre's F_x at the bracket's ends, κ by 60 bisections) against the test's
+    (tests/references/combined_axle: its own PAC2002 equations, its own peak slips, κ by
+    brentq): (F_x, F_y) within 1e-7 N over slip angles, demands from -15 to +15 kN (past what
+    the tyres give, both ways), even and uneven loads and a lifted wheel (measured 1.7e-11 N:
+    rounding). α = 0 is left out where the demand is past the tyre: the root then sits on the
+    flat top of F_x0, where two root finders part by ~1e-4 in κ and 0.3 N in a 40 N side force
+    (an ill-conditioned root, not a different model)."""
+    _, p = van
+    scenario = _van_car(count)
+    for axle in ("front", "rear"):
+        static = file_combined_axles.static_tyre_load(scenario, axle)
+        for alpha in np.radians([-12.0, -4.0, -1.0, 0.0, 3.0, 9.0]):
+            for demand in (-15000.0, -4000.0, 0.0, 1500.0, 6000.0, 15000.0):
+                if alpha == 0.0 and abs(demand) > 6000.0:
+                    continue
+                for left, right in ((4000.0, 4000.0), (1500.0, 6500.0), (0.5, 8000.0)):
+                    got = file_combined_axles.axle_forces(scenario, axle, alpha, demand, left,
+                                                          right, ops=MATH)["force"]
+                    expected = combined_axle.axle(p, "left", alpha, demand, left, right, count,
+                                                  static)
+                    np.testing.assert_allclose(got, expected, rtol=0.0, atol=1e-7)
+
+
+def test_the_slip_bracket_is_the_narrowest_pure_slip_peak(van):
+    """κ_± of each axle (file_combined_axles.slip_bracket) are the reference's (its own peak
+    condition C_x arctan φ = π/2 solved by brentq over the same loads) within 1e-12. On this
+    file κ_p falls with the load to ~8500 N and rises again (PEX3 df_z²): the front bracket is
+    that of 1.75 x the static tyre load (±0.140, against 0.149 / -0.146 at the static load)."""
+    _, p = van
+    scenario = _van_car()
+    for axle in ("front", "rear"):
+        static = file_combined_axles.static_tyre_load(scenario, axle)
+        expected = combined_axle.bracket(tuple(sorted(p.items())), static)
+        got = file_combined_axles.slip_bracket(scenario, axle)
+        assert got == pytest.approx(expected, abs=1e-12)
+        at_static = (combined_axle.peak_slip(p, static, -1.0), combined_axle.peak_slip(p, static, 1.0))
+        assert at_static[0] < got[0] - 0.005 and got[1] + 0.005 < at_static[1]
+
+
+def test_the_residual_rises_across_the_bracket_and_past_it(van):
+    """What the model's Newton iteration solves, F_x(α, κ) - d̂ (file_combined_axles), rises
+    strictly in κ from 0.2 below the bracket to 0.2 above it, at slip angles to ±15° and tyre
+    loads 0.25-2 x the static one: one root, and an iterate that overshoots meets no flat top
+    (a singular Jacobian: the run that stopped with "matrix is not factorized" before the
+    residual went on with the slip stiffness outside)."""
+    scenario = _van_car()
+    low, high = file_combined_axles.slip_bracket(scenario, "front")
+    kappa = np.linspace(low - 0.2, high + 0.2, 2001)
+    static = file_combined_axles.static_tyre_load(scenario, "front")
+    for alpha in np.radians([-15.0, -5.0, 0.0, 2.0, 10.0]):
+        for share in (0.25, 1.0, 2.0):
+            load = share * static  # one tyre on each side at this load
+            residuals = [file_combined_axles.axle_forces(
+                scenario, "front", alpha, 0.0, load, load, [k, k], ops=MATH)["residuals"]
+                for k in kappa]
+            for side in (0, 1):
+                assert np.all(np.diff([r[side] for r in residuals]) > 0.0), (alpha, share, side)

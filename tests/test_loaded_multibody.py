@@ -15,6 +15,10 @@ from exu_bicycle.simulate import simulate
 from tests.references.bicycle_ode import solve_reference
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+VAN = str(ROOT / "data" / "tyres" / "mf_185_80R14.tir")
+ON_VAN = {"tyres.model": "tir", "tyres.front_file": VAN, "tyres.rear_file": VAN}
+"""Chrono's 185/80 R14 file on both axles: the file's own combined slip (the slip ratios as
+node coordinates, physics/file_combined_axles), not the friction ellipse."""
 
 
 FAST = {"simulation.user_functions": "python"}
@@ -67,6 +71,10 @@ STEPS = {
                                "vehicle.roll_centre_height_front": 0.1, "steer.angle_deg": 2.0}),
     "linear_h055": ("under", {"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear",
                               "steer.angle_deg": 1.0}),
+    "van_front": ("van_tir", {}),
+    "van_rear_speed_ramp": ("van_tir", {"vehicle.driven_axle": "rear", "speed.mode": "ramp",
+                                        "speed.ramp_rate": 2.0, "speed.ramp_start": 1.5,
+                                        "speed.ramp_end_speed": 30.0}),
 }
 
 
@@ -75,7 +83,9 @@ def test_a_step_is_the_ode_with_load_transfer(case):
     """Yaw rate within 0.05 °/s of the ODE (DOP853, 1e-10) with the same wheel loads at the
     same lagged accelerations, load-sensitive tyres and driven-axle friction ellipse; forward
     speed within 0.03 m/s. Measured: 0.002 (tir), 0.002 (tir rear-driven), 0.003 (MF front and
-    all), 0.0015 °/s (linear)."""
+    all), 0.0015 °/s (linear); the van on the file's own combined slip (h = 0.75 m, 2° at
+    80 km/h): 0.0021 °/s front-driven, 0.0056 °/s and 0.0034 m/s rear-driven accelerating at
+    2 m/s² in the turn (the drive's slip ratio taking side force from the rear tyres)."""
     name, keys = STEPS[case]
     scenario = _car(name, **keys)
     result, reference = simulate(scenario), solve_reference(scenario)
@@ -83,15 +93,18 @@ def test_a_step_is_the_ode_with_load_transfer(case):
     assert np.abs(result["forward_speed_m_s"] - reference["forward_speed_m_s"]).max() <= 0.03
 
 
-def test_braking_in_a_turn_is_the_ode_with_load_transfer():
+@pytest.mark.parametrize("tyres", [{}, ON_VAN], ids=["magic_formula", "file_combined_slip"])
+def test_braking_in_a_turn_is_the_ode_with_load_transfer(tyres):
     """ISO 7975 braking in a turn (the shipped scenario: Magic Formula tyres, a 4 m/s² brake
     step from the 103 m circle) with load transfer (h = 0.55 m) and the brakes shared by
     vehicle.brake_front_share, the drive on the rear axle: the longitudinal transfer of the
-    deceleration loads the front axle, the brake forces reduce both axles' lateral forces.
-    Yaw rate within 0.05 °/s and forward speed within 0.03 m/s of the ODE (the steps' bars);
-    measured 0.0051 °/s and 0.0014 m/s."""
+    deceleration loads the front axle, the brake forces reduce both axles' lateral forces
+    (the friction ellipse; on Chrono's 185/80 R14 file its own combined slip, each tyre's slip
+    ratio solved by brentq in the ODE). Yaw rate within 0.05 °/s and forward speed within
+    0.03 m/s of the ODE (the steps' bars); measured 0.0051 °/s and 0.0014 m/s (ellipse),
+    0.0051 °/s and 0.0032 m/s (the file)."""
     scenario = _car("braking_in_turn", **{"vehicle.cog_height": 0.55,
-                                          "vehicle.driven_axle": "rear"})
+                                          "vehicle.driven_axle": "rear", **tyres})
     result, reference = simulate(scenario), solve_reference(scenario)
     assert result.info["spin_time_s"] is None
     assert np.abs(result["yaw_rate_deg_s"] - reference["yaw_rate_deg_s"]).max() <= 0.05
@@ -140,7 +153,14 @@ SLIDES = {
     "linear": ("over", {"vehicle.cog_height": 0.5}),
     "magic_formula": ("tyre_mf", {"simulation.end_time": 7.0}),
     "tir": ("tir_sedan", {"steer.angle_deg": 8.0}),
+    "tir_combined_slip": ("tir_sedan", {**ON_VAN, "steer.angle_deg": 8.0,
+                                        "vehicle.cog_to_front_axle": 1.9}),
 }
+"""tir_combined_slip: the sedan made tail-heavy (30/70) on the van's file, whose own combined
+slip bounds the drive (the file's F_x(α, κ) at the bracket's end, physics/file_combined_axles):
+the tyres' G_xα leaves a sliding tyre some drive (0.5 of its peak at α = 10°), so the
+front-heavy sedan on this file ploughs with u held instead of sliding (27.78 -> 27.93 m/s
+front-driven: docs/limit.md, "What it does not cover")."""
 
 
 @pytest.mark.parametrize("axle", ["rear", "front", "all"])
@@ -151,7 +171,8 @@ def test_a_sliding_car_at_constant_speed_never_ends_faster(family, axle):
     the three tyre families and each driven axle. Before the slip-angle bound on the drive
     (docs/limit.md) all-wheel drive gained: tyre_mf 33.3 -> 33.9 m/s (peak 44.6), the linear
     over car with h = 0.5 m 33.3 -> 37.6 m/s. Measured now: over 15.5, 15.4, 15.5; tyre_mf
-    12.2, 18.2, 14.1; tir_sedan 8° 21.9, 22.2, 23.7 m/s (rear, front, all)."""
+    12.2, 18.2, 14.1; tir_sedan 8° 21.9, 22.2, 23.7 m/s; on the file's combined slip (from
+    27.78) 4.1, 3.7, 11.5 m/s (rear, front, all)."""
     name, keys = SLIDES[family]
     keys = {**keys, "speed.mode": "constant", "vehicle.driven_axle": axle}
     speed = simulate(_car(name, **keys))["speed_m_s"]
@@ -246,10 +267,16 @@ def test_the_force_columns_are_the_applied_forces(keys):
                  "steer.angle_deg": 2.0}),
     ("double_lane_change", {"vehicle.cog_height": 0.5, "vehicle.driven_axle": "rear"}),
     ("tir_sedan", {"vehicle.cog_height": 0.55, "vehicle.driven_axle": "rear"}),
-], ids=["mf_front", "driver_rear", "tir_rear"])
+    ("van_tir", {"vehicle.tyres_per_axle": 1}),
+    ("van_tir", {}),
+], ids=["mf_front", "driver_rear", "tir_rear", "file_combined_slip", "file_combined_python"])
 def test_both_user_function_paths_give_the_same_run(name, keys):
     """The loaded force function recorded as an Exudyn symbolic function and run as Python
-    give the same yaw rate (within 1e-9 °/s; measured bit-identical), with a driver too."""
+    give the same yaw rate (within 1e-9 °/s; measured bit-identical), with a driver too, and
+    on the file's own combined slip: with one tyre an axle (a node of 4: ã and a slip ratio
+    an axle) recorded as symbolic; with two (6 coordinates, past Exudyn's symbolic limit) the
+    item runs as Python on both paths (model/loaded.py symbolic_fits) and the rest of the model
+    as asked."""
     runs = [simulate(_car(name, **keys, **{"simulation.user_functions": path}))
             for path in ("symbolic", "python")]
     assert np.abs(runs[0]["yaw_rate_deg_s"] - runs[1]["yaw_rate_deg_s"]).max() <= 1e-9

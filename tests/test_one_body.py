@@ -30,10 +30,15 @@ from exu_bicycle import Scenario, ScenarioError
 from exu_bicycle.model import build_model, linearise
 from exu_bicycle.model.driver import closed_loop
 from exu_bicycle.model.info import SOLVER
-from tests.references.bicycle_ode import solve_driven_reference, solve_reference
+from tests.references.bicycle_ode import loaded, solve_driven_reference, solve_reference
 
 SCENARIOS = pathlib.Path(__file__).resolve().parents[1] / "scenarios"
 SHIPPED = sorted(path.stem for path in SCENARIOS.glob("*.toml"))
+PLANAR = [name for name in SHIPPED
+          if not loaded(exu_bicycle.load_scenario(SCENARIOS / f"{name}.toml"))]
+"""The shipped scenarios the one-body formulation runs: not those with load transfer or a
+driven axle (van_tir.toml), which the three-block model's loaded item carries (one_body is
+refused there, tests/test_loaded_multibody.py)."""
 SHORTER = {"iso4138_constant_radius": 20.0, "iso4138_constant_speed": 20.0,
            "iso4138_constant_steer": 20.0}
 """End times [s] for the long ISO runs (151-189 s): the first 20 s hold every phase of their
@@ -68,7 +73,7 @@ def test_every_manoeuvre_shape_is_shipped():
                                                                 "lift_off"}
 
 
-@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("name", PLANAR)
 def test_one_body_matches_the_independent_ode_on_every_shipped_scenario(name):
     scenario = _scenario(name)
     one = exu_bicycle.simulate(scenario.updated(ONE_BODY))

@@ -43,7 +43,8 @@ def has_combined(p: dict) -> bool:
 def peak_slip(p: dict, fz: float, sign: float) -> float:
     """The slip ratio of the peak of the pure F_x0 (4.E9) on the side ``sign``: where the
     argument of the sine is pi / 2, C_x arctan(B_x k_x - E_x (B_x k_x - arctan B_x k_x))
-    = pi / 2, k_x = kappa + S_Hx (C_x > 1)."""
+    = pi / 2, k_x = kappa + S_Hx (C_x > 1); +-inf if F_x0 has no peak within 100 % slip (E_x
+    capped at 1 at a heavy load: the curve rises to its asymptote)."""
     lam = lambda key: p.get(key, 1.0)  # noqa: E731
     fz0 = p["FNOMIN"] * lam("LFZO")
     dfz = (fz - fz0) / fz0
@@ -58,6 +59,8 @@ def peak_slip(p: dict, fz: float, sign: float) -> float:
         x = bx * (kappa + shx)
         return cx * math.atan(x - ex * (x - math.atan(x))) - sign * math.pi / 2
     ends = sorted((-shx + sign * 1e-9, -shx + sign * 1.0))
+    if angle(ends[0]) * angle(ends[1]) > 0.0:  # E_x capped at 1 (a heavy load): no peak
+        return math.copysign(math.inf, sign)
     return brentq(angle, *ends, xtol=1e-15, rtol=1e-15)
 
 
