@@ -55,6 +55,24 @@ has room for 4 coordinates (:data:`~exu_bicycle.physics.loaded_axles.NODE_LIMIT`
 1.13.6 crashes on a symbolic vector of 8), so a lagged car's node does not hold the forces.
 The Python user function has the same coordinates, so both give the same run.
 
+On a tyre file with its own combined slip (:mod:`~exu_bicycle.physics.file_combined_axles`)
+the node holds, after any lagged slip angles, one slip ratio κ_i per tyre group of each such
+axle (``kappa_<axle>_<i>``: each side of the axle), with the residual
+
+.. math:: f_i = F_x(\\alpha, \\kappa_i, F_{z,i}) - \\hat d_i,
+
+d̂_i the tyre's share of the axle's longitudinal force clipped to what it gives between its
+slip bracket's ends (:func:`~exu_bicycle.physics.file_combined_axles.axle_forces`), and no
+held pure-slip forces. κ_i is the coordinate's **rate** q̇ (:func:`slip_ratios`), not its
+value: an algebraic coordinate held at the position level gets a ringing velocity and
+acceleration from the generalized-α scheme wherever the demand jumps (a brake step), which
+threw the next step's predictor far off the root (the 185/80 R14 file braking in a turn: 554
+Jacobian updates, 60 with the rate); its value, the integral of κ, is read by nothing. Its
+rate at t = 0 is the slip ratio of the start's demand (:func:`initial_rates`). A node of more
+than :data:`~exu_bicycle.physics.loaded_axles.NODE_LIMIT` coordinates (four slip ratios on a
+car with two tyres an axle) is past Exudyn's symbolic limit: the builder records this item as
+Python then, whatever ``simulation.user_functions`` says (:func:`symbolic_fits`).
+
 The forces (body frame; front tyre frame turned by the steer δ)
 ----------------------------------------------------------------
 Loads F_zfL, F_zfR, F_zrL, F_zrR = :func:`~exu_bicycle.physics.load_transfer.wheel_loads` (ã_x, ã_y);
@@ -64,7 +82,9 @@ holding the front pull F_y0f sin δ at held speed, the pull of the pure-slip for
 one would need D first) split by :func:`~exu_bicycle.physics.force_distribution.axle_longitudinal_forces`
 into (D_body, D_f, D_r); each axle's (F_x, F_y) by :func:`~exu_bicycle.physics.loaded_axles.axle_force_pair`
 (bounded by what the friction ellipse leaves beside the axle's pure-slip F_y0, then
-reducing F_y by the ellipse). The driven front axle's F_x acts along the front wheel:
+reducing F_y by the ellipse), or on a file with its own combined slip by
+:func:`~exu_bicycle.physics.file_combined_axles.axle_forces` at the node's slip ratios. The
+driven front axle's F_x acts along the front wheel:
 
 .. math::
     F_x = D_{body} + F_{xf}\\cos\\delta - F_{yf}\\sin\\delta + F_{xr}, \\quad

@@ -11,8 +11,9 @@ functions and as Exudyn symbolic (C++) functions (:mod:`exu_bicycle.model`).
 - :mod:`.driver`: the path-following driver's steer law (a pure function of the state);
 - the limit's physics: :mod:`.load_transfer` (wheel loads from a_x, a_y),
   :mod:`.force_distribution` (drive and brakes per axle), :mod:`.loaded_axles` (an axle of two
-  load-sensitive tyres and its combined slip by the friction ellipse), wired into the model by
-  :mod:`exu_bicycle.model.loaded`; :mod:`.longitudinal_slip` (a .tir file's F_x0) and
-  :mod:`.combined_slip`'s file combined slip (not wired), :mod:`.axle_characteristics` (axle
-  characteristics and limits with load transfer, post-processing).
+  load-sensitive tyres and its combined slip by the friction ellipse) and
+  :mod:`.file_combined_axles` (an axle on a file's own combined slip: :mod:`.combined_slip`,
+  :mod:`.longitudinal_slip`), wired into the model by :mod:`exu_bicycle.model.loaded`;
+  :mod:`.axle_characteristics` (axle characteristics and limits with load transfer,
+  post-processing).
 """

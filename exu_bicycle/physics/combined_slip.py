@@ -57,8 +57,10 @@ demand, by bisection on [κ_p-, κ_p+] (the pure-slip peaks, :func:`.longitudina
 a demand beyond what the tyre gives there ends at the bracket's end: the tyre delivers its
 most, F_x(α, κ_p). The bisection is a fixed count of ``ops.where`` steps (no Python ``if`` on a
 state value), cheap on numpy and floats; recorded as an Exudyn symbolic expression it would be a
-tree of that depth, so the wiring should carry κ differently (a table of κ(F_x / F_z) or a
-longitudinal slip state), which is why it is not wired yet.
+tree of that depth, so the model carries κ as a state instead: each tyre group's slip ratio is
+a coordinate of the loaded model's node, its residual F_x(α, κ) - d̂ held at 0 by the solver
+(:mod:`.file_combined_axles`, :mod:`exu_bicycle.model.loaded`); the bisection (on the axle's
+bracket, ``bracket``) gives κ for the output columns and the start.
 """
 from __future__ import annotations
 

@@ -27,8 +27,9 @@ bracket at the static load alone would reach past the peak of a heavily loaded t
 demand has two roots. On [κ_-, κ_+] the pure F_x0 rises at every load of that range and G_xα
 grows with |κ| (B_xα = r_Bx1 cos(arctan(r_Bx2 κ)) falls), so F_x rises in κ and d̂ has one
 root there. The clip is the bound on what the controller gets: the tyre's own F_x at the
-slip angle it runs (a sliding tyre, G_xα small, gives little); it costs a tyre at most 1.6 %
-of its pure-slip peak (a light wheel at 0.25 of the static load, Chrono's 185/80 R14).
+slip angle it runs (a sliding tyre gives G_xα of its drive: 0.5 at α = 10° on Chrono's
+185/80 R14); it costs a tyre at most 1.2 % of its pure-slip peak (that file, a light wheel at
+0.25 of scenarios/van_tir.toml's static load).
 
 **The slip ratio.** κ_i is the root of F_x(α, κ_i, F_z) = d̂ on [κ_-, κ_+]. The model carries
 each κ_i as a coordinate whose residual F_x(α, κ_i, F_z) - d̂ [N] the solver holds at 0

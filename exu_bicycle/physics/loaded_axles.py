@@ -37,9 +37,14 @@ F_zL + F_zR. An axle whose slip angle alone takes its friction (s_y = 1: sliding
 tyre past μ_y F_z / C_α) carries no drive or brake force; at small α the bound is μ_x F_z
 (s_y² ≈ 0). μ_x and μ_y are constants of the axle (:func:`longitudinal_friction`,
 :func:`lateral_friction`): ``tyres.friction_coefficient``, or for a tyre file |μ_x| (|μ_y|
-without longitudinal coefficients) and |μ_y| at the static wheel load. The
-file's own combined-slip coefficients are not used: κ from F_x is a 60-step bisection
-(:func:`.combined_slip.slip_ratio`), too deep for a symbolic expression.
+without longitudinal coefficients) and |μ_y| at the static wheel load.
+
+**A file with its own combined slip** (:func:`.combined_slip.has_combined_slip`) takes the
+file's instead on its axle (:mod:`.file_combined_axles`): the same share by load, each tyre's
+ask clipped to the file's F_x at the slip angle it runs, F_y the file's combined F_y at the
+tyres' slip ratios κ_i, which the model carries as coordinates of its node
+(:func:`slip_ratio_names`; a bisection, :func:`.combined_slip.slip_ratio`, would be too deep
+a symbolic expression) and :func:`car_forces` finds by bisection on numpy and floats.
 """
 from __future__ import annotations
 
