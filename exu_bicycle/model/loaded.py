@@ -55,6 +55,24 @@ has room for 4 coordinates (:data:`~exu_bicycle.physics.loaded_axles.NODE_LIMIT`
 1.13.6 crashes on a symbolic vector of 8), so a lagged car's node does not hold the forces.
 The Python user function has the same coordinates, so both give the same run.
 
+On a tyre file with its own combined slip (:mod:`~exu_bicycle.physics.file_combined_axles`)
+the node holds, after any lagged slip angles, one slip ratio κ_i per tyre group of each such
+axle (``kappa_<axle>_<i>``: each side of the axle), with the residual
+
+.. math:: f_i = F_x(\\alpha, \\kappa_i, F_{z,i}) - \\hat d_i,
+
+d̂_i the tyre's share of the axle's longitudinal force clipped to what it gives between its
+slip bracket's ends (:func:`~exu_bicycle.physics.file_combined_axles.axle_forces`), and no
+held pure-slip forces. κ_i is the coordinate's **rate** q̇ (:func:`slip_ratios`), not its
+value: an algebraic coordinate held at the position level gets a ringing velocity and
+acceleration from the generalized-α scheme wherever the demand jumps (a brake step), which
+threw the next step's predictor far off the root (the 185/80 R14 file braking in a turn: 554
+Jacobian updates, 60 with the rate); its value, the integral of κ, is read by nothing. Its
+rate at t = 0 is the slip ratio of the start's demand (:func:`initial_rates`). A node of more
+than :data:`~exu_bicycle.physics.loaded_axles.NODE_LIMIT` coordinates (four slip ratios on a
+car with two tyres an axle) is past Exudyn's symbolic limit: the builder records this item as
+Python then, whatever ``simulation.user_functions`` says (:func:`symbolic_fits`).
+
 The forces (body frame; front tyre frame turned by the steer δ)
 ----------------------------------------------------------------
 Loads F_zfL, F_zfR, F_zrL, F_zrR = :func:`~exu_bicycle.physics.load_transfer.wheel_loads` (ã_x, ã_y);
@@ -64,7 +82,9 @@ holding the front pull F_y0f sin δ at held speed, the pull of the pure-slip for
 one would need D first) split by :func:`~exu_bicycle.physics.force_distribution.axle_longitudinal_forces`
 into (D_body, D_f, D_r); each axle's (F_x, F_y) by :func:`~exu_bicycle.physics.loaded_axles.axle_force_pair`
 (bounded by what the friction ellipse leaves beside the axle's pure-slip F_y0, then
-reducing F_y by the ellipse). The driven front axle's F_x acts along the front wheel:
+reducing F_y by the ellipse), or on a file with its own combined slip by
+:func:`~exu_bicycle.physics.file_combined_axles.axle_forces` at the node's slip ratios. The
+driven front axle's F_x acts along the front wheel:
 
 .. math::
     F_x = D_{body} + F_{xf}\\cos\\delta - F_{yf}\\sin\\delta + F_{xr}, \\quad
@@ -83,7 +103,7 @@ from ..errors import ScenarioError
 from ..mathops import MATH
 from ..parameters import Scenario
 from ..physics.load_transfer import transfer_on
-from ..physics.loaded_axles import AXLES, car_forces, node_layout, pure_slip
+from ..physics.loaded_axles import AXLES, NODE_LIMIT, car_forces, node_layout, pure_slip
 from .driver import closed_loop
 from .forces import axle_law
 
@@ -119,9 +139,11 @@ def loaded_forces(scenario: Scenario, ops, steer_at: Callable) -> Callable:
         u, v, r = cos * q_t[0] + sin * q_t[1], -sin * q_t[0] + cos * q_t[1], q_t[2]
         delta = steer_at(t)
         cd, sd = ops.cos(delta), ops.sin(delta)
-        held = (q[index["force_front"]], q[index["force_rear"]]) if not laws else None
+        held = ((q[index["force_front"]], q[index["force_rear"]]) if "force_front" in index
+                else None)
         car = car_forces(scenario, u, v, r, delta, q[3], q[4], t, ops, lateral=held,
-                         slips={axle: q[index[f"slip_{axle}"]] for axle in laws})
+                         slips={axle: q[index[f"slip_{axle}"]] for axle in laws},
+                         slip_ratios=slip_ratios(index, q_t))
         (fxf, fyf), (fxr, fyr) = car["front"], car["rear"]
         side_front = fxf * sd + fyf * cd
         fx = car["body"] + fxf * cd - fyf * sd + fxr
@@ -136,17 +158,61 @@ def loaded_forces(scenario: Scenario, ops, steer_at: Callable) -> Callable:
 def node_residuals(index: dict, laws: dict, car: dict, q, q_t, ops) -> list:
     """The residuals of the node's coordinates after ã_x, ã_y (module docstring): a held
     pure-slip force F_y0 - F̃_y0, a lagged slip angle s (σ dα'/dt - |v_x| (α - α')) with
-    s = C_α / u_0 (:meth:`.forces.AxleLaw.lag_rate`, as the lag rotor's, :mod:`.lag`)."""
+    s = C_α / u_0 (:meth:`.forces.AxleLaw.lag_rate`, as the lag rotor's, :mod:`.lag`), a slip
+    ratio's F_x(α, κ_i) - d̂_i [N] (:func:`slip_ratios`)."""
     residuals = []
     for name, k in index.items():
         axle = name.split("_")[-1]
-        if name.startswith("force_"):
+        if name.startswith("kappa_"):
+            _, axle, group = name.split("_")
+            residuals.append(car["slip_residuals"][axle][int(group)])
+        elif name.startswith("force_"):
             residuals.append(car["pure"][AXLES.index(axle)] - q[k])
         elif name.startswith("slip_"):
             law = laws[axle]
             rate = law.lag_rate(*car["velocity"][AXLES.index(axle)], q[k], ops)
             residuals.append(law.scale * law.relaxation_length * (q_t[k] - rate))
     return residuals
+
+
+def slip_ratios(index: dict, q_t) -> dict | None:
+    """Axle name -> its slip ratios κ_i (``kappa_<axle>_<i>`` of :func:`node_layout`): the
+    *rates* of those coordinates (module docstring); None on a car without them."""
+    kappas: dict = {}
+    for name, k in index.items():
+        if name.startswith("kappa_"):
+            kappas.setdefault(name.split("_")[1], []).append(q_t[k])
+    return kappas or None
+
+
+def initial_rates(scenario: Scenario) -> list[float]:
+    """The node's coordinate rates at t = 0: 0, but each slip ratio's (module docstring), where
+    its tyre gives its share of the longitudinal force asked at the start (the straight run of
+    :func:`initial_states`; κ by bisection on floats)."""
+    steer = 0.0 if closed_loop(scenario) else float(scenario.steer.steer_angle(0.0))
+    start = car_forces(scenario, scenario.speed.initial, 0.0, 0.0, steer, 0.0, 0.0, 0.0, MATH,
+                       slips=_initial_slips(scenario, steer))
+    rates = []
+    for name in node_layout(scenario):
+        _, axle, group = (name.split("_") + ["", ""])[:3]
+        rates.append(float(start["slip_ratios"][axle][int(group)])
+                     if name.startswith("kappa_") else 0.0)
+    return rates
+
+
+def _initial_slips(scenario: Scenario, steer: float) -> dict:
+    """The lagged slip angles at t = 0 (:func:`initial_states`): the kinematic ones."""
+    start = pure_slip(scenario, scenario.speed.initial, 0.0, 0.0, steer, 0.0, 0.0, MATH)
+    return {axle: start["alpha"][k] for k, axle in enumerate(AXLES)
+            if f"slip_{axle}" in node_layout(scenario)}
+
+
+def symbolic_fits(scenario: Scenario) -> bool:
+    """Whether the loaded item can be an Exudyn symbolic function: its node has at most
+    :data:`~exu_bicycle.physics.loaded_axles.NODE_LIMIT` coordinates (module docstring); a
+    larger one (the slip ratios of a file's combined slip on two tyres an axle) runs as
+    Python whatever ``simulation.user_functions`` says."""
+    return len(node_layout(scenario)) <= NODE_LIMIT
 
 
 def initial_states(scenario: Scenario) -> list[float]:
@@ -161,4 +227,5 @@ def initial_states(scenario: Scenario) -> list[float]:
     return [float(values.get(name, 0.0)) for name in node_layout(scenario)]
 
 
-__all__ = ["initial_states", "loaded_forces", "loaded_model", "node_residuals"]
+__all__ = ["initial_rates", "initial_states", "loaded_forces", "loaded_model", "node_residuals",
+           "slip_ratios", "symbolic_fits"]

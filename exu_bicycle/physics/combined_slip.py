@@ -57,8 +57,10 @@ demand, by bisection on [κ_p-, κ_p+] (the pure-slip peaks, :func:`.longitudina
 a demand beyond what the tyre gives there ends at the bracket's end: the tyre delivers its
 most, F_x(α, κ_p). The bisection is a fixed count of ``ops.where`` steps (no Python ``if`` on a
 state value), cheap on numpy and floats; recorded as an Exudyn symbolic expression it would be a
-tree of that depth, so the wiring should carry κ differently (a table of κ(F_x / F_z) or a
-longitudinal slip state), which is why it is not wired yet.
+tree of that depth, so the model carries κ as a state instead: each tyre group's slip ratio is
+a coordinate of the loaded model's node, its residual F_x(α, κ) - d̂ held at 0 by the solver
+(:mod:`.file_combined_axles`, :mod:`exu_bicycle.model.loaded`); the bisection (on the axle's
+bracket, ``bracket``) gives κ for the output columns and the start.
 """
 from __future__ import annotations
 
@@ -190,12 +192,14 @@ def combined_longitudinal_force(tyre: TyreFile, alpha, kappa, fz, ops=NUMPY, sid
 
 
 def slip_ratio(tyre: TyreFile, fx, alpha, fz, ops=NUMPY, side: str = "left",
-               steps: int = BISECTION_STEPS):
+               steps: int = BISECTION_STEPS, bracket: tuple[float, float] | None = None):
     """The slip ratio κ at which the combined F_x(α, κ, F_z) is the demand F_x [N], on the
-    rising branch [κ_p-, κ_p+] (module docstring); the bracket's end where the demand is more
-    than the tyre gives there."""
-    low = peak_slip(tyre, fz, -1.0, ops) + 0.0 * fx + 0.0 * alpha
-    high = peak_slip(tyre, fz, 1.0, ops) + 0.0 * fx + 0.0 * alpha
+    rising branch [κ_p-, κ_p+] (module docstring), or on ``bracket`` = (κ_-, κ_+) if given;
+    the bracket's end where the demand is more than the tyre gives there."""
+    if bracket is None:
+        bracket = (peak_slip(tyre, fz, -1.0, ops), peak_slip(tyre, fz, 1.0, ops))
+    low = bracket[0] + 0.0 * fx + 0.0 * alpha + 0.0 * fz
+    high = bracket[1] + 0.0 * fx + 0.0 * alpha + 0.0 * fz
     for _ in range(steps):
         middle = 0.5 * (low + high)
         below = combined_longitudinal_force(tyre, alpha, middle, fz, ops, side) < fx
