@@ -215,15 +215,17 @@ LAGGED = {
 }
 
 
-@pytest.mark.parametrize("case", list(LAGGED))
-@pytest.mark.parametrize("path", ["python", "symbolic"])
+@pytest.mark.parametrize("case, path", [*((case, "python") for case in LAGGED),
+                                        ("mf_h05_front_lag_front", "symbolic")])
 def test_a_tyre_lag_with_load_transfer_is_the_ode(case, path):
     """A relaxation length with load transfer: the node's coordinates after ã_x, ã_y are the
     lagged slip angles (model/loaded.py; σ/|v_x| dα'/dt + α' = α, the axle's load-sensitive
     pure-slip force at α'), against the ODE with the same lag states (DOP853, 1e-10): yaw rate
     within 0.05 °/s (the bar of the loaded model's other runs; measured 0.0027, 0.0022,
-    0.0035 °/s, the same on both user-function paths), and the lag is in the run (the yaw
-    rate moves by more than 0.05 °/s against σ = 0; measured 0.37, 0.83, 0.44 °/s)."""
+    0.0035 °/s, the same on both user-function paths; the symbolic one on the cheapest car:
+    a lagged car's node has no room for the held forces, so its symbolic function costs
+    3-6 s a run), and the lag is in the run (the yaw rate moves by more than 0.05 °/s against
+    σ = 0; measured 0.37, 0.83, 0.44 °/s)."""
     name, keys = LAGGED[case]
     scenario = _car(name, **keys, **{"simulation.user_functions": path})
     lags = (keys.get("tyres.relaxation_length_front", 0.0),
