@@ -300,3 +300,33 @@ def test_the_handling_diagram_keeps_the_past_limit_curves_inside_its_frame():
         assert np.all((y >= low - 1e-9) & (y <= high + 1e-9)), f"{line.get_label()} leaves the frame"
     arrows = [line for line in ax.get_lines() if line.get_marker() == "^" and not line.get_clip_on()]
     assert len(arrows) == 1 and arrows[0].get_ydata()[0] == pytest.approx(high)
+
+
+def test_the_wheel_load_figure_draws_the_loaded_columns():
+    """A loaded run's figure (plotting/loads.py): the four wheel loads and the two axles' F_x
+    in kN, as the result's columns, a dotted line at each start load; a plain run has none
+    (study.compare writes it only for a loaded run)."""
+    import pathlib
+
+    import exu_bicycle
+    from exu_bicycle.plotting.loads import WHEELS, has_loads, wheel_load_figure
+    from exu_bicycle.result import COLUMNS, LOADED_COLUMNS, Result
+    root = pathlib.Path(__file__).resolve().parents[1]
+    scenario = exu_bicycle.load_scenario(root / "scenarios" / "tir_sedan.toml",
+                                         {"vehicle.cog_height": 0.55})
+    time = np.linspace(0.0, 2.0, 21)
+    columns = {name: np.zeros_like(time) for name in COLUMNS}
+    columns["time_s"] = time
+    loads = {name: 3000.0 + 100.0 * k + 50.0 * time for k, name in enumerate(LOADED_COLUMNS)}
+    result = Result(columns={**columns, **loads}, scenario=scenario)
+    assert has_loads(result) and not has_loads(Result(columns=columns, scenario=scenario))
+    top, bottom = wheel_load_figure(result).axes
+    drawn = {line.get_label(): line.get_ydata() for line in top.get_lines()}
+    for name, (label, _, _) in WHEELS.items():
+        np.testing.assert_allclose(drawn[label], loads[name] / 1e3)
+    starts = sorted(float(line.get_ydata()[0]) for line in top.get_lines()
+                    if line.get_linestyle() == ":" and len(line.get_ydata()))
+    assert starts == sorted(loads[name][0] / 1e3 for name in WHEELS)
+    forces = {line.get_label(): line.get_ydata() for line in bottom.get_lines()}
+    np.testing.assert_allclose(forces["rear axle"], loads["longitudinal_force_rear_N"] / 1e3)
+    assert top.get_ylabel() == "wheel load F_z [kN]"

@@ -127,9 +127,12 @@ def write_comparison(comparison: Comparison, out: pathlib.Path, against=None) ->
 
 def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str, pathlib.Path]:
     """The study's figures as PNG: Fig. 2 speed, Fig. 3 multibody and Fig. 4 theory yaw rates
-    of all runs, one overlay per scenario (Figs. 5-7) and each multibody run's path
-    (``<name>_path``: :func:`exu_bicycle.plotting.path.path_figure`). Keyed by figure name."""
+    of all runs, one overlay per scenario (Figs. 5-7), each multibody run's path
+    (``<name>_path``: :func:`exu_bicycle.plotting.path.path_figure`) and, for a run of the
+    loaded model, its wheel loads (``<name>_wheel_loads``:
+    :func:`exu_bicycle.plotting.loads.wheel_load_figure`). Keyed by figure name."""
     from ..plotting import save
+    from ..plotting.loads import has_loads, wheel_load_figure
     from ..plotting.manoeuvres import figure_names, manoeuvre_figure
     from ..plotting.path import path_figure
     from ..plotting.time import overlay_figure, speed_figure, yaw_rate_figure
@@ -149,6 +152,8 @@ def write_figures(comparisons: list[Comparison], out: pathlib.Path) -> dict[str,
         for name in figure_names(c.scenario.steer):  # the manoeuvre's own
             figures[f"{c.scenario.name}_{name}"] = manoeuvre_figure(name, c.multibody, c.theory)
         figures[f"{c.scenario.name}_path"] = path_figure(c.multibody)
+        if has_loads(c.multibody):
+            figures[f"{c.scenario.name}_wheel_loads"] = wheel_load_figure(c.multibody)
     return {name: save(figure, out / f"{name}.png") for name, figure in figures.items()}
 
 
