@@ -155,9 +155,33 @@ def _local_worker(parent_pid: int) -> None:
 def _stop_workers(pool) -> None:
     """Cancel what has not started and terminate the worker processes (running tasks are
     abandoned); wait for them to exit, killing any that do not within STOP_TIMEOUT_S.
-    ``shutdown(cancel_futures=True)`` alone lets running tasks finish."""
-    with stopping():  # a further signal is noted, not raised into the clean-up
+    ``shutdown(cancel_futures=True)`` alone lets running tasks finish.
+
+    The pool's manager thread sees its workers die and tears the pool down as broken; an
+    exception it meets there (the processes are being joined and killed here at the same
+    time) is the stop's own doing, not news: it is kept off stderr (:func:`_quiet_thread`,
+    while this waits for the thread), where a signalled command prints one line."""
+    manager = getattr(pool, "_executor_manager_thread", None)
+    with stopping(), _quiet_thread(manager):  # a further signal is noted, not raised
         _terminate(pool)
+        if manager is not None:
+            manager.join(STOP_TIMEOUT_S)
+
+
+@contextlib.contextmanager
+def _quiet_thread(thread: threading.Thread | None) -> Iterator[None]:
+    """While inside, an exception that ends ``thread`` is not printed (``threading.excepthook``
+    for that thread only; any other thread's goes to the hook as before)."""
+    previous = threading.excepthook
+
+    def hook(args):
+        if thread is None or args.thread is not thread:
+            previous(args)
+    threading.excepthook = hook
+    try:
+        yield
+    finally:
+        threading.excepthook = previous
 
 
 def _terminate(pool) -> None:
