@@ -217,9 +217,9 @@ def test_no_nan_none_or_python_booleans_in_texts(tmp_path, monkeypatch, capsys, 
     texts = []
     real_save = plotting.save
 
-    def save(figure, path):
+    def save(figure, path, *also):
         texts.extend((path.name, t.get_text()) for t in figure.findobj(matplotlib.text.Text))
-        return real_save(figure, path)
+        return real_save(figure, path, *also)
     monkeypatch.setattr(plotting, "save", save)
     cars = [str(SCENARIOS / "over.toml"), str(SCENARIOS / "tyre_mf.toml")]
     fast = ["--set", "speed.initial=60", "--set", "speed.mode=constant"]

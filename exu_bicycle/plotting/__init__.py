@@ -39,14 +39,16 @@ def new_figure(height_in: float = 3.4, **subplots):
     return figure, axes
 
 
-def save(figure, path: str | pathlib.Path) -> pathlib.Path:
+def save(figure, path: str | pathlib.Path, *also: str | pathlib.Path) -> pathlib.Path:
     """Save a figure (format from the suffix, PNG by default) atomically
     (:func:`exu_bicycle.export.atomic.write_bytes`: no half file) and return the path; a figure
-    that pyplot manages is closed.
+    that pyplot manages is closed. ``also``: more paths (same suffix) that get the same bytes,
+    for one figure written under two names (it is rendered once).
 
     Raises :class:`exu_bicycle.errors.OutputError` (one line naming the file) if it cannot be
     written (checked before the figure is rendered)."""
     path = check_target(pathlib.Path(path))
+    copies = [check_target(pathlib.Path(other)) for other in also]
     buffer = io.BytesIO()
     try:
         with rc_context(STYLE):
@@ -55,4 +57,8 @@ def save(figure, path: str | pathlib.Path) -> pathlib.Path:
         pyplot = sys.modules.get("matplotlib.pyplot")  # only if someone else imported it
         if pyplot is not None:
             pyplot.close(figure)
-    return write_bytes(path, buffer.getvalue())
+    data = buffer.getvalue()
+    written = write_bytes(path, data)
+    for other in copies:
+        write_bytes(other, data)
+    return written

@@ -324,9 +324,11 @@ def frequency_files(name: str, out: pathlib.Path) -> list[pathlib.Path]:
             ("frequency_response.csv", "frequency_metrics.csv", "bode.png")]
 
 
-def write_frequency(study: FrequencyStudy, out: pathlib.Path) -> list[pathlib.Path]:
+def write_frequency(study: FrequencyStudy, out: pathlib.Path,
+                    bode_also: pathlib.Path | None = None) -> list[pathlib.Path]:
     """``<name>_frequency_response.csv``, ``<name>_frequency_metrics.csv`` and
-    ``<name>_bode.png``."""
+    ``<name>_bode.png``; ``bode_also``: another path for the same Bode figure (a one-car
+    report's ``frequency_bode.png``: the same figure, rendered once), appended to the list."""
     from ..plotting import save
     from ..plotting.frequency import bode_figure
     name = study.scenario.name
@@ -347,8 +349,9 @@ def write_frequency(study: FrequencyStudy, out: pathlib.Path) -> list[pathlib.Pa
                 "exist (no resonance when the gain only falls; a bandwidth beyond the grid)"] \
         if study.frequency.size else [f"no multibody estimate of {name}"]
     metrics = write_table(metrics_file, ["metric", "multibody", "theory", "unit"], rows, comments)
-    figure = save(bode_figure(study), figure_file)
-    return [response, metrics, figure]
+    also = () if bode_also is None else (bode_also,)
+    figure = save(bode_figure(study), figure_file, *also)
+    return [response, metrics, figure, *also]
 
 
 def summary_text(study: FrequencyStudy) -> str:

@@ -48,7 +48,10 @@ def write_frequency_outputs(scenarios: list[Scenario], out: pathlib.Path) -> tup
     from ..plotting import save
     from ..plotting.frequency import bode_figure
     studies = [run_frequency(chirp_scenario(s), "chirp") for s in scenarios]
+    combined = out / "frequency_bode.png"
+    if len(studies) == 1:  # bode_figure([study]) is bode_figure(study): drawn once, written twice
+        return studies, write_frequency(studies[0], out, bode_also=combined)
     paths = [path for study in studies for path in write_frequency(study, out)]
     if studies:
-        paths.append(save(bode_figure(studies), out / "frequency_bode.png"))
+        paths.append(save(bode_figure(studies), combined))
     return studies, paths
