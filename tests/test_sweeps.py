@@ -445,9 +445,10 @@ def test_dask_scheduler_and_worker_processes_on_loopback(tmp_path, serial_csv):
         assert "dask: 2 workers" in p.stdout
         assert _rows(tmp_path / "baseline_sweep.csv") == serial_csv
     finally:
+        # the worker first, while its scheduler still answers: stopped together, the worker's
+        # goodbye to a scheduler already gone waited out Dask's timeouts (8 s of the test's 17)
         for process in (worker, scheduler):
             process.terminate()
-        for process in (worker, scheduler):
             try:
                 process.wait(timeout=20)
             except subprocess.TimeoutExpired:
