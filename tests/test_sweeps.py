@@ -293,9 +293,12 @@ def test_a_failed_point_is_run_again_on_resume_and_its_newest_row_counts(base, t
 
 
 def test_real_ctrl_c_stops_a_serial_sweep_and_loses_nothing(tmp_path):
+    # 3 s runs (the steer at 2 s), as CLI_ARGS: every point of 0.9-1.4 m is "ok" there too, and
+    # the 400 points still take seconds; the resume, the same command, runs in this process
     import signal
     args = [sys.executable, "-m", "exu_bicycle", "sweep", SCENARIOS / "baseline.toml", "--vary",
-            "vehicle.cog_to_front_axle=0.9:1.3:400", "--workers", "1", "--quiet", "--out", tmp_path]
+            "vehicle.cog_to_front_axle=0.9:1.3:400", "--set", "simulation.end_time=3.0",
+            "--workers", "1", "--quiet", "--out", tmp_path]
     process = subprocess.Popen(list(map(str, args)), cwd=ROOT, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
     path = tmp_path / "baseline_sweep.csv"
@@ -308,8 +311,7 @@ def test_real_ctrl_c_stops_a_serial_sweep_and_loses_nothing(tmp_path):
     assert process.returncode == 130, err
     done = read_sweep(path)
     assert 10 <= len(done) < 400 and {r["status"] for r in done} == {"ok"}
-    p = _cli("sweep", *args[4:])
-    assert p.returncode == 0, p.stderr
+    assert main(list(map(str, args[3:]))) == 0
     rows = read_sweep(path)
     assert [r["point"] for r in rows] == list(range(400)) and {r["status"] for r in rows} == {"ok"}
 
