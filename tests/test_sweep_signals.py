@@ -1,6 +1,7 @@
 """A sweep stopped by a real signal: SIGTERM (kill, timeout, Slurm's scancel) and Ctrl-C keep
 the finished points and stop the workers; after SIGKILL of the sweep process its workers
 exit by themselves and the same command resumes. Nothing but the results is left in --out."""
+import contextlib
 import os
 import signal
 import subprocess
@@ -204,6 +205,10 @@ def test_a_signal_at_any_moment_gives_the_exit_code_and_one_line(tmp_path):
         # still running at the last delay on an idle machine (600 points took under 4 s)
         process = subprocess.Popen(_command(out, 2, LONG_POINTS), cwd=ROOT, stdout=subprocess.PIPE,
                                    stderr=subprocess.PIPE, text=True)
+        # at the lowest priority (its pool inherits it): the ~19 s of waiting is the test's,
+        # and its two workers, busy until the signal, get only the CPU the other tests leave
+        with contextlib.suppress(ProcessLookupError):
+            os.setpriority(os.PRIO_PROCESS, process.pid, 19)
         deadline = time.monotonic() + START_TIMEOUT_S
         while not _catches_sigterm(process.pid):
             assert time.monotonic() < deadline and process.poll() is None
