@@ -2,9 +2,11 @@
 command in a subprocess or in this process, the rows of a CSV with ``#`` metadata lines, a bad
 manoeuvre file's one-line error, the whole study's report; the ``mpi`` and ``dask`` markers skip
 where those extras are missing."""
+import contextlib
 import csv
 import importlib
 import importlib.util
+import io
 import os
 import pathlib
 import shutil
@@ -89,13 +91,20 @@ STUDY = {"critical": 1.15, "under": 0.89, "over": 1.27}
 @pytest.fixture(scope="session")
 def study_report(tmp_path_factory):
     """The whole study as ``make study`` writes it: ``report`` of the three cars with the CoG
-    sweep, in a subprocess, once a session: (the finished process, its output directory). The
-    one report whose animations are drawn; the tests that read its files share it."""
+    sweep, once a session: (the command's exit code and output as a
+    ``subprocess.CompletedProcess``, its output directory). The one report whose animations are
+    drawn; the tests that read its files share it. The command runs in this process (``main``,
+    as :func:`cli`; ~28 s of CPU): what is tested is the report, not the interpreter's start."""
+    from exu_bicycle.cli import main
     out = tmp_path_factory.mktemp("study_report")
     cars = [SCENARIOS / f"{name}.toml" for name in ("critical", "under", "over")]
-    process = run_command("report", *cars, "--sweep", SCENARIOS / "sweeps" / "cog.toml", "--out", out,
-                          timeout=1200)  # ~40 s of CPU; minutes on a loaded 2-core machine
-    return process, out
+    argv = ["report", *map(str, cars), "--sweep", str(SCENARIOS / "sweeps" / "cog.toml"),
+            "--out", str(out)]
+    stdout, stderr = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+        code = main(argv)
+    return subprocess.CompletedProcess(["exu-bicycle", *argv], code, stdout.getvalue(),
+                                       stderr.getvalue()), out
 
 
 @pytest.fixture
