@@ -152,7 +152,9 @@ def test_a_signal_that_comes_back_from_exudyn_as_another_error_still_stops_the_s
 
 #: when the signal is sent after the program's first line ran [s]: during the package's imports
 #: (~1-2 s), while the pool starts and while it runs; SIGINT and SIGTERM alternate. A dozen runs,
-#: ~19 s of waiting plus each stop, well under a minute in all. The interpreter's own start-up
+#: ~19 s of waiting plus each stop, two at a time: ~10 s in all (measured, idle machine: imports
+#: to 0.8 s, the pool starting at 1.2 s, points kept from 1.7 s on, one at a time or two). The
+#: interpreter's own start-up
 #: before that line (site-packages, the editable install's finder: 0.26-0.36 s measured, over
 #: 0.5 s under load) is no program's to handle, so each delay counts from when the process
 #: catches SIGTERM (which Python itself never does).
@@ -193,20 +195,17 @@ def test_the_program_catches_signals_before_its_heavy_imports():
     assert p.stdout.split() == ["exit_at_once"]
 
 
-def test_a_signal_at_any_moment_gives_the_exit_code_and_one_line(tmp_path):
-    """A signal from the imports to the running pool: its code and one line. Before, one
-    during the imports printed a traceback (SIGINT) or ended the process without a word
-    (SIGTERM: -15), one while the interpreter shut down "Exception ignored in: <module
-    'threading'>"."""
-    outcomes = []
-    for number, delay in enumerate(DELAYS_S):
-        sig = (signal.SIGINT, signal.SIGTERM)[number % 2]
-        out = tmp_path / f"run{number}"
-        # still running at the last delay on an idle machine (600 points took under 4 s)
-        process = subprocess.Popen(_command(out, 2, LONG_POINTS), cwd=ROOT, stdout=subprocess.PIPE,
-                                   stderr=subprocess.PIPE, text=True)
-        # at the lowest priority (its pool inherits it): the ~19 s of waiting is the test's,
-        # and its two workers, busy until the signal, get only the CPU the other tests leave
+def _signal_once(number: int, delay: float, out) -> tuple:
+    """Start the long sweep (at the lowest priority), send signal ``number % 2`` (SIGINT,
+    SIGTERM) ``delay`` s after the process catches SIGTERM: (s sent after that, the signal's
+    name, exit code, stderr lines, the workers seen still running, the files left in ``out``)."""
+    sig = (signal.SIGINT, signal.SIGTERM)[number % 2]
+    # still running at the last delay on an idle machine (600 points took under 4 s)
+    process = subprocess.Popen(_command(out, 2, LONG_POINTS), cwd=ROOT, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    try:
+        # at the lowest priority (its pool inherits it): the waiting is the test's, and its two
+        # workers, busy until the signal, get only the CPU the other tests leave
         with contextlib.suppress(ProcessLookupError):
             os.setpriority(os.PRIO_PROCESS, process.pid, 19)
         deadline = time.monotonic() + START_TIMEOUT_S
@@ -222,18 +221,45 @@ def test_a_signal_at_any_moment_gives_the_exit_code_and_one_line(tmp_path):
             pass
         sent = time.monotonic() - started
         process.send_signal(sig)
-        try:
-            _, err = process.communicate(timeout=STOP_TIMEOUT_S)
-        finally:
-            if process.poll() is None:
-                process.kill()
-        word = "interrupted" if sig == signal.SIGINT else "terminated (SIGTERM)"
-        lines = err.splitlines()
-        outcomes.append((round(sent, 3), sig.name, process.returncode, lines))
-        assert process.returncode == (130 if sig == signal.SIGINT else 143), outcomes[-1]
-        assert len(lines) == 1 and lines[0].startswith(f"exu-bicycle: {word}"), outcomes[-1]
-        assert [w.pid for w in workers if not _gone(w)] == [], outcomes[-1]
-        assert not out.exists() or set(os.listdir(out)) <= {"baseline_sweep.csv"}, outcomes[-1]
+        _, err = process.communicate(timeout=STOP_TIMEOUT_S)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+    left = set(os.listdir(out)) if out.exists() else set()
+    return (round(sent, 3), sig.name, process.returncode, err.splitlines(),
+            [w.pid for w in workers if not _gone(w)], left)
+
+
+def _streams(delays, count: int) -> list[list[int]]:
+    """The indices of ``delays`` in ``count`` lists of nearly equal total delay (the longest
+    first, each to the list with the least so far)."""
+    streams = [[] for _ in range(count)]
+    for index in sorted(range(len(delays)), key=lambda k: -delays[k]):
+        min(streams, key=lambda stream: sum(delays[k] for k in stream)).append(index)
+    return streams
+
+
+def test_a_signal_at_any_moment_gives_the_exit_code_and_one_line(tmp_path):
+    """A signal from the imports to the running pool: its code and one line. Before, one
+    during the imports printed a traceback (SIGINT) or ended the process without a word
+    (SIGTERM: -15), one while the interpreter shut down "Exception ignored in: <module
+    'threading'>". The dozen runs go two at a time (two streams of ~9.5 s of delays, the runs
+    of each one after the other): half the test's time."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def stream(indices):
+        return [(k, _signal_once(k, DELAYS_S[k], tmp_path / f"run{k}")) for k in indices]
+    with ThreadPoolExecutor(2) as pool:
+        runs = [run for done in pool.map(stream, _streams(DELAYS_S, 2)) for run in done]
+    assert sorted(k for k, _ in runs) == list(range(len(DELAYS_S)))
+    for _, (sent, name, code, lines, alive, left) in sorted(runs):
+        outcome = (sent, name, code, lines)
+        word = "interrupted" if name == "SIGINT" else "terminated (SIGTERM)"
+        assert code == (130 if name == "SIGINT" else 143), outcome
+        assert len(lines) == 1 and lines[0].startswith(f"exu-bicycle: {word}"), outcome
+        assert alive == [], outcome
+        assert left <= {"baseline_sweep.csv"}, outcome
 
 
 def test_a_second_signal_during_the_stop_is_noted_not_raised_into_it():
