@@ -154,10 +154,9 @@ def test_a_signal_that_comes_back_from_exudyn_as_another_error_still_stops_the_s
 #: (~1-2 s), while the pool starts and while it runs; SIGINT and SIGTERM alternate. A dozen runs,
 #: ~19 s of waiting plus each stop, two at a time: ~10 s in all (measured, idle machine: imports
 #: to 0.8 s, the pool starting at 1.2 s, points kept from 1.7 s on, one at a time or two). The
-#: interpreter's own start-up
-#: before that line (site-packages, the editable install's finder: 0.26-0.36 s measured, over
-#: 0.5 s under load) is no program's to handle, so each delay counts from when the process
-#: catches SIGTERM (which Python itself never does).
+#: interpreter's own start-up before that line (site-packages, the editable install's finder:
+#: 0.26-0.36 s measured, over 0.5 s under load) is no program's to handle, so each delay counts
+#: from when the process catches SIGTERM (which Python itself never does).
 DELAYS_S = [0.0, 0.02, 0.1, 0.25, 0.5, 0.8, 1.2, 1.7, 2.3, 3.0, 4.0, 5.0]
 LONG_POINTS = 5 * POINTS
 """The sweep the signals are sent to: longer than the last delay (its points are never all run)."""
