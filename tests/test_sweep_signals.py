@@ -40,9 +40,9 @@ def _finished(path):
         return len(read_sweep(path)) if path.stat().st_size else 0
 
 
-def _start(out, workers):
+def _start(out, workers, points=POINTS):
     """The sweep command, running, with at least one finished chunk in its file; its workers."""
-    process = subprocess.Popen(_command(out, workers), cwd=ROOT, stdout=subprocess.PIPE,
+    process = subprocess.Popen(_command(out, workers, points), cwd=ROOT, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + START_TIMEOUT_S
     while _finished(out / "baseline_sweep.csv") < 1:
@@ -96,8 +96,14 @@ def test_sigterm_and_ctrl_c_keep_the_finished_points_and_stop_the_workers(tmp_pa
     lock.release()
 
 
+#: the SIGKILL test's grid: its first chunk of 13 points (the default chunk for 2 workers) is in the
+#: file a fraction of a second after the pool starts, the kill follows at once, ~180 points (over a
+#: second on two workers) are left for the resume to run (600 left ~550, 4.5 s of it)
+KILLED_POINTS = 200
+
+
 def test_after_sigkill_the_workers_exit_and_the_same_command_resumes(tmp_path, leftovers):
-    process, children = _start(tmp_path, 2)
+    process, children = _start(tmp_path, 2, KILLED_POINTS)
     leftovers += children
     process.kill()  # SIGKILL: no handler runs, the workers are orphaned
     process.wait(timeout=30)
@@ -108,14 +114,15 @@ def test_after_sigkill_the_workers_exit_and_the_same_command_resumes(tmp_path, l
     process.communicate(timeout=30)  # close the pipes (the workers held them too)
     path = tmp_path / "baseline_sweep.csv"
     before = _finished(path)
-    assert 1 <= before < POINTS
-    p = subprocess.run(_command(tmp_path, 2), cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert 1 <= before < KILLED_POINTS
+    p = subprocess.run(_command(tmp_path, 2, KILLED_POINTS), cwd=ROOT, capture_output=True,
+                       text=True, timeout=600)
     assert p.returncode == 0, p.stderr
-    assert f"({before} already in the file), {POINTS - before} run" in p.stdout
+    assert f"({before} already in the file), {KILLED_POINTS - before} run" in p.stdout
     with open(path) as stream:  # every point exactly once in the file itself, not only in read_sweep
         points = sorted(int(line.split(",", 1)[0]) for line in stream
                         if not line.startswith(("#", "point")))
-    assert points == list(range(POINTS))
+    assert points == list(range(KILLED_POINTS))
     assert sorted(os.listdir(tmp_path)) == ["baseline_sweep.csv", "baseline_sweep.png"]
 
 
