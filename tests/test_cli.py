@@ -1,4 +1,6 @@
-"""The ``exu-bicycle`` command: outputs, summary lines and exit codes."""
+"""The ``exu-bicycle`` command: outputs, summary lines and exit codes; in this process (the ``cli``
+fixture: ``main``, its exit code and output) but for the console script, a closed pipe, a real
+Ctrl-C and an endless file, which need a process of their own."""
 import csv
 import pathlib
 import shutil
@@ -7,15 +9,14 @@ import sys
 
 import pytest
 
-from tests.conftest import BAD_SCENARIOS, CLI_CASES, ROOT, SCENARIOS
-from tests.conftest import run_command as run
+from tests.conftest import BAD_SCENARIOS, CLI_CASES, ROOT, SCENARIOS, run_command
 
 SHORT = ["--set", "simulation.end_time=2.5"]  # steer at 2.0 s; keeps the CLI tests quick
 
 
-def test_run_writes_csv_and_adams_file_per_scenario(tmp_path):
+def test_run_writes_csv_and_adams_file_per_scenario(tmp_path, cli):
     files = [SCENARIOS / "critical.toml", SCENARIOS / "under.toml"]
-    p = run("run", *files, "--out", tmp_path, *SHORT)
+    p = cli("run", *files, "--out", tmp_path, *SHORT)
     assert p.returncode == 0, p.stderr
     lines = p.stdout.strip().splitlines()
     assert [line.split(":")[0] for line in lines] == ["critical", "under"]
@@ -30,9 +31,9 @@ def test_run_writes_csv_and_adams_file_per_scenario(tmp_path):
     assert float(rows[-1]["time_s"]) == 2.5 and float(rows[-1]["steer_deg"]) == pytest.approx(5.0)
 
 
-def test_default_output_directory_is_output(tmp_path):
+def test_default_output_directory_is_output(tmp_path, cli):
     shutil.copy(SCENARIOS / "over.toml", tmp_path / "over.toml")
-    p = run("run", "over.toml", *SHORT, cwd=tmp_path)
+    p = cli("run", "over.toml", *SHORT, cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "output" / "over.csv").exists() and (tmp_path / "output" / "over.tab").exists()
 
@@ -57,19 +58,19 @@ def _assert_clean_failure(p, *named):
 
 
 @pytest.mark.parametrize("case", CLI_CASES)
-def test_bad_file_exits_2_and_writes_nothing(tmp_path, case):
+def test_bad_file_exits_2_and_writes_nothing(tmp_path, case, cli):
     text, key = BAD_SCENARIOS[case]
     bad = tmp_path / "bad.toml"
     bad.write_text(text)
     out = tmp_path / "out"
     # a good file before the bad one: nothing may be written for either
-    p = run("run", SCENARIOS / "critical.toml", bad, "--out", out)
+    p = cli("run", SCENARIOS / "critical.toml", bad, "--out", out)
     _assert_clean_failure(p, key, str(bad))
     assert not out.exists() or not any(out.iterdir())
 
 
-def test_missing_file_exits_2(tmp_path):
-    p = run("run", tmp_path / "missing.toml", "--out", tmp_path / "out")
+def test_missing_file_exits_2(tmp_path, cli):
+    p = cli("run", tmp_path / "missing.toml", "--out", tmp_path / "out")
     _assert_clean_failure(p, "missing.toml")
 
 
@@ -77,30 +78,30 @@ def test_missing_file_exits_2(tmp_path):
     ("steer.angle_dg=0.5", "steer.angle_dg"), ("vehicle.mass=heavy", "vehicle.mass"),
     ("speed.mode=cruise", "speed.mode"), ("steer", "steer"),
 ])
-def test_bad_set_exits_2(tmp_path, override, named):
-    p = run("run", SCENARIOS / "critical.toml", "--set", override, "--out", tmp_path / "out")
+def test_bad_set_exits_2(tmp_path, override, named, cli):
+    p = cli("run", SCENARIOS / "critical.toml", "--set", override, "--out", tmp_path / "out")
     _assert_clean_failure(p, named)
     assert not (tmp_path / "out").exists()
 
 
-def test_existing_results_survive_a_bad_run(tmp_path):
-    p = run("run", SCENARIOS / "critical.toml", "--out", tmp_path, *SHORT)
+def test_existing_results_survive_a_bad_run(tmp_path, cli):
+    p = cli("run", SCENARIOS / "critical.toml", "--out", tmp_path, *SHORT)
     assert p.returncode == 0
     before = (tmp_path / "critical.csv").read_bytes()
-    p = run("run", SCENARIOS / "critical.toml", "--out", tmp_path, "--set", "vehicle.mass=-1")
+    p = cli("run", SCENARIOS / "critical.toml", "--out", tmp_path, "--set", "vehicle.mass=-1")
     assert p.returncode == 2
     assert (tmp_path / "critical.csv").read_bytes() == before
 
 
-def test_no_command_is_a_usage_error():
-    p = run()
+def test_no_command_is_a_usage_error(cli):
+    p = cli()
     assert p.returncode == 2 and "usage" in p.stderr
 
 
 # --- a spun run's summary -------------------------------------------------------------------------
 
-def test_spun_run_summary_has_no_steady_numbers(tmp_path):
-    p = run("run", SCENARIOS / "tyre_mf.toml", "--out", tmp_path)
+def test_spun_run_summary_has_no_steady_numbers(tmp_path, cli):
+    p = cli("run", SCENARIOS / "tyre_mf.toml", "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     (line,) = p.stdout.strip().splitlines()
     assert line.startswith("tyre_mf: no steady yaw rate or peak (spun out), final speed ")
@@ -120,9 +121,9 @@ def _one_line_error(p, code, *named):
     return message[0]
 
 
-def test_run_with_an_output_in_the_way_writes_neither_file(tmp_path):
+def test_run_with_an_output_in_the_way_writes_neither_file(tmp_path, cli):
     (tmp_path / "critical.tab").mkdir()
-    p = run("run", SCENARIOS / "critical.toml", "--out", tmp_path, *SHORT)
+    p = cli("run", SCENARIOS / "critical.toml", "--out", tmp_path, *SHORT)
     _one_line_error(p, 2, f"cannot write {tmp_path / 'critical.tab'}: Is a directory")
     assert sorted(x.name for x in tmp_path.iterdir()) == ["critical.tab"]
     assert not any((tmp_path / "critical.tab").iterdir())
@@ -145,22 +146,23 @@ def test_run_that_cannot_write_leaves_the_old_pair(tmp_path, disk_full_at_tab, c
 
 @pytest.mark.skipif(not pathlib.Path("/dev/zero").exists(), reason="no /dev/zero (Windows)")
 def test_endless_scenario_file_exits_2(tmp_path):
-    p = run("run", "/dev/zero", "--out", tmp_path / "out")  # a device: refused before reading
+    # in a process of its own: a reading of /dev/zero would never end (the timeout ends it)
+    p = run_command("run", "/dev/zero", "--out", tmp_path / "out")  # a device: refused before reading
     _one_line_error(p, 2, "/dev/zero", "is a character device, not a regular file")
     assert not (tmp_path / "out").exists()
 
 
-def test_large_scenario_file_exits_2(tmp_path):
+def test_large_scenario_file_exits_2(tmp_path, cli):
     big = tmp_path / "big.toml"
     big.write_bytes(b"#" * (2 * 1024 * 1024) + b"\n")
-    p = run("run", big, "--out", tmp_path / "out")
+    p = cli("run", big, "--out", tmp_path / "out")
     _one_line_error(p, 2, str(big), "larger than 1 MiB")
 
 
-def test_bom_file_and_digit_name_run(tmp_path):
+def test_bom_file_and_digit_name_run(tmp_path, cli):
     scenario = tmp_path / "2025_test.toml"
     scenario.write_bytes("\ufeff[steer]\nangle_deg = 1.0\n".encode("utf-8"))
-    p = run("run", scenario, "--out", tmp_path / "out", *SHORT)
+    p = cli("run", scenario, "--out", tmp_path / "out", *SHORT)
     assert p.returncode == 0, p.stderr
     assert p.stdout.startswith("2025_test: ")
     assert sorted(x.name for x in (tmp_path / "out").iterdir()) == ["2025_test.csv", "2025_test.tab"]
