@@ -14,7 +14,6 @@ from exu_bicycle.mathops import MATH, NUMPY
 from exu_bicycle.parameters import Vehicle, scenario_from_mapping
 from exu_bicycle.physics import force_distribution, load_transfer
 from exu_bicycle.physics.tyres import axle_load
-from tests.conftest import run_command
 
 G = 9.81
 #: the stated car: the study's hatchback (m 906 kg, l 2.54 m, a 1.22 m) with h 0.5 m, tracks
@@ -141,10 +140,10 @@ def test_bad_values_name_the_key(case):
     assert key in str(caught.value) and "\n" not in str(caught.value)
 
 
-def test_a_bad_value_exits_2_on_one_line(tmp_path):
+def test_a_bad_value_exits_2_on_one_line(tmp_path, cli):
     bad = tmp_path / "bad.toml"
     bad.write_text("[vehicle]\ncog_height = 0.4\nroll_centre_height_front = 0.6\n")
-    process = run_command("run", bad, "--out", tmp_path / "out")
+    process = cli("run", bad, "--out", tmp_path / "out")
     assert process.returncode == 2
     lines = process.stderr.strip().splitlines()
     assert len(lines) == 1 and "vehicle.roll_centre_height_front = 0.6" in lines[0]

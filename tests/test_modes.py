@@ -263,8 +263,8 @@ def test_steady_turn_figure_axes():
                                     ["--vary", "speed.initial=-5,10"],
                                     ["--steady-steer", "abc"], ["--steady-steer", "0,1"],
                                     ["--settle-time", "3"]])
-def test_bad_options_are_one_line_exit_2_nothing_written(tmp_path, option):
-    p = run("modes", SCENARIOS / "over.toml", "--out", tmp_path / "out", *option)
+def test_bad_options_are_one_line_exit_2_nothing_written(tmp_path, option, cli):
+    p = cli("modes", SCENARIOS / "over.toml", "--out", tmp_path / "out", *option)
     assert p.returncode == 2, p.stderr
     assert len(p.stderr.strip().splitlines()) == 1 and "Traceback" not in p.stderr
     assert option[0] in p.stderr or "speed.initial" in p.stderr

@@ -9,7 +9,7 @@ from exu_bicycle import load_scenario
 from exu_bicycle.cli import main
 from tests.conftest import SCENARIOS
 from tests.references.bicycle_ode import axle_force
-from tests.test_cli import _assert_clean_failure, run
+from tests.test_cli import _assert_clean_failure
 
 CURVE_COLUMNS = ["slip_angle_deg", "linear_front_N", "linear_rear_N", "report_front_N",
                  "report_rear_N", "magic_formula_front_N", "magic_formula_rear_N"]
@@ -23,8 +23,8 @@ def _read(path):
     return meta, rows
 
 
-def test_tyre_curve_writes_csv_and_png(tmp_path):
-    p = run("tyre-curve", SCENARIOS / "tyre_mf.toml", "--out", tmp_path)
+def test_tyre_curve_writes_csv_and_png(tmp_path, cli):
+    p = cli("tyre-curve", SCENARIOS / "tyre_mf.toml", "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     assert p.stdout.startswith("tyre_mf: tyre model magic_formula")
     assert sorted(x.name for x in tmp_path.iterdir()) == [
@@ -45,12 +45,12 @@ def test_tyre_curve_writes_csv_and_png(tmp_path):
             np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-9)
 
 
-def test_tyre_curve_bad_input_exits_2_and_writes_nothing(tmp_path):
-    p = run("tyre-curve", SCENARIOS / "tyre.toml", "--out", tmp_path / "out",
+def test_tyre_curve_bad_input_exits_2_and_writes_nothing(tmp_path, cli):
+    p = cli("tyre-curve", SCENARIOS / "tyre.toml", "--out", tmp_path / "out",
             "--set", "tyres.shape_factor=0.5")
     _assert_clean_failure(p, "tyres.shape_factor", "0.5")
     assert not (tmp_path / "out").exists()
-    p = run("tyre-curve", SCENARIOS / "tyre.toml", SCENARIOS / "under.toml")
+    p = cli("tyre-curve", SCENARIOS / "tyre.toml", SCENARIOS / "under.toml")
     assert p.returncode == 2 and "unrecognized arguments" in p.stderr
 
 
@@ -82,8 +82,8 @@ def test_tyre_curve_figure_shows_the_scenario_model_bold(stem):
     assert f"{scenario.tyres.model} (scenario)" in legend and len(legend) == 3
 
 
-def test_run_reports_a_spin_and_exits_0(tmp_path):
-    p = run("run", SCENARIOS / "tyre_mf.toml", SCENARIOS / "under.toml", "--out", tmp_path)
+def test_run_reports_a_spin_and_exits_0(tmp_path, cli):
+    p = cli("run", SCENARIOS / "tyre_mf.toml", SCENARIOS / "under.toml", "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     spun, stable = p.stdout.strip().splitlines()
     assert spun.startswith("tyre_mf:") and "SPUN OUT at 5.02 s (|sideslip| > 30 deg)" in spun
