@@ -154,11 +154,10 @@ def test_bad_inputs_exit_2_with_one_line_and_write_nothing(short_run, tmp_path, 
     assert not target.exists() or not any(target.iterdir())
 
 
-def test_animate_runs_a_scenario_first(tmp_path):
+def test_animate_runs_a_scenario_first(tmp_path, cli):
     args = ["animate", str(SCENARIOS / "critical.toml"), "--out", str(tmp_path), *SHORT_ARGS,
             "--fps", "10", "--speed-up", "3"]
-    p = subprocess.run([sys.executable, "-m", "exu_bicycle", *args], cwd=ROOT, capture_output=True,
-                       text=True, timeout=300)
+    p = cli(*args)
     assert p.returncode == 0, p.stderr
     assert Image.open(tmp_path / "critical.gif").n_frames == 11  # floor(3 x 10 / 3) + 1
     if shutil.which("ffmpeg"):

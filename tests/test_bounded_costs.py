@@ -189,15 +189,15 @@ def test_modes_vary_shows_progress_on_a_terminal(tmp_path):
 SHORT = ["--set", "simulation.end_time=3"]
 
 
-def test_exudyn_solution_shows_progress_and_solves_the_same(tmp_path):
+def test_exudyn_solution_shows_progress_and_solves_the_same(tmp_path, cli):
     """The bar's pre-step function only reads the time: the file is the one written without
-    it (every row equal)."""
-    from tests.conftest import SCENARIOS, run_command
+    it (every row equal; that run in this process)."""
+    from tests.conftest import SCENARIOS
     args = ["run", SCENARIOS / "critical.toml", "--set", "simulation.end_time=3",
             "--exudyn-solution"]
     code, _, shown = _on_a_terminal(tmp_path, *args, "--out", tmp_path / "tty")
     assert code == 0 and "Exudyn solution file): 100%" in shown, shown
-    assert run_command(*args, "--out", tmp_path / "plain").returncode == 0
+    assert cli(*args, "--out", tmp_path / "plain").returncode == 0
     rows = [[line for line in (tmp_path / d / "critical_exudyn_solution.txt").read_text().splitlines()
              if not line.startswith("#")] for d in ("tty", "plain")]
     assert len(rows[0]) == 301 and rows[0] == rows[1]
