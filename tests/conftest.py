@@ -25,6 +25,19 @@ def run_command(*args, cwd=ROOT, timeout=300):
                           capture_output=True, text=True, timeout=timeout)
 
 
+def main_in_process(*args):
+    """The command in this process for a fixture wider than a test (no ``capfd``): ``main(ARGS)``
+    returned as :func:`run_command` returns it, its output as Python printed it (Exudyn's own,
+    at the file descriptor, goes to the test's capture)."""
+    from exu_bicycle.cli import main
+    argv = [str(a) for a in args]
+    stdout, stderr = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+        code = main(argv)
+    return subprocess.CompletedProcess(["exu-bicycle", *argv], code, stdout.getvalue(),
+                                       stderr.getvalue())
+
+
 @pytest.fixture
 def cli(capfd):
     """The command in this process: ``cli(*ARGS, cwd=ROOT)`` is ``main(ARGS)`` run in ``cwd``,
@@ -95,16 +108,10 @@ def study_report(tmp_path_factory):
     ``subprocess.CompletedProcess``, its output directory). The one report whose animations are
     drawn; the tests that read its files share it. The command runs in this process (``main``,
     as :func:`cli`; ~28 s of CPU): what is tested is the report, not the interpreter's start."""
-    from exu_bicycle.cli import main
     out = tmp_path_factory.mktemp("study_report")
     cars = [SCENARIOS / f"{name}.toml" for name in ("critical", "under", "over")]
-    argv = ["report", *map(str, cars), "--sweep", str(SCENARIOS / "sweeps" / "cog.toml"),
-            "--out", str(out)]
-    stdout, stderr = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
-        code = main(argv)
-    return subprocess.CompletedProcess(["exu-bicycle", *argv], code, stdout.getvalue(),
-                                       stderr.getvalue()), out
+    return main_in_process("report", *cars, "--sweep", SCENARIOS / "sweeps" / "cog.toml",
+                           "--out", out), out
 
 
 @pytest.fixture

@@ -11,9 +11,8 @@ import exu_bicycle
 from exu_bicycle.analysis.modes import pair_frequency_damping, pair_modes
 from exu_bicycle.linearisation import steady_turn, straight_running
 from exu_bicycle.theory.bicycle import characteristic_speed, yaw_equation
-from tests.conftest import SCENARIOS
+from tests.conftest import SCENARIOS, main_in_process
 from tests.conftest import csv_rows as _rows
-from tests.conftest import run_command as run
 from tests.references import steady_turn as reference
 
 #: (CoG to front axle a [m], speed [m/s]) not used by any scenario file: complex pairs
@@ -199,8 +198,9 @@ def test_the_ground_frame_is_wrong_about_a_turn(turns):
 @pytest.fixture(scope="module")
 def command_out(tmp_path_factory):
     out = tmp_path_factory.mktemp("modes")
-    p = run("modes", SCENARIOS / "over.toml", "--out", out, "--set", "speed.mode=constant",
-            "--vary", "speed.initial=36:46:6", "--steady-steer", "0.1,0.2")
+    p = main_in_process("modes", SCENARIOS / "over.toml", "--out", out, "--set",
+                        "speed.mode=constant", "--vary", "speed.initial=36:46:6",
+                        "--steady-steer", "0.1,0.2")
     assert p.returncode == 0, p.stderr
     return out, p
 
