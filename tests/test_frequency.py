@@ -131,6 +131,11 @@ def test_characteristic_values_of_a_gain_that_only_falls():
 
 # --- multibody against theory ----------------------------------------------------------------
 
+#: the tests of the module's stepped-sine and chirp studies run on one pytest-xdist worker, which
+#: computes each study once (make test: --dist loadgroup; spread over both, each computed both)
+STUDIES = pytest.mark.xdist_group("frequency_studies")
+
+
 @pytest.fixture(scope="module")
 def stepped():
     """Stepped sine at 0.05°, constant speed, 0.1-3 Hz, the three cars (15 runs of 41 s)."""
@@ -148,6 +153,7 @@ def _errors(study, mask=None):
     return out
 
 
+@STUDIES
 @pytest.mark.parametrize("name", CARS)
 def test_stepped_sine_is_the_theory_within_1_percent_and_1_degree(stepped, name):
     """Measured: gain within 0.44 %, phase within 0.22° (β, a_y at 3 Hz; the solver's 0.01 s step:
@@ -165,6 +171,7 @@ def chirps():
     return {name: run_frequency(chirp_scenario(_car(name)), "chirp") for name in CARS}
 
 
+@STUDIES
 @pytest.mark.parametrize("name", CARS)
 def test_chirp_is_the_theory_within_3_percent_where_coherent(chirps, name):
     """The documented chirp (CHIRP_SETTINGS: 0.05°, log 0.05-5 Hz over 80 s; CHIRP: Hann thirds,
@@ -195,6 +202,7 @@ def test_pulse_is_the_theory_within_3_percent_where_coherent(name):
         assert phase < 3.0, (q, phase)
 
 
+@STUDIES
 def test_multibody_characteristic_values_near_the_theory(stepped, chirps):
     """Phase lags at 1 Hz (a grid point of the stepped sine): within 0.3° of the theory
     (measured 0.02°). From the chirps, with the multibody steady gain from its step run: the
@@ -219,6 +227,7 @@ def test_multibody_characteristic_values_near_the_theory(stepped, chirps):
 
 # --- the Bode figure -------------------------------------------------------------------------
 
+@STUDIES
 def test_bode_figure_axes(chirps, tmp_path):
     from exu_bicycle.plotting import save
     from exu_bicycle.plotting.frequency import bode_figure
@@ -313,6 +322,7 @@ def test_sweep_rows_carry_the_frequency_values():
     assert "theory_yaw_rate_bandwidth_hz" in names and "yaw_rate_bandwidth_hz" not in names
 
 
+@STUDIES
 def test_report_frequency_section(chirps):
     from exu_bicycle.study.report_frequency import frequency_section
     lines = frequency_section(list(chirps.values()))
