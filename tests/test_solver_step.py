@@ -100,21 +100,32 @@ def test_sensors_write_every_output_step_at_the_samples(output_step, max_solver_
     np.testing.assert_allclose(histories["time"], np.arange(count) * output_step, rtol=0, atol=1e-12)
 
 
-def test_long_run_rows_stay_on_the_grid():
+@pytest.fixture(scope="module")
+def long_run():
+    """600 s at a 1 s output step (the fixed schedule's 0.01 s steps): (scenario, its model,
+    simulate()'s Result of it), solved once for the two tests of a long run; the model's
+    sensors hold the rows of that solve."""
+    scenario = exu_bicycle.Scenario().updated({**FIXED, "simulation.end_time": 600.0,
+                                               "simulation.output_step": 1.0})
+    model = exudyn_model.build_model(scenario)
+    return scenario, model, exu_bicycle.simulate(scenario, model)
+
+
+@pytest.mark.xdist_group("long_run")  # its module fixture computed once
+def test_long_run_rows_stay_on_the_grid(long_run):
     # Exudyn's clock is the running sum of the steps and drifts past its 1e-10 s write
     # tolerance after ~270 s at h = 0.01 s: a write period of exactly output_step then puts
     # each row one solver step late (measured from 270.01 s on). The period used
     # (model.settings.sensor_write_period) keeps every row on its sample, with no second solve.
-    scenario = exu_bicycle.Scenario().updated({**FIXED, "simulation.end_time": 600.0,
-                                               "simulation.output_step": 1.0})
-    model = exudyn_model.build_model(scenario)
-    histories, info = exudyn_model.solve(model)
-    rows = simulate_module.grid_rows(scenario, histories["time"])
+    scenario, model, result = long_run
+    assert result.info["sensor_rows"] == "every output step"  # one solve, rows on the grid
+    times = np.asarray(model.mbs.GetSensorStoredData(model.sensors["body_position"]))[:, 0]
+    rows = simulate_module.grid_rows(scenario, times)
     assert rows is not None and len(rows) == 601
     # each sample's row is the clock's own drift (~1e-8 s) off it, not a solver step; the
     # clock reaching 600 s 4e-10 s short adds one more step and row at the end time
-    assert np.abs(histories["time"][rows] - np.arange(601)).max() < 1e-6
-    assert len(histories["time"]) <= 602
+    assert np.abs(times[rows] - np.arange(601)).max() < 1e-6
+    assert len(times) <= 602
     # the naive period misses samples: those rows are a solver step late
     model.settings.solution.sensors.writePeriod = 1.0
     model.mbs.SolveDynamic(model.settings)
@@ -123,12 +134,11 @@ def test_long_run_rows_stay_on_the_grid():
     assert simulate_module.grid_rows(scenario, naive) is None
 
 
-def test_rows_that_miss_the_grid_are_solved_again_every_solver_step(monkeypatch):
+@pytest.mark.xdist_group("long_run")  # its module fixture computed once
+def test_rows_that_miss_the_grid_are_solved_again_every_solver_step(long_run, monkeypatch):
     # a write period of exactly output_step (the naive choice) misses samples in a long run;
     # simulate() notices, solves again writing every solver step and gets the same answer
-    scenario = exu_bicycle.Scenario().updated({**FIXED, "simulation.end_time": 600.0,
-                                               "simulation.output_step": 1.0})
-    good = exu_bicycle.simulate(scenario)
+    scenario, _, good = long_run
     monkeypatch.setattr(fixed, "sensor_write_period", lambda simulation: simulation.output_step)
     again = exu_bicycle.simulate(scenario)
     assert (good.info["sensor_rows"], again.info["sensor_rows"]) == ("every output step", "every solver step")
