@@ -166,6 +166,10 @@ def test_a_signal_that_comes_back_from_exudyn_as_another_error_still_stops_the_s
 #: from when the process catches SIGTERM (which Python itself never does).
 DELAYS_S = [0.0, 0.02, 0.1, 0.25, 0.5, 0.8, 1.2, 1.7, 2.3, 3.0, 4.0, 5.0]
 LONG_POINTS = 5 * POINTS
+NICE = 10
+"""The signalled sweeps' niceness: a nice-0 process on the same core gets ~90 % of it, yet not the
+lowest (19: 1.5 %), so that on a machine loaded by other jobs a sweep still starts and stops
+within START_TIMEOUT_S and STOP_TIMEOUT_S."""
 """The sweep the signals are sent to: longer than the last delay (its points are never all run)."""
 
 
@@ -202,7 +206,7 @@ def test_the_program_catches_signals_before_its_heavy_imports():
 
 
 def _signal_once(number: int, delay: float, out) -> tuple:
-    """Start the long sweep (at the lowest priority), send signal ``number % 2`` (SIGINT,
+    """Start the long sweep (at niceness NICE), send signal ``number % 2`` (SIGINT,
     SIGTERM) ``delay`` s after the process catches SIGTERM: (s sent after that, the signal's
     name, exit code, stderr lines, the workers seen still running, the files left in ``out``)."""
     sig = (signal.SIGINT, signal.SIGTERM)[number % 2]
@@ -210,10 +214,10 @@ def _signal_once(number: int, delay: float, out) -> tuple:
     process = subprocess.Popen(_command(out, 2, LONG_POINTS), cwd=ROOT, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
     try:
-        # at the lowest priority (its pool inherits it): the waiting is the test's, and its two
-        # workers, busy until the signal, get only the CPU the other tests leave
+        # at a lower priority (its pool inherits it): the waiting is the test's, and its two
+        # workers, busy until the signal, leave the CPU to the other tests
         with contextlib.suppress(ProcessLookupError):
-            os.setpriority(os.PRIO_PROCESS, process.pid, 19)
+            os.setpriority(os.PRIO_PROCESS, process.pid, NICE)
         deadline = time.monotonic() + START_TIMEOUT_S
         while not _catches_sigterm(process.pid):
             assert time.monotonic() < deadline and process.poll() is None
