@@ -11,7 +11,7 @@ import pytest
 
 from exu_bicycle.sweeps import executors
 from exu_bicycle.sweeps.executors import MAX_WORKERS_PER_CORE, open_engine
-from tests.conftest import SCENARIOS, run_command
+from tests.conftest import SCENARIOS
 
 
 class _Recorder:
@@ -80,10 +80,9 @@ def test_a_process_forked_while_a_pool_is_open_has_the_worker_signal_actions(rec
     assert os.waitstatus_to_exitcode(status) == 0
 
 
-def test_sweep_starts_no_more_workers_than_points(tmp_path):
-    p = run_command("sweep", SCENARIOS / "baseline.toml", "--vary", "vehicle.mass=800,900",
-                    "--workers", "4", "--set", "simulation.end_time=2.5", "--quiet",
-                    "--out", tmp_path, timeout=300)
+def test_sweep_starts_no_more_workers_than_points(tmp_path, cli):
+    p = cli("sweep", SCENARIOS / "baseline.toml", "--vary", "vehicle.mass=800,900",
+            "--workers", "4", "--set", "simulation.end_time=2.5", "--quiet", "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     assert "run on local: 2 worker processes" in p.stdout, p.stdout
 
