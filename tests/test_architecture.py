@@ -8,6 +8,7 @@ function is still a cycle), except type-only imports under ``if TYPE_CHECKING:``
 list of facades in :data:`FACADES`, each with its reason.
 """
 import ast
+import functools
 import json
 import pathlib
 import subprocess
@@ -116,10 +117,16 @@ def _python_files():
     return sorted(PACKAGE.rglob("*.py"))
 
 
+@functools.cache
+def _tree(path: pathlib.Path) -> ast.Module:
+    """The module's syntax tree, parsed once for the checks that walk every module (read only)."""
+    return ast.parse(path.read_text(encoding="utf-8"))
+
+
 def test_no_library_module_sets_a_matplotlib_backend():
     offenders = []
     for path in _python_files():
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        for node in ast.walk(_tree(path)):
             if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
                     and node.func.attr in ("use", "switch_backend")):
                 offenders.append(f"{path.relative_to(ROOT)}:{node.lineno}")
@@ -183,7 +190,7 @@ def _package_imports(path: pathlib.Path, inside_functions: bool = True,
                     found.append((node.lineno, module))
                 found.extend((node.lineno, sub) for sub in submodules)
             visit(ast.iter_child_nodes(node))
-    visit(ast.parse(path.read_text(encoding="utf-8") if source is None else source).body)
+    visit((_tree(path) if source is None else ast.parse(source)).body)
     return [(line, module) for line, module in found
             if module == "exu_bicycle" or module.startswith("exu_bicycle.")]
 
@@ -237,7 +244,7 @@ def test_every_module_is_in_a_part():
 def _shape_tests(path: pathlib.Path) -> list[int]:
     """Lines of ``path`` that compare a manoeuvre's shape word: ``x.SHAPE`` or ``x.shape``, or a
     name assigned from one, on a side of ``==``, ``!=``, ``in``, ``not in``."""
-    tree = ast.parse(path.read_text(encoding="utf-8"))
+    tree = _tree(path)
 
     def is_shape(node) -> bool:
         return isinstance(node, ast.Attribute) and node.attr in ("SHAPE", "shape")
@@ -279,7 +286,7 @@ def test_no_function_of_the_model_or_the_schedule_is_over_60_lines():
     paths = sorted((PACKAGE / "model").glob("*.py")) + [PACKAGE / "schedule.py"]
     long = []
     for path in paths:
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        for node in ast.walk(_tree(path)):
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
                 length = node.end_lineno - node.lineno + 1
                 if length > MAX_SOLVER_FUNCTION_LINES:
@@ -295,7 +302,7 @@ three-block model, its tyre lag rotors (called by the builder) and the one-body 
 def test_only_the_build_modules_create_exudyn_items():
     creators = set()
     for path in _python_files():
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        for node in ast.walk(_tree(path)):
             if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
                     and node.func.attr in ("AddObject", "AddNode", "AddMarker", "AddLoad",
                                            "AddSensor", "CreateRigidBody", "CreateGround")):
