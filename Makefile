@@ -14,6 +14,10 @@ $(VENV)/.installed: $(BIN)/python setup.cfg pyproject.toml
 	@# byte-compile the package: an editable install under PYTHONDONTWRITEBYTECODE (set on
 	@# this machine) would otherwise compile its 13 000 lines again at every start
 	$(BIN)/python -m compileall -q exu_bicycle
+	@# and the test modules as pytest rewrites their asserts: it reads its cached rewrite under
+	@# PYTHONDONTWRITEBYTECODE but writes none, so each test worker rewrote all of them at
+	@# every run (~2.5 s of its collection); a test module edited since is rewritten as before
+	-PYTHONDONTWRITEBYTECODE= $(BIN)/python -m pytest --collect-only -q -p no:cacheprovider > /dev/null
 	touch $@
 
 STUDY := scenarios/critical.toml scenarios/under.toml scenarios/over.toml
