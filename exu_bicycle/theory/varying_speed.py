@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..mathops import MATH
 from ..parameters import Scenario
 from ..physics.speed_control import longitudinal_force, traction_limit
 from ..result import Result
@@ -49,7 +50,9 @@ def _derivatives(scenario: Scenario, stiffness: tuple[float, float], limit: floa
         front = -cf * ((v + a * r) / u - delta)
         rear = -cr * (v - b * r) / u
         pull = front * delta
-        fx = float(longitudinal_force(speed, m, u, v, r, pull, force_limit=limit, t=t))
+        # on floats (MATH: numpy on a scalar costs ~20x), the same numbers: the speed modes of
+        # these manoeuvres (brake, lift_off) take only minimum, maximum, where and abs
+        fx = float(longitudinal_force(speed, m, u, v, r, pull, MATH, force_limit=limit, t=t))
         return np.array([(front + rear) / m - u * r, (a * front - b * rear) / iz,
                          (fx - pull) / m + r * v]), front, rear
     return rates
