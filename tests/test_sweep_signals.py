@@ -1,6 +1,7 @@
 """A sweep stopped by a real signal: SIGTERM (kill, timeout, Slurm's scancel) and Ctrl-C keep
 the finished points and stop the workers; after SIGKILL of the sweep process its workers
 exit by themselves and the same command resumes. Nothing but the results is left in --out."""
+import contextlib
 import os
 import signal
 import subprocess
@@ -39,9 +40,9 @@ def _finished(path):
         return len(read_sweep(path)) if path.stat().st_size else 0
 
 
-def _start(out, workers):
+def _start(out, workers, points=POINTS):
     """The sweep command, running, with at least one finished chunk in its file; its workers."""
-    process = subprocess.Popen(_command(out, workers), cwd=ROOT, stdout=subprocess.PIPE,
+    process = subprocess.Popen(_command(out, workers, points), cwd=ROOT, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + START_TIMEOUT_S
     while _finished(out / "baseline_sweep.csv") < 1:
@@ -95,8 +96,14 @@ def test_sigterm_and_ctrl_c_keep_the_finished_points_and_stop_the_workers(tmp_pa
     lock.release()
 
 
+#: the SIGKILL test's grid: its first chunk of 13 points (the default chunk for 2 workers) is in the
+#: file a fraction of a second after the pool starts, the kill follows at once, ~180 points (over a
+#: second on two workers) are left for the resume to run (600 left ~550, 4.5 s of it)
+KILLED_POINTS = 200
+
+
 def test_after_sigkill_the_workers_exit_and_the_same_command_resumes(tmp_path, leftovers):
-    process, children = _start(tmp_path, 2)
+    process, children = _start(tmp_path, 2, KILLED_POINTS)
     leftovers += children
     process.kill()  # SIGKILL: no handler runs, the workers are orphaned
     process.wait(timeout=30)
@@ -107,14 +114,15 @@ def test_after_sigkill_the_workers_exit_and_the_same_command_resumes(tmp_path, l
     process.communicate(timeout=30)  # close the pipes (the workers held them too)
     path = tmp_path / "baseline_sweep.csv"
     before = _finished(path)
-    assert 1 <= before < POINTS
-    p = subprocess.run(_command(tmp_path, 2), cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert 1 <= before < KILLED_POINTS
+    p = subprocess.run(_command(tmp_path, 2, KILLED_POINTS), cwd=ROOT, capture_output=True,
+                       text=True, timeout=600)
     assert p.returncode == 0, p.stderr
-    assert f"({before} already in the file), {POINTS - before} run" in p.stdout
+    assert f"({before} already in the file), {KILLED_POINTS - before} run" in p.stdout
     with open(path) as stream:  # every point exactly once in the file itself, not only in read_sweep
         points = sorted(int(line.split(",", 1)[0]) for line in stream
                         if not line.startswith(("#", "point")))
-    assert points == list(range(POINTS))
+    assert points == list(range(KILLED_POINTS))
     assert sorted(os.listdir(tmp_path)) == ["baseline_sweep.csv", "baseline_sweep.png"]
 
 
@@ -151,12 +159,17 @@ def test_a_signal_that_comes_back_from_exudyn_as_another_error_still_stops_the_s
 
 #: when the signal is sent after the program's first line ran [s]: during the package's imports
 #: (~1-2 s), while the pool starts and while it runs; SIGINT and SIGTERM alternate. A dozen runs,
-#: ~19 s of waiting plus each stop, well under a minute in all. The interpreter's own start-up
-#: before that line (site-packages, the editable install's finder: 0.26-0.36 s measured, over
-#: 0.5 s under load) is no program's to handle, so each delay counts from when the process
-#: catches SIGTERM (which Python itself never does).
+#: ~19 s of waiting plus each stop, two at a time: ~10 s in all (measured, idle machine: imports
+#: to 0.8 s, the pool starting at 1.2 s, points kept from 1.7 s on, one at a time or two). The
+#: interpreter's own start-up before that line (site-packages, the editable install's finder:
+#: 0.26-0.36 s measured, over 0.5 s under load) is no program's to handle, so each delay counts
+#: from when the process catches SIGTERM (which Python itself never does).
 DELAYS_S = [0.0, 0.02, 0.1, 0.25, 0.5, 0.8, 1.2, 1.7, 2.3, 3.0, 4.0, 5.0]
 LONG_POINTS = 5 * POINTS
+NICE = 10
+"""The signalled sweeps' niceness: a nice-0 process on the same core gets ~90 % of it, yet not the
+lowest (19: 1.5 %), so that on a machine loaded by other jobs a sweep still starts and stops
+within START_TIMEOUT_S and STOP_TIMEOUT_S."""
 """The sweep the signals are sent to: longer than the last delay (its points are never all run)."""
 
 
@@ -192,18 +205,19 @@ def test_the_program_catches_signals_before_its_heavy_imports():
     assert p.stdout.split() == ["exit_at_once"]
 
 
-def test_a_signal_at_any_moment_gives_the_exit_code_and_one_line(tmp_path):
-    """A signal from the imports to the running pool: its code and one line. Before, one
-    during the imports printed a traceback (SIGINT) or ended the process without a word
-    (SIGTERM: -15), one while the interpreter shut down "Exception ignored in: <module
-    'threading'>"."""
-    outcomes = []
-    for number, delay in enumerate(DELAYS_S):
-        sig = (signal.SIGINT, signal.SIGTERM)[number % 2]
-        out = tmp_path / f"run{number}"
-        # still running at the last delay on an idle machine (600 points took under 4 s)
-        process = subprocess.Popen(_command(out, 2, LONG_POINTS), cwd=ROOT, stdout=subprocess.PIPE,
-                                   stderr=subprocess.PIPE, text=True)
+def _signal_once(number: int, delay: float, out) -> tuple:
+    """Start the long sweep (at niceness NICE), send signal ``number % 2`` (SIGINT,
+    SIGTERM) ``delay`` s after the process catches SIGTERM: (s sent after that, the signal's
+    name, exit code, stderr lines, the workers seen still running, the files left in ``out``)."""
+    sig = (signal.SIGINT, signal.SIGTERM)[number % 2]
+    # still running at the last delay on an idle machine (600 points took under 4 s)
+    process = subprocess.Popen(_command(out, 2, LONG_POINTS), cwd=ROOT, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    try:
+        # at a lower priority (its pool inherits it): the waiting is the test's, and its two
+        # workers, busy until the signal, leave the CPU to the other tests
+        with contextlib.suppress(ProcessLookupError):
+            os.setpriority(os.PRIO_PROCESS, process.pid, NICE)
         deadline = time.monotonic() + START_TIMEOUT_S
         while not _catches_sigterm(process.pid):
             assert time.monotonic() < deadline and process.poll() is None
@@ -217,18 +231,45 @@ def test_a_signal_at_any_moment_gives_the_exit_code_and_one_line(tmp_path):
             pass
         sent = time.monotonic() - started
         process.send_signal(sig)
-        try:
-            _, err = process.communicate(timeout=STOP_TIMEOUT_S)
-        finally:
-            if process.poll() is None:
-                process.kill()
-        word = "interrupted" if sig == signal.SIGINT else "terminated (SIGTERM)"
-        lines = err.splitlines()
-        outcomes.append((round(sent, 3), sig.name, process.returncode, lines))
-        assert process.returncode == (130 if sig == signal.SIGINT else 143), outcomes[-1]
-        assert len(lines) == 1 and lines[0].startswith(f"exu-bicycle: {word}"), outcomes[-1]
-        assert [w.pid for w in workers if not _gone(w)] == [], outcomes[-1]
-        assert not out.exists() or set(os.listdir(out)) <= {"baseline_sweep.csv"}, outcomes[-1]
+        _, err = process.communicate(timeout=STOP_TIMEOUT_S)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+    left = set(os.listdir(out)) if out.exists() else set()
+    return (round(sent, 3), sig.name, process.returncode, err.splitlines(),
+            [w.pid for w in workers if not _gone(w)], left)
+
+
+def _streams(delays, count: int) -> list[list[int]]:
+    """The indices of ``delays`` in ``count`` lists of nearly equal total delay (the longest
+    first, each to the list with the least so far)."""
+    streams = [[] for _ in range(count)]
+    for index in sorted(range(len(delays)), key=lambda k: -delays[k]):
+        min(streams, key=lambda stream: sum(delays[k] for k in stream)).append(index)
+    return streams
+
+
+def test_a_signal_at_any_moment_gives_the_exit_code_and_one_line(tmp_path):
+    """A signal from the imports to the running pool: its code and one line. Before, one
+    during the imports printed a traceback (SIGINT) or ended the process without a word
+    (SIGTERM: -15), one while the interpreter shut down "Exception ignored in: <module
+    'threading'>". The dozen runs go two at a time (two streams of ~9.5 s of delays, the runs
+    of each one after the other): half the test's time."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def stream(indices):
+        return [(k, _signal_once(k, DELAYS_S[k], tmp_path / f"run{k}")) for k in indices]
+    with ThreadPoolExecutor(2) as pool:
+        runs = [run for done in pool.map(stream, _streams(DELAYS_S, 2)) for run in done]
+    assert sorted(k for k, _ in runs) == list(range(len(DELAYS_S)))
+    for _, (sent, name, code, lines, alive, left) in sorted(runs):
+        outcome = (sent, name, code, lines)
+        word = "interrupted" if name == "SIGINT" else "terminated (SIGTERM)"
+        assert code == (130 if name == "SIGINT" else 143), outcome
+        assert len(lines) == 1 and lines[0].startswith(f"exu-bicycle: {word}"), outcome
+        assert alive == [], outcome
+        assert left <= {"baseline_sweep.csv"}, outcome
 
 
 def test_a_second_signal_during_the_stop_is_noted_not_raised_into_it():
