@@ -142,7 +142,7 @@ def _sedan_fit(path, keys: dict, largest_ay: float):
 
 def test_a_tir_car_at_small_lateral_acceleration_gives_its_axle_stiffness(tmp_path):
     """The richer log: the multibody sedan on its PAC2002 .tir tyres (nonlinear, load-dependent
-    K_y; no load transfer, which the model does not have yet), 0.5 deg sine at 100 km/h
+    K_y; no load transfer: the CoG height at 0), 0.5 deg sine at 100 km/h
     (|a_y| < 1.6 m/s^2, 0.16 g), fitted with the linear theory. The fitted axle stiffnesses are the
     file's slope at the static axle load, within 2 % (the secant at |alpha| < 0.3 deg)."""
     from exu_bicycle.physics.tyres import slope_at_zero
