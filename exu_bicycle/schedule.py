@@ -37,7 +37,8 @@ The rules (every step is also at most ``simulation.max_solver_step``):
    breakpoint; so h(τ) = :data:`CAR_STEP` / (Σ|λ_i|³ e^{Re λ_i τ})^{1/3} keeps the error
    per step of the start (≈ CAR_STEP / max|λ_i|) while the transient decays. h(τ) is used
    in powers of two of its start (few segments). With nonlinear tyres, or a car with a
-   mode that does not decay, h stays at its start (a tyre past its peak need not settle).
+   mode that does not decay, h stays at its start (a tyre past its peak need not settle),
+   or follows the modes at the held speed where a speed ramp raises it (in 10 % bands).
 5. **The turn.** The model moves in ground coordinates, where a steady turn is not a steady
    state: the velocities rotate at the yaw rate r. The error that leaves grows as h²|r|³,
    so h·|r|^{3/2} ≤ :data:`ROTATION_STEP`. The yaw rate comes from the response: each
@@ -66,8 +67,8 @@ import numpy as np
 
 from .manoeuvres import ClosedLoop
 from .mathops import MATH, NUMPY
-from .physics.speed_control import SPEED_GAIN, speed_breakpoints
-from .theory.bicycle import lag_poles, state_matrices  # the linear bicycle's (β, r) matrix
+from .physics.speed_control import SPEED_GAIN, reference_speed, speed_breakpoints, straight_speed
+from .theory.bicycle import car_modes, lag_poles
 
 CAR_STEP = 0.1
 """h·max|λ| just after a breakpoint (rule 4)."""
@@ -90,6 +91,8 @@ SPEED_OFFSET = 0.05
 """Rule 2: the drive-mode speed's offset from its balance, |√(F/c_d) − u₀| / u₀, at which the
 speed mode takes rule 4's steps; a larger offset takes steps finer by the offset's cube root
 (the step error scales with the transient's size)."""
+SPEED_BAND = 0.1
+"""Rule 4 with nonlinear tyres: the held step follows a rising held speed in bands of 10 %."""
 KNOT_TOLERANCE = 1e-9
 """Breakpoints closer than this (times max(1 s, end time)) to another knot are that knot."""
 
@@ -179,7 +182,8 @@ def step_schedule(scenario, scales: dict | None = None) -> tuple[Segment, ...]:
             speed = straight_speed(scenario, left)
             if abs(speed - modes_speed) > 0.01 * modes_speed:  # the modes at the speed then
                 modes, modes_speed = time_scales(scenario, left)["modes"], speed
-            pieces = _mode_steps(modes, left, left, right, largest, grow=scales["decaying"])
+            pieces = (_mode_steps(modes, left, left, right, largest, grow=scales["decaying"])
+                      if scales["decaying"] else _held_steps(scenario, modes, left, right, largest))
             if len(scales.get("lag_modes", ())):  # the tyre lags' transient (rule 4, grows)
                 pieces = _finest(pieces, _mode_steps(scales["lag_modes"], left, left, right, largest, True))
         if any(abs(left - t) <= tolerance for t in speed_knots):  # the controller's transient
@@ -286,6 +290,23 @@ def _mode_steps(modes: np.ndarray, origin: float, left: float, right: float, lar
     return pieces
 
 
+def _held_steps(scenario, modes, left: float, right: float, largest: float) -> list:
+    """Rule 4's held step (nonlinear tyres) on [left, right]; where a speed ramp holds the car
+    faster than ``modes``' speed u_0 (rises, or has risen), at the modes of the held speed in
+    bands over which it grows by at most :data:`SPEED_BAND`, each at its slower end."""
+    speed = scenario.speed
+    u_left, u_right = (float(reference_speed(speed, t, MATH)) for t in (left, right))
+    if speed.mode != "ramp" or u_right <= speed.initial * (1.0 + SPEED_BAND):
+        return _mode_steps(modes, left, left, right, largest, grow=False)
+    count = max(1, math.ceil(math.log(u_right / u_left) / math.log1p(SPEED_BAND)))
+    bands = [u_left * (1.0 + SPEED_BAND) ** k for k in range(count)]
+    ends = [left + (right - left) * (u - u_left) / (u_right - u_left) for u in bands[1:]]
+    pieces = []
+    for u, a, b in zip(bands, [left, *ends], [*ends, right]):
+        pieces += _mode_steps(car_modes(scenario, u), a, a, b, largest, grow=False)
+    return pieces
+
+
 def mode_step(tau, weights: list[tuple[float, float]], amplitude: float, largest: float, ops=NUMPY):
     """Rule 4's step [s] at τ [s] after the transient's start (float: ``ops`` MATH, or array):
     h(τ) = C / max(a Σ w_i e^{σ_i τ}, (C / h_max)³ / 8)^{1/3}, C = :data:`CAR_STEP`, a the
@@ -327,29 +348,6 @@ def _input_steps(steer, knots) -> list[float]:
             else INPUT_STEP / math.sqrt(c / amplitude) for c in curvature]
 
 
-def straight_speed(scenario, t: float) -> float:
-    """Forward speed u(t) [m/s] of the car running straight from u₀ at t = 0.
-
-    Constant speed: u₀. Drive mode, m du/dt = F − c_d u² (u > 0), the separable Riccati
-    equation's solution: with u_b = √(F/c_d), k = c_d u_b / m and T = tanh(k t),
-
-    .. math:: u(t) = u_b \\frac{u_0 + u_b T}{u_b + u_0 T};
-
-    u₀ + F t / m for c_d = 0, u₀ / (1 + c_d u₀ t / m) for F = 0 (coasting).
-    """
-    speed, mass = scenario.speed, scenario.vehicle.mass
-    u0, force, drag = speed.initial, speed.drive_force, speed.drag_coefficient
-    if speed.mode != "drive":
-        return u0
-    if drag == 0.0:
-        return u0 + force * t / mass
-    if force == 0.0:
-        return u0 / (1.0 + drag * u0 * t / mass)
-    balance = math.sqrt(force / drag)
-    tanh = math.tanh(drag * balance * t / mass)
-    return balance * (u0 + balance * tanh) / (balance + u0 * tanh)
-
-
 def time_scales(scenario, at: float = 0.0) -> dict:
     """What rules 2 and 4 use at time ``at`` [s]: ``modes`` (the car's (β, r) eigenvalues and,
     in drive mode, the speed mode −σ_u [1/s], at the straight-running speed then,
@@ -359,8 +357,7 @@ def time_scales(scenario, at: float = 0.0) -> dict:
     ``decaying`` (linear tyres and every car mode decays); ``lag_modes`` (theory.bicycle.lag_poles)."""
     vehicle, speed = scenario.vehicle, scenario.speed
     u = max(straight_speed(scenario, at), 0.1)
-    A, _ = state_matrices(scenario, u)
-    car = np.linalg.eigvals(A).astype(complex)
+    car = car_modes(scenario, u)
     if speed.mode == "drive":
         speed_modes = np.array([-2.0 * speed.drag_coefficient * u / vehicle.mass], dtype=complex)
         speed_modes = speed_modes[speed_modes.real < 0.0]

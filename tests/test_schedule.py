@@ -24,6 +24,11 @@ from tests.references.bicycle_ode import solve_reference
 LINEAR_BAR_DEG_S = 0.03
 REPORT_TYRE_BAR_DEG_S = 0.1
 
+RAMP_CAR = "critical"
+RAMP = {"tyres.model": "magic_formula", "speed.mode": "ramp", "speed.initial": 3.0,
+        "speed.ramp_rate": 1.0, "speed.ramp_start": 3.0, "speed.ramp_end_speed": 30.0,
+        "steer.angle_deg": 2.0, "steer.start": 1.0, "simulation.end_time": 32.0}
+
 #: name -> (scenario file, overrides, measured max |yaw rate - ODE| [deg/s] on this machine).
 #: The study's cars, every manoeuvre file, and cars the schedule was not tuned on: other
 #: CoG, speed, steer sign and size, a drive-mode car that starts off its speed balance and
@@ -53,6 +58,9 @@ CASES = {
                                   "steer.frequency_hz": 1.0}, 0.0051),
     "report_pulse_3deg": ("pulse", {"tyres.model": "report", "steer.angle_deg": 3.0}, 0.0017),
     "mf_spin_cog_1.4_8deg": ("tyre_mf", {"steer.angle_deg": 8.0, "vehicle.cog_to_front_axle": 1.4}, 0.0147),
+    # ISO 4138's constant steer on Magic Formula tyres, the speed ramp shortened (3 -> 30 m/s
+    # at 1 m/s^2): the held step follows the rising speed (rule 4)
+    "mf_ramp_3_to_30ms": (RAMP_CAR, RAMP, 0.0004),
 }
 
 
@@ -224,6 +232,45 @@ def test_a_speed_ramp_corner_before_the_steer_starts_the_controllers_transient()
         after = [s for s in segments if abs(s.start - corner) < 1e-9]
         assert after and after[0].knot, (corner, segments[:3])
         assert after[0].step <= schedule.CAR_STEP / speed_control.SPEED_GAIN * (1 + 1e-9), after
+
+def _linear_bicycle_modes(scenario, u: float) -> np.ndarray:
+    """The (beta, r) eigenvalues of the linear bicycle at u, written here from its equations
+    (C as the scenario holds it, N/rad; massless tyre blocks)."""
+    v, t = scenario.vehicle, scenario.tyres
+    cf, cr = t.cornering_stiffness_front, t.cornering_stiffness_rear
+    m, iz, a = v.mass, v.yaw_inertia, v.cog_to_front_axle
+    b = v.wheelbase - a
+    matrix = [[-(cf + cr) / (m * u), (b * cr - a * cf) / (m * u * u) - 1.0],
+              [(b * cr - a * cf) / iz, -(a * a * cf + b * b * cr) / (iz * u)]]
+    return np.linalg.eigvals(np.array(matrix))
+
+
+def test_the_held_step_of_nonlinear_tyres_follows_a_rising_ramp_speed():
+    """Rule 4 holds a nonlinear-tyre car's step at CAR_STEP / (sum |lambda_i|^3)^(1/3); on a
+    speed ramp it is the modes' at the held speed (in 10 % bands), not the ramp start's for
+    the whole ramp: ISO 4138's constant-steer ramp from 3 m/s on Magic Formula tyres took
+    the 3 m/s step (2 ms) for 3 minutes, 95 000-125 000 steps on the study's cars, now
+    22 000-25 000, and 2-8x nearer the ODE (0.0142 -> 0.0017 deg/s on the over car)."""
+    scenario = exu_bicycle.load_scenario(SCENARIOS / f"{RAMP_CAR}.toml", RAMP)
+    segments = schedule.step_schedule(scenario)
+
+    def rule_4(u):
+        return schedule.CAR_STEP / float(np.sum(np.abs(_linear_bicycle_modes(scenario, u)) ** 3)) ** (1 / 3)
+
+    # every step within rule 4 at the speed held then (finer at the steer's step, 1-1.01 s,
+    # and for a second after the ramp's corners, 3 and 30 s, where the controller's transient
+    # takes its own steps); away from them the band's, the
+    # modes at its slower end (u / 1.1 at worst), 10 % finer at most for a whole number of
+    # steps in the segment
+    for s in segments:
+        if s.start < 1.0:  # straight running before the steer (rule 2)
+            continue
+        u = 3.0 + min(max(s.start - 3.0, 0.0), 27.0)
+        assert s.step <= rule_4(u) * (1 + 1e-9), s
+        if 4.0 <= s.start < 30.0 or s.start >= 31.0:
+            assert s.step >= 0.9 * rule_4(u / 1.1), (s, rule_4(u / 1.1))
+    assert segments[-1].step > 5 * rule_4(3.0)  # after the ramp, at 30 m/s
+
 
 def test_fixed_mode_and_closed_loop_inputs_get_one_fixed_segment():
     fixed = exu_bicycle.Scenario().updated({"simulation.step_schedule": "fixed"})

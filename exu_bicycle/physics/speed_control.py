@@ -82,6 +82,8 @@ nothing there. ``drive`` is the study's prescribed force and is not bounded, nor
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..mathops import NUMPY
@@ -130,6 +132,29 @@ def reference_speed(speed: Speed, t, ops=NUMPY):
     rise = ops.minimum(speed.ramp_rate * ops.maximum(t - speed.ramp_start, 0.0),
                        speed.ramp_end_speed - speed.initial)
     return speed.initial + rise
+
+
+def straight_speed(scenario, t: float) -> float:
+    """Forward speed u(t) [m/s] of the car running straight from u₀ at t = 0.
+
+    Constant speed: u₀. Drive mode, m du/dt = F − c_d u² (u > 0), the separable Riccati
+    equation's solution: with u_b = √(F/c_d), k = c_d u_b / m and T = tanh(k t),
+
+    .. math:: u(t) = u_b \\frac{u_0 + u_b T}{u_b + u_0 T};
+
+    u₀ + F t / m for c_d = 0, u₀ / (1 + c_d u₀ t / m) for F = 0 (coasting).
+    """
+    speed, mass = scenario.speed, scenario.vehicle.mass
+    u0, force, drag = speed.initial, speed.drive_force, speed.drag_coefficient
+    if speed.mode != "drive":
+        return u0
+    if drag == 0.0:
+        return u0 + force * t / mass
+    if force == 0.0:
+        return u0 / (1.0 + drag * u0 * t / mass)
+    balance = math.sqrt(force / drag)
+    tanh = math.tanh(drag * balance * t / mass)
+    return balance * (u0 + balance * tanh) / (balance + u0 * tanh)
 
 
 def speed_breakpoints(speed: Speed) -> tuple[float, ...]:

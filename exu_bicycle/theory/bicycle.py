@@ -225,6 +225,11 @@ def lagged(scenario: Scenario) -> bool:
     return any(length > 0.0 for length in relaxation_lengths(scenario.tyres, scenario.vehicle))
 
 
+def car_modes(scenario: Scenario, speed: float) -> np.ndarray:
+    """The linear bicycle's (β, r) eigenvalues [1/s] at ``speed`` [m/s] (complex)."""
+    return np.linalg.eigvals(state_matrices(scenario, speed)[0]).astype(complex)
+
+
 def lag_poles(scenario: Scenario, speed: float) -> np.ndarray:
     """The pole −u/σ [1/s] of each axle's lag σ/u dα'/dt + α' = α alone (σ > 0), at forward
     speed u = ``speed`` [m/s]: the rate its transient decays at for any tyre (the equation is
