@@ -42,6 +42,16 @@ class PairsFile:
     check: Callable[[float, float, list, list], str | None]
 
 
+def time_order(t: float, times: list, origin: str) -> str | None:
+    """The check of a table's ``time_s`` column [s]: rising, and not before ``origin`` (the
+    words for t = 0); the reason to refuse the row, or None."""
+    if times and t <= times[-1]:
+        return f"time_s = {t:g} does not increase (previous {times[-1]:g})"
+    if t < 0.0:
+        return f"time_s = {t:g} < 0 (times are from {origin})"
+    return None
+
+
 def read_pairs(path: str, kind: PairsFile) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """The two columns of a file, as in the file (at least two rows).
 

@@ -24,7 +24,7 @@ from ..errors import ScenarioError
 from ..mathops import NUMPY
 from ..schema import PathKey, key_field, keys_from_fields, not_a_key
 from .base import OpenLoop
-from .pairs_file import PairsFile, read_pairs
+from .pairs_file import PairsFile, read_pairs, time_order
 
 MAX_ROWS = 100_000
 MAX_BYTES = 8 * 1024 * 1024
@@ -41,11 +41,7 @@ def _table_row(t: float, d: float, times: list, angles: list) -> str | None:
     """A steer table's own checks of a row (``time_s`` [s], ``steer_deg`` [deg])."""
     if abs(d) > 45.0:
         return f"steer_deg = {d:g} outside -45 ... 45 deg"
-    if times and t <= times[-1]:
-        return f"time_s = {t:g} does not increase (previous {times[-1]:g})"
-    if t < 0.0:
-        return f"time_s = {t:g} < 0 (times are from steer.start)"
-    return None
+    return time_order(t, times, "steer.start")
 
 
 STEER_TABLE = PairsFile("the steer table", ("time_s", "steer_deg"), MAX_BYTES, MAX_ROWS, _table_row)

@@ -11,7 +11,7 @@ the scenario file.
 from __future__ import annotations
 
 from ..errors import ScenarioError
-from ..manoeuvres.pairs_file import PairsFile, read_pairs
+from ..manoeuvres.pairs_file import PairsFile, read_pairs, time_order
 from ..schema import PathKey
 
 MAX_ROWS = 100_000
@@ -27,11 +27,7 @@ class FileKey(PathKey):
 def _row(t: float, u: float, times: list, speeds: list) -> str | None:
     if not 1.0 <= u <= 150.0:
         return f"speed_m_s = {u:g} outside 1 ... 150 m/s"
-    if times and t <= times[-1]:
-        return f"time_s = {t:g} does not increase (previous {times[-1]:g})"
-    if t < 0.0:
-        return f"time_s = {t:g} < 0 (times are from the run's start)"
-    return None
+    return time_order(t, times, "the run's start")
 
 
 SPEED_TABLE = PairsFile("the speed table", ("time_s", "speed_m_s"), MAX_BYTES, MAX_ROWS, _row)
