@@ -122,10 +122,15 @@ class TyreFile:
     tables: Mapping[str, tuple[str, tuple[tuple[float, ...], ...]]]
     flat: Mapping[str, float | str] = field(init=False, repr=False, compare=False)
     """Every key of every section, made once (:meth:`number` runs at every tyre evaluation)."""
+    numbers: Mapping[str, float] = field(init=False, repr=False, compare=False)
+    """The keys of :attr:`flat` that hold numbers (what :meth:`number` reads first: a tyre
+    evaluation on the Python path reads ~200 of them)."""
 
     def __post_init__(self):
-        object.__setattr__(self, "flat", MappingProxyType(
-            {key: value for keys in self.sections.values() for key, value in keys.items()}))
+        flat = {key: value for keys in self.sections.values() for key, value in keys.items()}
+        object.__setattr__(self, "flat", MappingProxyType(flat))
+        object.__setattr__(self, "numbers",  # a plain dict: its get is the fastest read
+                           {key: value for key, value in flat.items() if not isinstance(value, str)})
 
     def __reduce__(self):
         """Pickled as plain dicts (a read-only mapping does not pickle), for process pools."""
@@ -144,18 +149,19 @@ class TyreFile:
     def number(self, key: str, default: float | None = None) -> float:
         """The value of ``key`` as a float; ``default`` when absent. Raises TyreFileError if
         the key is missing (and has no default) or holds a string."""
-        if key in self.flat:
-            value = self.flat[key]
-            if isinstance(value, str):
-                raise TyreFileError(f"{key} = {value!r}: expected a number", source=self.path)
+        value = self.numbers.get(key)
+        if value is not None:
             return value
+        if key in self.flat:
+            raise TyreFileError(f"{key} = {self.flat[key]!r}: expected a number", source=self.path)
         if default is None:
             raise TyreFileError(f"{key} is missing", source=self.path)
         return default
 
     def scale(self, key: str) -> float:
         """A scaling factor (:data:`SCALING_FACTORS`): its value, 1 when absent."""
-        return self.number(key, 1.0)
+        value = self.numbers.get(key)
+        return self.number(key, 1.0) if value is None else value
 
     def require(self, keys, purpose: str) -> None:
         """Refuse the file unless it has every one of ``keys`` as a number (one line naming
