@@ -220,8 +220,11 @@ def test_the_residual_rises_across_the_bracket_and_past_it(van):
     for alpha in np.radians([-15.0, -5.0, 0.0, 2.0, 10.0]):
         for share in (0.25, 1.0, 2.0):
             load = share * static  # one tyre on each side at this load
-            residuals = [file_combined_axles.axle_forces(
-                scenario, "front", alpha, 0.0, load, load, [k, k], ops=MATH)["residuals"]
-                for k in kappa]
+            residuals = file_combined_axles.axle_forces(  # the whole grid at once in numpy
+                scenario, "front", alpha, 0.0, load, load, [kappa, kappa], ops=NUMPY)["residuals"]
             for side in (0, 1):
-                assert np.all(np.diff([r[side] for r in residuals]) > 0.0), (alpha, share, side)
+                assert np.all(np.diff(residuals[side]) > 0.0), (alpha, share, side)
+            for i in (0, 700, 1000, 1300, 2000):  # the same numbers as the model's scalar path
+                scalar = file_combined_axles.axle_forces(
+                    scenario, "front", alpha, 0.0, load, load, [kappa[i]] * 2, ops=MATH)["residuals"]
+                assert [float(r[i]) for r in residuals] == [float(r) for r in scalar]
