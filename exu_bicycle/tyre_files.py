@@ -16,11 +16,11 @@ rows of numbers). :func:`read_tir` reads one (pure Python, no Exudyn) into a
   pure-slip lateral force needs (:data:`LATERAL_KEYS`) must be there and finite; the scaling
   factors (:data:`SCALING_FACTORS`, ``LFZO``, ``LMUY``, ``LKY``, ...) are 1 when absent.
 
-Everything wrong with a file is a :class:`TyreFileError`: one line naming the file and, where
-it applies, the line number and the key. The file is refused before it is read when it is not
-a regular file (a FIFO, a directory) or larger than :data:`MAX_BYTES`; content with control
-bytes (a binary file) is refused too. Files are kept by path, modification time and size
-(at most :data:`CACHE_SIZE` of them), so an edited file is read again.
+Everything wrong with a file is a :class:`TyreFileError`: one line naming the file and, where it
+applies, the line number and the key. The file is refused before it is read when it is not a
+regular file (a FIFO, a directory) or larger than :data:`MAX_BYTES`; content with control bytes (a
+binary file) is refused too. Files are kept by path, modification time and size (at most
+:data:`CACHE_SIZE` of them), so an edited file is read again.
 """
 from __future__ import annotations
 
@@ -122,15 +122,13 @@ class TyreFile:
     tables: Mapping[str, tuple[str, tuple[tuple[float, ...], ...]]]
     flat: Mapping[str, float | str] = field(init=False, repr=False, compare=False)
     """Every key of every section, made once (:meth:`number` runs at every tyre evaluation)."""
-    numbers: Mapping[str, float] = field(init=False, repr=False, compare=False)
-    """The keys of :attr:`flat` that hold numbers (what :meth:`number` reads first: a tyre
-    evaluation on the Python path reads ~200 of them)."""
+    numbers: dict[str, float] = field(init=False, repr=False, compare=False)
+    """The numbers of :attr:`flat`, what :meth:`number` reads first (a dict: the fastest get)."""
 
     def __post_init__(self):
         flat = {key: value for keys in self.sections.values() for key, value in keys.items()}
         object.__setattr__(self, "flat", MappingProxyType(flat))
-        object.__setattr__(self, "numbers",  # a plain dict: its get is the fastest read
-                           {key: value for key, value in flat.items() if not isinstance(value, str)})
+        object.__setattr__(self, "numbers", {k: v for k, v in flat.items() if not isinstance(v, str)})
 
     def __reduce__(self):
         """Pickled as plain dicts (a read-only mapping does not pickle), for process pools."""
@@ -147,8 +145,7 @@ class TyreFile:
         return key in self.flat
 
     def number(self, key: str, default: float | None = None) -> float:
-        """The value of ``key`` as a float; ``default`` when absent. Raises TyreFileError if
-        the key is missing (and has no default) or holds a string."""
+        """``key``'s value as a float, ``default`` when absent; TyreFileError if missing or a string."""
         value = self.numbers.get(key)
         if value is not None:
             return value
@@ -164,8 +161,7 @@ class TyreFile:
         return self.number(key, 1.0) if value is None else value
 
     def require(self, keys, purpose: str) -> None:
-        """Refuse the file unless it has every one of ``keys`` as a number (one line naming
-        the first missing key and ``purpose``)."""
+        """Refuse the file unless every one of ``keys`` is a number there (naming ``purpose``)."""
         for key in keys:
             if not self.has(key):
                 raise TyreFileError(f"{key} is missing ({purpose} needs it)", source=self.path)
