@@ -120,6 +120,25 @@ def test_a_truncated_last_row_is_dropped_and_recomputed(base, tmp_path):
     assert path.read_text().startswith(text[:text.index("\n", text.index("\n") + 1)])
 
 
+@pytest.mark.parametrize("at", ["fsync", "replace"])
+def test_a_signal_while_a_new_file_is_written_leaves_no_temporary(base, tmp_path, monkeypatch, at):
+    """A new sweep file is written to a temporary and renamed (it appears whole): a signal
+    (raised as KeyboardInterrupt) in the write or at the rename leaves neither the file nor
+    the temporary (seen once in the signal-at-any-moment test: a SIGTERM at 1.7 s left
+    '.baseline_sweep.csv.<pid>.tmp'), and the interrupt goes on up."""
+    keys = ["vehicle.cog_to_front_axle"]
+    points = prepare(base, {keys[0]: [0.9]})
+    store = SweepFile(tmp_path / "s.csv", header(keys), identity(base, keys, points))
+
+    def interrupted(*args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sweep_store.os, at, interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        store.append([{"status": "ok", "input_hash": "x"}])
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_another_sweeps_file_is_refused_not_overwritten(base, tmp_path):
     path = tmp_path / "s.csv"
     run_sweep(base, {"vehicle.cog_to_front_axle": [0.9]}, path=path)

@@ -21,7 +21,7 @@ import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
-from ..errors import SweepFileError
+from ..errors import SweepFileError, stopping
 from ..export.tables import cell_text
 from ..manoeuvres import Step
 from ..parameters import Scenario
@@ -271,12 +271,18 @@ class SweepFile:
                 self.done.add(row["input_hash"])
         # a new file appears whole (header and first rows): a reader never sees it empty
         target = self.path.with_name(f".{self.path.name}.{os.getpid()}.tmp") if new else self.path
-        with open(target, "w" if new else "a", encoding="utf-8", newline="") as stream:
-            stream.write(buffer.getvalue())
-            stream.flush()
-            os.fsync(stream.fileno())
-        if new:
-            os.replace(target, self.path)
+        try:
+            with open(target, "w" if new else "a", encoding="utf-8", newline="") as stream:
+                stream.write(buffer.getvalue())
+                stream.flush()
+                os.fsync(stream.fileno())
+            if new:
+                os.replace(target, self.path)
+        except BaseException:  # a signal or an error mid-way leaves no temporary behind
+            if new:
+                with stopping():  # a second signal is noted, not raised into the clean-up
+                    target.unlink(missing_ok=True)
+            raise
 
     @contextlib.contextmanager
     def locked(self):
