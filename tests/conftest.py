@@ -124,6 +124,16 @@ def animations_not_drawn(monkeypatch):
                         lambda result, path, *args, **kwargs: ([pathlib.Path(path)], None))
 
 
+@pytest.fixture
+def figures_not_rendered(monkeypatch):
+    """The commands' figures built (every artist and text as the command makes them) but not
+    rendered: ``plotting.save`` writes each as an empty file through the same atomic writer.
+    For tests that read the words and the files a command leaves; the figures themselves are
+    rendered by :func:`study_report`, the command tests and the figure tests."""
+    from matplotlib.figure import Figure
+    monkeypatch.setattr(Figure, "savefig", lambda figure, target, **kwargs: None)
+
+
 #: bad scenario files: case -> (TOML text, the key (or word) the one-line error must name)
 BAD_SCENARIOS = {
     "unknown key": ('[vehicle]\nmas = 1.0\n', "vehicle.mas"),

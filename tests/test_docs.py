@@ -97,8 +97,8 @@ def _shown_in(line: str, documented: list[str]) -> bool:
 
 
 @pytest.mark.parametrize("case", EXAMPLES)
-def test_example_lines_are_what_the_commands_print(case, tmp_path, capsys):
-    from exu_bicycle.cli import main
+def test_example_lines_are_what_the_commands_print(case, tmp_path, capsys, figures_not_rendered):
+    from exu_bicycle.cli import main  # the printed lines are what is checked, not the figures
     arguments, starts, pages = EXAMPLES[case]
     assert main([*map(str, arguments), "--out", str(tmp_path)]) == 0
     captured = capsys.readouterr()

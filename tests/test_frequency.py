@@ -342,7 +342,7 @@ from exu_bicycle.study.frequency import summary_text  # noqa: E402
 SPIN = ["--set", "steer.angle_deg=10", "--set", "tyres.model=magic_formula"]
 
 
-def test_frequency_of_a_spun_car_says_so_and_has_no_values(tmp_path, capsys):
+def test_frequency_of_a_spun_car_says_so_and_has_no_values(tmp_path, capsys, figures_not_rendered):
     """The chirp of a 10° swept sine on Magic Formula tyres spins the car (|β| past 30°, as
     ``run`` reports it): the line says so, the multibody characteristic values are empty and
     the theory's stay."""

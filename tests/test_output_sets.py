@@ -110,7 +110,8 @@ def test_compare_blocked_at_its_last_figure_leaves_nothing(tmp_path, capsys):
 
 
 def test_report_interrupted_after_its_sections_leaves_no_figure_nor_csv(tmp_path, capsys, monkeypatch,
-                                                                 animations_not_drawn):
+                                                                 animations_not_drawn,
+                                                                 figures_not_rendered):
     import exu_bicycle.study.report as report
 
     def ctrl_c(*_, **__):

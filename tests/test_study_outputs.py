@@ -96,8 +96,8 @@ def test_report_command_writes_the_study(study_report):
     (["steer.angle_deg=0"], "no steer, nothing to reconcile"),
     (["tyres.model=magic_formula"], "magic formula tyres"),
 ])
-def test_report_text_follows_the_numbers(tmp_path, cli, animations_not_drawn, overrides,
-                                        expected):
+def test_report_text_follows_the_numbers(tmp_path, cli, animations_not_drawn, figures_not_rendered,
+                                        overrides, expected):
     args = [a for o in overrides for a in ("--set", o)]
     p = cli("report", SCENARIOS / "over.toml", *args, "--out", tmp_path)
     assert p.returncode == 0, p.stderr
@@ -186,7 +186,7 @@ def test_overlay_figure_marks_the_spin(spun):
     assert "spun out at 5.02 s" in top.get_title()
 
 
-def test_compare_of_a_spun_car_says_when_it_spun(tmp_path, cli):
+def test_compare_of_a_spun_car_says_when_it_spun(tmp_path, cli, figures_not_rendered):
     p = cli("compare", SCENARIOS / "tyre_mf.toml", "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     with open(tmp_path / "tyre_mf_metrics.csv") as stream:
@@ -208,7 +208,8 @@ def _forbidden(text):
     return re.findall(r"\b(nan|NaN|None|True|False|inf)\b", text)
 
 
-def test_no_nan_none_or_python_booleans_in_texts(tmp_path, monkeypatch, capsys, animations_not_drawn):
+def test_no_nan_none_or_python_booleans_in_texts(tmp_path, monkeypatch, capsys, animations_not_drawn,
+                                                figures_not_rendered):
     # an unstable car (over.toml at 60 m/s, past its 41.4 m/s critical speed, spins) and a spun
     # one (tyre_mf.toml) through compare and report: every text a reader sees
     import matplotlib.text
