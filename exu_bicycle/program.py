@@ -12,7 +12,8 @@ from the interpreter's start-up to its exit.
   stop runs (:class:`exu_bicycle.errors.stopping`; bounded: the workers get
   :data:`exu_bicycle.sweeps.executors.STOP_TIMEOUT_S`) is noted, not raised into it, so the
   clean-up is not broken off half-way (a second Ctrl-C gave a traceback from
-  ``concurrent.futures``).
+  ``concurrent.futures``); one raised where Python drops exceptions (a weakref callback of
+  an import) is sent again (:func:`redeliver`).
 - An **interrupted** command leaves through :func:`finish`: the streams flushed, then
   ``os._exit`` — the interpreter's exit handlers would join the pool's threads, which once
   waited over 90 s on a lock the killed workers held.
@@ -26,6 +27,7 @@ from __future__ import annotations
 import os
 import signal
 import sys
+import threading
 
 from .errors import Terminated, is_stopping, note_interrupt
 
@@ -80,12 +82,34 @@ def raise_interrupt(signum, frame) -> None:
         raise kind()
 
 
+REDELIVERY_S = 0.01
+"""[s] how long after a dropped signal :func:`redeliver` sends it again."""
+
+
+def redeliver(unraisable) -> None:
+    """``sys.unraisablehook`` of the program: a signal's exception that :func:`raise_interrupt`
+    raised where Python cannot raise (a weakref callback or ``__del__``: importlib's module-lock
+    callback while a command imports a module) is printed as "Exception ignored" and dropped,
+    and the command ran on to exit 0; the signal is sent again instead, :data:`REDELIVERY_S`
+    later from a timer thread (sent at once it would raise inside this hook, which drops it
+    too), to raise in the command's own code. Anything else goes to the default hook."""
+    error = unraisable.exc_value
+    if isinstance(error, KeyboardInterrupt):
+        signum = signal.SIGTERM if isinstance(error, Terminated) else signal.SIGINT
+        timer = threading.Timer(REDELIVERY_S, os.kill, (os.getpid(), signum))
+        timer.daemon = True
+        timer.start()
+    else:
+        sys.__unraisablehook__(unraisable)
+
+
 def install_early() -> None:
     """In the program's process only: :func:`exit_at_once` for SIGINT and SIGTERM (the
-    package's first import calls this, before the heavy imports)."""
+    package's first import calls this, before the heavy imports) and :func:`redeliver`."""
     if ACTIVE:
         for signum in LINES:
             signal.signal(signum, exit_at_once)
+        sys.unraisablehook = redeliver
 
 
 def finish(code: int) -> int:
@@ -98,4 +122,4 @@ def finish(code: int) -> int:
 
 
 __all__ = ["ACTIVE", "EXIT_INTERRUPTED", "EXIT_TERMINATED", "LINES", "exit_at_once", "finish",
-           "install_early", "raise_interrupt"]
+           "install_early", "raise_interrupt", "redeliver"]

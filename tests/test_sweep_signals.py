@@ -272,6 +272,39 @@ def test_a_signal_at_any_moment_gives_the_exit_code_and_one_line(tmp_path):
         assert left <= {"baseline_sweep.csv"}, outcome
 
 
+_SWALLOWED = """
+import gc, signal, sys, time
+from exu_bicycle import program
+signal.signal(signal.SIGTERM, program.raise_interrupt)
+sys.unraisablehook = program.redeliver if sys.argv[1] == "program" else sys.__unraisablehook__
+
+class Callback:  # a __del__ runs where its exception cannot be raised, as importlib's
+    def __del__(self):  # module-lock callback did when a SIGTERM landed in an import
+        signal.raise_signal(signal.SIGTERM)
+
+try:
+    Callback()
+    gc.collect()
+    time.sleep(1.0)  # the command going on
+    print("ran on")
+except program.Terminated:
+    print("terminated")
+"""
+
+
+@pytest.mark.parametrize("hook, printed", [("program", "terminated"), ("default", "ran on")])
+def test_a_signal_raised_where_python_drops_it_is_delivered_again(hook, printed):
+    """A SIGTERM at 0.255 s, while the command imported a module, raised Terminated inside
+    importlib's module-lock callback, where Python prints "Exception ignored" and goes on:
+    the sweep ran on and exited 0 (seen once in the test above). The program's
+    unraisablehook (program.redeliver) delivers the signal again, so it raises in the
+    command's own code; the default hook shows what happened before."""
+    p = subprocess.run([sys.executable, "-c", _SWALLOWED, hook], cwd=ROOT, capture_output=True,
+                       text=True, timeout=60)
+    assert p.stdout.strip() == printed, (p.stdout, p.stderr)
+    assert ("Exception ignored" in p.stderr) == (hook == "default"), p.stderr
+
+
 def test_a_second_signal_during_the_stop_is_noted_not_raised_into_it():
     """A second Ctrl-C while the workers were being stopped raised into the clean-up (a
     traceback from concurrent.futures); now it is noted, and a signal outside a stop raises."""
