@@ -103,7 +103,14 @@ from ..errors import ScenarioError
 from ..mathops import MATH
 from ..parameters import Scenario
 from ..physics.load_transfer import transfer_on
-from ..physics.loaded_axles import AXLES, NODE_LIMIT, car_forces, node_layout, pure_slip
+from ..physics.loaded_axles import (
+    AXLES,
+    NODE_LIMIT,
+    axle_constants,
+    car_forces,
+    node_layout,
+    pure_slip,
+)
 from .driver import closed_loop
 from .forces import axle_law
 
@@ -133,6 +140,7 @@ def loaded_forces(scenario: Scenario, ops, steer_at: Callable) -> Callable:
     tau = vehicle.load_transfer_time_constant
     index = {name: 3 + k for k, name in enumerate(node_layout(scenario))}
     laws = {axle: axle_law(scenario, axle) for axle in AXLES if f"slip_{axle}" in index}
+    constants = axle_constants(scenario)  # not again at every call
 
     def forces(mbs, t, itemNumber, q, q_t):
         cos, sin = ops.cos(q[2]), ops.sin(q[2])
@@ -143,7 +151,7 @@ def loaded_forces(scenario: Scenario, ops, steer_at: Callable) -> Callable:
                 else None)
         car = car_forces(scenario, u, v, r, delta, q[3], q[4], t, ops, lateral=held,
                          slips={axle: q[index[f"slip_{axle}"]] for axle in laws},
-                         slip_ratios=slip_ratios(index, q_t))
+                         slip_ratios=slip_ratios(index, q_t), constants=constants)
         (fxf, fyf), (fxr, fyr) = car["front"], car["rear"]
         side_front = fxf * sd + fyf * cd
         fx = car["body"] + fxf * cd - fyf * sd + fxr

@@ -199,8 +199,18 @@ def pure_slip(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer,
                         loaded_axle_force(scenario, "rear", follows[1], loads[2], loads[3], ops))}
 
 
+def axle_constants(scenario: Scenario) -> dict:
+    """What :func:`car_forces` takes from the scenario alone: the traction limit
+    (:func:`.speed_control.traction_limit`), each axle's (μ_x, μ_y) and the axles with a file's
+    own combined slip; a force function computes them once for all its calls."""
+    return {"limit": traction_limit(scenario), "combined": file_combined_axles(scenario),
+            "friction": {axle: (longitudinal_friction(scenario, axle),
+                                lateral_friction(scenario, axle)) for axle in AXLES}}
+
+
 def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay, t,
-               ops=NUMPY, lateral=None, slips=None, slip_ratios=None) -> dict:
+               ops=NUMPY, lateral=None, slips=None, slip_ratios=None,
+               constants: dict | None = None) -> dict:
     """Every force of the car with its wheel loads at the accelerations a_x, a_y [m/s²] (the
     model's lagged ones) from the body state u, v [m/s], r [rad/s] and the steer δ [rad].
 
@@ -223,6 +233,8 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
         Axle name -> its κ_i (:func:`.file_combined_axles.tyre_groups`) for each axle of
         :func:`.file_combined_axles.file_combined_axles` (the model's coordinates; its keys
         name those axles); None: found by bisection (numpy and floats only).
+    constants : dict, optional
+        :func:`axle_constants` of the scenario, if the caller has it.
 
     Returns
     -------
@@ -234,6 +246,7 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
         F_x(α, κ_i) - d̂_i [N] of the axles with the file's combined slip.
     """
     vehicle, speed = scenario.vehicle, scenario.speed
+    constants = axle_constants(scenario) if constants is None else constants
     state = pure_slip(scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay, ops,
                       slips)
     loads = state["loads"]
@@ -241,23 +254,24 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
     lateral_front, lateral_rear = state["lateral"] if lateral is None else lateral
     pull = lateral_front * ops.sin(steer) if speed.mode in CONTROLLED_MODES else 0.0
     demand = longitudinal_force(speed, vehicle.mass, forward_speed, lateral_speed, yaw_rate, pull,
-                                ops, force_limit=traction_limit(scenario), t=t)
+                                ops, force_limit=constants["limit"], t=t)
     body, demand_front, demand_rear = axle_longitudinal_forces(vehicle, demand, front_load,
                                                                rear_load, ops)
     forces = {"loads": loads, "pure": state["lateral"], "alpha": state["alpha"],
               "velocity": state["velocity"], "body": body}
     forces.update(_axles(scenario, state, (lateral_front, lateral_rear),
-                         (demand_front, demand_rear), slip_ratios, ops))
+                         (demand_front, demand_rear), slip_ratios, constants, ops))
     return forces
 
 
-def _axles(scenario: Scenario, state: dict, lateral, demands, slip_ratios, ops) -> dict:
+def _axles(scenario: Scenario, state: dict, lateral, demands, slip_ratios, constants: dict,
+           ops) -> dict:
     """``front``, ``rear``, ``slip_ratios``, ``slip_residuals`` of :func:`car_forces`: each
     axle by the friction ellipse (:func:`axle_force_pair`) or by its file's combined slip
     (:func:`.file_combined_axles.axle_forces`)."""
     loads = state["loads"]
     wheels = {"front": (loads[0], loads[1]), "rear": (loads[2], loads[3])}
-    combined = file_combined_axles(scenario) if slip_ratios is None else slip_ratios
+    combined = constants["combined"] if slip_ratios is None else slip_ratios
     out = {"slip_ratios": {}, "slip_residuals": {}}
     for k, axle in enumerate(AXLES):
         if axle in combined:
@@ -269,11 +283,10 @@ def _axles(scenario: Scenario, state: dict, lateral, demands, slip_ratios, ops) 
             out["slip_residuals"][axle] = tyres["residuals"]
         else:
             out[axle] = axle_force_pair(lateral[k], demands[k], wheels[axle][0] + wheels[axle][1],
-                                        longitudinal_friction(scenario, axle),
-                                        lateral_friction(scenario, axle), ops)
+                                        *constants["friction"][axle], ops)
     return out
 
 
-__all__ = ["ACCELERATIONS", "LOAD_FLOOR", "NODE_LIMIT", "axle_force_pair", "car_forces",
+__all__ = ["ACCELERATIONS", "LOAD_FLOOR", "NODE_LIMIT", "axle_constants", "axle_force_pair", "car_forces",
            "lateral_friction", "loaded_axle_force", "longitudinal_friction", "node_layout",
            "pure_slip", "slip_ratio_names"]
