@@ -106,7 +106,7 @@ from ..physics.load_transfer import transfer_on
 from ..physics.loaded_axles import (
     AXLES,
     NODE_LIMIT,
-    axle_constants,
+    car_constants,
     car_forces,
     node_layout,
     pure_slip,
@@ -140,7 +140,7 @@ def loaded_forces(scenario: Scenario, ops, steer_at: Callable) -> Callable:
     tau = vehicle.load_transfer_time_constant
     index = {name: 3 + k for k, name in enumerate(node_layout(scenario))}
     laws = {axle: axle_law(scenario, axle) for axle in AXLES if f"slip_{axle}" in index}
-    constants = axle_constants(scenario)  # not again at every call
+    constants = car_constants(scenario)  # not again at every call
 
     def forces(mbs, t, itemNumber, q, q_t):
         cos, sin = ops.cos(q[2]), ops.sin(q[2])

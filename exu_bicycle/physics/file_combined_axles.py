@@ -50,7 +50,6 @@ from __future__ import annotations
 
 from ..mathops import MATH, NUMPY
 from ..parameters import Scenario
-from ..tyre_files import TyreFile
 from . import pacejka
 from .axle_characteristics import LIFT_FLOOR
 from .combined_slip import (
@@ -92,25 +91,17 @@ def static_tyre_load(scenario: Scenario, axle: str) -> float:
     return static_axle_loads(scenario.vehicle)[AXLES.index(axle)] / scenario.vehicle.tyre_count
 
 
-_CONSTANTS: dict[tuple[int, float], tuple[TyreFile, tuple[float, float, float]]] = {}
-"""(id of the file, static load) -> (the file, :func:`axle_constants`): they are asked at every
-evaluation of a Python user function; the file is kept so its id is not reused."""
-
-
 def axle_constants(scenario: Scenario, axle: str) -> tuple[float, float, float]:
     """(κ_-, κ_+, K) of the axle, Python floats (module docstring): the largest braking and the
     smallest driving pure-slip peak over :data:`BRACKET_LOADS` x the static tyre load, and the
     slope K [N] of the residual outside that bracket: the slip stiffness K_xκ at the static
-    tyre load (:func:`.longitudinal_slip.slip_stiffness`)."""
+    tyre load (:func:`.longitudinal_slip.slip_stiffness`). The loaded model's force function
+    computes them once (:func:`.loaded_axles.car_constants`)."""
     tyre, static = scenario.tyres.tyre(axle), static_tyre_load(scenario, axle)
-    kept = _CONSTANTS.get((id(tyre), static))
-    if kept is None or kept[0] is not tyre:
-        loads = [share * static for share in BRACKET_LOADS]
-        kept = (tyre, (max(float(peak_slip(tyre, load, -1.0, MATH)) for load in loads),
-                       min(float(peak_slip(tyre, load, 1.0, MATH)) for load in loads),
-                       float(slip_stiffness(tyre, static, MATH))))
-        _CONSTANTS[(id(tyre), static)] = kept
-    return kept[1]
+    loads = [share * static for share in BRACKET_LOADS]
+    return (max(float(peak_slip(tyre, load, -1.0, MATH)) for load in loads),
+            min(float(peak_slip(tyre, load, 1.0, MATH)) for load in loads),
+            float(slip_stiffness(tyre, static, MATH)))
 
 
 def slip_bracket(scenario: Scenario, axle: str) -> tuple[float, float]:
@@ -138,7 +129,7 @@ def _tyre(tyre, side: str, alpha, load, share, constants, kappa, ops):
 
 
 def axle_forces(scenario: Scenario, axle: str, alpha, demand, left_load, right_load,
-                kappas=None, ops=NUMPY) -> dict:
+                kappas=None, ops=NUMPY, constants: tuple | None = None) -> dict:
     """The axle's forces with the file's combined slip (module docstring).
 
     Parameters
@@ -148,6 +139,8 @@ def axle_forces(scenario: Scenario, axle: str, alpha, demand, left_load, right_l
     kappas : sequence or None
         κ_i of each :func:`tyre_groups` group (the model's coordinates), or None: found by
         bisection (numpy and floats only: too deep for a symbolic expression).
+    constants : tuple, optional
+        :func:`axle_constants` of the axle, if the caller has them.
 
     Returns
     -------
@@ -156,7 +149,8 @@ def axle_forces(scenario: Scenario, axle: str, alpha, demand, left_load, right_l
         ``residuals``: F_x(α, κ_i, F_z) - d̂_i [N] (0 with ``kappas=None``, to the bisection's
         accuracy).
     """
-    tyre, constants = scenario.tyres.tyre(axle), axle_constants(scenario, axle)
+    tyre = scenario.tyres.tyre(axle)
+    constants = axle_constants(scenario, axle) if constants is None else constants
     share = demand / ops.maximum(left_load + right_load, LOAD_FLOOR)
     loads = {"left": left_load, "right": right_load, "both": left_load + right_load}
     fx = fy = 0.0

@@ -53,7 +53,7 @@ from ..parameters import Scenario
 from . import pacejka
 from .axle_characteristics import LIFT_FLOOR, LOAD_SENSITIVITY
 from .combined_slip import bounded_force, ellipse_factor, smooth_root
-from .file_combined_axles import axle_forces, file_combined_axles, tyre_groups
+from .file_combined_axles import axle_constants, axle_forces, file_combined_axles, tyre_groups
 from .force_distribution import axle_longitudinal_forces
 from .load_transfer import static_axle_loads, wheel_loads
 from .longitudinal_slip import friction_coefficient_x, has_longitudinal
@@ -199,11 +199,14 @@ def pure_slip(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer,
                         loaded_axle_force(scenario, "rear", follows[1], loads[2], loads[3], ops))}
 
 
-def axle_constants(scenario: Scenario) -> dict:
+def car_constants(scenario: Scenario) -> dict:
     """What :func:`car_forces` takes from the scenario alone: the traction limit
-    (:func:`.speed_control.traction_limit`), each axle's (μ_x, μ_y) and the axles with a file's
-    own combined slip; a force function computes them once for all its calls."""
-    return {"limit": traction_limit(scenario), "combined": file_combined_axles(scenario),
+    (:func:`.speed_control.traction_limit`), each axle's (μ_x, μ_y), the axles with a file's
+    own combined slip and their :func:`.file_combined_axles.axle_constants`; a force function
+    computes them once for all its calls."""
+    combined = file_combined_axles(scenario)
+    return {"limit": traction_limit(scenario), "combined": combined,
+            "brackets": {axle: axle_constants(scenario, axle) for axle in combined},
             "friction": {axle: (longitudinal_friction(scenario, axle),
                                 lateral_friction(scenario, axle)) for axle in AXLES}}
 
@@ -234,7 +237,7 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
         :func:`.file_combined_axles.file_combined_axles` (the model's coordinates; its keys
         name those axles); None: found by bisection (numpy and floats only).
     constants : dict, optional
-        :func:`axle_constants` of the scenario, if the caller has it.
+        :func:`car_constants` of the scenario, if the caller has it.
 
     Returns
     -------
@@ -246,7 +249,7 @@ def car_forces(scenario: Scenario, forward_speed, lateral_speed, yaw_rate, steer
         F_x(α, κ_i) - d̂_i [N] of the axles with the file's combined slip.
     """
     vehicle, speed = scenario.vehicle, scenario.speed
-    constants = axle_constants(scenario) if constants is None else constants
+    constants = car_constants(scenario) if constants is None else constants
     state = pure_slip(scenario, forward_speed, lateral_speed, yaw_rate, steer, ax, ay, ops,
                       slips)
     loads = state["loads"]
@@ -277,7 +280,7 @@ def _axles(scenario: Scenario, state: dict, lateral, demands, slip_ratios, const
         if axle in combined:
             given = None if slip_ratios is None else slip_ratios[axle]
             tyres = axle_forces(scenario, axle, state["follows"][k], demands[k], *wheels[axle],
-                                given, ops)
+                                given, ops, constants["brackets"].get(axle))
             out[axle] = tyres["force"]
             out["slip_ratios"][axle] = tyres["kappas"]
             out["slip_residuals"][axle] = tyres["residuals"]
@@ -287,6 +290,6 @@ def _axles(scenario: Scenario, state: dict, lateral, demands, slip_ratios, const
     return out
 
 
-__all__ = ["ACCELERATIONS", "LOAD_FLOOR", "NODE_LIMIT", "axle_constants", "axle_force_pair", "car_forces",
+__all__ = ["ACCELERATIONS", "LOAD_FLOOR", "NODE_LIMIT", "axle_force_pair", "car_constants", "car_forces",
            "lateral_friction", "loaded_axle_force", "longitudinal_friction", "node_layout",
            "pure_slip", "slip_ratio_names"]
