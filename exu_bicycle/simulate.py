@@ -308,7 +308,6 @@ def _columns(scenario: Scenario, histories: dict[str, np.ndarray]) -> dict:
                          node["accel_x"], node["accel_y"], time, slips=slips)
         forces = {"front": car["front"][1], "rear": car["rear"][1]}
     columns = {
-
         "time_s": time,
         "steer_deg": np.degrees(steer),
         "yaw_rate_deg_s": np.degrees(histories["body_angular_velocity"][:, 2]),

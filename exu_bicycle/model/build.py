@@ -261,11 +261,9 @@ def _loaded(mbs, scenario: Scenario, parts: dict[str, int], command, ops, symbol
         initialCoordinates_t=initial_rates(scenario), numberOfODE2Coordinates=count))
     nodes = [mbs.GetObject(parts["body"])["nodeNumber"], parts["loaded"]]
     item = mbs.AddObject(items.ObjectGenericODE2(nodeNumbers=nodes))
-    steer_at = steer_function(scenario, ops, command)
     if symbolic and not symbolic_fits(scenario):  # Exudyn's symbolic vector limit
         symbolic, ops = False, MATH
-        steer_at = (steer_function(scenario, ops) if command is None
-                    else lambda t: command.value)  # the driver's float, set every step
+    steer_at = steer_function(scenario, ops, command)
     return attach(mbs, item, "forceUserFunction", loaded_forces(scenario, ops, steer_at), symbolic)
 
 

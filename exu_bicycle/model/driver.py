@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 from ..manoeuvres import ClosedLoop
+from ..mathops import MATH, NUMPY
 from ..parameters import Scenario
 from ..physics.driver import DriverMemory, steer_command
 from .engine import exu
@@ -40,8 +41,12 @@ class DriverCommand:
                 variables.Add(self.name, 0.0)
 
     def read(self, ops):
-        """The command inside a user function: the symbolic variable, or the float."""
-        return exu.symbolic.variables.Get(self.name) if self.symbolic else self.value
+        """The command inside a user function: the symbolic variable in a recorded (symbolic)
+        one, the float in a Python one (``ops`` MATH or NUMPY: also the Python item of a
+        symbolic model, :func:`exu_bicycle.model.loaded.symbolic_fits`)."""
+        if self.symbolic and ops is not MATH and ops is not NUMPY:
+            return exu.symbolic.variables.Get(self.name)
+        return self.value
 
     def set(self, value: float) -> None:
         self.value = value
