@@ -10,8 +10,12 @@ from ..errors import OutputError
 from ..export import write_result_files
 from ..export.atomic import OutputSet, check_target
 from ..export.tables import write_columns
-from ..physics.axle_characteristics import CURVE_RANGE_DEG, axle_curve_table, axle_limits
-from ..physics.load_transfer import transfer_on
+from ..physics.axle_characteristics import (
+    CURVE_RANGE_DEG,
+    axle_curve_table,
+    axle_limits,
+    has_axle_characteristics,
+)
 from ..physics.tyre_file_curves import axle_lines, load_table, slip_table
 from ..physics.tyres import TYRE_CURVE_RANGE_DEG, tyre_curve_table
 from ..result import SolverFailure
@@ -143,7 +147,7 @@ def tyre_curve_command(args) -> int:
         files += [file_stem.with_name(f"{file_stem.name}_slip.csv"),
                   file_stem.with_name(f"{file_stem.name}_load.csv"), file_stem.with_suffix(".png")]
     # the axle characteristics with load transfer: a CoG height and load-sensitive tyres
-    on_axles = transfer_on(scenario.vehicle) and scenario.tyres.model in ("tir", "magic_formula")
+    on_axles = has_axle_characteristics(scenario)
     axle_stem = args.out / f"{scenario.name}_axle_curve"
     axle_files = [axle_stem.with_suffix(".csv"), axle_stem.with_suffix(".png")]
     files += axle_files if on_axles else []

@@ -38,7 +38,7 @@ import numpy as np
 from ..parameters import Scenario, Vehicle
 from ..schema import GRAVITY
 from . import pacejka
-from .load_transfer import lateral_transfer, side_loads, static_axle_loads
+from .load_transfer import lateral_transfer, side_loads, static_axle_loads, transfer_on
 from .tyres import magic_formula
 
 LOAD_SENSITIVITY = -0.15
@@ -89,6 +89,16 @@ def magic_formula_axle_force(alpha, left_load, right_load, static_load, stiffnes
         force = force + factor * magic_formula(alpha, 0.5 * stiffness, mu * nominal, shape,
                                                curvature)
     return force
+
+
+LOAD_SENSITIVE_MODELS = ("tir", "magic_formula")
+"""The tyre models whose axle force depends on the two wheel loads (:func:`axle_law`)."""
+
+
+def has_axle_characteristics(scenario: Scenario) -> bool:
+    """Whether the car has axle characteristics with load transfer: a CoG height
+    (:func:`.load_transfer.transfer_on`) and load-sensitive tyres (:data:`LOAD_SENSITIVE_MODELS`)."""
+    return transfer_on(scenario.vehicle) and scenario.tyres.model in LOAD_SENSITIVE_MODELS
 
 
 def axle_law(scenario: Scenario, axle: str):
@@ -192,6 +202,6 @@ def axle_limits(scenario: Scenario) -> dict[str, float]:
 
 
 __all__ = ["CURVE_ACCELERATIONS_G", "CURVE_RANGE_DEG", "LIFT_FLOOR", "LIMIT_SLIP_DEG",
-           "LOAD_SENSITIVITY", "axle_characteristic", "axle_curve_table", "axle_law",
-           "axle_limits", "file_axle_force", "limit_lateral_acceleration",
-           "magic_formula_axle_force", "peak_axle_force"]
+           "LOAD_SENSITIVE_MODELS", "LOAD_SENSITIVITY", "axle_characteristic", "axle_curve_table",
+           "axle_law", "axle_limits", "file_axle_force", "has_axle_characteristics",
+           "limit_lateral_acceleration", "magic_formula_axle_force", "peak_axle_force"]

@@ -18,8 +18,7 @@ from ..errors import OptionError
 from ..export.atomic import check_target
 from ..export.tables import write_columns
 from ..parameters import Scenario
-from ..physics.axle_characteristics import AXLES, axle_limits
-from ..physics.load_transfer import transfer_on
+from ..physics.axle_characteristics import AXLES, axle_limits, has_axle_characteristics
 from ..schema import GRAVITY
 from .steady_state import MethodOptions, method_scenario, run_method
 
@@ -41,7 +40,7 @@ def parse_shares(text: str) -> list[float]:
 
 def check_balance_car(scenario: Scenario) -> None:
     """The car must have load transfer and load-sensitive tyres (OptionError otherwise)."""
-    if not transfer_on(scenario.vehicle) or scenario.tyres.model not in ("tir", "magic_formula"):
+    if not has_axle_characteristics(scenario):
         raise OptionError("needs load transfer (vehicle.cog_height > 0) and load-sensitive "
                           f"tyres (tir or magic_formula); the car has h = "
                           f"{scenario.vehicle.cog_height:g} m, tyres {scenario.tyres.model!r}",
