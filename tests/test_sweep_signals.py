@@ -166,11 +166,11 @@ def test_a_signal_that_comes_back_from_exudyn_as_another_error_still_stops_the_s
 #: from when the process catches SIGTERM (which Python itself never does).
 DELAYS_S = [0.0, 0.02, 0.1, 0.25, 0.5, 0.8, 1.2, 1.7, 2.3, 3.0, 4.0, 5.0]
 LONG_POINTS = 5 * POINTS
+"""The sweep the signals are sent to: longer than the last delay (its points are never all run)."""
 NICE = 10
 """The signalled sweeps' niceness: a nice-0 process on the same core gets ~90 % of it, yet not the
 lowest (19: 1.5 %), so that on a machine loaded by other jobs a sweep still starts and stops
 within START_TIMEOUT_S and STOP_TIMEOUT_S."""
-"""The sweep the signals are sent to: longer than the last delay (its points are never all run)."""
 
 
 def _catches_sigterm(pid) -> bool:
