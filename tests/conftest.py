@@ -130,6 +130,12 @@ def figures_not_rendered(monkeypatch):
     rendered: ``plotting.save`` writes each as an empty file through the same atomic writer.
     For tests that read the words and the files a command leaves; the figures themselves are
     rendered by :func:`study_report`, the command tests and the figure tests."""
+    not_rendered(monkeypatch)
+
+
+def not_rendered(monkeypatch) -> None:
+    """:func:`figures_not_rendered` on ``monkeypatch`` (or a ``monkeypatch.context()``, for
+    one step of a test)."""
     from matplotlib.figure import Figure
     monkeypatch.setattr(Figure, "savefig", lambda figure, target, **kwargs: None)
 

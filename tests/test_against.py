@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from exu_bicycle.cli import main
+from tests.conftest import not_rendered
 from tests.references.synthetic_log import write_log
 from tests.test_fit import ROOT
 
@@ -27,7 +28,11 @@ def own_run(tmp_path_factory):
 
 
 @pytest.mark.parametrize("suffix", [".csv", ".tab"])
-def test_the_models_own_run_against_itself_differs_by_nothing(own_run, tmp_path, suffix, capsys):
+def test_the_models_own_run_against_itself_differs_by_nothing(own_run, tmp_path, suffix, capsys,
+                                                            monkeypatch):
+    """Against its own .csv (the figures rendered) and .tab (the same figures, built only)."""
+    if suffix == ".tab":
+        not_rendered(monkeypatch)
     assert main(["compare", str(SCENARIO), *SHORT, "--against", str(own_run / f"critical{suffix}"),
                  "--out", str(tmp_path)]) == 0
     printed = capsys.readouterr().out
@@ -41,10 +46,10 @@ def test_the_models_own_run_against_itself_differs_by_nothing(own_run, tmp_path,
         rows = list(csv.DictReader(l for l in stream if not l.startswith("#")))
     difference = np.array([float(r["yaw_rate_multibody_minus_external_deg_s"]) for r in rows])
     assert np.abs(difference).max() <= 1e-4  # .tab: %.6e of ~60 deg/s
-    assert (tmp_path / "critical_against.png").stat().st_size > 0
+    assert (tmp_path / "critical_against.png").stat().st_size > 0 or suffix == ".tab"
 
 
-def test_a_foreign_csv_with_a_column_mapping(own_run, tmp_path):
+def test_a_foreign_csv_with_a_column_mapping(own_run, tmp_path, figures_not_rendered):
     with open(own_run / "critical.csv") as stream:
         rows = list(csv.DictReader(l for l in stream if not l.startswith("#")))
     column = lambda name: np.array([float(r[name]) for r in rows])  # noqa: E731

@@ -13,7 +13,7 @@ from exu_bicycle.physics.speed_control import SPEED_GAIN
 from exu_bicycle.result import COLUMNS, Result
 from exu_bicycle.schema import GRAVITY
 from exu_bicycle.theory.manoeuvres import linear_theory
-from tests.conftest import SCENARIOS
+from tests.conftest import SCENARIOS, not_rendered
 from tests.conftest import csv_rows as _rows
 
 NEW = ["fishhook", "braking_in_turn", "lift_off_in_turn", "straight_stop"]
@@ -272,7 +272,11 @@ def test_fishhook_metrics_peaks_spin_and_wheel_loads():
 # --- every command, bad input --------------------------------------------------------------
 
 @pytest.mark.parametrize("stem", NEW)
-def test_each_new_manoeuvre_runs_through_run_compare_report_sweep_and_animate(stem, tmp_path):
+def test_each_new_manoeuvre_runs_through_run_compare_report_sweep_and_animate(stem, tmp_path,
+                                                                           monkeypatch):
+    """Each command on the manoeuvre. ``compare`` renders its figures; ``report`` draws the
+    same ones again (and the frequency figures the study's report renders), so there they are
+    built but not rendered (:func:`tests.conftest.figures_not_rendered`)."""
     path = SCENARIOS / f"{stem}.toml"
     out = tmp_path / "out"
     assert main(["run", str(path), "--out", str(out)]) == 0
@@ -286,7 +290,9 @@ def test_each_new_manoeuvre_runs_through_run_compare_report_sweep_and_animate(st
     assert main(["sweep", str(path), "--vary", vary, "--workers", "1", "--out", str(out), "--quiet"]) == 0
     rows = _rows(out / f"{stem}_sweep.csv")
     assert [row["status"] for row in rows] == ["ok", "ok"] and rows[0][first] != ""
-    assert main(["report", str(path), "--out", str(out / "report")]) == 0
+    with monkeypatch.context() as patch:
+        not_rendered(patch)
+        assert main(["report", str(path), "--out", str(out / "report")]) == 0
     assert first in (out / "report" / "report.md").read_text()
     assert main(["animate", str(out / f"{stem}.csv"), "--fps", "2", "--out", str(out), "--quiet"]) == 0
     assert (out / f"{stem}.gif").exists()

@@ -17,6 +17,7 @@ from exu_bicycle.manoeuvres import OpenLoop, register, unregister
 from exu_bicycle.mathops import NUMPY
 from exu_bicycle.schema import DEG, key_field, keys_from_fields
 from tests.conftest import csv_rows as _rows
+from tests.conftest import not_rendered
 from tests.references.bicycle_ode import solve_reference
 
 
@@ -82,7 +83,10 @@ def test_a_new_manoeuvre_is_checked_and_simulated_like_the_others(doublet, tmp_p
     assert math.degrees(np.abs(np.radians(result["steer_deg"])).max()) == pytest.approx(1.0)
 
 
-def test_a_new_manoeuvre_runs_through_run_linear_compare_report_and_sweep(doublet, tmp_path):
+def test_a_new_manoeuvre_runs_through_run_linear_compare_report_and_sweep(doublet, tmp_path,
+                                                                        monkeypatch):
+    """Each command on a manoeuvre registered from outside the package. ``compare`` renders
+    its figures; ``report`` builds the same ones again without rendering them."""
     path = tmp_path / "doublet.toml"
     path.write_text(SCENARIO)
     out = tmp_path / "out"
@@ -103,7 +107,9 @@ def test_a_new_manoeuvre_runs_through_run_linear_compare_report_and_sweep(double
     assert gains[0] == pytest.approx(gains[1], rel=0.01)  # linear at these angles
     assert float(rows[1]["theory_largest_yaw_rate_deg_s"]) == pytest.approx(
         float(rows[1]["largest_yaw_rate_deg_s"]), rel=0.01)
-    assert main(["report", str(path), "--out", str(out / "report")]) == 0
+    with monkeypatch.context() as patch:
+        not_rendered(patch)
+        assert main(["report", str(path), "--out", str(out / "report")]) == 0
     assert "largest_yaw_rate_deg_s" in (out / "report" / "report.md").read_text()
 
 

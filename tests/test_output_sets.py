@@ -99,9 +99,10 @@ def test_a_blocked_second_file_leaves_no_first_one(tmp_path, capsys, command, sc
     assert os.listdir(tmp_path) == [blocked]
 
 
-def test_compare_blocked_at_its_last_figure_leaves_nothing(tmp_path, capsys):
+def test_compare_blocked_at_its_last_figure_leaves_nothing(tmp_path, capsys, figures_not_rendered):
     """compare's file names follow from its runs (a set open on the directory): a figure that
-    cannot be written, found after both scenarios' CSVs, leaves none of them."""
+    cannot be written, found after both scenarios' CSVs, leaves none of them (the figures are
+    built, not rendered: the writer that meets the directory is the same)."""
     (tmp_path / "under_path.png").mkdir()  # the last figure compare writes
     code = main(["compare", str(SCENARIOS / "critical.toml"), str(SCENARIOS / "under.toml"),
                  "--out", str(tmp_path)])

@@ -25,7 +25,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from .pacejka_reference import combined_reference
+from .pacejka_reference import combined_longitudinal, combined_reference
 
 LIFT = 1e-3  # the lift-off floor, x F_z0'
 LOAD_GRID = np.arange(1, 9) * 0.25  # x the static tyre load: where the peak bracket is taken
@@ -83,8 +83,10 @@ def _file_side(p, alpha, kappa, fz, own):
 
 def tyre(p, alpha, demand_share, fz, own, ends):
     """(F_x, F_y, kappa) of one tyre at load ``fz`` [N] asked the longitudinal force
-    ``demand_share`` [N] at its evaluated load (module docstring), ``ends`` = (k_-, k_+)."""
-    fx_of = lambda kappa: _file_side(p, alpha, kappa, fz, own)[0]  # noqa: E731
+    ``demand_share`` [N] at its evaluated load (module docstring), ``ends`` = (k_-, k_+).
+    The root search reads F_x alone (the same F_x as :func:`_file_side`'s)."""
+    side_alpha = alpha if own else -alpha
+    fx_of = lambda kappa: float(combined_longitudinal(p, side_alpha, kappa, fz))  # noqa: E731
     ask = min(max(demand_share, fx_of(ends[0])), fx_of(ends[1]))
     kappa = brentq(lambda k: fx_of(k) - ask, *ends, xtol=1e-15, rtol=1e-15)
     return ask, _file_side(p, alpha, kappa, fz, own)[1], kappa

@@ -3,7 +3,8 @@ equations (not from the package): Pacejka, *Tire and Vehicle Dynamics*, 2nd ed.,
 (4.E19-4.E28, PAC2002 / MF 5.2) and the MF 6.1 set (Besselink, Schmeitz & Pacejka 2010;
 Pacejka 3rd ed. (4.E25): p_Ky4, the pressure terms, the degressive friction scaling (4.E8));
 below it the PAC2002 / MF 5.2 pure longitudinal force (4.E9)-(4.E18) and combined slip
-(4.E50)-(4.E67) (``longitudinal_reference``, ``combined_reference``); at zero camber and
+(4.E50)-(4.E67) (``longitudinal_reference``, ``combined_longitudinal``,
+``combined_reference``); at zero camber and
 zero turn slip, in plain numpy; the coefficients read with its own regular expression (not
 the package's reader). ISO signs: the file's own F_y(alpha) for a tyre on its
 own side (``TYRESIDE``), the mirror image -F_y(-alpha) on the other.
@@ -89,24 +90,35 @@ def longitudinal_reference(p, kappa, fz):
     return dx * np.sin(cx * np.arctan(bx * kx - ex * (bx * kx - np.arctan(bx * kx)))) + svx
 
 
-def combined_reference(p, alpha, kappa, fz):
-    """(F_x, F_y) [N] with combined slip, (4.E50)-(4.E67), gamma = 0, zeta = 1."""
+def _weighting(b, c, e, x):
+    """cos(C atan(B x - E (B x - atan(B x)))): the combined-slip weighting (4.E51, 4.E59)."""
+    return np.cos(c * np.arctan(b * x - e * (b * x - np.arctan(b * x))))
+
+
+def combined_longitudinal(p, alpha, kappa, fz):
+    """F_x [N] with combined slip, (4.E50)-(4.E57), gamma = 0, zeta = 1."""
     lam = lambda key: p.get(key, 1.0)  # noqa: E731
     r = lambda key: p.get(key, 0.0)  # noqa: E731
     fz0 = p["FNOMIN"] * lam("LFZO")
     dfz = (fz - fz0) / fz0
-    # longitudinal
     shxa = r("RHX1")                                                          # (4.E57)
     alpha_s = alpha + shxa                                                    # (4.E53)
     bxa = r("RBX1") * np.cos(np.arctan(r("RBX2") * kappa)) * lam("LXAL")      # (4.E54)
     cxa = r("RCX1")                                                           # (4.E55)
     exa = np.minimum(r("REX1") + r("REX2") * dfz, 1.0)                        # (4.E56)
+    gxa = _weighting(bxa, cxa, exa, alpha_s) / _weighting(bxa, cxa, exa, shxa)  # (4.E51, 52)
+    return gxa * longitudinal_reference(p, kappa, fz)                         # (4.E50)
 
-    def g(b, c, e, x):
-        return np.cos(c * np.arctan(b * x - e * (b * x - np.arctan(b * x))))
-    gxa = g(bxa, cxa, exa, alpha_s) / g(bxa, cxa, exa, shxa)                  # (4.E51, 52)
-    fx = gxa * longitudinal_reference(p, kappa, fz)                           # (4.E50)
-    # lateral
+
+def combined_reference(p, alpha, kappa, fz):
+    """(F_x, F_y) [N] with combined slip, (4.E50)-(4.E67), gamma = 0, zeta = 1: F_x of
+    :func:`combined_longitudinal`, F_y below."""
+    lam = lambda key: p.get(key, 1.0)  # noqa: E731
+    r = lambda key: p.get(key, 0.0)  # noqa: E731
+    fz0 = p["FNOMIN"] * lam("LFZO")
+    dfz = (fz - fz0) / fz0
+    fx = combined_longitudinal(p, alpha, kappa, fz)
+    g = _weighting
     shyk = r("RHY1") + r("RHY2") * dfz                                        # (4.E65)
     kappa_s = kappa + shyk                                                    # (4.E61)
     byk = r("RBY1") * np.cos(np.arctan(r("RBY2") * (alpha - r("RBY3")))) * lam("LYKA")  # (4.E62)
