@@ -6,7 +6,7 @@ a warmed ``ProcessPoolExecutor`` with every core, and prints runs per second for
 the parallel efficiency (parallel rate / (workers x serial rate)). Also prints where the
 time of one point goes.
 
-    python -m benchmarks.bench_sweep [--points 1000] [--workers N]
+    python -m benchmarks.bench_sweep [--points 1000] [--workers N] [--set simulation.formulation=one_body]
 """
 from __future__ import annotations
 
@@ -175,7 +175,7 @@ def main(argv=None):
                         help="count the instructions of one point by part (callgrind; --points "
                              "points, default 8) instead of timing sweeps")
     parser.add_argument("--set", action="append", default=[], metavar="TABLE.KEY=VALUE",
-                        help="with --instructions: a scenario key on the baseline car, e.g. "
+                        help="a scenario key on the baseline car, e.g. "
                              "simulation.formulation=one_body (repeatable)")
     parser.add_argument("--tree", default=None, metavar="DIR",
                         help="with --instructions: measure the package of another checkout")
@@ -197,10 +197,13 @@ def main(argv=None):
         return None
     args.points = args.points or 1000
     base = exu_bicycle.load_scenario(ROOT / "scenarios" / "baseline.toml")
+    if args.set:
+        base = base.updated(dict(item.split("=", 1) for item in args.set))
     positions = [float(x) for x in np.linspace(0.70, 1.50, args.points)]
     variations = {"vehicle.cog_to_front_axle": positions}
     print(f"# {platform.machine()}, {os.cpu_count()} cores, CPython {platform.python_version()}, "
-          f"exu_bicycle {exu_bicycle.__version__}; {args.points}-point CoG sweep, 7 s runs")
+          f"exu_bicycle {exu_bicycle.__version__}; {args.points}-point CoG sweep, 7 s runs"
+          f"{''.join(', ' + item for item in args.set)}")
     for name, ms in breakdown(base).items():
         print(f"  {name:22s} {ms:7.2f} ms")
     rates: dict[str, list[float]] = {"serial": [], "parallel": []}

@@ -640,6 +640,23 @@ def test_a_sweep_point_imports_neither_scipy_nor_matplotlib():
     assert process.stdout.strip() == "[]"
 
 
+def test_a_quiet_sweep_does_not_import_tqdm_and_a_shown_one_counts_its_points(base, capsys):
+    """tqdm's import (0.08 s) was paid by every sweep before its first task, shown or not."""
+    code = ("import sys, exu_bicycle\n"
+            "from exu_bicycle.sweeps.run import run_sweep\n"
+            "rows = run_sweep(exu_bicycle.Scenario(), {'vehicle.mass': [1000.0, 1100.0]})\n"
+            "assert [row['status'] for row in rows] == ['ok', 'ok'], rows\n"
+            "print('tqdm' in sys.modules)")
+    process = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             timeout=300, cwd=ROOT)
+    assert process.returncode == 0, process.stderr
+    assert process.stdout.strip() == "False"
+    rows = run_sweep(base, {"vehicle.cog_to_front_axle": [1.0, 1.2]}, progress=True)
+    assert [row["status"] for row in rows] == ["ok", "ok"]
+    shown = capsys.readouterr().err
+    assert "2/2" in shown and "run" in shown, shown
+
+
 @pytest.mark.parametrize("overrides", OWN_MODEL_POINTS[:5])
 def test_a_run_of_a_model_linearised_first_is_a_fresh_builds_to_the_last_bit(base, overrides):
     from exu_bicycle.linearisation import straight_running_of

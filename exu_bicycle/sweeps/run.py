@@ -98,14 +98,34 @@ def run_sweep(base: Scenario | str | os.PathLike, variations: Mapping[str, Seque
     return sorted(rows, key=lambda row: row["point"])
 
 
+class _NoBar:
+    """What :func:`_run` calls of a tqdm bar, doing nothing: without ``progress`` tqdm is not
+    imported (0.08 s on the way to the first task)."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc_info):
+        return False
+
+    def update(self, count: int) -> None:
+        pass
+
+
+def _bar(progress: bool, total: int, initial: int):
+    """The tqdm bar of the points done (:class:`_NoBar` without ``progress``)."""
+    if not progress:
+        return _NoBar()
+    from tqdm import tqdm
+    return tqdm(total=total, initial=initial, unit="run", dynamic_ncols=True)
+
+
 def _run(points, base_mapping, store, executor, progress, chunk_size, workers, timeout) -> list:
     """Evaluate the points not yet done; append each finished chunk; return the new rows."""
-    from tqdm import tqdm
     todo = [p for p in points if store is None or p["hash"] not in store.done]
     size = chunk_size or max(1, min(32, math.ceil(len(todo) / (8 * max(1, workers)))))
     rows: list[dict[str, Any]] = []
-    with tqdm(total=len(points), initial=len(points) - len(todo), unit="run",
-              disable=not progress, dynamic_ncols=True) as bar:
+    with _bar(progress, len(points), len(points) - len(todo)) as bar:
         def finished(chunk_rows):
             rows.extend(chunk_rows)
             if store is not None:
