@@ -1,6 +1,7 @@
 """Parameter studies: grid, validation, resume, failures, and local/MPI/Dask == serial."""
 import csv
 import json
+import math
 import os
 import pathlib
 import shutil
@@ -638,6 +639,27 @@ def test_a_sweep_point_imports_neither_scipy_nor_matplotlib():
                              timeout=300, cwd=ROOT)
     assert process.returncode == 0, process.stderr
     assert process.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize("count, workers", [(1000, 2), (200, 2), (81, 2), (7, 3), (1, 1)])
+def test_the_chunks_on_workers_get_smaller_towards_the_end(count, workers):
+    """Every point once, in order; at most 32 and at most count / (8 workers) a chunk, never
+    growing, each at most the points left / (4 workers), the last ones single points; run in
+    this process (no worker to wait for) the chunks keep that first size."""
+    from exu_bicycle.sweeps.run import _tapered_chunks
+    items = list(range(count))
+    chunks = _tapered_chunks(items, workers)
+    assert [p for chunk in chunks for p in chunk] == items
+    sizes = [len(chunk) for chunk in chunks]
+    largest = max(1, min(32, math.ceil(count / (8 * workers))))
+    assert sizes[0] == min(largest, math.ceil(count / (4 * workers))) and sizes[-1] == 1
+    assert all(a >= b for a, b in zip(sizes, sizes[1:]))
+    left = count
+    for size in sizes:
+        assert size <= max(1, math.ceil(left / (4 * workers)))
+        left -= size
+    serial = [len(chunk) for chunk in _tapered_chunks(items, workers, taper=False)]
+    assert set(serial[:-1]) <= {largest} and sum(serial) == count
 
 
 def test_a_quiet_sweep_does_not_import_tqdm_and_a_shown_one_counts_its_points(base, capsys):

@@ -25,6 +25,23 @@ def _chunks(items: list, size: int) -> list[list]:
     return [items[i:i + size] for i in range(0, len(items), size)]
 
 
+def _tapered_chunks(items: list, workers: int, taper: bool = True) -> list[list]:
+    """The default chunks: about eight per worker, at most 32 points each, and with ``taper``
+    (points on workers) smaller towards the end, each at most the points left over 4 x the
+    workers, down to one point, so that no worker sits idle while another runs a whole last
+    chunk (guided scheduling; a 1000-point sweep on 2 workers: 54 chunks, not 32)."""
+    workers = max(1, workers)
+    largest = max(1, min(32, math.ceil(len(items) / (8 * workers))))
+    if not taper:
+        return _chunks(items, largest)
+    chunks, start = [], 0
+    while start < len(items):
+        size = max(1, min(largest, math.ceil((len(items) - start) / (4 * workers))))
+        chunks.append(items[start:start + size])
+        start += size
+    return chunks
+
+
 def as_scenario(scenario: Scenario | str | os.PathLike) -> Scenario:
     """A Scenario as it is, a path (str or path-like) read with :func:`exu_bicycle.load_scenario`."""
     if isinstance(scenario, Scenario):
@@ -54,7 +71,8 @@ def run_sweep(base: Scenario | str | os.PathLike, variations: Mapping[str, Seque
     progress : bool
         Show a tqdm bar (points done, rate, ETA).
     chunk_size : int, optional
-        Points per task; default about eight tasks per worker, at most 32 points each.
+        Points per task; default about eight tasks per worker, at most 32 points each, the
+        last ones smaller (:func:`_tapered_chunks`).
     workers : int
         Worker count, for the default chunk size.
     timeout : float, optional
@@ -123,7 +141,8 @@ def _bar(progress: bool, total: int, initial: int):
 def _run(points, base_mapping, store, executor, progress, chunk_size, workers, timeout) -> list:
     """Evaluate the points not yet done; append each finished chunk; return the new rows."""
     todo = [p for p in points if store is None or p["hash"] not in store.done]
-    size = chunk_size or max(1, min(32, math.ceil(len(todo) / (8 * max(1, workers)))))
+    chunks = (_chunks(todo, chunk_size) if chunk_size else
+              _tapered_chunks(todo, workers, taper=executor is not None))
     rows: list[dict[str, Any]] = []
     with _bar(progress, len(points), len(points) - len(todo)) as bar:
         def finished(chunk_rows):
@@ -132,11 +151,11 @@ def _run(points, base_mapping, store, executor, progress, chunk_size, workers, t
                 store.append(chunk_rows)
             bar.update(len(chunk_rows))
         if executor is None:
-            for chunk in _chunks(todo, size):
+            for chunk in chunks:
                 finished(evaluate_chunk(base_mapping, chunk))
             return rows
         pending = {executor.submit(evaluate_chunk, base_mapping, chunk): chunk
-                   for chunk in _chunks(todo, size)}
+                   for chunk in chunks}
         try:
             while pending:
                 done, _ = concurrent.futures.wait(pending, timeout=timeout,
