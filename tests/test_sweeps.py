@@ -630,11 +630,17 @@ def test_the_numpy_linearisation_is_exudyns_to_the_last_bit(base, overrides, for
 
 
 def test_a_sweep_point_imports_neither_scipy_nor_matplotlib():
+    """Nor does a quiet sweep import tqdm: its import (0.08 s) was paid by every sweep before
+    its first task, shown or not."""
     code = ("import sys, exu_bicycle\n"
             "from exu_bicycle.sweeps.point import evaluate\n"
+            "from exu_bicycle.sweeps.run import run_sweep\n"
             "row = evaluate(exu_bicycle.Scenario().to_mapping(), {'vehicle.mass': 1300.0})\n"
             "assert row['status'] == 'ok' and row['linearised_damping_ratio'] > 0, row\n"
-            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('scipy', 'matplotlib')))")
+            "rows = run_sweep(exu_bicycle.Scenario(), {'vehicle.mass': [1000.0, 1100.0]})\n"
+            "assert [row['status'] for row in rows] == ['ok', 'ok'], rows\n"
+            "print(sorted(m for m in sys.modules\n"
+            "             if m.split('.')[0] in ('scipy', 'matplotlib', 'tqdm')))")
     process = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                              timeout=300, cwd=ROOT)
     assert process.returncode == 0, process.stderr
@@ -662,17 +668,7 @@ def test_the_chunks_on_workers_get_smaller_towards_the_end(count, workers):
     assert set(serial[:-1]) <= {largest} and sum(serial) == count
 
 
-def test_a_quiet_sweep_does_not_import_tqdm_and_a_shown_one_counts_its_points(base, capsys):
-    """tqdm's import (0.08 s) was paid by every sweep before its first task, shown or not."""
-    code = ("import sys, exu_bicycle\n"
-            "from exu_bicycle.sweeps.run import run_sweep\n"
-            "rows = run_sweep(exu_bicycle.Scenario(), {'vehicle.mass': [1000.0, 1100.0]})\n"
-            "assert [row['status'] for row in rows] == ['ok', 'ok'], rows\n"
-            "print('tqdm' in sys.modules)")
-    process = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                             timeout=300, cwd=ROOT)
-    assert process.returncode == 0, process.stderr
-    assert process.stdout.strip() == "False"
+def test_a_sweep_with_its_bar_counts_its_points(base, capsys):
     rows = run_sweep(base, {"vehicle.cog_to_front_axle": [1.0, 1.2]}, progress=True)
     assert [row["status"] for row in rows] == ["ok", "ok"]
     shown = capsys.readouterr().err
