@@ -652,9 +652,9 @@ def test_the_chunks_on_workers_get_smaller_towards_the_end(count, workers):
     """Every point once, in order; at most 32 and at most count / (8 workers) a chunk, never
     growing, each at most the points left / (4 workers), the last ones single points; run in
     this process (no worker to wait for) the chunks keep that first size."""
-    from exu_bicycle.sweeps.run import _tapered_chunks
+    from exu_bicycle.sweeps.run import _default_chunks
     items = list(range(count))
-    chunks = _tapered_chunks(items, workers)
+    chunks = _default_chunks(items, workers)
     assert [p for chunk in chunks for p in chunk] == items
     sizes = [len(chunk) for chunk in chunks]
     largest = max(1, min(32, math.ceil(count / (8 * workers))))
@@ -664,7 +664,7 @@ def test_the_chunks_on_workers_get_smaller_towards_the_end(count, workers):
     for size in sizes:
         assert size <= max(1, math.ceil(left / (4 * workers)))
         left -= size
-    serial = [len(chunk) for chunk in _tapered_chunks(items, workers, taper=False)]
+    serial = [len(chunk) for chunk in _default_chunks(items, workers, taper=False)]
     assert set(serial[:-1]) <= {largest} and sum(serial) == count
 
 

@@ -25,7 +25,7 @@ def _chunks(items: list, size: int) -> list[list]:
     return [items[i:i + size] for i in range(0, len(items), size)]
 
 
-def _tapered_chunks(items: list, workers: int, taper: bool = True) -> list[list]:
+def _default_chunks(items: list, workers: int, taper: bool = True) -> list[list]:
     """The default chunks: about eight per worker, at most 32 points each, and with ``taper``
     (points on workers) smaller towards the end, each at most the points left over 4 x the
     workers, down to one point, so that no worker sits idle while another runs a whole last
@@ -72,7 +72,7 @@ def run_sweep(base: Scenario | str | os.PathLike, variations: Mapping[str, Seque
         Show a tqdm bar (points done, rate, ETA).
     chunk_size : int, optional
         Points per task; default about eight tasks per worker, at most 32 points each, the
-        last ones smaller (:func:`_tapered_chunks`).
+        last ones smaller (:func:`_default_chunks`).
     workers : int
         Worker count, for the default chunk size.
     timeout : float, optional
@@ -142,7 +142,7 @@ def _run(points, base_mapping, store, executor, progress, chunk_size, workers, t
     """Evaluate the points not yet done; append each finished chunk; return the new rows."""
     todo = [p for p in points if store is None or p["hash"] not in store.done]
     chunks = (_chunks(todo, chunk_size) if chunk_size else
-              _tapered_chunks(todo, workers, taper=executor is not None))
+              _default_chunks(todo, workers, taper=executor is not None))
     rows: list[dict[str, Any]] = []
     with _bar(progress, len(points), len(points) - len(todo)) as bar:
         def finished(chunk_rows):
