@@ -7,9 +7,10 @@ joints at the axles: each passes its tyre's force to the body at its axle, the f
 turned by δ, and the joints add nothing else. So the three-block equations are exactly those
 of the body alone (``ObjectRigidBody2D`` at the CoG, mass m, yaw inertia I_z) with the tyre
 forces applied at the axles (:func:`exu_bicycle.model.forces.body_forces`, every force in one
-zero-stiffness ``ObjectConnectorRigidBodySpringDamper`` to ground). The axle force laws come
-from the same seam (:func:`exu_bicycle.model.forces.axle_laws`). Without constraints the
-equations are ODEs, m u̇ = ..., and Exudyn's explicit solvers run them: classical RK4
+zero-stiffness ``ObjectConnectorRigidBodySpringDamper`` from a marker at the front axle to
+ground). The axle force laws come from the same seam
+(:func:`exu_bicycle.model.forces.axle_laws`). Without constraints the equations are ODEs,
+m u̇ = ..., and Exudyn's explicit solvers run them: classical RK4
 (``DynamicSolverType.RK44``) on the step schedule (:mod:`exu_bicycle.schedule`, the segments
 landing on every breakpoint of δ(t), where RK4 is 4th order inside each segment; two bounds of
 its own, :data:`SPEED_STEP` and :data:`ROTATION_STEP`), through
@@ -94,10 +95,7 @@ def build_one_body(scenario: Scenario, graphics: bool = False) -> Model:
     driven = closed_loop(scenario)
     symbolic = scenario.simulation.user_functions == "symbolic"
     command = DriverCommand(symbolic) if driven else None
-    frames = [mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=part)) for part in (body, ground)]
-    zero = np.zeros((6, 6))
-    item = mbs.AddObject(items.ObjectConnectorRigidBodySpringDamper(
-        markerNumbers=frames, stiffness=zero, damping=zero))
+    item = _forces_connector(mbs, body, ground, vehicle.cog_to_front_axle)
     forces = body_forces(scenario, laws, SYMBOLIC if symbolic else MATH, command)
     kept = [attach(mbs, item, "springForceTorqueUserFunction", forces, symbolic)]
 
@@ -118,6 +116,18 @@ def build_one_body(scenario: Scenario, graphics: bool = False) -> Model:
                  sensors=sensors, build_time_s=time.perf_counter() - started,
                  user_functions=kept, segments=segments, scheduled=True, bounds=bounds,
                  formulation="one_body")
+
+
+def _forces_connector(mbs, body: int, ground: int, front_axle: float) -> int:
+    """The zero-stiffness connector that carries every force: from a marker on the body at its
+    front axle (x = ``front_axle`` [m]; :func:`exu_bicycle.model.forces.body_forces` then holds
+    the front tyre's force twice a call instead of three times) to ground."""
+    frames = [mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=body,
+                                                  localPosition=[front_axle, 0.0, 0.0])),
+              mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=ground))]
+    zero = np.zeros((6, 6))
+    return mbs.AddObject(items.ObjectConnectorRigidBodySpringDamper(
+        markerNumbers=frames, stiffness=zero, damping=zero))
 
 
 def _schedule(scenario: Scenario, driven: bool):
