@@ -167,3 +167,41 @@ def test_plain_python_user_functions_give_the_symbolic_answer(name):
     symbolic = exu_bicycle.simulate(scenario)["yaw_rate_deg_s"]
     python = exu_bicycle.simulate(scenario.updated({"simulation.user_functions": "python"}))
     assert np.abs(python["yaw_rate_deg_s"] - symbolic).max() <= 1e-9
+
+
+@pytest.mark.parametrize("name", ["critical", "ramp", "tyre_mf", "iso4138_constant_speed"])
+def test_the_accelerations_from_the_states_are_exudyns_to_rounding(name):
+    """An open-loop one-body run does not let RK4 evaluate the forces once more at the end of
+    each step for the accelerations (a fifth of the evaluations); ``Model.derived`` computes
+    them from the recorded states. Here the same model also records Exudyn's own (its sensors,
+    the end-of-step evaluation switched back on): the two agree to 1e-12 of their largest
+    value (measured at most 1.3e-13; a wrong sign or lever arm is off by O(1)), at a speed ramp's
+    corners and a Magic Formula tyre's saturation too, and the states are unchanged."""
+    import exudyn as exu
+    import exudyn.itemInterface as items
+
+    from exu_bicycle.model import solve
+    scenario = exu_bicycle.load_scenario(SCENARIOS / f"{name}.toml").updated(
+        {"simulation.formulation": "one_body", "simulation.end_time": 20.0}
+        if name.startswith("iso") else {"simulation.formulation": "one_body"})
+    model = build_model(scenario)
+    assert model.derived is not None and "body_acceleration" not in model.sensors
+    plain, _ = solve(model)
+    checked = build_model(scenario)
+    checked.settings.timeIntegration.explicit.computeEndOfStepAccelerations = True
+    for label, kind in (("exudyn_acceleration", exu.OutputVariableType.Acceleration),
+                        ("exudyn_angular_acceleration", exu.OutputVariableType.AngularAcceleration)):
+        checked.sensors[label] = checked.mbs.AddSensor(items.SensorBody(
+            bodyNumber=checked.parts["body"], storeInternal=True, writeToFile=False,
+            outputVariableType=kind))
+    checked.mbs.Assemble()
+    histories, _ = solve(checked)
+    for derived, exudyns in (("body_acceleration", "exudyn_acceleration"),
+                             ("body_angular_acceleration", "exudyn_angular_acceleration")):
+        scale = np.abs(histories[exudyns]).max()
+        assert scale > 1e-3  # something to compare (the ISO car's yaw acceleration is small)
+        print(name, derived, "off by", np.abs(histories[derived] - histories[exudyns]).max() / scale)
+        np.testing.assert_allclose(histories[derived], histories[exudyns], rtol=0,
+                                   atol=1e-12 * scale)
+    for state in ("body_position", "body_velocity", "body_angular_velocity"):
+        assert np.array_equal(histories[state], plain[state]), state

@@ -110,6 +110,10 @@ class Model:
     (:func:`exu_bicycle.schedule.response_bounds`)."""
     formulation: str = "three_block"
     """``simulation.formulation``: this module's model or :mod:`exu_bicycle.model.one_body`'s."""
+    derived: Callable | None = None
+    """Histories the solver does not record, from those it does: ``derived(histories)`` ->
+    name -> (n, k) array (the one-body model's accelerations,
+    :func:`exu_bicycle.model.one_body.body_accelerations`); None: every sensor is recorded."""
 
 
 def build_model(scenario: Scenario, graphics: bool = False) -> Model:

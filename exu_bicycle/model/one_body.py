@@ -26,12 +26,13 @@ sample time), and a sensor records the command.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 import exudyn.itemInterface as items
 import numpy as np
 from exudyn.rigidBodyUtilities import RigidBodyInertia
 
-from ..mathops import MATH
+from ..mathops import MATH, NUMPY
 from ..parameters import Scenario
 from ..physics.speed_control import SPEED_GAIN
 from ..schedule import ROTATION_STEP as SCHEDULE_ROTATION_STEP
@@ -101,7 +102,10 @@ def build_one_body(scenario: Scenario, graphics: bool = False) -> Model:
 
     segments, bounds = _schedule(scenario, driven)
     parts = {"body": body}
-    sensors = _sensors(mbs, parts, KINEMATICS)
+    # an open-loop run's accelerations from its states (body_accelerations), not from RK4's
+    # end-of-step evaluation of the forces (a fifth a step: 15 % of the solve's instructions)
+    recorded = KINEMATICS if driven else {k: v for k, v in KINEMATICS.items() if k not in DERIVED}
+    sensors = _sensors(mbs, parts, recorded)
     if driven:
         kept.append(driver_pre_step(mbs, scenario, body, command))
         kept.append(_command_sensor(command))
@@ -109,13 +113,66 @@ def build_one_body(scenario: Scenario, graphics: bool = False) -> Model:
             sensorNumbers=[sensors["body_position"]], factors=[0.0], storeInternal=True,
             writeToFile=False, sensorUserFunction=kept[-1]))
     mbs.Assemble()
+    return Model(scenario=scenario, system=system, mbs=mbs, settings=_settings(scenario, driven),
+                 parts=parts, sensors=sensors, build_time_s=time.perf_counter() - started,
+                 user_functions=kept, segments=segments, scheduled=True, bounds=bounds,
+                 formulation="one_body",
+                 derived=None if driven else body_accelerations(scenario, laws))
+
+
+DERIVED = ("body_acceleration", "body_angular_acceleration")
+"""The sensors of :data:`exu_bicycle.model.build.KINEMATICS` an open-loop one-body run does
+not record: :func:`body_accelerations` computes them from the recorded states."""
+
+
+def body_accelerations(scenario: Scenario, laws) -> Callable[[dict], dict]:
+    """The body's accelerations at the recorded rows, from their states: the function
+    ``accelerations(histories)`` -> :data:`DERIVED` as (n, 3) arrays.
+
+    The force function of the model (:func:`exu_bicycle.model.forces.body_forces`) on numpy
+    arrays, at each row's time t and state: u, v = R(ψ)ᵀ (ẋ, ẏ), r, the front axle's
+    v + a r as the connector sees it. Newton-Euler of the planar body, the forces (F_x, F_y)
+    and the moment M_z about the front axle in the body frame:
+
+    .. math:: (\\ddot x, \\ddot y) = R(\\psi) (F_x, F_y) / m, \\qquad
+              \\dot r = (M_z + a F_y) / I_z
+
+    (the moment about the CoG). These are the accelerations Exudyn's RK4 computes at the end
+    of each step with one more evaluation of the forces, to rounding (tests/test_one_body.py);
+    a closed-loop run, whose steer is the driver's command, records Exudyn's.
+    """
+    vehicle = scenario.vehicle
+    mass, inertia, a = vehicle.mass, vehicle.yaw_inertia, vehicle.cog_to_front_axle
+    forces = body_forces(scenario, laws, NUMPY)
+
+    def accelerations(histories: dict) -> dict:
+        t = np.asarray(histories["time"], dtype=float)
+        if t.size == 0:
+            return {name: np.zeros((0, 3)) for name in DERIVED}
+        heading = histories["body_rotation"][:, -1]
+        velocity, r = histories["body_velocity"], histories["body_angular_velocity"][:, -1]
+        c, s = np.cos(heading), np.sin(heading)
+        u, v = c * velocity[:, 0] + s * velocity[:, 1], -s * velocity[:, 0] + c * velocity[:, 1]
+        zero = np.zeros_like(t)
+        fx, fy, _, _, _, mz = (np.zeros_like(t) + f for f in forces(
+            None, t, 0, None, None, [-u, -(v + a * r), zero], [zero, zero, -r],
+            None, None, None, None, None))
+        return {"body_acceleration": np.column_stack([(c * fx - s * fy) / mass,
+                                                      (s * fx + c * fy) / mass, zero]),
+                "body_angular_acceleration": np.column_stack([zero, zero,
+                                                              (mz + a * fy) / inertia])}
+    return accelerations
+
+
+def _settings(scenario: Scenario, driven: bool):
+    """The solver settings of :func:`exu_bicycle.model.settings.solver_settings` with Exudyn's
+    explicit RK4, the sensors every solver step, and the accelerations at the end of each step
+    only for a driver's run (an open-loop one derives them, :func:`body_accelerations`)."""
     settings = solver_settings(scenario)
     settings.timeIntegration.solverType = exu.DynamicSolverType.RK44
     settings.solution.sensors.writePeriod = 0.0
-    return Model(scenario=scenario, system=system, mbs=mbs, settings=settings, parts=parts,
-                 sensors=sensors, build_time_s=time.perf_counter() - started,
-                 user_functions=kept, segments=segments, scheduled=True, bounds=bounds,
-                 formulation="one_body")
+    settings.timeIntegration.explicit.computeEndOfStepAccelerations = driven
+    return settings
 
 
 def _forces_connector(mbs, body: int, ground: int, front_axle: float) -> int:

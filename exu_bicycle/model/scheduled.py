@@ -78,6 +78,8 @@ class ScheduledSolve:
         solve_time = time.perf_counter() - started
         histories = histories_of({name: np.concatenate(parts) if parts else np.zeros((0, 2))
                                   for name, parts in self.accepted.items()})
+        if self.model.derived is not None:  # what the solver does not record (Model.derived)
+            histories.update(self.model.derived(histories))
         info = self._info(histories, solve_time)
         if not self.ok:
             scenario = self.model.scenario
@@ -133,7 +135,9 @@ class ScheduledSolve:
             if not self.ok:
                 return segment, rate, new
             self.yaw_rate = rate[new, 3]
-            acceleration = self._stored("body_angular_acceleration")[new, 3]
+            # the yaw acceleration only for the response check (rule 6), where it applies
+            acceleration = (self._angular_acceleration(new) if self.bounds.response is not None
+                            else np.zeros(0))
             rotation, self.response = step_excess(segment, self.bounds, self.yaw_rate, acceleration)
             excess = max(rotation, self.response)
             if excess <= 1.0 or attempt == ATTEMPTS - 1:
@@ -187,6 +191,15 @@ class ScheduledSolve:
         self.totals["newton"] += int(self.solver.it.newtonStepsCount)
         self.totals["jacobians"] += int(self.solver.it.newtonJacobiCount)
         self.solver.FinalizeSolver(self.mbs, self.settings)
+
+    def _angular_acceleration(self, rows) -> np.ndarray:
+        """ṙ [rad/s²] at the current solver's stored ``rows``: its sensor's, or derived
+        (:attr:`exu_bicycle.model.build.Model.derived`) from the states the rows hold."""
+        if self.model.derived is None:
+            return self._stored("body_angular_acceleration")[rows, 3]
+        states = histories_of({name: self._stored(name)[rows] for name in
+                               ("body_velocity", "body_rotation", "body_angular_velocity")})
+        return self.model.derived(states)["body_angular_acceleration"][:, 2]
 
     def _stored(self, name: str) -> np.ndarray:
         """The current solver's stored rows of a sensor (time first)."""
