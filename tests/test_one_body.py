@@ -159,6 +159,9 @@ def test_a_driven_one_body_run_records_the_applied_steer():
     three = exu_bicycle.simulate(scenario)
     assert np.abs(one["steer_deg"]).max() > 1.0  # the driver steered
     assert np.abs(one["steer_deg"] - three["steer_deg"]).max() < 0.2  # the same lane change
+    model = build_model(scenario.updated(ONE_BODY))  # its steer is the driver's: Exudyn's
+    assert model.derived is None and "body_acceleration" in model.sensors  # accelerations
+    assert model.settings.timeIntegration.explicit.computeEndOfStepAccelerations
 
 
 @pytest.mark.parametrize("name", ["critical", "double_lane_change"])
@@ -169,21 +172,26 @@ def test_plain_python_user_functions_give_the_symbolic_answer(name):
     assert np.abs(python["yaw_rate_deg_s"] - symbolic).max() <= 1e-9
 
 
-@pytest.mark.parametrize("name", ["critical", "ramp", "tyre_mf", "iso4138_constant_speed"])
+OPEN_LOOP = [name for name in PLANAR
+             if not closed_loop(exu_bicycle.load_scenario(SCENARIOS / f"{name}.toml"))]
+
+
+@pytest.mark.parametrize("name", OPEN_LOOP)
 def test_the_accelerations_from_the_states_are_exudyns_to_rounding(name):
     """An open-loop one-body run does not let RK4 evaluate the forces once more at the end of
     each step for the accelerations (a fifth of the evaluations); ``Model.derived`` computes
     them from the recorded states. Here the same model also records Exudyn's own (its sensors,
     the end-of-step evaluation switched back on): the two agree to 1e-12 of their largest
-    value (measured at most 1.3e-13; a wrong sign or lever arm is off by O(1)), at a speed ramp's
-    corners and a Magic Formula tyre's saturation too, and the states are unchanged."""
+    value (measured at most 1.3e-13, iso4138_constant_speed's small yaw acceleration; a wrong
+    sign or lever arm is off by O(1)) in every speed mode and tyre model shipped, and the
+    states are unchanged. (The ISO runs over their first 20 s.)"""
     import exudyn as exu
     import exudyn.itemInterface as items
 
     from exu_bicycle.model import solve
-    scenario = exu_bicycle.load_scenario(SCENARIOS / f"{name}.toml").updated(
-        {"simulation.formulation": "one_body", "simulation.end_time": 20.0}
-        if name.startswith("iso") else {"simulation.formulation": "one_body"})
+    scenario = exu_bicycle.load_scenario(SCENARIOS / f"{name}.toml")
+    scenario = scenario.updated({"simulation.formulation": "one_body",
+                                 "simulation.end_time": min(scenario.simulation.end_time, 20.0)})
     model = build_model(scenario)
     assert model.derived is not None and "body_acceleration" not in model.sensors
     plain, _ = solve(model)
@@ -198,9 +206,9 @@ def test_the_accelerations_from_the_states_are_exudyns_to_rounding(name):
     histories, _ = solve(checked)
     for derived, exudyns in (("body_acceleration", "exudyn_acceleration"),
                              ("body_angular_acceleration", "exudyn_angular_acceleration")):
-        scale = np.abs(histories[exudyns]).max()
-        assert scale > 1e-3  # something to compare (the ISO car's yaw acceleration is small)
-        print(name, derived, "off by", np.abs(histories[derived] - histories[exudyns]).max() / scale)
+        scale = np.abs(histories[exudyns]).max()  # 0: a straight stop's yaw acceleration
+        print(name, derived, "off by", np.abs(histories[derived] - histories[exudyns]).max(),
+              "of", scale)
         np.testing.assert_allclose(histories[derived], histories[exudyns], rtol=0,
                                    atol=1e-12 * scale)
     for state in ("body_position", "body_velocity", "body_angular_velocity"):
