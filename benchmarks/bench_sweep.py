@@ -114,6 +114,11 @@ def _cut_points(labels: list, measuring: list):
     return marker
 
 
+def with_settings(scenario, items):
+    """The scenario with ``--set`` items (``TABLE.KEY=VALUE``) applied (none: as it is)."""
+    return scenario.updated(dict(item.split("=", 1) for item in items)) if items else scenario
+
+
 def _measured_process(points: int, labels_file: str, settings: str = "") -> None:
     """What valgrind runs: a warm-up point, then ``points`` points, cut by markers;
     ``settings``: ``--set`` items (KEY=VALUE, comma-separated) on the baseline car."""
@@ -121,7 +126,7 @@ def _measured_process(points: int, labels_file: str, settings: str = "") -> None
     from exu_bicycle.sweeps.point import evaluate, evaluate_chunk
     scenario = exu_bicycle.load_scenario(ROOT / "scenarios" / "baseline.toml")
     if settings:
-        scenario = scenario.updated(dict(item.split("=", 1) for item in settings.split(",")))
+        scenario = with_settings(scenario, settings.split(","))
     base = scenario.to_mapping()
     labels: list = []
     measuring: list = []
@@ -197,8 +202,7 @@ def main(argv=None):
         return None
     args.points = args.points or 1000
     base = exu_bicycle.load_scenario(ROOT / "scenarios" / "baseline.toml")
-    if args.set:
-        base = base.updated(dict(item.split("=", 1) for item in args.set))
+    base = with_settings(base, args.set)
     positions = [float(x) for x in np.linspace(0.70, 1.50, args.points)]
     variations = {"vehicle.cog_to_front_axle": positions}
     print(f"# {platform.machine()}, {os.cpu_count()} cores, CPython {platform.python_version()}, "

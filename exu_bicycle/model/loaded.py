@@ -197,22 +197,25 @@ def initial_rates(scenario: Scenario) -> list[float]:
     """The node's coordinate rates at t = 0: 0, but each slip ratio's (module docstring), where
     its tyre gives its share of the longitudinal force asked at the start (the straight run of
     :func:`initial_states`; κ by bisection on floats)."""
-    steer = 0.0 if closed_loop(scenario) else float(scenario.steer.steer_angle(0.0))
-    start = car_forces(scenario, scenario.speed.initial, 0.0, 0.0, steer, 0.0, 0.0, 0.0, MATH,
-                       slips=_initial_slips(scenario, steer))
+    layout = node_layout(scenario)
+    steer, start = _straight_start(scenario)
+    slips = {axle: start["alpha"][k] for k, axle in enumerate(AXLES) if f"slip_{axle}" in layout}
+    forces = car_forces(scenario, scenario.speed.initial, 0.0, 0.0, steer, 0.0, 0.0, 0.0, MATH,
+                        slips=slips)  # the lagged slip angles at the start: the kinematic ones
     rates = []
-    for name in node_layout(scenario):
+    for name in layout:
         _, axle, group = (name.split("_") + ["", ""])[:3]
-        rates.append(float(start["slip_ratios"][axle][int(group)])
+        rates.append(float(forces["slip_ratios"][axle][int(group)])
                      if name.startswith("kappa_") else 0.0)
     return rates
 
 
-def _initial_slips(scenario: Scenario, steer: float) -> dict:
-    """The lagged slip angles at t = 0 (:func:`initial_states`): the kinematic ones."""
-    start = pure_slip(scenario, scenario.speed.initial, 0.0, 0.0, steer, 0.0, 0.0, MATH)
-    return {axle: start["alpha"][k] for k, axle in enumerate(AXLES)
-            if f"slip_{axle}" in node_layout(scenario)}
+def _straight_start(scenario: Scenario) -> tuple[float, dict]:
+    """The steer δ(0) [rad] (0 for a driver, who starts from the straight line) and
+    :func:`~exu_bicycle.physics.loaded_axles.pure_slip` of the car running straight at
+    ``speed.initial`` with it: the start of :func:`initial_states` and :func:`initial_rates`."""
+    steer = 0.0 if closed_loop(scenario) else float(scenario.steer.steer_angle(0.0))
+    return steer, pure_slip(scenario, scenario.speed.initial, 0.0, 0.0, steer, 0.0, 0.0, MATH)
 
 
 def symbolic_fits(scenario: Scenario) -> bool:
@@ -228,8 +231,7 @@ def initial_states(scenario: Scenario) -> list[float]:
     lagged ones, and the pure-slip forces of the car running straight at ``speed.initial``
     with the steer δ(0) of an open-loop input (0 for a driver, who starts from the straight
     line)."""
-    steer = 0.0 if closed_loop(scenario) else float(scenario.steer.steer_angle(0.0))
-    start = pure_slip(scenario, scenario.speed.initial, 0.0, 0.0, steer, 0.0, 0.0, MATH)
+    _, start = _straight_start(scenario)
     values = {"force_front": start["lateral"][0], "force_rear": start["lateral"][1],
               "slip_front": start["alpha"][0], "slip_rear": start["alpha"][1]}
     return [float(values.get(name, 0.0)) for name in node_layout(scenario)]

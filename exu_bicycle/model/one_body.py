@@ -61,6 +61,11 @@ UNBOUNDED = Bounds(rotation=float("inf"), response=None)
 """A driver's run keeps its fixed step (the driver's sample time): no response check."""
 
 
+DERIVED = ("body_acceleration", "body_angular_acceleration")
+"""The sensors of :data:`exu_bicycle.model.build.KINEMATICS` an open-loop one-body run does
+not record: :func:`body_accelerations` computes them from the recorded states."""
+
+
 def build_one_body(scenario: Scenario, graphics: bool = False) -> Model:
     """Create and assemble the one-body bicycle for a scenario (module docstring).
 
@@ -120,11 +125,6 @@ def build_one_body(scenario: Scenario, graphics: bool = False) -> Model:
                  derived=None if driven else body_accelerations(scenario, laws))
 
 
-DERIVED = ("body_acceleration", "body_angular_acceleration")
-"""The sensors of :data:`exu_bicycle.model.build.KINEMATICS` an open-loop one-body run does
-not record: :func:`body_accelerations` computes them from the recorded states."""
-
-
 def body_accelerations(scenario: Scenario, laws) -> Callable[[dict], dict]:
     """The body's accelerations at the recorded rows, from their states: the function
     ``accelerations(histories)`` -> :data:`DERIVED` as (n, 3) arrays.
@@ -154,7 +154,7 @@ def body_accelerations(scenario: Scenario, laws) -> Callable[[dict], dict]:
         c, s = np.cos(heading), np.sin(heading)
         u, v = c * velocity[:, 0] + s * velocity[:, 1], -s * velocity[:, 0] + c * velocity[:, 1]
         zero = np.zeros_like(t)
-        fx, fy, _, _, _, mz = (np.zeros_like(t) + f for f in forces(
+        fx, fy, _, _, _, mz = (zero + f for f in forces(
             None, t, 0, None, None, [-u, -(v + a * r), zero], [zero, zero, -r],
             None, None, None, None, None))
         return {"body_acceleration": np.column_stack([(c * fx - s * fy) / mass,

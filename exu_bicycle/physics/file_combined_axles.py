@@ -58,16 +58,13 @@ from .combined_slip import (
     has_combined_slip,
     slip_ratio,
 )
-from .load_transfer import static_axle_loads
+from .load_transfer import LOAD_FLOOR, static_axle_loads
 from .longitudinal_slip import peak_slip, slip_stiffness
 
 AXLES = ("front", "rear")
 
 BRACKET_LOADS = tuple(0.25 * k for k in range(1, 9))
 """Tyre loads over which the slip bracket is the narrowest, x the static tyre load [-]."""
-
-LOAD_FLOOR = 1.0
-"""The smallest axle load [N] a share is taken of (as :data:`.loaded_axles.LOAD_FLOOR`)."""
 
 
 def file_combined_axles(scenario: Scenario) -> tuple[str, ...]:

@@ -45,6 +45,11 @@ from ..mathops import NUMPY
 from ..parameters import Vehicle
 from ..schema import GRAVITY
 
+LOAD_FLOOR = 1.0
+"""The smallest axle load [N] an axle's longitudinal force is shared by (the friction ellipse
+of :mod:`.loaded_axles`, the tyres' shares of :mod:`.file_combined_axles`): an axle lifted off
+then takes no longitudinal force."""
+
 
 def transfer_on(vehicle: Vehicle) -> bool:
     """Whether the car has load transfer: a CoG height h > 0 is given (a constant, not a state).
@@ -140,5 +145,5 @@ def wheel_loads(vehicle: Vehicle, ax, ay, ops=NUMPY):
     return front_left, front_right, rear_left, rear_right
 
 
-__all__ = ["axle_loads", "lateral_transfer", "lateral_transfer_parts", "longitudinal_transfer",
+__all__ = ["LOAD_FLOOR", "axle_loads", "lateral_transfer", "lateral_transfer_parts", "longitudinal_transfer",
            "roll_axis_height", "side_loads", "static_axle_loads", "transfer_on", "wheel_loads"]

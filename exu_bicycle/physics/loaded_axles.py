@@ -55,7 +55,7 @@ from .axle_characteristics import LIFT_FLOOR, LOAD_SENSITIVITY
 from .combined_slip import bounded_force, ellipse_factor, smooth_root
 from .file_combined_axles import axle_constants, axle_forces, file_combined_axles, tyre_groups
 from .force_distribution import axle_longitudinal_forces
-from .load_transfer import static_axle_loads, wheel_loads
+from .load_transfer import LOAD_FLOOR, static_axle_loads, wheel_loads
 from .longitudinal_slip import friction_coefficient_x, has_longitudinal
 from .speed_control import CONTROLLED_MODES, longitudinal_force, traction_limit
 from .tyres import (
@@ -68,8 +68,6 @@ from .tyres import (
 
 AXLES = ("front", "rear")
 
-LOAD_FLOOR = 1.0
-"""The smallest axle load [N] the ellipse divides by (an axle lifted off: F_x is then 0)."""
 
 
 ACCELERATIONS = ("accel_x", "accel_y")
